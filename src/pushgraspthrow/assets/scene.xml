@@ -1,0 +1,40 @@
+<!--
+  The pushgraspthrow work cell (robot, gripper, objects and basket are attached by sim/cell.py).
+
+  World frame: origin at the robot base on the table top, x forward, z up; the table top is z = 0.
+  Workspace: a walled box in front of the robot, inner area x in [0.25, 0.65], y in [-0.2, 0.2],
+  with 3 cm walls (the paper's "box-like" simulated workspace that keeps objects in).
+  Camera "topdown": 0.75 m above the workspace centre looking straight down; image right is world -y
+  and image up is world +x; vertical field of view 45 deg (Xtion-class, 58 x 45 deg at 4:3).
+  Contact options are chosen so that grasps hold: elliptic friction cones, impratio 10 and a few
+  noslip iterations (measured with the lift-and-shake test).
+-->
+<mujoco model="pushgraspthrow_cell">
+  <compiler angle="radian" autolimits="true"/>
+  <option timestep="0.002" integrator="implicitfast" cone="elliptic" impratio="10" noslip_iterations="3"/>
+  <size memory="8M"/>
+  <visual>
+    <global offwidth="640" offheight="480"/>
+    <quality shadowsize="1024"/>
+  </visual>
+
+  <default>
+    <default class="static">
+      <geom contype="1" conaffinity="1" condim="3" friction="0.6 0.005 0.0001" group="0"/>
+    </default>
+  </default>
+
+  <worldbody>
+    <light name="key" pos="0.4 0.3 2.0" dir="-0.1 -0.1 -1" diffuse="0.8 0.8 0.8" castshadow="false"/>
+    <light name="fill" pos="-1 -1 2.5" dir="0.3 0.3 -1" diffuse="0.3 0.3 0.3" castshadow="false"/>
+    <geom name="table" class="static" type="box" size="1.5 1.3 0.02" pos="1.0 0 -0.02" rgba="0.82 0.76 0.66 1"/>
+    <body name="workspace">
+      <geom name="wall_back" class="static" type="box" size="0.01 0.21 0.015" pos="0.24 0 0.015" rgba="0.5 0.5 0.55 1"/>
+      <geom name="wall_front" class="static" type="box" size="0.01 0.21 0.015" pos="0.66 0 0.015" rgba="0.5 0.5 0.55 1"/>
+      <geom name="wall_left" class="static" type="box" size="0.21 0.01 0.015" pos="0.45 0.21 0.015" rgba="0.5 0.5 0.55 1"/>
+      <geom name="wall_right" class="static" type="box" size="0.21 0.01 0.015" pos="0.45 -0.21 0.015" rgba="0.5 0.5 0.55 1"/>
+    </body>
+    <camera name="topdown" pos="0.45 0 0.75" xyaxes="0 -1 0 1 0 0" fovy="45"/>
+    <camera name="overview" pos="1.7 -1.3 1.2" xyaxes="0.749 0.663 0 -0.355 0.401 0.845" fovy="50"/>
+  </worldbody>
+</mujoco>

@@ -1,0 +1,301 @@
+"""The simulated work cell: model building (MjSpec) and a handle with robot, gripper and objects.
+
+:func:`build_spec` assembles ``scene.xml`` + ``ur5e.xml`` + ``gripper_2f140.xml`` and the
+scenario's objects and basket into one :class:`mujoco.MjSpec`. :class:`WorkCell` owns the compiled
+model and data, exposes the arm and gripper as commands (joint reference + velocity feed-forward,
+rate-limited gripper opening with optional latency), and steps physics with divergence checks.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+
+import mujoco
+import numpy as np
+
+from pushgraspthrow.errors import ConfigError, SimulationError
+from pushgraspthrow.sim.layout import MAX_PENETRATION, TABLE_Z, WORLD_BOUNDS
+from pushgraspthrow.sim.scenario import BasketSpec, ObjectSpec, Scenario
+
+ASSETS = Path(__file__).resolve().parent.parent / "assets"
+ARM_JOINTS = ("shoulder_pan", "shoulder_lift", "elbow", "wrist_1", "wrist_2", "wrist_3")
+ARM = "ur5e/"  # name prefix of the arm's elements in the compiled model
+GRIPPER = "ur5e/gripper/"  # name prefix of the gripper's elements
+#: UR5e joint speed limit: 180 deg/s on every joint.
+JOINT_SPEED_LIMIT = math.pi
+#: Gripper stroke [m]: opening = MAX_OPENING - 2 * finger travel.
+MAX_OPENING = 0.14
+#: Observation pose: arm folded back beside the base, gripper pointing down, out of the top-down view.
+HOME_Q = np.array([-1.5708, -1.9, 1.9, -1.5708, -1.5708, 0.0])
+#: Range of the gripper's force limit [N] (2F-140: 10..125 N).
+GRIP_FORCE_RANGE = (10.0, 125.0)
+
+
+@dataclass
+class CellConfig:
+    """Run-time settings of the cell's actuators."""
+
+    grip_force: float = 60.0  #: gripper force limit [N], in GRIP_FORCE_RANGE
+    gripper_speed: float = 0.15  #: opening/closing speed of the jaws [m/s] (2F-140: <= 0.15)
+    check_every: int = 10  #: physics steps between divergence checks
+
+    def __post_init__(self) -> None:
+        lo, hi = GRIP_FORCE_RANGE
+        if not lo <= self.grip_force <= hi:
+            raise ConfigError(f"grip_force: expected newtons in [{lo}, {hi}], got {self.grip_force}")
+        if not 0.01 <= self.gripper_speed <= 0.5:
+            raise ConfigError(f"gripper_speed: expected m/s in [0.01, 0.5], got {self.gripper_speed}")
+        if self.check_every < 1:
+            raise ConfigError(f"check_every: expected a positive number of steps, got {self.check_every}")
+
+
+def _add_object(body: mujoco.MjsBody, spec: ObjectSpec) -> None:
+    obj = body.add_body(name=f"obj/{spec.name}", pos=list(spec.pos), quat=list(spec.quat))
+    obj.add_freejoint(name=f"obj/{spec.name}")
+    shape = {"box": mujoco.mjtGeom.mjGEOM_BOX, "cylinder": mujoco.mjtGeom.mjGEOM_CYLINDER,
+             "sphere": mujoco.mjtGeom.mjGEOM_SPHERE}[spec.shape]
+    size = list(spec.size) + [0.0] * (3 - len(spec.size))
+    obj.add_geom(name=f"obj/{spec.name}", type=shape, size=size, mass=spec.mass, rgba=list(spec.rgba),
+                 friction=[spec.friction, 0.005, 0.0001], condim=4, group=2)
+
+
+def _add_basket(body: mujoco.MjsBody, spec: BasketSpec) -> None:
+    q = [math.cos(spec.yaw / 2), 0.0, 0.0, math.sin(spec.yaw / 2)]
+    basket = body.add_body(name="basket", pos=[spec.pos[0], spec.pos[1], TABLE_Z], quat=q)
+    s, h, t = spec.half_size, spec.height, 0.01
+    rgba = [0.35, 0.25, 0.15, 1.0]
+    kw = dict(type=mujoco.mjtGeom.mjGEOM_BOX, rgba=rgba, group=0, friction=[0.8, 0.005, 0.0001])
+    basket.add_geom(name="basket_floor", size=[s + t, s + t, t / 2], pos=[0, 0, t / 2], **kw)
+    for i, (x, y, hx, hy) in enumerate([(s + t / 2, 0, t / 2, s + t), (-s - t / 2, 0, t / 2, s + t),
+                                        (0, s + t / 2, s, t / 2), (0, -s - t / 2, s, t / 2)]):
+        basket.add_geom(name=f"basket_wall{i}", size=[hx, hy, h / 2], pos=[x, y, h / 2], **kw)
+
+
+def build_spec(scenario: Scenario | None = None) -> mujoco.MjSpec:
+    """The cell's MjSpec: scene, UR5e on the base mount, gripper on the flange, objects, basket."""
+    spec = mujoco.MjSpec.from_file(str(ASSETS / "scene.xml"))
+    arm = mujoco.MjSpec.from_file(str(ASSETS / "ur5e.xml"))
+    gripper = mujoco.MjSpec.from_file(str(ASSETS / "gripper_2f140.xml"))
+    arm.site("attachment_site").attach_body(gripper.body("gripper_base"), "gripper/", "")
+    # Rotate the base by 180 deg about z so that the zero configuration points along world +x.
+    mount = spec.worldbody.add_site(name="robot_mount", pos=[0, 0, TABLE_Z], quat=[0, 0, 0, 1])
+    mount.attach_body(arm.body("base"), "ur5e/", "")
+    if scenario is not None:
+        for obj in scenario.objects:
+            _add_object(spec.worldbody, obj)
+        if scenario.basket is not None:
+            _add_basket(spec.worldbody, scenario.basket)
+    return spec
+
+
+def build_model(scenario: Scenario | None = None) -> mujoco.MjModel:
+    """Compile the cell for ``scenario`` (no objects and no basket when None)."""
+    return build_spec(scenario).compile()
+
+
+class WorkCell:
+    """A compiled cell with its state: arm and gripper commands, object access, safe stepping.
+
+    Args:
+        scenario: objects, target and basket; None gives an empty table.
+        config: actuator settings.
+    """
+
+    def __init__(self, scenario: Scenario | None = None, config: CellConfig | None = None) -> None:
+        self.scenario = scenario
+        self.config = config or CellConfig()
+        self.model = build_model(scenario)
+        self.data = mujoco.MjData(self.model)
+        m = self.model
+        jid = [m.joint(ARM + n).id for n in ARM_JOINTS]
+        self.arm_qpos_adr = np.array([m.jnt_qposadr[j] for j in jid])
+        self.arm_dof_adr = np.array([m.jnt_dofadr[j] for j in jid])
+        self.arm_range = m.jnt_range[jid].copy()
+        self._pos_act = np.array([m.actuator(f"{ARM}{n}_pos").id for n in ARM_JOINTS])
+        self._vel_act = np.array([m.actuator(f"{ARM}{n}_vel").id for n in ARM_JOINTS])
+        self._grip_act = m.actuator(GRIPPER + "gripper").id
+        self._finger_qpos = m.jnt_qposadr[m.joint(GRIPPER + "left_finger_joint").id]
+        self.tcp_site = m.site(GRIPPER + "tcp").id
+        self.table_geom = m.geom("table").id
+        self.pad_geoms = (m.geom(GRIPPER + "left_pad").id, m.geom(GRIPPER + "right_pad").id)
+        robot_root = m.body(ARM + "base").id
+        self.robot_geoms = frozenset(g for g in range(m.ngeom) if _is_descendant(m, m.geom_bodyid[g], robot_root))
+        self.gripper_geoms = frozenset(
+            g for g in range(m.ngeom) if _is_descendant(m, m.geom_bodyid[g], m.body(GRIPPER + "gripper_base").id)
+        )
+        names = [o.name for o in scenario.objects] if scenario else []
+        self.object_names = names
+        self.object_bodies = np.array([m.body(f"obj/{n}").id for n in names], dtype=int)
+        self.object_geoms = np.array([m.geom(f"obj/{n}").id for n in names], dtype=int)
+        self.object_qpos_adr = np.array([m.jnt_qposadr[m.joint(f"obj/{n}").id] for n in names], dtype=int)
+        self.basket_geoms = frozenset(g for g in range(m.ngeom) if (m.geom(g).name or "").startswith("basket"))
+        self.recorder: Callable[[WorkCell], None] | None = None
+        self.record_fps = 25.0
+        self._grip_force = self.config.grip_force
+        self.reset()
+
+    # ------------------------------------------------------------------ state
+    def reset(self, arm_q: np.ndarray = HOME_Q) -> None:
+        """Put the arm at ``arm_q`` at rest with the gripper open and objects at their scenario poses."""
+        mujoco.mj_resetData(self.model, self.data)
+        self.data.qpos[self.arm_qpos_adr] = arm_q
+        self.set_arm_command(arm_q)
+        self.data.ctrl[self._grip_act] = 0.0
+        self._grip_target = 0.0
+        self._pending_grip: tuple[float, float] | None = None
+        self._next_frame_time = 0.0
+        self.grip_force = self._grip_force
+        mujoco.mj_forward(self.model, self.data)
+        self._warnings0 = self._warning_count()
+
+    @property
+    def time(self) -> float:
+        """Simulated time since reset [s]."""
+        return float(self.data.time)
+
+    @property
+    def dt(self) -> float:
+        """Physics time step [s]."""
+        return float(self.model.opt.timestep)
+
+    def arm_q(self) -> np.ndarray:
+        """Measured arm joint positions [rad]."""
+        return self.data.qpos[self.arm_qpos_adr].copy()
+
+    def arm_qd(self) -> np.ndarray:
+        """Measured arm joint velocities [rad/s]."""
+        return self.data.qvel[self.arm_dof_adr].copy()
+
+    def tcp_pose(self) -> tuple[np.ndarray, np.ndarray]:
+        """Tool centre point (between the pads): position and 3x3 rotation in the world frame."""
+        return self.data.site_xpos[self.tcp_site].copy(), self.data.site_xmat[self.tcp_site].reshape(3, 3).copy()
+
+    def object_pos(self, index: int) -> np.ndarray:
+        """World position of object ``index``'s centre."""
+        return self.data.xpos[self.object_bodies[index]].copy()
+
+    def object_quat(self, index: int) -> np.ndarray:
+        """World orientation (w, x, y, z) of object ``index``."""
+        return self.data.xquat[self.object_bodies[index]].copy()
+
+    def object_positions(self) -> np.ndarray:
+        """(n, 3) world positions of all objects."""
+        return self.data.xpos[self.object_bodies].copy()
+
+    # ------------------------------------------------------------------ commands
+    def set_arm_command(self, q: np.ndarray, qd: np.ndarray | None = None) -> None:
+        """Joint reference for the arm's servos, with optional velocity feed-forward [rad, rad/s]."""
+        self.data.ctrl[self._pos_act] = q
+        self.data.ctrl[self._vel_act] = 0.0 if qd is None else qd
+
+    @property
+    def grip_force(self) -> float:
+        """The gripper's force limit [N]."""
+        return self._grip_force
+
+    @grip_force.setter
+    def grip_force(self, newtons: float) -> None:
+        lo, hi = GRIP_FORCE_RANGE
+        if not lo <= newtons <= hi:
+            raise ConfigError(f"grip_force: expected newtons in [{lo}, {hi}], got {newtons}")
+        self._grip_force = float(newtons)
+        self.model.actuator_forcerange[self._grip_act] = (-newtons, newtons)
+
+    def set_gripper_opening(self, width: float, delay: float = 0.0) -> None:
+        """Command the jaw opening [m, clipped to 0..0.14], applied after ``delay`` seconds."""
+        travel = float(np.clip((MAX_OPENING - width) / 2, 0.0, MAX_OPENING / 2))
+        if delay > 0:
+            self._pending_grip = (self.time + delay, travel)
+        else:
+            self._pending_grip, self._grip_target = None, travel
+
+    def gripper_opening(self) -> float:
+        """Measured jaw opening [m]."""
+        return float(MAX_OPENING - 2 * self.data.qpos[self._finger_qpos])
+
+    # ------------------------------------------------------------------ stepping
+    def step(self, n: int = 1) -> None:
+        """Advance physics by ``n`` steps; raises SimulationError if the state diverges."""
+        rate = self.config.gripper_speed / 2 * self.dt  # finger travel per step
+        for i in range(n):
+            if self._pending_grip is not None and self.time >= self._pending_grip[0]:
+                self._grip_target, self._pending_grip = self._pending_grip[1], None
+            c = self.data.ctrl[self._grip_act]
+            self.data.ctrl[self._grip_act] = c + np.clip(self._grip_target - c, -rate, rate)
+            mujoco.mj_step(self.model, self.data)
+            if self.recorder is not None and self.time >= self._next_frame_time:
+                self._next_frame_time = self.time + 1.0 / self.record_fps
+                self.recorder(self)
+            if (i + 1) % self.config.check_every == 0 or i == n - 1:
+                self.check_physics()
+
+    def run_for(self, seconds: float) -> None:
+        """Step for ``seconds`` of simulated time with the current commands."""
+        self.step(max(1, int(round(seconds / self.dt))))
+
+    def _warning_count(self) -> int:
+        bad = (mujoco.mjtWarning.mjWARN_BADQACC, mujoco.mjtWarning.mjWARN_BADQVEL, mujoco.mjtWarning.mjWARN_BADQPOS,
+               mujoco.mjtWarning.mjWARN_CONTACTFULL, mujoco.mjtWarning.mjWARN_CNSTRFULL)
+        return sum(int(self.data.warning[w].number) for w in bad)
+
+    def check_physics(self) -> None:
+        """Raise SimulationError on NaN/inf state, MuJoCo instability warnings, or lost objects."""
+        d = self.data
+        if not (np.isfinite(d.qpos).all() and np.isfinite(d.qvel).all()):
+            raise SimulationError(f"simulation diverged at t={self.time:.3f}s: non-finite joint state")
+        if self._warning_count() > self._warnings0:
+            raise SimulationError(
+                f"simulation unstable at t={self.time:.3f}s: MuJoCo reported bad accelerations or full "
+                "contact/constraint buffers (state was reset by MuJoCo)"
+            )
+        if len(self.object_bodies):
+            p = d.xpos[self.object_bodies]
+            x0, x1, y0, y1, z0, z1 = WORLD_BOUNDS
+            out = (p[:, 0] < x0) | (p[:, 0] > x1) | (p[:, 1] < y0) | (p[:, 1] > y1) | (p[:, 2] < z0) | (p[:, 2] > z1)
+            if out.any():
+                i = int(np.flatnonzero(out)[0])
+                raise SimulationError(f"object {self.object_names[i]!r} left the world at {np.round(p[i], 3).tolist()}")
+            sunk = self._sunk_objects(p)
+            if sunk:
+                raise SimulationError(f"object {self.object_names[sunk[0]]!r} fell through the table")
+
+    def _sunk_objects(self, p: np.ndarray) -> list[int]:
+        # An object sunk below the table top by more than its size plus a tolerance has tunnelled
+        # through it (only checked above the table's extent, off-table falls are caught by bounds).
+        sunk = []
+        for i, s in enumerate(self.scenario.objects if self.scenario else []):
+            if p[i, 2] < TABLE_Z - MAX_PENETRATION and abs(p[i, 1]) < 1.3 and -0.5 < p[i, 0] < 2.5:
+                sunk.append(i)
+        return sunk
+
+    # ------------------------------------------------------------------ contacts
+    def contacts(self) -> list[tuple[int, int]]:
+        """Active contacts as (geom1, geom2) pairs."""
+        return [(int(c.geom1), int(c.geom2)) for c in self.data.contact[: self.data.ncon]]
+
+    def robot_touches_table(self) -> bool:
+        """Whether any robot or gripper geom is in contact with the table."""
+        return any((a == self.table_geom and b in self.robot_geoms) or (b == self.table_geom and a in self.robot_geoms)
+                   for a, b in self.contacts())
+
+    def held_object(self) -> int | None:
+        """Index of the object touched by both pads (the grasped object), or None."""
+        touching: dict[int, set[int]] = {}
+        gid_to_obj = {int(g): i for i, g in enumerate(self.object_geoms)}
+        for a, b in self.contacts():
+            for pad, other in ((a, b), (b, a)):
+                if pad in self.pad_geoms and other in gid_to_obj:
+                    touching.setdefault(gid_to_obj[other], set()).add(pad)
+        both = [i for i, pads in touching.items() if len(pads) == 2]
+        return both[0] if both else None
+
+
+def _is_descendant(m: mujoco.MjModel, body: int, root: int) -> bool:
+    while body != 0:
+        if body == root:
+            return True
+        body = m.body_parentid[body]
+    return root == 0

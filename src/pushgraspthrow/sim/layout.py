@@ -1,0 +1,35 @@
+"""Fixed geometry of the work cell, shared by the model builder, samplers and checks.
+
+These numbers mirror ``assets/scene.xml`` (a test checks that they agree).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+#: Inner area of the walled workspace on the table: (x_min, x_max, y_min, y_max) [m].
+WORKSPACE = (0.25, 0.65, -0.20, 0.20)
+#: Height of the workspace walls [m].
+WALL_HEIGHT = 0.03
+#: Table top height [m]; the robot base stands on it at the world origin.
+TABLE_Z = 0.0
+#: Table top extent (x_min, x_max, y_min, y_max) [m].
+TABLE = (-0.5, 2.5, -1.3, 1.3)
+#: Published reach of the UR5e [m], measured from the shoulder axis.
+UR5E_REACH = 0.85
+#: Anything outside this box (x_min, x_max, y_min, y_max, z_min, z_max) has left the world.
+WORLD_BOUNDS = (-3.0, 4.0, -3.0, 3.0, -0.5, 4.0)
+#: How far below the table top a free object may sink before the simulation counts as broken.
+MAX_PENETRATION = 0.03
+
+
+def workspace_centre() -> np.ndarray:
+    """Centre of the workspace on the table top, (x, y, z)."""
+    x0, x1, y0, y1 = WORKSPACE
+    return np.array([(x0 + x1) / 2, (y0 + y1) / 2, TABLE_Z])
+
+
+def in_workspace(xy: np.ndarray, margin: float = 0.0) -> bool:
+    """Whether a point's (x, y) lies inside the walled workspace, shrunk by ``margin``."""
+    x0, x1, y0, y1 = WORKSPACE
+    return bool(x0 + margin <= xy[0] <= x1 - margin and y0 + margin <= xy[1] <= y1 - margin)
