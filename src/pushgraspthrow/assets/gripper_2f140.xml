@@ -8,6 +8,7 @@
   Gripper.grip_force). The closing speed (2F-140: up to 150 mm/s) is rate-limited by the
   controller. Mass ~1.0 kg. The frame's z axis is the approach direction; the "tcp" site is the
   centre between the pads, 0.185 m from the flange.
+  Its weight is compensated like a payload setting on the real arm (gravcomp).
   Contact: pads use condim 4 (torsional friction) and high friction so that grasps hold in MuJoCo
   (with the scene's elliptic cones, impratio and noslip iterations; see tests/test_grasp_hold.py).
 -->
@@ -24,18 +25,18 @@
   </default>
 
   <worldbody>
-    <body name="gripper_base" childclass="gripper">
+    <body name="gripper_base" childclass="gripper" gravcomp="1">
       <inertial mass="0.8" pos="0 0 0.06" diaginertia="0.0025 0.0015 0.002"/>
       <geom name="coupling" type="cylinder" size="0.038 0.007" pos="0 0 0.007"/>
       <geom name="palm" type="box" size="0.1 0.035 0.05" pos="0 0 0.064"/>
       <site name="tcp" pos="0 0 0.185" size="0.004" rgba="0 1 0 0" group="5"/>
-      <body name="left_finger" pos="0 0 0.114">
+      <body name="left_finger" pos="0 0 0.114" gravcomp="1">
         <inertial mass="0.1" pos="0.088 0 0.045" diaginertia="0.0001 0.0001 0.00002"/>
         <joint name="left_finger_joint" axis="-1 0 0"/>
         <geom name="left_finger_geom" type="box" size="0.01 0.0125 0.045" pos="0.088 0 0.045"/>
         <geom name="left_pad" class="pad" type="box" size="0.004 0.012 0.022" pos="0.074 0 0.071"/>
       </body>
-      <body name="right_finger" pos="0 0 0.114">
+      <body name="right_finger" pos="0 0 0.114" gravcomp="1">
         <inertial mass="0.1" pos="-0.088 0 0.045" diaginertia="0.0001 0.0001 0.00002"/>
         <joint name="right_finger_joint" axis="1 0 0"/>
         <geom name="right_finger_geom" type="box" size="0.01 0.0125 0.045" pos="-0.088 0 0.045"/>

@@ -29,18 +29,12 @@
       <geom contype="1" conaffinity="1" group="1" condim="3" friction="0.8 0.005 0.0001"/>
       <default class="ur5e_size3">
         <joint range="-6.2832 6.2832" actuatorfrcrange="-150 150"/>
-        <position kp="3000" ctrlrange="-6.2832 6.2832"/>
-        <velocity kv="300" ctrlrange="-3.1416 3.1416"/>
       </default>
       <default class="ur5e_elbow">
         <joint range="-3.1416 3.1416" actuatorfrcrange="-150 150"/>
-        <position kp="3000" ctrlrange="-3.1416 3.1416"/>
-        <velocity kv="300" ctrlrange="-3.1416 3.1416"/>
       </default>
       <default class="ur5e_size1">
         <joint range="-6.2832 6.2832" armature="0.05" actuatorfrcrange="-28 28"/>
-        <position kp="500" ctrlrange="-6.2832 6.2832"/>
-        <velocity kv="30" ctrlrange="-3.1416 3.1416"/>
       </default>
     </default>
   </default>
@@ -51,7 +45,7 @@
       <body name="shoulder_link" gravcomp="1">
         <inertial mass="3.761" pos="0 -0.00193 0.13689" diaginertia="0.0102675 0.0102675 0.00666"/>
         <joint name="shoulder_pan" class="ur5e_size3"/>
-        <geom name="shoulder_geom" type="cylinder" size="0.06 0.05" pos="0 0 0.12" rgba="0.55 0.65 0.75 1"/>
+        <geom name="shoulder_geom" type="cylinder" size="0.06 0.04" pos="0 0 0.135" rgba="0.55 0.65 0.75 1"/>
         <geom name="shoulder_cap" type="cylinder" size="0.06 0.07" pos="0 -0.01 0.1625" quat="0.7071068 0.7071068 0 0" rgba="0.55 0.65 0.75 1"/>
         <body name="upper_arm_link" pos="0 0 0.1625" quat="0.7071068 0.7071068 0 0" gravcomp="1">
           <inertial mass="8.058" pos="-0.2125 0 0.11336" diaginertia="0.0117 0.1272 0.1272"/>
@@ -84,18 +78,24 @@
     </body>
   </worldbody>
 
+  <contact>
+    <!-- the base is welded to the world, so MuJoCo's parent-child filter does not apply to it -->
+    <exclude body1="base" body2="shoulder_link"/>
+  </contact>
+
+  <!-- gains are set per actuator: an MJCF default class holds only one actuator default -->
   <actuator>
-    <position name="shoulder_pan_pos" joint="shoulder_pan" class="ur5e_size3"/>
-    <position name="shoulder_lift_pos" joint="shoulder_lift" class="ur5e_size3"/>
-    <position name="elbow_pos" joint="elbow" class="ur5e_elbow"/>
-    <position name="wrist_1_pos" joint="wrist_1" class="ur5e_size1"/>
-    <position name="wrist_2_pos" joint="wrist_2" class="ur5e_size1"/>
-    <position name="wrist_3_pos" joint="wrist_3" class="ur5e_size1"/>
-    <velocity name="shoulder_pan_vel" joint="shoulder_pan" class="ur5e_size3"/>
-    <velocity name="shoulder_lift_vel" joint="shoulder_lift" class="ur5e_size3"/>
-    <velocity name="elbow_vel" joint="elbow" class="ur5e_elbow"/>
-    <velocity name="wrist_1_vel" joint="wrist_1" class="ur5e_size1"/>
-    <velocity name="wrist_2_vel" joint="wrist_2" class="ur5e_size1"/>
-    <velocity name="wrist_3_vel" joint="wrist_3" class="ur5e_size1"/>
+    <position name="shoulder_pan_pos" joint="shoulder_pan" kp="3000" ctrlrange="-6.2832 6.2832"/>
+    <position name="shoulder_lift_pos" joint="shoulder_lift" kp="3000" ctrlrange="-6.2832 6.2832"/>
+    <position name="elbow_pos" joint="elbow" kp="3000" ctrlrange="-3.1416 3.1416"/>
+    <position name="wrist_1_pos" joint="wrist_1" kp="500" ctrlrange="-6.2832 6.2832"/>
+    <position name="wrist_2_pos" joint="wrist_2" kp="500" ctrlrange="-6.2832 6.2832"/>
+    <position name="wrist_3_pos" joint="wrist_3" kp="500" ctrlrange="-6.2832 6.2832"/>
+    <velocity name="shoulder_pan_vel" joint="shoulder_pan" kv="300" ctrlrange="-3.1416 3.1416"/>
+    <velocity name="shoulder_lift_vel" joint="shoulder_lift" kv="300" ctrlrange="-3.1416 3.1416"/>
+    <velocity name="elbow_vel" joint="elbow" kv="300" ctrlrange="-3.1416 3.1416"/>
+    <velocity name="wrist_1_vel" joint="wrist_1" kv="30" ctrlrange="-3.1416 3.1416"/>
+    <velocity name="wrist_2_vel" joint="wrist_2" kv="30" ctrlrange="-3.1416 3.1416"/>
+    <velocity name="wrist_3_vel" joint="wrist_3" kv="30" ctrlrange="-3.1416 3.1416"/>
   </actuator>
 </mujoco>

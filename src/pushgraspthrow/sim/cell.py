@@ -131,6 +131,10 @@ class WorkCell:
         self.object_bodies = np.array([m.body(f"obj/{n}").id for n in names], dtype=int)
         self.object_geoms = np.array([m.geom(f"obj/{n}").id for n in names], dtype=int)
         self.object_qpos_adr = np.array([m.jnt_qposadr[m.joint(f"obj/{n}").id] for n in names], dtype=int)
+        self._robot_mask = np.isin(np.arange(m.ngeom), list(self.robot_geoms))
+        self._gripper_mask = np.isin(np.arange(m.ngeom), list(self.gripper_geoms))
+        self._object_index = np.full(m.ngeom, -1)
+        self._object_index[self.object_geoms] = np.arange(len(self.object_geoms))
         self.basket_geoms = frozenset(g for g in range(m.ngeom) if (m.geom(g).name or "").startswith("basket"))
         self.recorder: Callable[[WorkCell], None] | None = None
         self.record_fps = 25.0
@@ -147,6 +151,7 @@ class WorkCell:
         self._grip_target = 0.0
         self._pending_grip: tuple[float, float] | None = None
         self._next_frame_time = 0.0
+        self._unchecked = 0
         self.grip_force = self._grip_force
         mujoco.mj_forward(self.model, self.data)
         self._warnings0 = self._warning_count()
@@ -220,16 +225,20 @@ class WorkCell:
     def step(self, n: int = 1) -> None:
         """Advance physics by ``n`` steps; raises SimulationError if the state diverges."""
         rate = self.config.gripper_speed / 2 * self.dt  # finger travel per step
-        for i in range(n):
+        ctrl, act = self.data.ctrl, self._grip_act
+        for _ in range(n):
             if self._pending_grip is not None and self.time >= self._pending_grip[0]:
                 self._grip_target, self._pending_grip = self._pending_grip[1], None
-            c = self.data.ctrl[self._grip_act]
-            self.data.ctrl[self._grip_act] = c + np.clip(self._grip_target - c, -rate, rate)
+            c = float(ctrl[act])
+            if self._grip_target < c:  # opening: start from the fingers, not the wound-up set point
+                c = min(c, float(self.data.qpos[self._finger_qpos]) + 0.002)
+            ctrl[act] = c + max(-rate, min(rate, self._grip_target - c))
             mujoco.mj_step(self.model, self.data)
             if self.recorder is not None and self.time >= self._next_frame_time:
                 self._next_frame_time = self.time + 1.0 / self.record_fps
                 self.recorder(self)
-            if (i + 1) % self.config.check_every == 0 or i == n - 1:
+            self._unchecked += 1
+            if self._unchecked >= self.config.check_every:
                 self.check_physics()
 
     def run_for(self, seconds: float) -> None:
@@ -243,6 +252,7 @@ class WorkCell:
 
     def check_physics(self) -> None:
         """Raise SimulationError on NaN/inf state, MuJoCo instability warnings, or lost objects."""
+        self._unchecked = 0
         d = self.data
         if not (np.isfinite(d.qpos).all() and np.isfinite(d.qvel).all()):
             raise SimulationError(f"simulation diverged at t={self.time:.3f}s: non-finite joint state")
@@ -272,25 +282,59 @@ class WorkCell:
         return sunk
 
     # ------------------------------------------------------------------ contacts
-    def contacts(self) -> list[tuple[int, int]]:
-        """Active contacts as (geom1, geom2) pairs."""
-        return [(int(c.geom1), int(c.geom2)) for c in self.data.contact[: self.data.ncon]]
+    def contacts(self) -> np.ndarray:
+        """Active contacts as an (n, 2) array of geom id pairs."""
+        return self.data.contact.geom[: self.data.ncon]
 
     def robot_touches_table(self) -> bool:
         """Whether any robot or gripper geom is in contact with the table."""
-        return any((a == self.table_geom and b in self.robot_geoms) or (b == self.table_geom and a in self.robot_geoms)
-                   for a, b in self.contacts())
+        pairs = self.contacts()
+        table = pairs == self.table_geom
+        robot = self._robot_mask[pairs]
+        return bool((table[:, 0] & robot[:, 1]).any() or (table[:, 1] & robot[:, 0]).any())
+
+    def gripper_touches_objects(self) -> bool:
+        """Whether any gripper geom is in contact with an object."""
+        pairs = self.contacts()
+        grip, obj = self._gripper_mask[pairs], self._object_index[pairs] >= 0
+        return bool((grip[:, 0] & obj[:, 1]).any() or (grip[:, 1] & obj[:, 0]).any())
 
     def held_object(self) -> int | None:
         """Index of the object touched by both pads (the grasped object), or None."""
-        touching: dict[int, set[int]] = {}
-        gid_to_obj = {int(g): i for i, g in enumerate(self.object_geoms)}
-        for a, b in self.contacts():
-            for pad, other in ((a, b), (b, a)):
-                if pad in self.pad_geoms and other in gid_to_obj:
-                    touching.setdefault(gid_to_obj[other], set()).add(pad)
-        both = [i for i, pads in touching.items() if len(pads) == 2]
-        return both[0] if both else None
+        pairs = self.contacts()
+        left, right = self.pad_geoms
+        obj = self._object_index[pairs]
+        on_left = set(obj[pairs[:, 1] == left, 0]) | set(obj[pairs[:, 0] == left, 1])
+        on_right = set(obj[pairs[:, 1] == right, 0]) | set(obj[pairs[:, 0] == right, 1])
+        both = sorted(i for i in on_left & on_right if i >= 0)
+        return int(both[0]) if both else None
+
+    # ------------------------------------------------------------------ snapshots
+    def snapshot(self) -> CellSnapshot:
+        """The full simulation state, including pending gripper commands, for :meth:`restore`."""
+        spec = mujoco.mjtState.mjSTATE_INTEGRATION
+        state = np.empty(mujoco.mj_stateSize(self.model, spec))
+        mujoco.mj_getState(self.model, self.data, state, spec)
+        return CellSnapshot(state, self._grip_target, self._pending_grip, self._grip_force, self._next_frame_time)
+
+    def restore(self, snap: CellSnapshot) -> None:
+        """Return to a state saved by :meth:`snapshot` (same cell)."""
+        mujoco.mj_setState(self.model, self.data, snap.state, mujoco.mjtState.mjSTATE_INTEGRATION)
+        self._grip_target, self._pending_grip, self._next_frame_time = snap.grip_target, snap.pending_grip, snap.next_frame
+        self.grip_force = snap.grip_force
+        mujoco.mj_forward(self.model, self.data)
+        self._warnings0 = self._warning_count()
+
+
+@dataclass(frozen=True)
+class CellSnapshot:
+    """Saved state of a :class:`WorkCell` (see :meth:`WorkCell.snapshot`)."""
+
+    state: np.ndarray
+    grip_target: float
+    pending_grip: tuple[float, float] | None
+    grip_force: float
+    next_frame: float
 
 
 def _is_descendant(m: mujoco.MjModel, body: int, root: int) -> bool:

@@ -41,8 +41,9 @@ class JointPath:
         w = self.waypoints
         if len(w) == 1 or self.duration <= 0 or self._knots[-1] == 0:
             return w[-1].copy(), np.zeros(w.shape[1])
-        s, ds = min_jerk(t / self.duration)
-        k = int(np.clip(np.searchsorted(self._knots, s, side="right") - 1, 0, len(w) - 2))
+        u = min(1.0, max(0.0, t / self.duration))
+        s, ds = 10 * u**3 - 15 * u**4 + 6 * u**5, 30 * u**2 - 60 * u**3 + 30 * u**4
+        k = min(max(int(np.searchsorted(self._knots, s, side="right")) - 1, 0), len(w) - 2)
         span = self._knots[k + 1] - self._knots[k]
         frac = 0.0 if span == 0 else (s - self._knots[k]) / span
         slope = (w[k + 1] - w[k]) / span if span > 0 else np.zeros(w.shape[1])
