@@ -36,5 +36,6 @@
     </body>
     <camera name="topdown" pos="0.45 0 0.75" xyaxes="0 -1 0 1 0 0" fovy="45"/>
     <camera name="overview" pos="1.7 -1.3 1.2" xyaxes="0.749 0.663 0 -0.355 0.401 0.845" fovy="50"/>
+    <camera name="closeup" pos="1.3 -1.0 1.0" xyaxes="0.661 0.751 0 -0.387 0.34 0.857" fovy="45"/>
   </worldbody>
 </mujoco>

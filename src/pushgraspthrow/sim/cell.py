@@ -132,6 +132,8 @@ class WorkCell:
         self.object_geoms = np.array([m.geom(f"obj/{n}").id for n in names], dtype=int)
         self.object_qpos_adr = np.array([m.jnt_qposadr[m.joint(f"obj/{n}").id] for n in names], dtype=int)
         self._robot_mask = np.isin(np.arange(m.ngeom), list(self.robot_geoms))
+        self._environment_mask = (m.geom_bodyid == 0) | np.isin(m.geom_bodyid, [m.body("workspace").id] + (
+            [m.body("basket").id] if scenario is not None and scenario.basket is not None else []))
         self._gripper_mask = np.isin(np.arange(m.ngeom), list(self.gripper_geoms))
         self._object_index = np.full(m.ngeom, -1)
         self._object_index[self.object_geoms] = np.arange(len(self.object_geoms))
@@ -286,12 +288,11 @@ class WorkCell:
         """Active contacts as an (n, 2) array of geom id pairs."""
         return self.data.contact.geom[: self.data.ncon]
 
-    def robot_touches_table(self) -> bool:
-        """Whether any robot or gripper geom is in contact with the table."""
+    def robot_hits_environment(self) -> bool:
+        """Whether any robot or gripper geom touches the static environment (table, walls, basket)."""
         pairs = self.contacts()
-        table = pairs == self.table_geom
-        robot = self._robot_mask[pairs]
-        return bool((table[:, 0] & robot[:, 1]).any() or (table[:, 1] & robot[:, 0]).any())
+        env, robot = self._environment_mask[pairs], self._robot_mask[pairs]
+        return bool((env[:, 0] & robot[:, 1]).any() or (env[:, 1] & robot[:, 0]).any())
 
     def gripper_touches_objects(self) -> bool:
         """Whether any gripper geom is in contact with an object."""

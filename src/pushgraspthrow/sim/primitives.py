@@ -38,7 +38,7 @@ class Failure(str, Enum):
 
     UNREACHABLE = "unreachable"  # target outside the arm's reach
     IK_FAILED = "ik_failed"  # no joint solution along the requested tool path
-    TABLE_COLLISION = "table_collision"  # the robot touched the table; motion was stopped
+    COLLISION = "collision"  # the robot touched the table, a wall or the basket; motion stopped
     BLOCKED = "blocked"  # the tool met an object while descending to the push start
     NOTHING_GRASPED = "nothing_grasped"  # jaws closed on nothing
     DROPPED = "dropped"  # object lost during lift or shake
@@ -103,7 +103,8 @@ class Primitives:
     def push(self, point_xyz: Any, direction_rad: float, length_m: float) -> PrimitiveResult:
         """Straight-line push with the closed gripper, starting at ``point_xyz`` (TCP = pad centre).
 
-        The jaws face the push direction broadside (closing axis perpendicular to it). The tool
+        The closed jaws push with a finger's outer face (closing axis along the push direction:
+        a 2.5 cm wide contact face, 2.8 cm ahead of the TCP), for precise pushes. The tool
         travels at a safe height above the start, descends, pushes ``length_m`` along
         ``direction_rad`` (world yaw), lifts and returns home.
         """
@@ -118,7 +119,7 @@ class Primitives:
         end = p + d * length
         if not self._reachable(p) or not self._reachable(end):
             return self._done(False, Failure.UNREACHABLE, "push path outside the arm's reach", t0, clipped=clipped)
-        yaw = self._nearest_yaw(theta + math.pi / 2)
+        yaw = self._nearest_yaw(theta)
         c.set_gripper_opening(0.0)
         travel = self._travel_height([p[:2], end[:2]])
         before = c.object_positions()
@@ -327,11 +328,11 @@ class Primitives:
         sol = self.ik.solve(pos, top_down_rotation(yaw), c.arm_q())
         if not sol.ok:
             return Failure.IK_FAILED
-        self._follow(plan([c.arm_q(), sol.q], self._speed, c.arm_range), stop=c.robot_touches_table)
+        self._follow(plan([c.arm_q(), sol.q], self._speed, c.arm_range), stop=c.robot_hits_environment)
         return None
 
     def _line(self, goal: np.ndarray, yaw: float, speed: float, stop: Callable[[], bool] | None = None,
-              stop_reason: Failure = Failure.TABLE_COLLISION) -> Failure | None:
+              stop_reason: Failure = Failure.COLLISION) -> Failure | None:
         """Straight tool line from the current TCP position to ``goal`` at ``speed`` [m/s]."""
         c = self.cell
         start, _ = c.tcp_pose()
@@ -349,8 +350,8 @@ class Primitives:
         path = plan(waypoints, self._speed, c.arm_range, min_duration=MIN_JERK_PEAK * dist / speed)
 
         def stop_any() -> bool:
-            if c.robot_touches_table():
-                self._stopped = Failure.TABLE_COLLISION
+            if c.robot_hits_environment():
+                self._stopped = Failure.COLLISION
                 return True
             if stop is not None and stop():
                 self._stopped = stop_reason
@@ -439,7 +440,7 @@ class Primitives:
 _MESSAGES = {
     Failure.UNREACHABLE: "target outside the arm's reach",
     Failure.IK_FAILED: "no inverse-kinematics solution along the tool path",
-    Failure.TABLE_COLLISION: "the robot touched the table; motion stopped",
+    Failure.COLLISION: "the robot touched the table, a wall or the basket; motion stopped",
     Failure.BLOCKED: "an object blocks the push start point",
     Failure.NOTHING_GRASPED: "the jaws closed on nothing",
     Failure.DROPPED: "the object slipped out during lift or shake",

@@ -1,0 +1,105 @@
+"""Pictures and videos of the cell: frame rendering, video recording and top-down snapshots.
+
+Frames come from MuJoCo's OpenGL renderer when a GL context can be made (EGL, headless), and from
+the ray-cast camera otherwise, so videos work on machines with no GPU and no display at all.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import imageio.v2 as imageio
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import mujoco  # noqa: E402
+import numpy as np  # noqa: E402
+
+from pushgraspthrow.perception.camera import RayCastCamera, RGBDFrame  # noqa: E402
+from pushgraspthrow.sim.cell import WorkCell  # noqa: E402
+
+
+class FrameRenderer:
+    """Colour frames of a named camera: OpenGL when available (or forced), else ray casting.
+
+    Args:
+        model: compiled model.
+        camera: camera name.
+        width, height: frame size in pixels.
+        backend: "auto" (GL, falling back to ray casting), "gl" or "raycast".
+    """
+
+    def __init__(self, model: mujoco.MjModel, camera: str = "overview", width: int = 480, height: int = 360,
+                 backend: str = "auto") -> None:
+        if backend not in ("auto", "gl", "raycast"):
+            raise ValueError(f"backend: expected 'auto', 'gl' or 'raycast', got {backend!r}")
+        self.camera = camera
+        self._gl = None
+        if backend in ("auto", "gl"):
+            try:
+                self._gl = mujoco.Renderer(model, height=height, width=width)
+            except Exception:  # no GL stack here: a missing libEGL/OSMesa raises various errors
+                if backend == "gl":
+                    raise
+        self._ray = None if self._gl is not None else RayCastCamera(model, camera, width, height)
+        self.backend = "gl" if self._gl is not None else "raycast"
+
+    def render(self, data: mujoco.MjData) -> np.ndarray:
+        """An (H, W, 3) uint8 frame of the current state."""
+        if self._gl is not None:
+            self._gl.update_scene(data, camera=self.camera)
+            return self._gl.render().copy()
+        return self._ray.render(data).rgb
+
+    def close(self) -> None:
+        """Release the GL context, if any."""
+        if self._gl is not None:
+            self._gl.close()
+            self._gl = None
+
+
+class VideoRecorder:
+    """Collects frames while the cell steps (install with ``cell.recorder = recorder``)."""
+
+    def __init__(self, cell: WorkCell, camera: str = "overview", width: int = 480, height: int = 360,
+                 fps: float = 12.5, backend: str = "auto") -> None:
+        self.renderer = FrameRenderer(cell.model, camera, width, height, backend)
+        self.fps = fps
+        self.frames: list[np.ndarray] = []
+        cell.record_fps = fps
+
+    def __call__(self, cell: WorkCell) -> None:
+        self.frames.append(self.renderer.render(cell.data))
+
+    def save(self, path: str | Path) -> Path:
+        """Write the frames as MP4 (or GIF, by the suffix); returns the path written."""
+        path = Path(path)
+        path.parent.mkdir(parents=True, exist_ok=True)
+        if not self.frames:
+            raise ValueError("no frames recorded")
+        if path.suffix == ".gif":
+            imageio.mimsave(path, self.frames, duration=1.0 / self.fps, loop=0)
+        else:
+            imageio.mimsave(path, self.frames, fps=self.fps, macro_block_size=8)
+        return path
+
+
+def save_topdown(frame: RGBDFrame, path: str | Path, title: str = "") -> Path:
+    """Save an RGB-D frame as a PNG: colour beside depth (metres, colour bar)."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig, axes = plt.subplots(1, 2, figsize=(9, 3.6), constrained_layout=True)
+    axes[0].imshow(frame.rgb)
+    axes[0].set_title("top-down colour")
+    depth = np.where(frame.depth > 0, frame.depth, np.nan)
+    im = axes[1].imshow(depth, cmap="viridis_r")
+    axes[1].set_title("top-down depth [m]")
+    fig.colorbar(im, ax=axes[1], shrink=0.85)
+    for ax in axes:
+        ax.set_axis_off()
+    if title:
+        fig.suptitle(title)
+    fig.savefig(path, dpi=100)
+    plt.close(fig)
+    return path
