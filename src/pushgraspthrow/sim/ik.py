@@ -68,7 +68,7 @@ class IKSolver:
         return np.concatenate([pos - p, rotvec])
 
     def solve(self, pos: np.ndarray, rot: np.ndarray, q_seed: np.ndarray, *, pos_tol: float = 2e-4,
-              rot_tol: float = 2e-3, max_iters: int = 150, restarts: int = 6) -> IKResult:
+              rot_tol: float = 2e-3, max_iters: int = 150, restarts: int = 12) -> IKResult:
         """Joint configuration placing the site at ``pos`` with rotation ``rot``, near ``q_seed``."""
         best = None
         for attempt in range(restarts + 1):
@@ -81,7 +81,8 @@ class IKSolver:
         return best
 
     def _random_seed(self, q_seed: np.ndarray, attempt: int) -> np.ndarray:
-        spread = 0.3 * attempt
+        # first near the seed (keeps the arm's branch), then anywhere within +-pi of it
+        spread = 0.4 * attempt if attempt <= 2 else np.pi
         q = q_seed + self._rng.uniform(-spread, spread, size=len(q_seed))
         return np.clip(q, self.range[:, 0], self.range[:, 1])
 

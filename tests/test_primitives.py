@@ -1,0 +1,130 @@
+"""Push, grasp (lift-and-shake), place and throw behave physically and report structured results."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from pushgraspthrow.errors import ActionError
+from pushgraspthrow.sim.primitives import Failure, Primitives
+from pushgraspthrow.sim.scenario import BasketSpec, single_object
+from pushgraspthrow.sim.trajectory import plan
+
+from conftest import make_skills
+
+FAR_BASKET = BasketSpec(pos=(1.3, 0.0))
+
+
+@pytest.mark.parametrize(
+    ("shape", "size"),
+    [("box", (0.025, 0.025, 0.025)), ("cylinder", (0.02, 0.06))],  # 5 cm cube; 4 cm x 12 cm cylinder
+)
+def test_lift_and_shake_holds(shape: str, size: tuple[float, ...]) -> None:
+    skills = make_skills(single_object(shape, size))
+    result = skills.grasp(0.45, 0.0, 0.4, 0.1)
+    assert result.ok, result
+    assert result.info["held"] == "target"
+    assert skills.cell.held_object() == 0
+    assert skills.cell.object_pos(0)[2] > 0.15  # still up after the shake
+
+
+def test_grasp_on_empty_table_reports_nothing_grasped() -> None:
+    skills = make_skills(single_object(xy=(0.3, 0.15)))
+    result = skills.grasp(0.55, -0.1, 0.0, 0.1)
+    assert not result.ok and result.reason is Failure.NOTHING_GRASPED
+
+
+@pytest.mark.parametrize("direction", [0.0, math.pi / 2, -3 * math.pi / 4])
+def test_push_moves_a_free_cube_by_the_commanded_length_and_direction(direction: float) -> None:
+    skills = make_skills(single_object(xy=(0.45, 0.0)))
+    d = np.array([math.cos(direction), math.sin(direction)])
+    lead = 0.025 + 0.028 + 0.01  # cube half size + jaw reach ahead of the TCP + 1 cm free travel
+    start = np.array([0.45, 0.0]) - d * lead
+    before = skills.cell.object_pos(0)
+    result = skills.push([start[0], start[1], 0.025], direction, 0.1)
+    assert result.ok, result
+    moved = skills.cell.object_pos(0)[:2] - before[:2]
+    assert np.linalg.norm(moved) == pytest.approx(0.1 - 0.01, abs=0.015)
+    heading = math.atan2(moved[1], moved[0])
+    assert abs((heading - direction + math.pi) % (2 * math.pi) - math.pi) < math.radians(10)
+
+
+def test_push_clips_out_of_range_values_and_rejects_nan(cube_skills: Primitives) -> None:
+    result = cube_skills.push([0.3, -0.1, -1.0], 0.0, 0.05)  # below the table: clipped to the lowest height
+    assert result.ok and result.info["clipped"] == ["z"]
+    with pytest.raises(ActionError, match="direction"):
+        cube_skills.push([0.3, 0.0, 0.03], float("nan"), 0.1)
+    with pytest.raises(ActionError, match="point_xyz"):
+        cube_skills.push([0.3, 0.0], 0.0, 0.1)
+
+
+def test_push_out_of_reach_is_reported_not_raised(cube_skills: Primitives) -> None:
+    result = cube_skills.push([1.5, 0.0, 0.03], 0.0, 0.1)
+    assert not result.ok and result.reason is Failure.UNREACHABLE
+
+
+def test_place_puts_the_object_in_a_reachable_basket(cube_skills: Primitives) -> None:
+    assert cube_skills.grasp(0.45, 0.0, 0.0, 0.1).ok
+    result = cube_skills.place()
+    assert result.ok, result
+    assert cube_skills.cell.scenario.basket.contains(np.array(result.info["rest_pos"]))
+
+
+def test_place_and_throw_need_a_held_object(cube_skills: Primitives) -> None:
+    assert cube_skills.place().reason is Failure.NOTHING_HELD
+    assert cube_skills.throw(-3.0, -1.2, 1.2, 0.6).reason is Failure.NOTHING_HELD
+
+
+@pytest.fixture(scope="module")
+def throw_ready() -> tuple[Primitives, object]:
+    """A cube held at the throwing pose aimed at a far basket, and the snapshot of that state."""
+    skills = make_skills(single_object(basket=FAR_BASKET))
+    assert skills.grasp(0.45, 0.0, 0.0, 0.1).ok
+    cell = skills.cell
+    start = skills.throw_configuration(-3.0, FAR_BASKET)
+    skills._follow(plan([cell.arm_q(), start], math.pi * 0.6, cell.arm_range), settle=0.2)
+    return skills, cell.snapshot()
+
+
+def _throw(ready, tau: float, t_r: float, latency: float = 0.0):
+    skills, snap = ready
+    skills.cell.restore(snap)
+    return skills.throw(-3.0, -1.2, tau, t_r, latency=latency)
+
+
+def test_faster_shoulder_swings_throw_farther(throw_ready) -> None:
+    distances = [np.hypot(*_throw(throw_ready, tau, tau / 2).info["landing_pos"][:2]) for tau in (1.5, 1.3, 1.15)]
+    assert distances[0] < distances[1] < distances[2]
+    assert distances[2] > 1.0  # beyond the arm's 0.85 m reach
+
+
+def test_throw_is_deterministic_and_reports_landing(throw_ready) -> None:
+    a, b = _throw(throw_ready, 1.3, 0.65), _throw(throw_ready, 1.3, 0.65)
+    assert a.info == b.info
+    assert a.ok == a.info["in_basket"]
+    assert a.info["error"] == pytest.approx(np.hypot(a.info["rest_pos"][0] - 1.3, a.info["rest_pos"][1]))
+
+
+def test_release_latency_delays_the_release(throw_ready) -> None:
+    early, late = _throw(throw_ready, 1.3, 0.6), _throw(throw_ready, 1.3, 0.6, latency=0.08)
+    assert late.info["release_time"] >= early.info["release_time"] + 0.07
+
+
+@pytest.mark.parametrize(
+    ("args", "match"),
+    [((-3.0, -1.2, 0.5, 0.2), "exceeds 180 deg/s"), ((-3.0, -1.2, 1.2, 1.3), "t_r"), ((-3.0, -1.2, 3.0, 0.5), "tau")],
+)
+def test_infeasible_throws_are_rejected_before_moving(throw_ready, args, match: str) -> None:
+    skills, snap = throw_ready
+    skills.cell.restore(snap)
+    q = skills.cell.arm_q()
+    result = skills.throw(*args)
+    assert result.reason is Failure.INFEASIBLE and match in result.message
+    np.testing.assert_array_equal(skills.cell.arm_q(), q)
+
+
+def test_throw_rejects_nan(throw_ready) -> None:
+    with pytest.raises(ActionError, match="tau"):
+        throw_ready[0].throw(-3.0, -1.2, float("nan"), 0.5)
