@@ -1,9 +1,12 @@
 """pushgraspthrow: push, grasp and throw objects with a UR5e in MuJoCo (Kasaei & Kasaei, ICRA 2024)."""
 
 import os
+import sys
 
-# Prefer headless EGL for optional colour rendering; the ray-cast camera needs no OpenGL at all.
-os.environ.setdefault("MUJOCO_GL", "egl")
+# On Linux, prefer headless EGL for the optional OpenGL video renderer (must be set before mujoco
+# is imported); elsewhere keep MuJoCo's default. The ray-cast camera needs no OpenGL at all.
+if sys.platform.startswith("linux"):
+    os.environ.setdefault("MUJOCO_GL", "egl")
 
 from pushgraspthrow.errors import ActionError, ConfigError, PgtError, ScenarioError, SimulationError
 

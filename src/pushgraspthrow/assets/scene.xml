@@ -7,11 +7,15 @@
   Camera "topdown": 0.75 m above the workspace centre looking straight down; image right is world -y
   and image up is world +x; vertical field of view 45 deg (Xtion-class, 58 x 45 deg at 4:3).
   Contact options are chosen so that grasps hold: elliptic friction cones, impratio 10 and a few
-  noslip iterations (measured with the lift-and-shake test).
+  noslip iterations (measured with the lift-and-shake test). Bodies at rest sleep (MuJoCo's
+  island sleeping), which makes a cluttered cell several times cheaper to step.
 -->
 <mujoco model="pushgraspthrow_cell">
   <compiler angle="radian" autolimits="true"/>
-  <option timestep="0.002" integrator="implicitfast" cone="elliptic" impratio="10" noslip_iterations="3"/>
+  <!-- sleep: objects at rest stop costing solver time until something touches them -->
+  <option timestep="0.002" integrator="implicitfast" cone="elliptic" impratio="10" noslip_iterations="3">
+    <flag sleep="enable"/>
+  </option>
   <size memory="8M"/>
   <visual>
     <global offwidth="640" offheight="480"/>

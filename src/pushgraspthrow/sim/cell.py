@@ -17,7 +17,7 @@ import mujoco
 import numpy as np
 
 from pushgraspthrow.errors import ConfigError, SimulationError
-from pushgraspthrow.sim.layout import MAX_PENETRATION, TABLE_Z, WORLD_BOUNDS
+from pushgraspthrow.sim.layout import MAX_PENETRATION, TABLE, TABLE_Z, WORLD_BOUNDS
 from pushgraspthrow.sim.scenario import BasketSpec, ObjectSpec, Scenario
 
 ASSETS = Path(__file__).resolve().parent.parent / "assets"
@@ -30,6 +30,9 @@ JOINT_SPEED_LIMIT = math.pi
 MAX_OPENING = 0.14
 #: Observation pose: arm folded back beside the base, gripper pointing down, out of the top-down view.
 HOME_Q = np.array([-1.5708, -1.9, 1.9, -1.5708, -1.5708, 0.0])
+_INSTABILITY_WARNINGS = [int(w) for w in (
+    mujoco.mjtWarning.mjWARN_BADQACC, mujoco.mjtWarning.mjWARN_BADQVEL, mujoco.mjtWarning.mjWARN_BADQPOS,
+    mujoco.mjtWarning.mjWARN_CONTACTFULL, mujoco.mjtWarning.mjWARN_CNSTRFULL)]
 #: Range of the gripper's force limit [N] (2F-140: 10..125 N).
 GRIP_FORCE_RANGE = (10.0, 125.0)
 
@@ -109,6 +112,7 @@ class WorkCell:
         self.config = config or CellConfig()
         self.model = build_model(scenario)
         self.data = mujoco.MjData(self.model)
+        self._dt = float(self.model.opt.timestep)
         m = self.model
         jid = [m.joint(ARM + n).id for n in ARM_JOINTS]
         self.arm_qpos_adr = np.array([m.jnt_qposadr[j] for j in jid])
@@ -161,12 +165,12 @@ class WorkCell:
     @property
     def time(self) -> float:
         """Simulated time since reset [s]."""
-        return float(self.data.time)
+        return self.data.time
 
     @property
     def dt(self) -> float:
         """Physics time step [s]."""
-        return float(self.model.opt.timestep)
+        return self._dt
 
     def arm_q(self) -> np.ndarray:
         """Measured arm joint positions [rad]."""
@@ -248,9 +252,7 @@ class WorkCell:
         self.step(max(1, int(round(seconds / self.dt))))
 
     def _warning_count(self) -> int:
-        bad = (mujoco.mjtWarning.mjWARN_BADQACC, mujoco.mjtWarning.mjWARN_BADQVEL, mujoco.mjtWarning.mjWARN_BADQPOS,
-               mujoco.mjtWarning.mjWARN_CONTACTFULL, mujoco.mjtWarning.mjWARN_CNSTRFULL)
-        return sum(int(self.data.warning[w].number) for w in bad)
+        return int(self.data.warning.number[_INSTABILITY_WARNINGS].sum())
 
     def check_physics(self) -> None:
         """Raise SimulationError on NaN/inf state, MuJoCo instability warnings, or lost objects."""
@@ -270,18 +272,12 @@ class WorkCell:
             if out.any():
                 i = int(np.flatnonzero(out)[0])
                 raise SimulationError(f"object {self.object_names[i]!r} left the world at {np.round(p[i], 3).tolist()}")
-            sunk = self._sunk_objects(p)
-            if sunk:
-                raise SimulationError(f"object {self.object_names[sunk[0]]!r} fell through the table")
-
-    def _sunk_objects(self, p: np.ndarray) -> list[int]:
-        # An object sunk below the table top by more than its size plus a tolerance has tunnelled
-        # through it (only checked above the table's extent, off-table falls are caught by bounds).
-        sunk = []
-        for i, s in enumerate(self.scenario.objects if self.scenario else []):
-            if p[i, 2] < TABLE_Z - MAX_PENETRATION and abs(p[i, 1]) < 1.3 and -0.5 < p[i, 0] < 2.5:
-                sunk.append(i)
-        return sunk
+            # below the table top by more than a tolerance, over the table: tunnelled through it
+            tx0, tx1, ty0, ty1 = TABLE
+            sunk = (p[:, 2] < TABLE_Z - MAX_PENETRATION) & (p[:, 0] > tx0) & (p[:, 0] < tx1) & (p[:, 1] > ty0) & (
+                p[:, 1] < ty1)
+            if sunk.any():
+                raise SimulationError(f"object {self.object_names[int(np.flatnonzero(sunk)[0])]!r} fell through the table")
 
     # ------------------------------------------------------------------ contacts
     def contacts(self) -> np.ndarray:

@@ -227,17 +227,21 @@ def _parse_object(raw: Any, path: str) -> ObjectSpec:
     n = SHAPE_SIZES[shape]
     if not isinstance(size, (list, tuple)) or len(size) != n:
         raise ScenarioError(f"{path}.size: a {shape} takes {n} positive half-size(s) in metres, got {size!r}")
-    spec = ObjectSpec(
-        name=name if isinstance(name, str) else _bad(f"{path}.name", "a string", name),
-        shape=shape,
-        size=tuple(_finite(v, f"{path}.size[{i}]") for i, v in enumerate(size)),
-        mass=_finite(_require(raw, "mass", path), f"{path}.mass"),
-        friction=_finite(_require(raw, "friction", path), f"{path}.friction"),
-        rgba=_vector(raw.get("rgba", (0.6, 0.6, 0.6, 1.0)), 4, f"{path}.rgba"),  # type: ignore[arg-type]
-        pos=_vector(_require(raw, "pos", path), 3, f"{path}.pos"),  # type: ignore[arg-type]
-        quat=_vector(raw.get("quat", (1.0, 0.0, 0.0, 0.0)), 4, f"{path}.quat"),  # type: ignore[arg-type]
-    )
-    return spec
+    if not isinstance(name, str):
+        raise ScenarioError(f"{path}.name: expected a string, got {name!r}")
+    try:
+        return ObjectSpec(
+            name=name,
+            shape=shape,
+            size=tuple(_finite(v, f"{path}.size[{i}]") for i, v in enumerate(size)),
+            mass=_finite(_require(raw, "mass", path), f"{path}.mass"),
+            friction=_finite(_require(raw, "friction", path), f"{path}.friction"),
+            rgba=_vector(raw.get("rgba", (0.6, 0.6, 0.6, 1.0)), 4, f"{path}.rgba"),  # type: ignore[arg-type]
+            pos=_vector(_require(raw, "pos", path), 3, f"{path}.pos"),  # type: ignore[arg-type]
+            quat=_vector(raw.get("quat", (1.0, 0.0, 0.0, 0.0)), 4, f"{path}.quat"),  # type: ignore[arg-type]
+        )
+    except ScenarioError as err:  # range checks name the object; name its place in the file instead
+        raise ScenarioError(str(err).replace(f"object {name!r}", path, 1)) from None
 
 
 def _parse_basket(raw: Any, path: str) -> BasketSpec:
@@ -245,11 +249,10 @@ def _parse_basket(raw: Any, path: str) -> BasketSpec:
         raise ScenarioError(f"{path}: expected an object, got {raw!r}")
     _no_unknown_keys(raw, {"pos", "yaw", "half_size", "height"}, path)
     kwargs = {k: _finite(raw[k], f"{path}.{k}") for k in ("yaw", "half_size", "height") if k in raw}
-    return BasketSpec(pos=_vector(_require(raw, "pos", path), 2, f"{path}.pos"), **kwargs)  # type: ignore[arg-type]
-
-
-def _bad(path: str, expected: str, got: Any) -> Any:
-    raise ScenarioError(f"{path}: expected {expected}, got {got!r}")
+    try:
+        return BasketSpec(pos=_vector(_require(raw, "pos", path), 2, f"{path}.pos"), **kwargs)  # type: ignore[arg-type]
+    except ScenarioError as err:
+        raise ScenarioError(str(err).replace("basket", path, 1)) from None
 
 
 def _check_object(o: ObjectSpec, path: str) -> None:

@@ -35,28 +35,27 @@ class JointPath:
         seg = np.linalg.norm(np.diff(self.waypoints, axis=0), axis=1)
         total = seg.sum()
         self._knots = np.concatenate([[0.0], np.cumsum(seg) / total]) if total > 0 else np.zeros(len(self.waypoints))
+        span = np.diff(self._knots)[:, None]
+        self._slopes = np.divide(np.diff(self.waypoints, axis=0), span, out=np.zeros_like(span * self.waypoints[1:]),
+                                 where=span > 0)
+        self._still = len(self.waypoints) == 1 or self.duration <= 0 or total == 0
 
     def sample(self, t: float) -> tuple[np.ndarray, np.ndarray]:
         """Reference joint position and velocity at time ``t`` (held at the ends)."""
         w = self.waypoints
-        if len(w) == 1 or self.duration <= 0 or self._knots[-1] == 0:
+        if self._still:
             return w[-1].copy(), np.zeros(w.shape[1])
         u = min(1.0, max(0.0, t / self.duration))
         s, ds = 10 * u**3 - 15 * u**4 + 6 * u**5, 30 * u**2 - 60 * u**3 + 30 * u**4
-        k = min(max(int(np.searchsorted(self._knots, s, side="right")) - 1, 0), len(w) - 2)
-        span = self._knots[k + 1] - self._knots[k]
-        frac = 0.0 if span == 0 else (s - self._knots[k]) / span
-        slope = (w[k + 1] - w[k]) / span if span > 0 else np.zeros(w.shape[1])
-        return w[k] + frac * (w[k + 1] - w[k]), slope * ds / self.duration
+        k = min(max(int(self._knots.searchsorted(s, side="right")) - 1, 0), len(w) - 2)
+        slope = self._slopes[k]
+        return w[k] + (s - self._knots[k]) * slope, slope * (ds / self.duration)
 
     def peak_speed(self) -> np.ndarray:
         """Largest joint speed along the path [rad/s], per joint."""
-        w = self.waypoints
-        if len(w) < 2 or self.duration <= 0:
-            return np.zeros(w.shape[1])
-        span = np.diff(self._knots)[:, None]
-        slopes = np.abs(np.diff(w, axis=0)) / np.where(span > 0, span, np.inf)
-        return slopes.max(axis=0) * MIN_JERK_PEAK / self.duration
+        if self._still:
+            return np.zeros(self.waypoints.shape[1])
+        return np.abs(self._slopes).max(axis=0) * MIN_JERK_PEAK / self.duration
 
 
 def plan(waypoints: np.ndarray, speed_limit: float | np.ndarray, joint_range: np.ndarray | None = None, *,
