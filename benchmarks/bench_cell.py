@@ -26,7 +26,6 @@ from pushgraspthrow.scripted import plan_grasp_axis, plan_push
 from pushgraspthrow.sim.cell import WorkCell
 from pushgraspthrow.sim.primitives import Primitives
 from pushgraspthrow.sim.scenario import BasketSpec, Scenario, sample_basket, sample_cubic, single_object
-from pushgraspthrow.sim.trajectory import plan
 
 
 def ten_object_scenario(seed: int) -> Scenario:
@@ -108,7 +107,7 @@ def bench_throw(repeats: int) -> dict:
             lst.append(v if not hasattr(v, "ok") else v.ok)
     start = skills.throw_configuration(-3.0, basket)
     cell.restore(held)
-    skills._follow(plan([cell.arm_q(), start], math.pi * 0.6, cell.arm_range), settle=0.2)
+    skills.move_joints(start, speed_fraction=0.6, settle=0.2)
     ready = cell.snapshot()
     for i in range(repeats):
         tau = 1.2 + 0.1 * (i % 3)

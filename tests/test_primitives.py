@@ -10,7 +10,6 @@ import pytest
 from pushgraspthrow.errors import ActionError
 from pushgraspthrow.sim.primitives import Failure, Primitives
 from pushgraspthrow.sim.scenario import BasketSpec, single_object
-from pushgraspthrow.sim.trajectory import plan
 
 from conftest import make_skills
 
@@ -84,7 +83,7 @@ def throw_ready() -> tuple[Primitives, object]:
     assert skills.grasp(0.45, 0.0, 0.0, 0.1).ok
     cell = skills.cell
     start = skills.throw_configuration(-3.0, FAR_BASKET)
-    skills._follow(plan([cell.arm_q(), start], math.pi * 0.6, cell.arm_range), settle=0.2)
+    skills.move_joints(start, speed_fraction=0.6, settle=0.2)
     return skills, cell.snapshot()
 
 

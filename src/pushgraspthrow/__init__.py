@@ -12,4 +12,8 @@ from pushgraspthrow.errors import ActionError, ConfigError, PgtError, ScenarioEr
 
 __version__ = "0.1.0"
 
+from gymnasium.envs.registration import register  # noqa: E402
+
+register(id="pushgraspthrow/Throw-v0", entry_point="pushgraspthrow.envs.throw:ThrowEnv")
+
 __all__ = ["ActionError", "ConfigError", "PgtError", "ScenarioError", "SimulationError", "__version__"]

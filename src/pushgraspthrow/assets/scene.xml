@@ -1,7 +1,8 @@
 <!--
   The pushgraspthrow work cell (robot, gripper, objects and basket are attached by sim/cell.py).
 
-  World frame: origin at the robot base on the table top, x forward, z up; the table top is z = 0.
+  World frame: origin at the robot base on the table top, x forward, z up; the table top is z = 0,
+  the room's floor is 0.75 m below it.
   Workspace: a walled box in front of the robot, inner area x in [0.25, 0.65], y in [-0.2, 0.2],
   with 3 cm walls (the paper's "box-like" simulated workspace that keeps objects in).
   Camera "topdown": 0.75 m above the workspace centre looking straight down; image right is world -y
@@ -31,6 +32,7 @@
   <worldbody>
     <light name="key" pos="0.4 0.3 2.0" dir="-0.1 -0.1 -1" diffuse="0.8 0.8 0.8" castshadow="false"/>
     <light name="fill" pos="-1 -1 2.5" dir="0.3 0.3 -1" diffuse="0.3 0.3 0.3" castshadow="false"/>
+    <geom name="floor" class="static" type="plane" size="4 4 0.1" pos="0.5 0 -0.75" rgba="0.3 0.3 0.32 1"/>
     <geom name="table" class="static" type="box" size="1.5 1.3 0.02" pos="1.0 0 -0.02" rgba="0.82 0.76 0.66 1"/>
     <body name="workspace">
       <geom name="wall_back" class="static" type="box" size="0.01 0.21 0.015" pos="0.24 0 0.015" rgba="0.5 0.5 0.55 1"/>

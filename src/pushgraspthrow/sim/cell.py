@@ -120,6 +120,8 @@ class WorkCell:
         self.arm_range = m.jnt_range[jid].copy()
         self._pos_act = np.array([m.actuator(f"{ARM}{n}_pos").id for n in ARM_JOINTS])
         self._vel_act = np.array([m.actuator(f"{ARM}{n}_vel").id for n in ARM_JOINTS])
+        self._servo_gains = [(float(m.actuator_gainprm[p, 0]), float(m.actuator_gainprm[v, 0]))
+                             for p, v in zip(self._pos_act, self._vel_act)]
         self._grip_act = m.actuator(GRIPPER + "gripper").id
         self._finger_qpos = m.jnt_qposadr[m.joint(GRIPPER + "left_finger_joint").id]
         self.tcp_site = m.site(GRIPPER + "tcp").id
@@ -196,11 +198,58 @@ class WorkCell:
         """(n, 3) world positions of all objects."""
         return self.data.xpos[self.object_bodies].copy()
 
+    def set_arm_configuration(self, q: np.ndarray) -> None:
+        """Place the arm at ``q`` at rest (kinematically), carrying a held object rigidly along.
+
+        For resets: the held object keeps its pose relative to the gripper, so a grasp survives.
+        """
+        held = self.held_object()
+        grip = self.model.site_bodyid[self.tcp_site]
+        rel = None
+        if held is not None:
+            rel = _relative_pose(self.data, grip, self.object_bodies[held])
+        self.data.qpos[self.arm_qpos_adr] = q
+        self.data.qvel[:] = 0.0
+        self.set_arm_command(q)
+        mujoco.mj_kinematics(self.model, self.data)
+        if rel is not None:
+            pos, quat = _compose(self.data, grip, *rel)
+            adr = self.object_qpos_adr[held]
+            self.data.qpos[adr:adr + 3], self.data.qpos[adr + 3:adr + 7] = pos, quat
+        mujoco.mj_forward(self.model, self.data)
+
+    def move_basket(self, basket: BasketSpec) -> None:
+        """Move the scenario's basket to a new pose without rebuilding the model."""
+        if self.scenario is None or self.scenario.basket is None:
+            raise ConfigError("this cell has no basket to move; build it from a scenario with a basket")
+        b = self.model.body("basket")
+        b.pos[:] = [basket.pos[0], basket.pos[1], TABLE_Z]
+        b.quat[:] = [math.cos(basket.yaw / 2), 0.0, 0.0, math.sin(basket.yaw / 2)]
+        old = self.scenario.basket
+        self.scenario.basket = BasketSpec(pos=basket.pos, yaw=basket.yaw, half_size=old.half_size, height=old.height)
+        mujoco.mj_forward(self.model, self.data)
+
     # ------------------------------------------------------------------ commands
     def set_arm_command(self, q: np.ndarray, qd: np.ndarray | None = None) -> None:
         """Joint reference for the arm's servos, with optional velocity feed-forward [rad, rad/s]."""
         self.data.ctrl[self._pos_act] = q
         self.data.ctrl[self._vel_act] = 0.0 if qd is None else qd
+
+    def set_compliant(self, joints: list[int], compliant: bool = True) -> None:
+        """Freedrive: switch the servos of arm joints (indices 0-5) off or back on.
+
+        Gravity compensation stays on, so a compliant joint holds still until pushed (as in the
+        UR's freedrive mode, with the other joints locked by their servos).
+        """
+        for j in joints:
+            pos, vel = self._pos_act[j], self._vel_act[j]
+            if compliant:
+                self.model.actuator_gainprm[pos, 0] = self.model.actuator_biasprm[pos, 1] = 0.0
+                self.model.actuator_gainprm[vel, 0] = self.model.actuator_biasprm[vel, 2] = 0.0
+            else:
+                kp, kv = self._servo_gains[j]
+                self.model.actuator_gainprm[pos, 0], self.model.actuator_biasprm[pos, 1] = kp, -kp
+                self.model.actuator_gainprm[vel, 0], self.model.actuator_biasprm[vel, 2] = kv, -kv
 
     @property
     def grip_force(self) -> float:
@@ -332,6 +381,24 @@ class CellSnapshot:
     pending_grip: tuple[float, float] | None
     grip_force: float
     next_frame: float
+
+
+def _relative_pose(d: mujoco.MjData, frame: int, body: int) -> tuple[np.ndarray, np.ndarray]:
+    """Pose of ``body`` in the frame of body ``frame``: (position, quaternion)."""
+    inv_q = np.zeros(4)
+    mujoco.mju_negQuat(inv_q, d.xquat[frame])
+    pos, quat = np.zeros(3), np.zeros(4)
+    mujoco.mju_rotVecQuat(pos, d.xpos[body] - d.xpos[frame], inv_q)
+    mujoco.mju_mulQuat(quat, inv_q, d.xquat[body])
+    return pos, quat
+
+
+def _compose(d: mujoco.MjData, frame: int, pos: np.ndarray, quat: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """World pose of a pose given in the frame of body ``frame``."""
+    wpos, wquat = np.zeros(3), np.zeros(4)
+    mujoco.mju_rotVecQuat(wpos, pos, d.xquat[frame])
+    mujoco.mju_mulQuat(wquat, d.xquat[frame], quat)
+    return wpos + d.xpos[frame], wquat
 
 
 def _is_descendant(m: mujoco.MjModel, body: int, root: int) -> bool:

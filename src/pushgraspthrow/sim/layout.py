@@ -18,7 +18,9 @@ TABLE = (-0.5, 2.5, -1.3, 1.3)
 #: Published reach of the UR5e [m], measured from the shoulder axis.
 UR5E_REACH = 0.85
 #: Anything outside this box (x_min, x_max, y_min, y_max, z_min, z_max) has left the world.
-WORLD_BOUNDS = (-3.0, 4.0, -3.0, 3.0, -0.5, 4.0)
+WORLD_BOUNDS = (-3.5, 4.5, -3.5, 3.5, -1.0, 4.0)
+#: Height of the room's floor below the table top [m]; objects that fall off the table land there.
+FLOOR_Z = -0.75
 #: How far below the table top a free object may sink before the simulation counts as broken.
 MAX_PENETRATION = 0.03
 

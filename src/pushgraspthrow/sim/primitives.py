@@ -232,7 +232,7 @@ class Primitives:
         basket = self._basket(basket) if (basket is not None or (c.scenario and c.scenario.basket)) else None
         start = self.throw_configuration(j_i, basket if aim else None)
         if np.abs(c.arm_q() - start).max() > 1e-3:  # carry the object to the throwing pose
-            self._follow(plan([c.arm_q(), start], self._speed * 0.6, c.arm_range), settle=0.2)
+            self.move_joints(start, speed_fraction=0.6, settle=0.2)
         end = start.copy()
         end[SHOULDER] = j_f
         swing = JointPath(np.stack([start, end]), tau)
@@ -258,6 +258,11 @@ class Primitives:
         info["in_basket"] = basket.contains(rest)
         ok = info["in_basket"]
         return self._done(ok, None if ok else Failure.MISSED, "" if ok else _MESSAGES[Failure.MISSED], t0, **info)
+
+    def move_joints(self, q: np.ndarray, speed_fraction: float = 1.0, settle: float = 0.1) -> None:
+        """Joint-space move to ``q`` at a fraction of the joint speed limit, then settle."""
+        c = self.cell
+        self._follow(plan([c.arm_q(), np.asarray(q, float)], self._speed * speed_fraction, c.arm_range), settle=settle)
 
     def go_home(self) -> Failure | None:
         """Return to the observation pose (out of the top-down camera's view) via a safe height."""

@@ -1,0 +1,1 @@
+"""Gymnasium environments of the paper's tasks (registered as ``pushgraspthrow/...``)."""
