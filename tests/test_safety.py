@@ -23,7 +23,7 @@ def test_nan_state_is_detected(cell: WorkCell) -> None:
 
 def test_object_through_the_table_is_detected(cell: WorkCell) -> None:
     adr = cell.object_qpos_adr[0]
-    cell.data.qpos[adr + 2] = -0.2
+    cell.data.qpos[adr + 2] = -0.1  # inside the table slab
     with pytest.raises(SimulationError, match="fell through the table"):
         cell.step(10)
 

@@ -88,6 +88,42 @@ def _scenario_check(args: argparse.Namespace) -> int:
     return 0
 
 
+def _train(args: argparse.Namespace) -> int:
+    from pushgraspthrow.rl.config import TrainConfig
+    from pushgraspthrow.rl.train import Run
+
+    config = TrainConfig.load(args.config) if args.config else TrainConfig.default(args.task, args.algo)
+    changes = {k: v for k, v in (("seed", args.seed), ("total_timesteps", args.steps)) if v is not None}
+    if args.config and args.algo != config.algo:
+        changes["algo"] = args.algo
+    config = config.replace(**changes) if changes else config
+    out = Path(args.out or f"runs/{args.task}_{config.algo}_seed{config.seed}")
+    print(f"training {config.algo.upper()} on {config.env_id} for {config.total_timesteps} env steps -> {out}")
+    try:
+        run = Run(config, out)
+        run.train(resume=args.resume, progress_bar=not args.no_progress)
+    except KeyboardInterrupt:
+        return 130
+    meta = json.loads((out / "meta.json").read_text())
+    print(f"done: {meta['env_steps']} env steps in {meta['wall_s']:.0f} s; final eval success "
+          f"{meta['final_eval']['success_rate'] * 100:.0f}%; steps to {meta['threshold'] * 100:.0f}%: "
+          f"{meta['steps_to_threshold']}; curve: {out / 'curve.png'}")
+    return 0
+
+
+def _teach(args: argparse.Namespace) -> int:
+    from pushgraspthrow.throwing.teach import teach_headless, teach_interactive
+
+    if args.interactive:
+        kernel = teach_interactive()
+    else:
+        kernel = teach_headless(start=args.start, end=args.end, duration=args.duration, release_at=args.release_at)
+    kernel.save(args.out)
+    print(f"wrote {args.out}: j_i={kernel.j_i:.3f} rad, j_f={kernel.j_f:.3f} rad, tau={kernel.tau:.3f} s, "
+          f"t_r={kernel.t_r:.3f} s (peak shoulder speed {np.degrees(kernel.peak_speed):.0f} deg/s)")
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of ``pgt``."""
     parser = argparse.ArgumentParser(prog="pgt", description="Push, grasp and throw with a simulated UR5e.")
@@ -122,6 +158,32 @@ def build_parser() -> argparse.ArgumentParser:
                                 description="Validate a scenario file, build it and simulate 1 s.")
     check.add_argument("file", help="scenario JSON file")
     check.set_defaults(func=_scenario_check)
+
+    train = sub.add_parser("train", help="train a policy with SB3 (SAC or DDPG)",
+                           description="Train a policy; checkpoints, TensorBoard logs and a training curve go to "
+                           "the run folder, and --resume continues an interrupted run.")
+    train.add_argument("task", choices=["throw"], help="which policy: throw (Task 2, Throw-v0)")
+    train.add_argument("--algo", choices=["sac", "ddpg"], default="sac", help="algorithm (default sac)")
+    train.add_argument("--config", metavar="FILE", help="YAML config (default: the shipped paper config)")
+    train.add_argument("--seed", type=int, help="override the config's seed")
+    train.add_argument("--steps", type=int, help="override the config's total env steps")
+    train.add_argument("--out", metavar="DIR", help="run folder (default runs/<task>_<algo>_seed<seed>)")
+    train.add_argument("--resume", action="store_true", help="continue the run in --out from its checkpoint")
+    train.add_argument("--no-progress", action="store_true", help="no progress bar")
+    train.set_defaults(func=_train)
+
+    teach = sub.add_parser("teach", help="record a throwing kernel by kinesthetic teaching",
+                           description="Kinesthetic teaching of the throwing kernel: the shoulder is put in "
+                           "freedrive and a demonstration is recorded and fitted. Headless by default (a scripted "
+                           "demonstrator); --interactive opens the MuJoCo viewer (needs a display): drag the arm "
+                           "with Ctrl + right mouse button, press Space to release, close the window to finish.")
+    teach.add_argument("--interactive", action="store_true", help="demonstrate in the MuJoCo viewer")
+    teach.add_argument("--start", type=float, default=-3.0, help="headless: shoulder start angle [rad]")
+    teach.add_argument("--end", type=float, default=-1.2, help="headless: shoulder end angle [rad]")
+    teach.add_argument("--duration", type=float, default=1.25, help="headless: swing duration [s]")
+    teach.add_argument("--release-at", type=float, default=0.5, help="headless: release at this fraction of it")
+    teach.add_argument("--out", default="throw_kernel.json", help="kernel file to write")
+    teach.set_defaults(func=_teach)
     return parser
 
 

@@ -17,7 +17,7 @@ import mujoco
 import numpy as np
 
 from pushgraspthrow.errors import ConfigError, SimulationError
-from pushgraspthrow.sim.layout import MAX_PENETRATION, TABLE, TABLE_Z, WORLD_BOUNDS
+from pushgraspthrow.sim.layout import MAX_PENETRATION, TABLE, TABLE_THICKNESS, TABLE_Z, WORLD_BOUNDS
 from pushgraspthrow.sim.scenario import BasketSpec, ObjectSpec, Scenario
 
 ASSETS = Path(__file__).resolve().parent.parent / "assets"
@@ -321,10 +321,11 @@ class WorkCell:
             if out.any():
                 i = int(np.flatnonzero(out)[0])
                 raise SimulationError(f"object {self.object_names[i]!r} left the world at {np.round(p[i], 3).tolist()}")
-            # below the table top by more than a tolerance, over the table: tunnelled through it
+            # inside or just under the table slab (not on the floor beneath it): tunnelled through it;
+            # checks run every few milliseconds, so a falling object is caught within the band
             tx0, tx1, ty0, ty1 = TABLE
-            sunk = (p[:, 2] < TABLE_Z - MAX_PENETRATION) & (p[:, 0] > tx0) & (p[:, 0] < tx1) & (p[:, 1] > ty0) & (
-                p[:, 1] < ty1)
+            band = (p[:, 2] < TABLE_Z - MAX_PENETRATION) & (p[:, 2] > TABLE_Z - TABLE_THICKNESS - 0.15)
+            sunk = band & (p[:, 0] > tx0) & (p[:, 0] < tx1) & (p[:, 1] > ty0) & (p[:, 1] < ty1)
             if sunk.any():
                 raise SimulationError(f"object {self.object_names[int(np.flatnonzero(sunk)[0])]!r} fell through the table")
 

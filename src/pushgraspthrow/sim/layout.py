@@ -13,8 +13,9 @@ WORKSPACE = (0.25, 0.65, -0.20, 0.20)
 WALL_HEIGHT = 0.03
 #: Table top height [m]; the robot base stands on it at the world origin.
 TABLE_Z = 0.0
-#: Table top extent (x_min, x_max, y_min, y_max) [m].
+#: Table top extent (x_min, x_max, y_min, y_max) [m] and slab thickness [m].
 TABLE = (-0.5, 2.5, -1.3, 1.3)
+TABLE_THICKNESS = 0.04
 #: Published reach of the UR5e [m], measured from the shoulder axis.
 UR5E_REACH = 0.85
 #: Anything outside this box (x_min, x_max, y_min, y_max, z_min, z_max) has left the world.

@@ -1,0 +1,109 @@
+"""Training configurations: typed dataclasses loaded from YAML (never eval()'d).
+
+The shipped defaults (``rl/configs/<task>_<algo>.yaml``) use the paper's hyperparameters:
+2 x 256 ReLU networks, Adam 3e-4, batch 256, gamma 0.99, tau 0.005, target update every step,
+1 gradient step per env step; the replay buffer is capped to fit the machine's memory.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass, field
+from importlib import resources
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+from pushgraspthrow.errors import ConfigError
+
+ALGOS = ("sac", "ddpg")
+
+
+@dataclass
+class TrainConfig:
+    """Everything that defines a training run."""
+
+    env_id: str
+    algo: str
+    total_timesteps: int
+    seed: int = 0
+    env_kwargs: dict[str, Any] = field(default_factory=dict)
+    learning_rate: float = 3e-4
+    batch_size: int = 256
+    gamma: float = 0.99
+    buffer_size: int = 1_000_000
+    tau: float = 0.005
+    train_freq: int = 1
+    gradient_steps: int = 1
+    target_update_interval: int = 1
+    learning_starts: int = 256
+    net_arch: list[int] = field(default_factory=lambda: [256, 256])
+    action_noise_sigma: float = 0.1  #: DDPG exploration noise (Gaussian, in action units)
+    eval_every: int = 1000  #: env steps between evaluations for the training curve
+    eval_episodes: int = 50
+    eval_seed: int = 1_000_000  #: evaluation-during-training seeds start here (never the test seeds)
+    success_threshold: float = 0.95  #: reported: env steps until the curve first reaches this
+    checkpoint_every: int = 2000
+    torch_threads: int = 1
+
+    def __post_init__(self) -> None:
+        if self.algo not in ALGOS:
+            raise ConfigError(f"algo: expected one of {ALGOS}, got {self.algo!r}")
+        positive = ("total_timesteps", "batch_size", "buffer_size", "train_freq", "gradient_steps", "eval_every",
+                    "eval_episodes", "checkpoint_every", "torch_threads")
+        for name in positive:
+            value = getattr(self, name)
+            if not isinstance(value, int) or isinstance(value, bool) or value < 1:
+                raise ConfigError(f"{name}: expected a positive integer, got {value!r}")
+        for name, lo, hi in (("learning_rate", 0, 1), ("gamma", 0, 1), ("tau", 0, 1), ("success_threshold", 0, 1)):
+            value = getattr(self, name)
+            if not isinstance(value, (int, float)) or not lo < value <= hi:
+                raise ConfigError(f"{name}: expected a number in ({lo}, {hi}], got {value!r}")
+        if not self.net_arch or not all(isinstance(n, int) and n > 0 for n in self.net_arch):
+            raise ConfigError(f"net_arch: expected a list of positive layer widths, got {self.net_arch!r}")
+
+    @classmethod
+    def from_dict(cls, data: Any, source: str = "config") -> TrainConfig:
+        """Build from a parsed YAML mapping; unknown or mistyped fields are a ConfigError."""
+        if not isinstance(data, dict):
+            raise ConfigError(f"{source}: expected a mapping of settings, got {type(data).__name__}")
+        known = {f.name for f in dataclasses.fields(cls)}
+        unknown = sorted(set(data) - known)
+        if unknown:
+            raise ConfigError(f"{source}: unknown setting(s) {unknown}; valid settings are {sorted(known)}")
+        missing = [n for n in ("env_id", "algo", "total_timesteps") if n not in data]
+        if missing:
+            raise ConfigError(f"{source}: missing required setting(s) {missing}")
+        try:
+            return cls(**data)
+        except ConfigError as err:
+            raise ConfigError(f"{source}: {err}") from None
+
+    @classmethod
+    def load(cls, path: str | Path) -> TrainConfig:
+        """Read a YAML config file."""
+        try:
+            data = yaml.safe_load(Path(path).read_text())
+        except FileNotFoundError:
+            raise ConfigError(f"{path}: no such config file") from None
+        except yaml.YAMLError as err:
+            raise ConfigError(f"{path}: not valid YAML ({err})") from None
+        return cls.from_dict(data, source=str(path))
+
+    @classmethod
+    def default(cls, task: str, algo: str) -> TrainConfig:
+        """The shipped default config for ``task`` (e.g. "throw") and ``algo``."""
+        name = f"{task}_{algo}.yaml"
+        try:
+            text = resources.files("pushgraspthrow").joinpath("rl", "configs", name).read_text()
+        except FileNotFoundError:
+            raise ConfigError(f"no default config {name!r} for task {task!r} and algo {algo!r}") from None
+        return cls.from_dict(yaml.safe_load(text), source=name)
+
+    def to_dict(self) -> dict[str, Any]:
+        return dataclasses.asdict(self)
+
+    def replace(self, **changes: Any) -> TrainConfig:
+        """A copy with some settings changed (validated)."""
+        return TrainConfig.from_dict({**self.to_dict(), **changes}, source="config")

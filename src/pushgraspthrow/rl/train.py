@@ -1,0 +1,242 @@
+"""SB3 training for every task: SAC or DDPG with checkpoints, resume, TensorBoard and a curve.
+
+A run folder holds:
+
+- ``config.yaml`` (resolved settings), ``meta.json`` (seed, git revision, versions, wall clock),
+- ``checkpoint/`` (model with optimiser state, replay buffer, RNG states, step count; written
+  atomically every ``checkpoint_every`` steps and at the end or on Ctrl-C),
+- ``curve.csv`` and ``curve.png`` (evaluation success rate vs env steps), ``tb/`` (TensorBoard),
+- ``model.zip`` (the final policy).
+
+``resume=True`` continues from ``checkpoint/`` with nothing lost that it held.
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+import os
+import pickle
+import random
+import shutil
+import subprocess
+import time
+from pathlib import Path
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+import torch
+import yaml
+from stable_baselines3 import DDPG, SAC
+from stable_baselines3.common.callbacks import BaseCallback
+from stable_baselines3.common.noise import NormalActionNoise
+
+import pushgraspthrow
+from pushgraspthrow.errors import ConfigError
+from pushgraspthrow.rl.config import TrainConfig
+
+ALGO_CLASSES = {"sac": SAC, "ddpg": DDPG}
+
+
+def git_revision() -> str:
+    """The source tree's git revision (with "-dirty" when it has uncommitted changes), or "unknown"."""
+    root = Path(__file__).resolve().parents[3]
+    try:
+        rev = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=root, capture_output=True, text=True,
+                             check=True).stdout.strip()
+        dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no"], cwd=root,
+                               capture_output=True, text=True).stdout.strip()
+        return rev + ("-dirty" if dirty else "")
+    except (OSError, subprocess.CalledProcessError):
+        return "unknown"
+
+
+def evaluate(model: Any, env: gym.Env, episodes: int, seed: int) -> dict[str, float]:
+    """Deterministic-policy success rate and mean return over ``episodes`` seeded episodes."""
+    successes, returns = [], []
+    for i in range(episodes):
+        obs, _ = env.reset(seed=seed + i)
+        done, ret, info = False, 0.0, {}
+        while not done:
+            action, _ = model.predict(obs, deterministic=True)
+            obs, reward, terminated, truncated, info = env.step(action)
+            ret += float(reward)
+            done = terminated or truncated
+        successes.append(bool(info.get("success", False)))
+        returns.append(ret)
+    return {"success_rate": float(np.mean(successes)), "mean_return": float(np.mean(returns))}
+
+
+class _Progress(BaseCallback):
+    """Periodic evaluation (curve.csv/png, TensorBoard) and atomic checkpoints."""
+
+    def __init__(self, run: Run) -> None:
+        super().__init__()
+        self.run = run
+
+    def _on_step(self) -> bool:
+        cfg, n = self.run.config, self.num_timesteps
+        if n % cfg.eval_every == 0:
+            self.run.record_eval(self.model, self.logger)
+        if n % cfg.checkpoint_every == 0:
+            self.run.save_checkpoint(self.model)
+        return True
+
+
+class Run:
+    """One training run in ``out_dir`` (see the module docstring)."""
+
+    def __init__(self, config: TrainConfig, out_dir: str | Path) -> None:
+        self.config = config
+        self.out = Path(out_dir)
+        self.ckpt = self.out / "checkpoint"
+        self.curve: list[dict[str, float]] = []
+        self.wall_before = 0.0  # wall clock spent in earlier (interrupted) sessions of this run
+        self.eval_env = gym.make(config.env_id, **config.env_kwargs)
+
+    # ---------------------------------------------------------------- model
+    def _new_model(self, env: gym.Env) -> Any:
+        cfg = self.config
+        kwargs: dict[str, Any] = dict(
+            learning_rate=cfg.learning_rate, buffer_size=cfg.buffer_size, learning_starts=cfg.learning_starts,
+            batch_size=cfg.batch_size, tau=cfg.tau, gamma=cfg.gamma, train_freq=cfg.train_freq,
+            gradient_steps=cfg.gradient_steps, policy_kwargs={"net_arch": list(cfg.net_arch)},
+            tensorboard_log=str(self.out / "tb"), seed=cfg.seed, device="cpu", verbose=0,
+        )
+        if cfg.algo == "sac":
+            kwargs["target_update_interval"] = cfg.target_update_interval
+        else:
+            n = env.action_space.shape[0]
+            kwargs["action_noise"] = NormalActionNoise(np.zeros(n), cfg.action_noise_sigma * np.ones(n))
+        return ALGO_CLASSES[cfg.algo]("MlpPolicy", env, **kwargs)
+
+    def _load_checkpoint(self, env: gym.Env) -> Any:
+        try:
+            model = ALGO_CLASSES[self.config.algo].load(self.ckpt / "model.zip", env=env, device="cpu",
+                                                        tensorboard_log=str(self.out / "tb"))
+            model.load_replay_buffer(self.ckpt / "replay_buffer.pkl")
+            with open(self.ckpt / "state.pkl", "rb") as f:
+                state = pickle.load(f)
+        except FileNotFoundError as err:
+            raise ConfigError(f"cannot resume: {self.ckpt} is incomplete ({err.filename} missing)") from None
+        except (pickle.UnpicklingError, EOFError, ValueError, KeyError) as err:
+            raise ConfigError(f"cannot resume: checkpoint in {self.ckpt} is corrupt ({err})") from None
+        torch.set_rng_state(state["torch"])
+        np.random.set_state(state["numpy"])
+        random.setstate(state["random"])
+        env.unwrapped.np_random.bit_generator.state = state["env"]
+        self.curve, self.wall_before = state["curve"], state["wall_s"]
+        return model
+
+    def save_checkpoint(self, model: Any) -> None:
+        """Write model, optimiser, replay buffer and RNG states atomically."""
+        tmp = self.out / "checkpoint.tmp"
+        shutil.rmtree(tmp, ignore_errors=True)
+        tmp.mkdir(parents=True)
+        model.save(tmp / "model.zip")
+        model.save_replay_buffer(tmp / "replay_buffer.pkl")
+        state = {"torch": torch.get_rng_state(), "numpy": np.random.get_state(), "random": random.getstate(),
+                 "env": model.get_env().envs[0].unwrapped.np_random.bit_generator.state, "curve": self.curve,
+                 "wall_s": self.wall_s, "num_timesteps": model.num_timesteps}
+        with open(tmp / "state.pkl", "wb") as f:
+            pickle.dump(state, f)
+        shutil.rmtree(self.ckpt, ignore_errors=True)
+        os.replace(tmp, self.ckpt)
+
+    # ---------------------------------------------------------------- curve
+    @property
+    def wall_s(self) -> float:
+        return self.wall_before + (time.perf_counter() - self._t0)
+
+    def record_eval(self, model: Any, logger: Any = None) -> dict[str, float]:
+        cfg = self.config
+        result = evaluate(model, self.eval_env, cfg.eval_episodes, cfg.eval_seed)
+        row = {"env_steps": int(model.num_timesteps), "wall_s": round(self.wall_s, 1), **result}
+        self.curve.append(row)
+        if logger is not None:
+            logger.record("eval/success_rate", result["success_rate"])
+            logger.record("eval/mean_return", result["mean_return"])
+        self._write_curve()
+        return row
+
+    def _write_curve(self) -> None:
+        with open(self.out / "curve.csv", "w", newline="") as f:
+            writer = csv.DictWriter(f, fieldnames=["env_steps", "wall_s", "success_rate", "mean_return"])
+            writer.writeheader()
+            writer.writerows(self.curve)
+        plot_curve(self.curve, self.out / "curve.png", f"{self.config.env_id} {self.config.algo.upper()} "
+                                                        f"(seed {self.config.seed})")
+
+    def steps_to_threshold(self) -> int | None:
+        """Env steps at which the evaluation success first reached the threshold (None: never)."""
+        hits = [r["env_steps"] for r in self.curve if r["success_rate"] >= self.config.success_threshold]
+        return hits[0] if hits else None
+
+    # ---------------------------------------------------------------- main
+    def train(self, resume: bool = False, progress_bar: bool = True) -> Any:
+        """Train to ``total_timesteps`` (continuing a checkpoint with ``resume``); returns the model."""
+        cfg = self.config
+        torch.set_num_threads(cfg.torch_threads)
+        self.out.mkdir(parents=True, exist_ok=True)
+        env = gym.make(cfg.env_id, **cfg.env_kwargs)
+        if resume:
+            if not (self.ckpt / "model.zip").exists():
+                raise ConfigError(f"cannot resume: no checkpoint in {self.ckpt}")
+            model = self._load_checkpoint(env)
+        else:
+            if (self.ckpt / "model.zip").exists():
+                raise ConfigError(f"{self.out} already holds a run; pass --resume to continue it or choose --out")
+            random.seed(cfg.seed)
+            np.random.seed(cfg.seed)
+            torch.manual_seed(cfg.seed)
+            env.reset(seed=cfg.seed)
+            model = self._new_model(env)
+        (self.out / "config.yaml").write_text(yaml.safe_dump(cfg.to_dict(), sort_keys=False))
+        self._t0 = time.perf_counter()
+        remaining = cfg.total_timesteps - model.num_timesteps
+        try:
+            if remaining > 0:
+                model.learn(remaining, callback=_Progress(self), reset_num_timesteps=not resume,
+                            progress_bar=progress_bar, tb_log_name="run")
+        except KeyboardInterrupt:
+            self.save_checkpoint(model)
+            print(f"\ninterrupted at {model.num_timesteps} steps; checkpoint saved, continue with --resume")
+            raise
+        if not self.curve or self.curve[-1]["env_steps"] != model.num_timesteps:
+            self.record_eval(model)
+        self.save_checkpoint(model)
+        model.save(self.out / "model.zip")
+        self._write_meta(model)
+        return model
+
+    def _write_meta(self, model: Any) -> None:
+        import stable_baselines3
+
+        meta = {
+            "env_id": self.config.env_id, "algo": self.config.algo, "seed": self.config.seed,
+            "env_steps": int(model.num_timesteps), "wall_s": round(self.wall_s, 1),
+            "steps_to_threshold": self.steps_to_threshold(), "threshold": self.config.success_threshold,
+            "final_eval": self.curve[-1], "git": git_revision(), "pushgraspthrow": pushgraspthrow.__version__,
+            "stable_baselines3": stable_baselines3.__version__, "torch": torch.__version__,
+            "date": time.strftime("%Y-%m-%d"),
+        }
+        (self.out / "meta.json").write_text(json.dumps(meta, indent=2) + "\n")
+
+
+def plot_curve(curve: list[dict[str, float]], path: Path, title: str) -> None:
+    """Success rate vs env steps."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(6, 3.5), constrained_layout=True)
+    ax.plot([r["env_steps"] for r in curve], [100 * r["success_rate"] for r in curve], marker="o", ms=3)
+    ax.set_xlabel("env steps")
+    ax.set_ylabel("eval success rate [%]")
+    ax.set_ylim(-2, 102)
+    ax.grid(alpha=0.3)
+    ax.set_title(title)
+    fig.savefig(path, dpi=100)
+    plt.close(fig)
