@@ -124,6 +124,38 @@ def _teach(args: argparse.Namespace) -> int:
     return 0
 
 
+def _eval(args: argparse.Namespace) -> int:
+    from pushgraspthrow.eval.task2 import POLICIES, evaluate_task2, load_baskets
+
+    algos = [a.strip() for a in args.algo.split(",") if a.strip()]
+    bad = [a for a in algos if a not in POLICIES]
+    if bad or not algos:
+        raise PgtError(f"--algo: expected a comma-separated subset of {list(POLICIES)}, got {args.algo!r}")
+    files = {}
+    for item in args.policy or []:
+        algo, sep, path = item.partition("=")
+        if not sep or algo not in ("sac", "ddpg"):
+            raise PgtError(f"--policy: expected sac=FILE or ddpg=FILE, got {item!r}")
+        files[algo] = path
+    if args.episodes < 1:
+        raise PgtError(f"--episodes: expected a positive number, got {args.episodes}")
+    baskets = load_baskets(args.scenarios) if args.scenarios else None
+    out = Path(args.out)
+    report = evaluate_task2(algos, args.episodes, args.seed, latency=not args.no_latency, baskets=baskets,
+                            policy_files=files, out_dir=out)
+    print(f"{report['suite']}: {args.episodes} throws per policy, seed {args.seed}")
+    print("| policy | success | landing error (median) | wall s |")
+    print("|---|---|---|---|")
+    for r in report["results"]:
+        print(f"| {r['algo']} | {r['success_rate'] * 100:.1f}% | {r['landing_error_median'] * 100:.1f} cm | {r['wall_s']:.0f} |")
+    payload = report["results"][0] if len(report["results"]) == 1 else report
+    if args.json:
+        Path(args.json).parent.mkdir(parents=True, exist_ok=True)
+        Path(args.json).write_text(json.dumps(payload, indent=2) + "\n")
+    print(f"records and plots in {out}")
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of ``pgt``."""
     parser = argparse.ArgumentParser(prog="pgt", description="Push, grasp and throw with a simulated UR5e.")
@@ -171,6 +203,23 @@ def build_parser() -> argparse.ArgumentParser:
     train.add_argument("--resume", action="store_true", help="continue the run in --out from its checkpoint")
     train.add_argument("--no-progress", action="store_true", help="no progress bar")
     train.set_defaults(func=_train)
+
+    ev = sub.add_parser("eval", help="evaluate policies on a task suite",
+                        description="Evaluate policies on a suite; all policies see the same episodes (episode i "
+                        "uses seed SEED + i). Writes per-episode records (JSONL) and plots to --out, and a JSON "
+                        "summary to --json: one object for one policy, or {suite, seed, episodes, results: [...]} "
+                        "for several.")
+    ev.add_argument("suite", choices=["task2"], help="task2: throw into a randomly placed basket (Throw-v0)")
+    ev.add_argument("--algo", default="sac,ddpg,kernel,ballistic",
+                    help="comma-separated policies: sac, ddpg (shipped or --policy), kernel, ballistic")
+    ev.add_argument("--episodes", type=int, default=100, help="episodes per policy (default 100)")
+    ev.add_argument("--seed", type=int, default=0, help="first episode seed (default 0)")
+    ev.add_argument("--json", metavar="FILE", help="write the summary JSON here")
+    ev.add_argument("--scenarios", metavar="FILE", help='basket positions: {"baskets": [{"pos": [x, y]}, ...]}')
+    ev.add_argument("--policy", action="append", metavar="ALGO=FILE", help="evaluate this SB3 model file instead")
+    ev.add_argument("--no-latency", action="store_true", help="no gripper-release latency")
+    ev.add_argument("--out", default="results/task2", help="folder for records and plots (default results/task2)")
+    ev.set_defaults(func=_eval)
 
     teach = sub.add_parser("teach", help="record a throwing kernel by kinesthetic teaching",
                            description="Kinesthetic teaching of the throwing kernel: the shoulder is put in "

@@ -121,9 +121,10 @@ def fit_kernel(times: np.ndarray, q: np.ndarray, release_time: float, shoulder: 
         shoulder: index of the swinging joint.
         speed_threshold: the swing is where the shoulder moves faster than this [rad/s].
 
-    The swing starts/ends where the shoulder speed first/last exceeds the threshold; the other
-    joints' median angles become the held pose. A demonstration faster than the joint limit
-    allows under a minimum-jerk profile gets its duration stretched to the fastest feasible one.
+    j_i / j_f are the shoulder angles where its speed first/last exceeds the threshold; tau and
+    the swing's start are those of the minimum-jerk profile with the demonstrated peak speed at
+    the demonstrated time; the other joints' median angles become the held pose. A demonstration
+    faster than the joint limit gets its duration stretched to the fastest feasible one.
     """
     times, q = np.asarray(times, float), np.asarray(q, float)
     if len(times) < 10 or q.shape != (len(times), 6):
@@ -134,9 +135,11 @@ def fit_kernel(times: np.ndarray, q: np.ndarray, release_time: float, shoulder: 
         raise ConfigError("recording: the shoulder never moved; nothing to fit")
     start, end = moving[0], moving[-1]
     j_i, j_f = float(q[start, shoulder]), float(q[end, shoulder])
-    tau = float(times[end] - times[start])
-    tau = max(tau, MIN_JERK_PEAK * abs(j_f - j_i) / JOINT_SPEED_LIMIT)
-    t_r = float(release_time - times[start])
+    # A minimum-jerk swing peaks at 1.875 x its mean speed, halfway through: the duration and
+    # start that reproduce the demonstrated peak speed and its timing (robust to slow tails).
+    peak = int(np.argmax(speed))
+    tau = max(MIN_JERK_PEAK * abs(j_f - j_i) / float(speed[peak]), MIN_JERK_PEAK * abs(j_f - j_i) / JOINT_SPEED_LIMIT)
+    t_r = float(release_time - (times[peak] - tau / 2))
     if not 0.0 <= t_r < tau:
         raise ConfigError(f"recording: release at {t_r:.3f} s is outside the swing (0 .. {tau:.3f} s)")
     others = [i for i in range(6) if i not in (0, shoulder)]

@@ -1,0 +1,152 @@
+"""Task 2 evaluation: throw into randomly placed baskets, learned policies beside baselines.
+
+Policies: ``sac`` / ``ddpg`` (shipped or given files), ``kernel`` (the taught kernel, no
+residual) and ``ballistic`` (projectile-motion baseline). Every policy sees the same baskets and
+latencies (episode ``i`` uses seed ``seed + i``). Per-episode records are kept so tables and
+plots can be rebuilt without rerunning.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import time
+from pathlib import Path
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+
+from pushgraspthrow.envs.throw import ThrowEnv
+from pushgraspthrow.errors import ConfigError
+from pushgraspthrow.policies import Policy, as_policy, load_sb3, shipped_path
+from pushgraspthrow.sim.scenario import BasketSpec
+
+POLICIES = ("sac", "ddpg", "kernel", "ballistic")
+PAPER_SIM = {"sac": 0.95, "ddpg": 0.92}
+
+
+def load_baskets(path: str | Path) -> list[BasketSpec]:
+    """Basket positions from a JSON file: ``{"baskets": [{"pos": [x, y], "yaw": 0.0}, ...]}``."""
+    from pushgraspthrow.sim.scenario import Scenario, _parse_basket
+
+    try:
+        data = json.loads(Path(path).read_text())
+    except FileNotFoundError:
+        raise ConfigError(f"{path}: no such scenarios file") from None
+    except json.JSONDecodeError as err:
+        raise ConfigError(f"{path}: not valid JSON ({err})") from None
+    if isinstance(data, dict) and data.get("format") == "pushgraspthrow-scenario":
+        scenario = Scenario.from_dict(data, source=str(path))
+        if scenario.basket is None:
+            raise ConfigError(f"{path}: the scenario has no basket")
+        return [scenario.basket]
+    if not isinstance(data, dict) or not isinstance(data.get("baskets"), list) or not data["baskets"]:
+        raise ConfigError(f"{path}: expected {{\"baskets\": [{{\"pos\": [x, y]}}, ...]}} or a scenario file")
+    return [_parse_basket(b, f"{path}.baskets[{i}]") for i, b in enumerate(data["baskets"])]
+
+
+def make_policy(name: str, env: ThrowEnv, policy_file: str | Path | None = None) -> Policy:
+    """The ``obs -> action`` callable for a policy name."""
+    if name == "kernel":
+        return lambda obs: np.zeros(4, dtype=np.float32)
+    if name == "ballistic":
+        from pushgraspthrow.throwing.ballistic import BallisticThrower
+
+        return BallisticThrower(env)
+    if name in ("sac", "ddpg"):
+        return as_policy(load_sb3(policy_file or shipped_path("throw", name), name))
+    raise ConfigError(f"policy: expected one of {POLICIES}, got {name!r}")
+
+
+def run_episodes(policy: Policy, env: ThrowEnv, episodes: int, seed: int) -> list[dict[str, Any]]:
+    """One record per throw: basket, latency, executed parameters, outcome."""
+    records = []
+    for i in range(episodes):
+        obs, _ = env.reset(seed=seed + i)
+        _, reward, _, _, info = env.step(policy(obs))
+        b = info["basket"]
+        rest = info.get("rest_pos")
+        records.append({
+            "episode": i, "seed": seed + i, "basket": list(b.pos), "basket_distance": round(b.distance, 4),
+            "latency": round(info["latency"], 4), "params": [round(p, 5) for p in info["params"]],
+            "success": info["success"], "reward": round(float(reward), 5), "error": round(info.get("error", math.nan), 5),
+            "landing_pos": info.get("landing_pos"), "rest_pos": rest,
+        })
+    return records
+
+
+def summarize(records: list[dict[str, Any]], algo: str, suite: str, wall_s: float) -> dict[str, Any]:
+    """The DESIGN.md evaluation fields for one policy's records."""
+    success = np.array([r["success"] for r in records])
+    errors = np.array([r["error"] for r in records])
+    return {
+        "suite": suite, "algo": algo, "episodes": len(records), "success_rate": float(success.mean()),
+        "avg_actions": 1.0, "avg_pushes": 0.0, "failures": {"throw_miss": int((~success).sum())},
+        "landing_error_mean": float(np.nanmean(errors)), "landing_error_median": float(np.nanmedian(errors)),
+        "wall_s": round(wall_s, 2),
+    }
+
+
+def evaluate_task2(algos: list[str], episodes: int, seed: int, latency: bool = True,
+                   baskets: list[BasketSpec] | None = None, policy_files: dict[str, str] | None = None,
+                   out_dir: str | Path | None = None) -> dict[str, Any]:
+    """Evaluate each policy on the same throws; write records and plots to ``out_dir``."""
+    kwargs: dict[str, Any] = {} if latency else {"latency": (0.0, 0.0)}
+    env: ThrowEnv = gym.make("pushgraspthrow/Throw-v0", baskets=baskets, **kwargs).unwrapped
+    suite = "task2" if latency else "task2-no-latency"
+    results, all_records = [], {}
+    for algo in algos:
+        policy = make_policy(algo, env, (policy_files or {}).get(algo))
+        env._episode = 0  # fixed basket lists restart for every policy
+        t0 = time.perf_counter()
+        records = run_episodes(policy, env, episodes, seed)
+        results.append(summarize(records, algo, suite, time.perf_counter() - t0))
+        all_records[algo] = records
+    if out_dir is not None:
+        out = Path(out_dir)
+        out.mkdir(parents=True, exist_ok=True)
+        for algo, records in all_records.items():
+            with open(out / f"{suite}_{algo}_seed{seed}.jsonl", "w") as f:
+                f.writelines(json.dumps(r) + "\n" for r in records)
+        plot_task2(all_records, out, suite, seed)
+    env.close()
+    return {"suite": suite, "seed": seed, "episodes": episodes, "latency": latency, "results": results}
+
+
+def plot_task2(all_records: dict[str, list[dict[str, Any]]], out: Path, suite: str, seed: int) -> None:
+    """Landing points relative to the basket, and success rate vs basket distance."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4.5), constrained_layout=True)
+    ax = axes[0]
+    for algo, records in all_records.items():
+        rel = np.array([[r["rest_pos"][0] - r["basket"][0], r["rest_pos"][1] - r["basket"][1]] for r in records])
+        ax.scatter(rel[:, 0], rel[:, 1], s=6, alpha=0.6, label=algo)
+    ax.add_patch(plt.Circle((0, 0), 0.15, fill=False, color="k", lw=1.5))
+    ax.set_xlim(-0.8, 0.8)
+    ax.set_ylim(-0.8, 0.8)
+    ax.set_aspect("equal")
+    ax.set_xlabel("rest x - basket x [m]")
+    ax.set_ylabel("rest y - basket y [m]")
+    ax.set_title("where the object came to rest (circle: basket cylinder)")
+    ax.legend()
+    ax = axes[1]
+    bins = np.linspace(1.0, 1.6, 7)
+    for algo, records in all_records.items():
+        d = np.array([r["basket_distance"] for r in records])
+        s = np.array([r["success"] for r in records], dtype=float)
+        idx = np.clip(np.digitize(d, bins) - 1, 0, len(bins) - 2)
+        rates = [s[idx == k].mean() * 100 if np.any(idx == k) else np.nan for k in range(len(bins) - 1)]
+        ax.plot((bins[:-1] + bins[1:]) / 2, rates, marker="o", label=algo)
+    ax.set_xlabel("basket distance from the robot [m]")
+    ax.set_ylabel("success rate [%]")
+    ax.set_ylim(-2, 102)
+    ax.grid(alpha=0.3)
+    ax.set_title(f"{suite}, seed {seed}")
+    ax.legend()
+    fig.savefig(out / f"{suite}_seed{seed}.png", dpi=100)
+    plt.close(fig)

@@ -1,0 +1,42 @@
+"""Task 2 evaluation: same throws for every policy, the DESIGN.md fields, records, bad inputs."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+
+from pushgraspthrow.errors import ConfigError, ScenarioError
+from pushgraspthrow.eval.task2 import evaluate_task2, load_baskets
+from pushgraspthrow.policies import load_sb3
+
+
+def test_baselines_report_the_design_fields(tmp_path) -> None:
+    report = evaluate_task2(["kernel", "ballistic"], episodes=4, seed=0, out_dir=tmp_path)
+    for r in report["results"]:
+        assert {"suite", "algo", "episodes", "success_rate", "avg_actions", "avg_pushes", "failures", "wall_s"} <= set(r)
+        assert r["episodes"] == 4 and r["failures"]["throw_miss"] == round(4 * (1 - r["success_rate"]))
+    assert (tmp_path / "task2_kernel_seed0.jsonl").read_text().count("\n") == 4
+    assert (tmp_path / "task2_seed0.png").is_file()
+    again = evaluate_task2(["kernel"], episodes=4, seed=0)
+    assert again["results"][0]["success_rate"] == report["results"][0]["success_rate"]
+
+
+def test_scenarios_file_of_baskets(tmp_path) -> None:
+    path = tmp_path / "b.json"
+    path.write_text(json.dumps({"baskets": [{"pos": [1.2, 0.0]}, {"pos": [1.4, 0.3]}]}))
+    baskets = load_baskets(path)
+    assert [b.pos for b in baskets] == [(1.2, 0.0), (1.4, 0.3)]
+    report = evaluate_task2(["kernel"], episodes=2, seed=0, baskets=baskets, latency=False)
+    assert report["suite"] == "task2-no-latency"
+    path.write_text(json.dumps({"baskets": [{"pos": [9.0, 0.0]}]}))
+    with pytest.raises(ScenarioError, match=r"baskets\[0\]\.pos"):
+        load_baskets(path)
+
+
+def test_missing_or_corrupt_policy_file(tmp_path) -> None:
+    with pytest.raises(ConfigError, match="no such policy file"):
+        load_sb3(tmp_path / "none.zip", "sac")
+    (tmp_path / "bad.zip").write_bytes(b"not a zip")
+    with pytest.raises(ConfigError, match="not a readable SAC model"):
+        load_sb3(tmp_path / "bad.zip", "sac")

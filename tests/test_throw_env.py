@@ -1,0 +1,84 @@
+"""Throw-v0: Gymnasium/SB3 API conformance, the paper's MDP, determinism and bad actions."""
+
+from __future__ import annotations
+
+import warnings
+
+import gymnasium as gym
+import numpy as np
+import pytest
+
+import pushgraspthrow  # noqa: F401  (registers the env ids)
+from pushgraspthrow.envs.throw import ThrowEnv
+from pushgraspthrow.errors import ActionError, ConfigError
+from pushgraspthrow.sim.cell import JOINT_SPEED_LIMIT
+from pushgraspthrow.sim.scenario import BasketSpec
+from pushgraspthrow.sim.trajectory import MIN_JERK_PEAK
+
+
+@pytest.fixture(scope="module")
+def env() -> ThrowEnv:
+    return gym.make("pushgraspthrow/Throw-v0").unwrapped
+
+
+def test_check_env_passes_without_warnings(env: ThrowEnv) -> None:
+    from gymnasium.utils.env_checker import check_env
+    from stable_baselines3.common.env_checker import check_env as sb3_check_env
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        check_env(env)
+        sb3_check_env(env)
+
+
+def test_observation_is_the_papers_state(env: ThrowEnv) -> None:
+    obs, info = env.reset(seed=3)
+    k, b = env.kernel, info["basket"]
+    assert obs.shape == (10,) and obs.dtype == np.float32
+    np.testing.assert_allclose(obs[[0, 1, 8, 9]], [k.j_i, k.j_f, k.t_r, k.tau], atol=1e-5)
+    np.testing.assert_allclose(obs[2:4], b.pos, atol=1e-5)
+    assert obs[5] == pytest.approx(np.hypot(obs[6], obs[7]), abs=1e-5)
+    assert 1.0 <= b.distance <= 1.6  # beyond the 0.85 m reach
+
+
+def test_one_throw_per_episode_and_reward(env: ThrowEnv) -> None:
+    env.reset(seed=4)
+    obs, reward, terminated, truncated, info = env.step(np.zeros(4, dtype=np.float32))
+    assert terminated and not truncated
+    rest, b = np.array(info["rest_pos"]), info["basket"]
+    distance = np.hypot(rest[0] - b.pos[0], rest[1] - b.pos[1])
+    assert reward == (1.0 if info["success"] else pytest.approx(-distance))
+    assert info["success"] == b.contains(rest)
+    assert obs[5] == pytest.approx(distance, abs=1e-4)  # dist now measured from where it came to rest
+
+
+def test_same_seed_same_episode(env: ThrowEnv) -> None:
+    a = np.array([0.2, -0.1, 0.3, 0.1], dtype=np.float32)
+    runs = []
+    for _ in range(2):
+        obs, _ = env.reset(seed=11)
+        runs.append((obs, *env.step(a)[:2]))
+    np.testing.assert_array_equal(runs[0][0], runs[1][0])
+    np.testing.assert_array_equal(runs[0][1], runs[1][1])
+    assert runs[0][2] == runs[1][2]
+
+
+def test_actions_map_to_executable_throws(env: ThrowEnv) -> None:
+    env.reset(seed=0)
+    j_i, j_f, tau, t_r = env.params_from_action([-1.0, 1.0, -1.0, 1.0])  # widest swing, shortest time
+    assert MIN_JERK_PEAK * abs(j_f - j_i) / tau <= JOINT_SPEED_LIMIT + 1e-9
+    assert 0.0 <= t_r < tau
+    assert env.params_from_action([5.0, 0, 0, 0]) == env.params_from_action([1.0, 0, 0, 0])  # clipped
+    with pytest.raises(ActionError, match="finite"):
+        env.step(np.array([np.nan, 0, 0, 0], dtype=np.float32))
+    with pytest.raises(ActionError, match="4 numbers"):
+        env.step(np.zeros(3, dtype=np.float32))
+
+
+def test_fixed_baskets_and_config_errors() -> None:
+    baskets = [BasketSpec(pos=(1.2, 0.1)), BasketSpec(pos=(1.5, -0.2))]
+    env = ThrowEnv(baskets=baskets, latency=(0.0, 0.0))
+    seen = [env.reset(seed=i)[1]["basket"].pos for i in range(3)]
+    assert seen == [(1.2, 0.1), (1.5, -0.2), (1.2, 0.1)]
+    with pytest.raises(ConfigError, match="latency"):
+        ThrowEnv(latency=(0.2, 0.1))

@@ -1,0 +1,65 @@
+"""Training: run folder contents, checkpoint + resume losing nothing, and config validation."""
+
+from __future__ import annotations
+
+import pickle
+
+import pytest
+
+from pushgraspthrow.errors import ConfigError
+from pushgraspthrow.rl.config import TrainConfig
+from pushgraspthrow.rl.train import Run
+
+
+def _tiny(algo: str, steps: int) -> TrainConfig:
+    return TrainConfig.default("throw", algo).replace(total_timesteps=steps, learning_starts=40, batch_size=32,
+                                                       eval_every=60, eval_episodes=3, checkpoint_every=60,
+                                                       net_arch=[32, 32])
+
+
+def test_train_checkpoint_and_resume(tmp_path) -> None:
+    out = tmp_path / "run"
+    Run(_tiny("sac", 60), out).train(progress_bar=False)
+    for name in ("config.yaml", "meta.json", "curve.csv", "curve.png", "model.zip", "checkpoint/model.zip",
+                 "checkpoint/replay_buffer.pkl", "checkpoint/state.pkl"):
+        assert (out / name).is_file(), name
+    with open(out / "checkpoint/replay_buffer.pkl", "rb") as f:
+        assert pickle.load(f).size() == 60
+    with pytest.raises(ConfigError, match="--resume"):
+        Run(_tiny("sac", 120), out).train(progress_bar=False)
+    run = Run(_tiny("sac", 120), out)
+    model = run.train(resume=True, progress_bar=False)
+    assert model.num_timesteps == 120
+    assert model.replay_buffer.size() == 120  # the first 60 transitions were kept
+    assert [r["env_steps"] for r in run.curve] == [60, 120]
+
+
+def test_resume_without_checkpoint_is_a_clear_error(tmp_path) -> None:
+    with pytest.raises(ConfigError, match="no checkpoint"):
+        Run(_tiny("ddpg", 60), tmp_path / "none").train(resume=True, progress_bar=False)
+
+
+def test_corrupt_checkpoint_is_a_clear_error(tmp_path) -> None:
+    out = tmp_path / "run"
+    Run(_tiny("ddpg", 60), out).train(progress_bar=False)
+    (out / "checkpoint/state.pkl").write_bytes(b"garbage")
+    with pytest.raises(ConfigError, match="corrupt"):
+        Run(_tiny("ddpg", 120), out).train(resume=True, progress_bar=False)
+
+
+@pytest.mark.parametrize(
+    ("change", "match"),
+    [({"algo": "ppo"}, "algo"), ({"batch_size": 0}, "batch_size"), ({"learning_rate": -1}, "learning_rate"),
+     ({"nonsense": 1}, "unknown setting")],
+)
+def test_bad_configs(change, match: str) -> None:
+    with pytest.raises(ConfigError, match=match):
+        TrainConfig.default("throw", "sac").replace(**change)
+
+
+def test_bad_config_file(tmp_path) -> None:
+    (tmp_path / "c.yaml").write_text("env_id: [unclosed")
+    with pytest.raises(ConfigError, match="not valid YAML"):
+        TrainConfig.load(tmp_path / "c.yaml")
+    with pytest.raises(ConfigError, match="no default config"):
+        TrainConfig.default("push", "td3")
