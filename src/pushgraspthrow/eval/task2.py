@@ -19,6 +19,7 @@ import numpy as np
 
 from pushgraspthrow.envs.throw import ThrowEnv
 from pushgraspthrow.errors import ConfigError
+from pushgraspthrow.files import read_json
 from pushgraspthrow.policies import Policy, as_policy, load_sb3, shipped_path
 from pushgraspthrow.sim.scenario import BasketSpec
 
@@ -30,12 +31,7 @@ def load_baskets(path: str | Path) -> list[BasketSpec]:
     """Basket positions from a JSON file: ``{"baskets": [{"pos": [x, y], "yaw": 0.0}, ...]}``."""
     from pushgraspthrow.sim.scenario import Scenario, _parse_basket
 
-    try:
-        data = json.loads(Path(path).read_text())
-    except FileNotFoundError:
-        raise ConfigError(f"{path}: no such scenarios file") from None
-    except json.JSONDecodeError as err:
-        raise ConfigError(f"{path}: not valid JSON ({err})") from None
+    data = read_json(path, "scenarios", ConfigError)
     if isinstance(data, dict) and data.get("format") == "pushgraspthrow-scenario":
         scenario = Scenario.from_dict(data, source=str(path))
         if scenario.basket is None:

@@ -42,6 +42,7 @@ from typing import Any
 import numpy as np
 
 from pushgraspthrow.errors import ScenarioError
+from pushgraspthrow.files import read_json
 from pushgraspthrow.sim.layout import UR5E_REACH, WORKSPACE
 
 FORMAT = "pushgraspthrow-scenario"
@@ -177,14 +178,7 @@ class Scenario:
     @classmethod
     def load(cls, path: str | Path) -> Scenario:
         """Read and validate a scenario JSON file."""
-        path = Path(path)
-        try:
-            data = json.loads(path.read_text())
-        except FileNotFoundError:
-            raise ScenarioError(f"{path}: no such scenario file") from None
-        except json.JSONDecodeError as err:
-            raise ScenarioError(f"{path}: not valid JSON ({err})") from None
-        return cls.from_dict(data, source=str(path))
+        return cls.from_dict(read_json(path, "scenario", ScenarioError), source=str(path))
 
 
 # ----------------------------------------------------------------------------------------------

@@ -27,6 +27,7 @@ from typing import Any
 import numpy as np
 
 from pushgraspthrow.errors import ConfigError
+from pushgraspthrow.files import read_json
 from pushgraspthrow.sim.cell import JOINT_SPEED_LIMIT
 from pushgraspthrow.sim.trajectory import MIN_JERK_PEAK
 
@@ -85,19 +86,8 @@ class ThrowKernel:
     @classmethod
     def load(cls, path: str | Path | None = None) -> ThrowKernel:
         """Read a kernel file; without a path, the shipped default kernel."""
-        if path is None:
-            text = resources.files("pushgraspthrow").joinpath("assets", DEFAULT_KERNEL).read_text()
-            where = f"shipped {DEFAULT_KERNEL}"
-        else:
-            try:
-                text = Path(path).read_text()
-            except FileNotFoundError:
-                raise ConfigError(f"{path}: no such kernel file") from None
-            where = str(path)
-        try:
-            data = json.loads(text)
-        except json.JSONDecodeError as err:
-            raise ConfigError(f"{where}: not valid JSON ({err})") from None
+        where = str(path or resources.files("pushgraspthrow").joinpath("assets", DEFAULT_KERNEL))
+        data = read_json(where, "kernel", ConfigError)
         if not isinstance(data, dict) or data.get("format") != FORMAT:
             raise ConfigError(f"{where}: not a throw kernel file (format must be {FORMAT!r})")
         try:
