@@ -51,3 +51,15 @@ def test_fit_recovers_a_known_swing() -> None:
 def test_headless_teaching_reproduces_the_shipped_kernel() -> None:
     taught, shipped = teach_headless(), ThrowKernel.load()
     np.testing.assert_allclose(taught.params(), shipped.params(), atol=1e-9)
+
+
+def test_interactive_teaching_without_a_display_is_a_clear_error(monkeypatch) -> None:
+    import os
+
+    from pushgraspthrow.errors import PgtError
+    from pushgraspthrow.throwing.teach import teach_interactive
+
+    if os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY"):
+        pytest.skip("a display exists here: the viewer would open")
+    with pytest.raises(PgtError, match="needs a display"):
+        teach_interactive()

@@ -226,7 +226,9 @@ def build_parser() -> argparse.ArgumentParser:
                            "freedrive and a demonstration is recorded and fitted. Headless by default (a scripted "
                            "demonstrator); --interactive opens the MuJoCo viewer (needs a display): drag the arm "
                            "with Ctrl + right mouse button, press Space to release, close the window to finish.")
-    teach.add_argument("--interactive", action="store_true", help="demonstrate in the MuJoCo viewer")
+    mode = teach.add_mutually_exclusive_group()
+    mode.add_argument("--headless", action="store_true", help="scripted demonstrator, no display (default)")
+    mode.add_argument("--interactive", action="store_true", help="demonstrate in the MuJoCo viewer")
     teach.add_argument("--start", type=float, default=-3.0, help="headless: shoulder start angle [rad]")
     teach.add_argument("--end", type=float, default=-1.2, help="headless: shoulder end angle [rad]")
     teach.add_argument("--duration", type=float, default=1.25, help="headless: swing duration [s]")

@@ -5,7 +5,7 @@ off, gravity compensated; the other joints locked, as UR's freedrive allows). A 
 swings the arm through a throw and presses "release"; the joint trajectory is recorded at
 100 Hz and :func:`~pushgraspthrow.throwing.kernel.fit_kernel` turns it into a kernel.
 
-- headless (:func:`teach_headless`): a scripted demonstrator's hand grips the tool and pulls it
+- headless (:func:`teach_headless`, ``pgt teach``): a scripted demonstrator's hand grips the tool and pulls it
   along a swing with a spring-damper, as a person's arm would; no display needed.
 - interactive (:func:`teach_interactive`): the MuJoCo viewer; drag the arm with Ctrl + right
   mouse button, press Space to release, close the window to finish.
@@ -87,12 +87,27 @@ def _site_velocity(cell: WorkCell) -> np.ndarray:
     return vel[3:]
 
 
+def _require_display() -> None:
+    """The viewer exits the process when it finds no display: check first, and say what to do."""
+    import warnings
+
+    try:
+        import glfw
+    except ImportError as err:
+        raise PgtError(f"interactive teaching needs GLFW ({err}); use `pgt teach` (headless)") from None
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        ok = glfw.init()
+    if not ok:
+        raise PgtError("interactive teaching needs a display (GLFW could not start); use `pgt teach` (headless)")
+    glfw.terminate()
+
+
 def teach_interactive(start: float = -2.6) -> ThrowKernel:
     """Record a demonstration in the MuJoCo viewer (needs a display) and fit a kernel to it."""
-    try:
-        import mujoco.viewer
-    except ImportError as err:  # pragma: no cover - depends on the platform's GL stack
-        raise PgtError(f"interactive teaching needs the MuJoCo viewer: {err}") from None
+    _require_display()
+    import mujoco.viewer
+
     cell, _ = _ready_cell(start)
     times, qs = [], []
     state = {"release": None}
@@ -103,10 +118,7 @@ def teach_interactive(start: float = -2.6) -> ThrowKernel:
             state["release"] = cell.time - t0
             cell.set_gripper_opening(MAX_OPENING)
 
-    try:
-        viewer = mujoco.viewer.launch_passive(cell.model, cell.data, key_callback=on_key)
-    except Exception as err:  # no display, no GL: say what to do instead
-        raise PgtError(f"interactive teaching needs a display ({err}); use `pgt teach --headless`") from None
+    viewer = mujoco.viewer.launch_passive(cell.model, cell.data, key_callback=on_key)
     print("Drag the arm with Ctrl + right mouse button, press Space to release, close the window to finish.")
     with viewer:
         while viewer.is_running():

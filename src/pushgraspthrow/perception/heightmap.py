@@ -1,0 +1,139 @@
+"""RGB-D to a top-down orthographic heightmap and colour map of the workspace.
+
+Input is only what a real camera gives: colour, z-depth in metres (0 or NaN where there is no
+return), pinhole intrinsics and the camera's pose. Each valid pixel is back-projected to the
+world, and each heightmap cell keeps the highest point that falls into it (with its colour).
+Cells that no point reached (depth holes, occlusion shadows) are filled from their highest
+valid neighbour, and reported in ``Heightmap.filled``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy import ndimage
+
+from pushgraspthrow.errors import ConfigError
+from pushgraspthrow.perception.camera import CameraIntrinsics, RGBDFrame
+from pushgraspthrow.sim.layout import TABLE_Z, WORKSPACE
+
+
+@dataclass(frozen=True)
+class Grid:
+    """A top-down grid over the table: ``bounds`` (x_min, x_max, y_min, y_max) [m], cell size [m].
+
+    Row index grows with x, column index with y: ``cell = ((x - x_min) / size, (y - y_min) / size)``.
+    """
+
+    bounds: tuple[float, float, float, float] = WORKSPACE
+    size: float = 0.004
+
+    @property
+    def shape(self) -> tuple[int, int]:
+        x0, x1, y0, y1 = self.bounds
+        return int(round((x1 - x0) / self.size)), int(round((y1 - y0) / self.size))
+
+    def to_cell(self, xy: np.ndarray) -> np.ndarray:
+        """Integer (row, col) of world (x, y) points, shape (..., 2)."""
+        x0, _, y0, _ = self.bounds
+        return np.floor((np.asarray(xy)[..., :2] - (x0, y0)) / self.size).astype(int)
+
+    def to_world(self, cells: np.ndarray) -> np.ndarray:
+        """World (x, y) of cell centres, shape (..., 2)."""
+        x0, _, y0, _ = self.bounds
+        return (np.asarray(cells, dtype=float) + 0.5) * self.size + (x0, y0)
+
+
+@dataclass
+class Heightmap:
+    """Heights above the table [m] (H, W), colours (H, W, 3) uint8, and which cells were filled in."""
+
+    height: np.ndarray
+    color: np.ndarray
+    filled: np.ndarray
+    grid: Grid
+
+
+def validate_frame(frame: RGBDFrame) -> None:
+    """Raise ConfigError when images, intrinsics and extrinsics do not fit together."""
+    k: CameraIntrinsics = frame.intrinsics
+    depth, rgb = np.asarray(frame.depth), np.asarray(frame.rgb)
+    if depth.ndim != 2 or not np.issubdtype(depth.dtype, np.floating):
+        raise ConfigError(f"depth: expected a 2-D float array in metres, got shape {depth.shape} dtype {depth.dtype}")
+    if rgb.shape != depth.shape + (3,) or rgb.dtype != np.uint8:
+        raise ConfigError(f"rgb: expected uint8 of shape {depth.shape + (3,)} to match depth, got {rgb.shape} {rgb.dtype}")
+    if (k.height, k.width) != depth.shape:
+        raise ConfigError(f"intrinsics are for {k.width}x{k.height} images, but depth is {depth.shape[1]}x{depth.shape[0]}")
+    if not (k.fx > 0 and k.fy > 0 and np.isfinite([k.fx, k.fy, k.cx, k.cy]).all()):
+        raise ConfigError(f"intrinsics: expected positive finite focal lengths, got fx={k.fx}, fy={k.fy}")
+    pose = np.asarray(frame.world_from_camera)
+    if pose.shape != (4, 4) or not np.isfinite(pose).all():
+        raise ConfigError(f"world_from_camera: expected a finite 4x4 transform, got shape {pose.shape}")
+    rot = pose[:3, :3]
+    if not np.allclose(rot @ rot.T, np.eye(3), atol=1e-4):
+        raise ConfigError("world_from_camera: the rotation part is not orthonormal")
+
+
+class HeightmapBuilder:
+    """Projects RGB-D frames of one camera onto a :class:`Grid` (precomputes the pixel rays)."""
+
+    def __init__(self, intrinsics: CameraIntrinsics, grid: Grid = Grid()) -> None:
+        self.grid, self.k = grid, intrinsics
+        u, v = np.meshgrid(np.arange(intrinsics.width) + 0.5, np.arange(intrinsics.height) + 0.5)
+        self._rays = np.stack([(u - intrinsics.cx) / intrinsics.fx, (v - intrinsics.cy) / intrinsics.fy], -1).reshape(-1, 2)
+        self._roi_key: bytes | None = None
+        self._roi_mask = np.ones(len(self._rays), dtype=bool)
+
+    def _roi(self, pose: np.ndarray) -> np.ndarray:
+        """Pixels that can see the grid (between the table and 0.25 m above it), cached per pose."""
+        key = pose.tobytes()
+        if self._roi_key != key:
+            x0, x1, y0, y1 = self.grid.bounds
+            corners = np.array([[x, y, z] for x in (x0, x1) for y in (y0, y1) for z in (TABLE_Z, TABLE_Z + 0.25)])
+            cam = (corners - pose[:3, 3]) @ pose[:3, :3]
+            k = self.k
+            u, v = cam[:, 0] / cam[:, 2] * k.fx + k.cx, cam[:, 1] / cam[:, 2] * k.fy + k.cy
+            us, vs = self._rays[:, 0] * k.fx + k.cx, self._rays[:, 1] * k.fy + k.cy
+            self._roi_mask = (us >= u.min() - 1) & (us <= u.max() + 1) & (vs >= v.min() - 1) & (vs <= v.max() + 1)
+            self._roi_key = key
+        return self._roi_mask
+
+    def build(self, frame: RGBDFrame) -> Heightmap:
+        """The heightmap of one frame (see the module docstring)."""
+        validate_frame(frame)
+        if frame.intrinsics != self.k:
+            raise ConfigError("frame intrinsics differ from the builder's; make a HeightmapBuilder for this camera")
+        pose = np.asarray(frame.world_from_camera, dtype=np.float64)
+        depth = np.asarray(frame.depth, dtype=np.float64).reshape(-1)
+        valid = np.isfinite(depth) & (depth > 0) & self._roi(pose)
+        z = depth[valid]
+        rays = self._rays[valid]
+        rot, t = pose[:3, :3], pose[:3, 3]
+        world = (rays[:, :1] * rot[:, 0] + rays[:, 1:2] * rot[:, 1] + rot[:, 2]) * z[:, None] + t
+        colors = frame.rgb.reshape(-1, 3)[valid]
+        h, w = self.grid.shape
+        cells = self.grid.to_cell(world)
+        inside = (cells[:, 0] >= 0) & (cells[:, 0] < h) & (cells[:, 1] >= 0) & (cells[:, 1] < w)
+        flat = cells[inside, 0] * w + cells[inside, 1]
+        heights = world[inside, 2] - TABLE_Z
+        # keep the highest point per cell, and the colour of that point
+        height = np.full(h * w, -np.inf)
+        np.maximum.at(height, flat, heights)
+        top = heights >= height[flat]
+        color = np.zeros((h * w, 3), dtype=np.uint8)
+        color[flat[top]] = colors[inside][top]
+        height[np.isneginf(height)] = np.nan
+        height, color = height.reshape(h, w), color.reshape(h, w, 3)
+        holes = np.isnan(height)
+        if holes.any():
+            height, color = _fill(height, color, holes)
+        return Heightmap(height=np.maximum(height, 0.0).astype(np.float32), color=color, filled=holes, grid=self.grid)
+
+
+def _fill(height: np.ndarray, color: np.ndarray, holes: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Fill holes with the nearest valid cell's height and colour (table height if none)."""
+    if holes.all():
+        return np.zeros_like(height), color
+    idx = ndimage.distance_transform_edt(holes, return_distances=False, return_indices=True)
+    return height[tuple(idx)], color[tuple(idx)]
