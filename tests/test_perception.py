@@ -1,0 +1,102 @@
+"""Perception from RGB-D only: heightmap geometry, target detection vs ground truth, bad input."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+import pytest
+
+from pushgraspthrow.errors import ConfigError
+from pushgraspthrow.perception.camera import RayCastCamera, RGBDFrame
+from pushgraspthrow.perception.heightmap import HeightmapBuilder
+from pushgraspthrow.perception.target import TargetModel, detect_target
+from pushgraspthrow.sim.cell import WorkCell
+from pushgraspthrow.sim.scenario import ObjectSpec, Scenario, sample_cubic, single_object
+
+
+def _frame(scenario: Scenario) -> tuple[WorkCell, RGBDFrame]:
+    cell = WorkCell(scenario)
+    return cell, RayCastCamera(cell.model, "topdown").render(cell.data)
+
+
+def test_heightmap_of_a_cube_has_its_height_and_footprint() -> None:
+    cell, frame = _frame(single_object(xy=(0.42, 0.07)))
+    hm = HeightmapBuilder(frame.intrinsics).build(frame)
+    r, c = hm.grid.to_cell(np.array([0.42, 0.07]))
+    assert hm.height[r, c] == pytest.approx(0.05, abs=1e-3)
+    footprint = (hm.height > 0.04).sum() * hm.grid.size**2
+    assert footprint == pytest.approx(0.05 * 0.05, rel=0.2)
+    assert hm.height[hm.grid.to_cell(np.array([0.3, -0.15]))[0], hm.grid.to_cell(np.array([0.3, -0.15]))[1]] < 1e-3
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_target_found_by_colour_matches_ground_truth(seed: int) -> None:
+    cell, frame = _frame(sample_cubic(np.random.default_rng(seed)))
+    det = detect_target(HeightmapBuilder(frame.intrinsics).build(frame))
+    truth = cell.object_pos(cell.scenario.target_index)
+    assert det.visible and det.visibility > 0.9
+    np.testing.assert_allclose(det.position[:2], truth[:2], atol=4e-3)
+    assert det.position[2] == pytest.approx(0.05, abs=2e-3)  # the top of the 5 cm cube
+
+
+def _covered(fraction: float) -> Scenario:
+    """The target under a floating lid that hides ``fraction`` of it (a perception-only scene)."""
+    base = single_object(xy=(0.45, 0.0))
+    lid_x = 0.45 - 0.025 - 0.05 + 0.05 * fraction
+    lid = ObjectSpec(name="lid", shape="box", size=(0.05, 0.05, 0.005), mass=0.1, friction=0.5,
+                     rgba=(0.8, 0.2, 0.2, 1.0), pos=(lid_x, 0.0, 0.08))
+    return Scenario(objects=[*base.objects, lid], target="target")
+
+
+def test_partly_and_fully_hidden_targets() -> None:
+    _, frame = _frame(_covered(0.5))
+    half = detect_target(HeightmapBuilder(frame.intrinsics).build(frame))
+    assert half.visible and 0.35 < half.visibility < 0.65
+    _, frame = _frame(_covered(1.0))
+    hidden = detect_target(HeightmapBuilder(frame.intrinsics).build(frame))
+    assert not hidden.visible and hidden.position is None and not hidden.mask.any()
+
+
+def test_depth_holes_are_handled() -> None:
+    cell, frame = _frame(single_object(xy=(0.45, 0.0)))
+    rng = np.random.default_rng(0)
+    depth = frame.depth.copy()
+    holes = rng.random(depth.shape) < 0.15
+    depth[holes] = 0.0
+    depth[rng.random(depth.shape) < 0.05] = np.nan
+    hm = HeightmapBuilder(frame.intrinsics).build(dataclasses.replace(frame, depth=depth))
+    assert np.isfinite(hm.height).all()
+    det = detect_target(hm)
+    assert det.visible
+    np.testing.assert_allclose(det.position[:2], cell.object_pos(0)[:2], atol=5e-3)
+
+
+def test_no_depth_at_all_reports_no_target() -> None:
+    _, frame = _frame(single_object())
+    blind = dataclasses.replace(frame, depth=np.zeros_like(frame.depth))
+    hm = HeightmapBuilder(frame.intrinsics).build(blind)
+    assert hm.filled.all() and not detect_target(hm).visible
+
+
+@pytest.mark.parametrize(
+    ("change", "match"),
+    [
+        (lambda f: dataclasses.replace(f, depth=f.depth[:, :-1]), "rgb: expected uint8 of shape"),
+        (lambda f: dataclasses.replace(f, depth=(f.depth * 1000).astype(np.uint16)), "depth: expected a 2-D float"),
+        (lambda f: dataclasses.replace(f, rgb=f.rgb.astype(np.float32)), "rgb: expected uint8"),
+        (lambda f: dataclasses.replace(f, intrinsics=dataclasses.replace(f.intrinsics, width=640)), "intrinsics are for"),
+        (lambda f: dataclasses.replace(f, world_from_camera=np.eye(3)), "world_from_camera"),
+        (lambda f: dataclasses.replace(f, world_from_camera=f.world_from_camera * 2), "orthonormal"),
+    ],
+)
+def test_bad_frames_get_clear_errors(change, match: str) -> None:
+    _, frame = _frame(single_object())
+    builder = HeightmapBuilder(frame.intrinsics)
+    with pytest.raises(ConfigError, match=match):
+        builder.build(change(frame))
+
+
+def test_bad_target_model() -> None:
+    with pytest.raises(ConfigError, match="rgb"):
+        TargetModel(rgb=(2.0, 0.0, 0.0))
