@@ -15,46 +15,66 @@ from pushgraspthrow.errors import PgtError
 
 
 def _demo(args: argparse.Namespace) -> int:
+    import gymnasium as gym
+
+    from pushgraspthrow.eval.task2 import make_policy
     from pushgraspthrow.perception.camera import RayCastCamera
     from pushgraspthrow.scripted import run_episode
     from pushgraspthrow.sim.cell import WorkCell
-    from pushgraspthrow.sim.primitives import Primitives
+    from pushgraspthrow.sim.primitives import PrimitiveConfig, Primitives
     from pushgraspthrow.sim.scenario import Scenario, sample_basket, sample_cubic
+    from pushgraspthrow.throwing.controller import ThrowController
+    from pushgraspthrow.throwing.kernel import ThrowKernel
     from pushgraspthrow.viz import VideoRecorder, save_topdown
 
     wall0 = time.perf_counter()
+    rng = np.random.default_rng(args.seed)
     if args.scenario:
         scenario = Scenario.load(args.scenario)
     else:
-        rng = np.random.default_rng(args.seed)
-        scenario = sample_cubic(rng, basket=sample_basket(rng, "near"))
+        scenario = sample_cubic(rng, basket=sample_basket(rng, args.basket))
     if scenario.basket is None:
         raise PgtError("the demo needs a scenario with a basket (add a 'basket' entry to the file)")
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     cell = WorkCell(scenario)
-    skills = Primitives(cell)
+    kernel = ThrowKernel.load()
+    skills = Primitives(cell, PrimitiveConfig(throw_pose=kernel.pose))
+    latency = float(rng.uniform(0.0, 0.05))
+    thrower = None
+    if not scenario.basket.reachable:
+        throw_env = None if args.throw_policy in ("sac", "ddpg") else gym.make("pushgraspthrow/Throw-v0").unwrapped
+        thrower = ThrowController(make_policy(args.throw_policy, throw_env), kernel)
     frame = RayCastCamera(cell.model, "topdown").render(cell.data)
     topdown = save_topdown(frame, out / "topdown.png", title=f"scenario {scenario.name} (seed {args.seed})")
     recorder = None
     if not args.no_video:
-        recorder = VideoRecorder(cell, camera="closeup", backend=args.render)
+        recorder = VideoRecorder(cell, camera="closeup" if thrower is None else "overview", backend=args.render)
         cell.recorder = recorder
-    print(f"pgt demo (scripted, privileged object poses): {len(scenario.objects)} objects, target "
-          f"{scenario.target!r}, basket {scenario.basket.distance:.2f} m away")
-    log = run_episode(skills)
+    how = "place" if thrower is None else f"throw ({args.throw_policy}, release latency {latency * 1000:.0f} ms)"
+    print(f"pgt demo: {len(scenario.objects)} objects, target {scenario.target!r}, basket "
+          f"{scenario.basket.distance:.2f} m away -> scripted pushes (privileged object poses), grasp, {how}")
+    log = run_episode(skills, thrower=thrower, latency=latency)
     for i, (push, result) in enumerate(log.pushes, 1):
         print(f"  push {i}: from ({push.point[0]:.3f}, {push.point[1]:.3f}) m, direction "
               f"{np.degrees(push.direction):.0f} deg, length {push.length:.2f} m -> {result}")
-    for name, result in (("grasp", log.grasp), ("place", log.place)):
-        if result is not None:
-            print(f"  {name}: {result}")
+    if log.grasp is not None:
+        print(f"  grasp: {log.grasp}")
+    if log.place is not None and thrower is None:
+        print(f"  place: {log.place}")
+    elif log.place is not None:
+        j_i, j_f, tau, t_r = log.place.info.get("params", (np.nan,) * 4)
+        rest = log.place.info.get("rest_pos", [np.nan] * 3)
+        print(f"  throw: j_i={j_i:.2f} rad, j_f={j_f:.2f} rad, tau={tau:.2f} s, t_r={t_r:.2f} s -> {log.place} "
+              f"(came to rest {log.place.info.get('error', np.nan) * 100:.0f} cm from the basket centre at "
+              f"({rest[0]:.2f}, {rest[1]:.2f}))")
     written = [topdown]
     if recorder is not None:
         written.append(recorder.save(out / ("demo.gif" if args.gif else "demo.mp4")))
     outcome = "success" if log.success else "failure"
+    last = "place" if thrower is None else "throw"
     print(f"{outcome}: {len(log.pushes)} push(es), grasp {'ok' if log.grasp and log.grasp.ok else 'failed'}, "
-          f"place {'ok' if log.success else 'not done'}; {cell.time:.1f} s simulated in "
+          f"{last} {'ok' if log.success else 'missed' if log.place else 'not done'}; {cell.time:.1f} s simulated in "
           f"{time.perf_counter() - wall0:.1f} s wall; wrote {', '.join(str(p) for p in written)}")
     return 0 if log.success else 1
 
@@ -163,10 +183,15 @@ def build_parser() -> argparse.ArgumentParser:
     sub = parser.add_subparsers(dest="command", required=True)
 
     demo = sub.add_parser("demo", help="run one episode and write a video and a top-down picture",
-                          description="Singulate, grasp and place a target cube on a sampled cubic scenario. "
-                          "Until trained policies ship, the demo is scripted (it reads object poses from "
-                          "the simulator); --scripted selects that mode explicitly.")
+                          description="Singulate and grasp a target cube on a sampled cubic scenario, then throw it "
+                          "into a basket beyond reach with the shipped throw policy (or place it into a near "
+                          "basket). Until push policies ship, the pushes are scripted from the simulator's object "
+                          "poses; --scripted selects that mode explicitly.")
     demo.add_argument("--scripted", action="store_true", help="scripted pushes (currently the only mode)")
+    demo.add_argument("--basket", choices=["near", "far"], default="far",
+                      help="far (default): beyond reach, thrown into; near: reachable, placed into")
+    demo.add_argument("--throw-policy", choices=["sac", "ddpg", "ballistic", "kernel"], default="sac",
+                      help="throw policy for a far basket (default: the shipped SAC policy)")
     demo.add_argument("--seed", type=int, default=0, help="scenario seed (default 0)")
     demo.add_argument("--scenario", metavar="FILE", help="scenario JSON file instead of a sampled one")
     demo.add_argument("--out", default="out/demo", help="output folder (default out/demo)")

@@ -1,7 +1,8 @@
-"""A scripted (non-learned) singulate-grasp-place episode, used by ``pgt demo --scripted``.
+"""A scripted singulate-grasp-place/throw episode, used by ``pgt demo``.
 
-It reads object poses from the simulator (privileged information: no perception), so it is a
-demonstration of the cell and its primitives, not a baseline. For a cube target it checks the
+The pushes and the grasp are scripted and read object poses from the simulator (privileged
+information: no perception), so this is a demonstration of the cell and its primitives, not a
+baseline; a basket beyond reach is thrown into with a (learned) throw policy. For a cube target it checks the
 two jaw axes of the target's faces: an axis is graspable when the gaps on both sides fit a
 finger. Otherwise it pushes the neighbour that blocks the most open axis sideways, out of the
 jaw's corridor, and looks again (at most ``max_pushes`` times), then grasps and places.
@@ -18,6 +19,7 @@ from pushgraspthrow.sim.cell import WorkCell
 from pushgraspthrow.sim.layout import in_workspace
 from pushgraspthrow.sim.primitives import PrimitiveResult, Primitives
 from pushgraspthrow.sim.scenario import CUBE_HALF
+from pushgraspthrow.throwing.controller import ThrowController
 
 FINGER_GAP = 0.035  # free space a finger needs beside the target face [m]
 PUSHER_HALF = 0.028  # reach of the closed jaws ahead of the TCP in the push direction [m]
@@ -38,7 +40,7 @@ class EpisodeLog:
 
     pushes: list[tuple[Push, PrimitiveResult]] = field(default_factory=list)
     grasp: PrimitiveResult | None = None
-    place: PrimitiveResult | None = None
+    place: PrimitiveResult | None = None  #: the place, or the throw for a basket beyond reach
 
     @property
     def success(self) -> bool:
@@ -114,8 +116,10 @@ def _footprint_clear(positions: np.ndarray, start: np.ndarray, direction: np.nda
     return bool(not np.any((along < PUSHER_HALF + corner) & (across < 0.0125 + corner)))
 
 
-def run_episode(skills: Primitives, max_pushes: int = 5) -> EpisodeLog:
-    """Push until the target is graspable, grasp it, and place it in the basket."""
+def run_episode(skills: Primitives, max_pushes: int = 5, thrower: ThrowController | None = None,
+                latency: float = 0.0) -> EpisodeLog:
+    """Push until the target is graspable, grasp it, and place it in the basket if it is reachable,
+    else throw it with ``thrower`` (release ``latency`` seconds late)."""
     cell = skills.cell
     target = cell.scenario.target_index
     log = EpisodeLog()
@@ -130,5 +134,9 @@ def run_episode(skills: Primitives, max_pushes: int = 5) -> EpisodeLog:
     x, y, _ = cell.object_pos(target)
     log.grasp = skills.grasp(x, y, angle, 2 * CUBE_HALF + 0.04)
     if log.grasp.ok and cell.held_object() == target:
-        log.place = skills.place()
+        basket = cell.scenario.basket
+        if basket.reachable or thrower is None:
+            log.place = skills.place()
+        else:
+            log.place = thrower.throw(skills, basket, latency=latency)
     return log

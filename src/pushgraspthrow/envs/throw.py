@@ -45,13 +45,14 @@ from typing import Any
 import gymnasium as gym
 import numpy as np
 
-from pushgraspthrow.errors import ActionError, ConfigError
-from pushgraspthrow.sim.cell import JOINT_SPEED_LIMIT, WorkCell
+from pushgraspthrow.errors import ConfigError
+from pushgraspthrow.sim.cell import WorkCell
 from pushgraspthrow.sim.primitives import PrimitiveConfig, Primitives
 from pushgraspthrow.sim.scenario import BasketSpec, single_object
-from pushgraspthrow.sim.trajectory import MIN_JERK_PEAK
 from pushgraspthrow.throwing.kernel import ThrowKernel
 
+#: Default residual scale on (j_i, j_f, tau, t_r): rad, rad, s, s per unit action.
+RESIDUAL_SCALE = (0.3, 0.3, 0.3, 0.3)
 _OBS_LOW = np.array([-2 * np.pi, -2 * np.pi, -3, -3, -1, 0, -6, -6, 0, 0], dtype=np.float32)
 _OBS_HIGH = np.array([2 * np.pi, 2 * np.pi, 3, 3, 2, 8, 6, 6, 2, 2], dtype=np.float32)
 
@@ -63,7 +64,7 @@ class ThrowEnv(gym.Env):
 
     def __init__(self, kernel: ThrowKernel | str | None = None, *, basket_distance: tuple[float, float] = (1.0, 1.6),
                  basket_azimuth_deg: tuple[float, float] = (-25.0, 25.0), latency: tuple[float, float] = (0.0, 0.05),
-                 residual_scale: tuple[float, float, float, float] = (0.3, 0.3, 0.3, 0.3),
+                 residual_scale: tuple[float, float, float, float] = RESIDUAL_SCALE,
                  baskets: list[BasketSpec] | None = None, render_mode: str | None = None) -> None:
         self.kernel = kernel if isinstance(kernel, ThrowKernel) else ThrowKernel.load(kernel)
         if not (0.0 <= latency[0] <= latency[1] <= 0.5):
@@ -107,7 +108,7 @@ class ThrowEnv(gym.Env):
         self.cell.set_arm_configuration(self.skills.throw_configuration(self.kernel.j_i, self.basket))
         k = self.kernel
         obj = self.cell.object_pos(0)
-        return self._observation(k.j_i, k.j_f, k.t_r, k.tau, obj), {"basket": self.basket, "latency": self.latency}
+        return throw_observation(tuple(k.params()), self.basket, obj), {"basket": self.basket, "latency": self.latency}
 
     def step(self, action: np.ndarray) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
         j_i, j_f, tau, t_r = self.params_from_action(action)
@@ -120,7 +121,7 @@ class ThrowEnv(gym.Env):
         reward = 1.0 if success else -float(math.hypot(rest[0] - self.basket.pos[0], rest[1] - self.basket.pos[1]))
         info = {"success": success, "params": (j_i, j_f, tau, t_r), "latency": self.latency, "basket": self.basket,
                 "reason": None if result.reason is None else result.reason.value, **result.info}
-        return self._observation(j_i, j_f, t_r, tau, rest), reward, True, False, info
+        return throw_observation((j_i, j_f, tau, t_r), self.basket, rest), reward, True, False, info
 
     def render(self) -> np.ndarray | None:
         if self.render_mode != "rgb_array":
@@ -139,26 +140,17 @@ class ThrowEnv(gym.Env):
     # ------------------------------------------------------------------ helpers
     def params_from_action(self, action: Any) -> tuple[float, float, float, float]:
         """Executable (j_i, j_f, tau, t_r) for a residual action (see the module docstring)."""
-        a = np.asarray(action, dtype=float).reshape(-1)
-        if a.shape != (4,):
-            raise ActionError(f"Throw-v0 action: expected 4 numbers, got shape {np.shape(action)}")
-        if not np.isfinite(a).all():
-            raise ActionError(f"Throw-v0 action: expected finite numbers, got {a.tolist()}")
-        a = np.clip(a, -1.0, 1.0)
-        k = self.kernel
-        j_i, j_f, tau, t_r = k.params() + a * self.scale
-        tau = float(np.clip(tau, 0.3, 2.0))
-        tau = max(tau, MIN_JERK_PEAK * abs(j_f - j_i) / JOINT_SPEED_LIMIT * (1 + 1e-6))
-        t_r = float(np.clip(t_r, 0.0, tau - 0.01))
-        return float(j_i), float(j_f), tau, t_r
+        return self.kernel.apply_residual(action, self.scale)
 
     def action_from_params(self, j_i: float, j_f: float, tau: float, t_r: float) -> np.ndarray:
         """The residual action that asks for the given parameters (clipped to [-1, 1])."""
-        a = (np.array([j_i, j_f, tau, t_r]) - self.kernel.params()) / self.scale
-        return np.clip(a, -1.0, 1.0).astype(np.float32)
+        return self.kernel.residual_for((j_i, j_f, tau, t_r), self.scale)
 
-    def _observation(self, j_i: float, j_f: float, t_r: float, tau: float, obj: np.ndarray) -> np.ndarray:
-        g = np.array([self.basket.pos[0], self.basket.pos[1], 0.01])
-        dx, dy = g[0] - obj[0], g[1] - obj[1]
-        obs = np.array([j_i, j_f, *g, math.hypot(dx, dy), dx, dy, t_r, tau], dtype=np.float32)
-        return np.clip(obs, _OBS_LOW, _OBS_HIGH)
+
+def throw_observation(params: tuple[float, float, float, float], basket: BasketSpec, obj: np.ndarray) -> np.ndarray:
+    """The paper's 10-dim throw state for parameters (j_i, j_f, tau, t_r), a basket and the object."""
+    j_i, j_f, tau, t_r = params
+    g = np.array([basket.pos[0], basket.pos[1], 0.01])
+    dx, dy = g[0] - obj[0], g[1] - obj[1]
+    obs = np.array([j_i, j_f, *g, math.hypot(dx, dy), dx, dy, t_r, tau], dtype=np.float32)
+    return np.clip(obs, _OBS_LOW, _OBS_HIGH)

@@ -193,6 +193,7 @@ class Run:
             env.reset(seed=cfg.seed)
             model = self._new_model(env)
         (self.out / "config.yaml").write_text(yaml.safe_dump(cfg.to_dict(), sort_keys=False))
+        self._git = git_revision()  # the code that trains, recorded before anything can change
         self._t0 = time.perf_counter()
         remaining = cfg.total_timesteps - model.num_timesteps
         try:
@@ -217,7 +218,7 @@ class Run:
             "env_id": self.config.env_id, "algo": self.config.algo, "seed": self.config.seed,
             "env_steps": int(model.num_timesteps), "wall_s": round(self.wall_s, 1),
             "steps_to_threshold": self.steps_to_threshold(), "threshold": self.config.success_threshold,
-            "final_eval": self.curve[-1], "git": git_revision(), "pushgraspthrow": pushgraspthrow.__version__,
+            "final_eval": self.curve[-1], "git": self._git, "pushgraspthrow": pushgraspthrow.__version__,
             "stable_baselines3": stable_baselines3.__version__, "torch": torch.__version__,
             "date": time.strftime("%Y-%m-%d"),
         }

@@ -26,7 +26,7 @@ from typing import Any
 
 import numpy as np
 
-from pushgraspthrow.errors import ConfigError
+from pushgraspthrow.errors import ActionError, ConfigError
 from pushgraspthrow.files import read_json
 from pushgraspthrow.sim.cell import JOINT_SPEED_LIMIT
 from pushgraspthrow.sim.trajectory import MIN_JERK_PEAK
@@ -71,6 +71,27 @@ class ThrowKernel:
     def params(self) -> np.ndarray:
         """(j_i, j_f, tau, t_r) as an array."""
         return np.array([self.j_i, self.j_f, self.tau, self.t_r])
+
+    def apply_residual(self, action: Any, scale: np.ndarray) -> tuple[float, float, float, float]:
+        """Executable (j_i, j_f, tau, t_r) for a residual ``action`` in [-1, 1]^4 times ``scale``.
+
+        Finite values outside [-1, 1] are clipped; NaN/inf raise ActionError. tau is clipped to
+        [0.3, 2] s and stretched to the fastest swing within the joint speed limit, t_r to
+        [0, tau - 10 ms].
+        """
+        a = np.asarray(action, dtype=float).reshape(-1)
+        if a.shape != (4,):
+            raise ActionError(f"throw residual: expected 4 numbers, got shape {np.shape(action)}")
+        if not np.isfinite(a).all():
+            raise ActionError(f"throw residual: expected finite numbers, got {a.tolist()}")
+        j_i, j_f, tau, t_r = self.params() + np.clip(a, -1.0, 1.0) * scale
+        tau = float(np.clip(tau, 0.3, 2.0))
+        tau = max(tau, MIN_JERK_PEAK * abs(j_f - j_i) / JOINT_SPEED_LIMIT * (1 + 1e-6))
+        return float(j_i), float(j_f), tau, float(np.clip(t_r, 0.0, tau - 0.01))
+
+    def residual_for(self, params: Any, scale: np.ndarray) -> np.ndarray:
+        """The residual action (clipped to [-1, 1]) that asks for ``params`` = (j_i, j_f, tau, t_r)."""
+        return np.clip((np.asarray(params, dtype=float) - self.params()) / scale, -1.0, 1.0).astype(np.float32)
 
     def to_dict(self) -> dict[str, Any]:
         out: dict[str, Any] = {"format": FORMAT, "version": 1, "j_i": self.j_i, "j_f": self.j_f, "tau": self.tau,
