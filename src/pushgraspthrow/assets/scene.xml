@@ -41,7 +41,7 @@
       <geom name="wall_right" class="static" type="box" size="0.21 0.01 0.015" pos="0.45 -0.21 0.015" rgba="0.5 0.5 0.55 1"/>
     </body>
     <camera name="topdown" pos="0.45 0 0.75" xyaxes="0 -1 0 1 0 0" fovy="45"/>
-    <camera name="overview" pos="1.7 -1.3 1.2" xyaxes="0.749 0.663 0 -0.355 0.401 0.845" fovy="50"/>
+    <camera name="overview" pos="2.3 -2.0 1.5" xyaxes="0.762 0.648 0 -0.241 0.283 0.928" fovy="50"/>
     <camera name="closeup" pos="1.3 -1.0 1.0" xyaxes="0.661 0.751 0 -0.387 0.34 0.857" fovy="45"/>
   </worldbody>
 </mujoco>
