@@ -1,0 +1,51 @@
+"""The analytic jaw-fit grasp scorer and grasp maps (issue 3 groundwork)."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from pushgraspthrow.grasping.analytic import JawFitScorer, _runs
+from pushgraspthrow.grasping.maps import POLICY_MAP_SIZE, target_quality
+from pushgraspthrow.perception.camera import RayCastCamera
+from pushgraspthrow.perception.heightmap import HeightmapBuilder
+from pushgraspthrow.perception.target import detect_target
+from pushgraspthrow.sim.cell import WorkCell
+from pushgraspthrow.sim.scenario import TARGET_RGBA, ObjectSpec, Scenario, sample_cubic
+
+
+def _heightmap(scenario: Scenario):
+    cell = WorkCell(scenario)
+    frame = RayCastCamera(cell.model, "topdown").render(cell.data)
+    return HeightmapBuilder(frame.intrinsics).build(frame)
+
+
+def test_runs_along_rows() -> None:
+    occ = np.array([[0, 1, 1, 0, 0, 0, 1, 1, 1, 0, 0, 0]], bool)
+    start, end, before, after = _runs(occ)
+    assert (start[0, 1], end[0, 1], before[0, 1], after[0, 1]) == (1, 2, 1, 3)
+    assert (start[0, 7], end[0, 7], before[0, 7], after[0, 7]) == (6, 8, 3, 3)
+
+
+@pytest.mark.parametrize("yaw", [0.0, 0.5, 2.5])
+def test_thin_box_is_grasped_at_its_centre_across_its_short_side(yaw: float) -> None:
+    box = ObjectSpec(name="target", shape="box", size=(0.01, 0.04, 0.02), mass=0.05, friction=0.7, rgba=TARGET_RGBA,
+                     pos=(0.45, 0.0, 0.02), quat=(math.cos(yaw / 2), 0, 0, math.sin(yaw / 2)))
+    grasp = JawFitScorer()(_heightmap(Scenario(objects=[box], target="target"))).best()
+    assert grasp is not None and grasp.quality > 0.9
+    assert math.hypot(grasp.x - 0.45, grasp.y) < 0.012
+    off = abs((grasp.angle - yaw + math.pi / 2) % math.pi - math.pi / 2)
+    assert off < math.radians(25)  # within about one angle bin of the short axis
+    assert 0.04 <= grasp.width <= 0.08
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_boxed_in_target_is_not_graspable(seed: int) -> None:
+    hm = _heightmap(sample_cubic(np.random.default_rng(seed)))
+    target = detect_target(hm)
+    maps = JawFitScorer()(hm, target.mask)
+    assert target_quality(maps, target.mask) < 0.7  # below the paper's grasp threshold: push first
+    assert maps.best() is not None  # other cubes remain graspable
+    assert maps.policy_map().shape == (POLICY_MAP_SIZE, POLICY_MAP_SIZE)
