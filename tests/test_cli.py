@@ -10,7 +10,8 @@ from pushgraspthrow.cli import main
 
 
 @pytest.mark.parametrize("argv", [["--help"], ["demo", "--help"], ["scenario", "--help"],
-                                  ["scenario", "sample", "--help"], ["scenario", "check", "--help"]])
+                                  ["scenario", "sample", "--help"], ["scenario", "check", "--help"],
+                                  ["train", "--help"], ["eval", "--help"], ["teach", "--help"]])
 def test_help(argv, capsys) -> None:
     with pytest.raises(SystemExit) as info:
         main(argv)
@@ -34,7 +35,24 @@ def test_malformed_scenario_gives_a_clear_error_and_exit_code(tmp_path, capsys) 
     assert "objects[0].size" in err and "pgt: error" in err
 
 
-def test_scripted_demo_writes_video_and_picture(tmp_path, capsys) -> None:
+def test_eval_rejects_unknown_policies_and_writes_json(tmp_path, capsys) -> None:
+    assert main(["eval", "task2", "--algo", "sac,ppo"]) == 2
+    assert "--algo" in capsys.readouterr().err
+    summary = tmp_path / "k.json"
+    assert main(["eval", "task2", "--algo", "kernel", "--episodes", "3", "--json", str(summary),
+                 "--out", str(tmp_path)]) == 0
+    data = json.loads(summary.read_text())
+    assert data["suite"] == "task2" and data["algo"] == "kernel" and data["episodes"] == 3
+
+
+def test_demo_places_into_a_near_basket(tmp_path, capsys) -> None:
+    code = main(["demo", "--seed", "1", "--basket", "near", "--no-video", "--out", str(tmp_path)])
+    text = capsys.readouterr().out
+    assert code == 0, text
+    assert "place: ok" in text
+
+
+def test_demo_throws_with_the_shipped_policy_and_writes_video_and_picture(tmp_path, capsys) -> None:
     out = tmp_path / "demo"
     code = main(["demo", "--scripted", "--seed", "0", "--out", str(out), "--gif", "--render", "raycast"])
     text = capsys.readouterr().out
@@ -42,3 +60,4 @@ def test_scripted_demo_writes_video_and_picture(tmp_path, capsys) -> None:
     assert (out / "topdown.png").stat().st_size > 10_000
     assert (out / "demo.gif").stat().st_size > 10_000
     assert text.strip().splitlines()[-1].startswith("success:")
+    assert "throw (sac" in text and "throw ok" in text
