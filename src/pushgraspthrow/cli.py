@@ -112,10 +112,9 @@ def _train(args: argparse.Namespace) -> int:
     from pushgraspthrow.rl.config import TrainConfig
     from pushgraspthrow.rl.train import Run
 
-    config = TrainConfig.load(args.config) if args.config else TrainConfig.default(args.task, args.algo)
-    changes = {k: v for k, v in (("seed", args.seed), ("total_timesteps", args.steps)) if v is not None}
-    if args.config and args.algo != config.algo:
-        changes["algo"] = args.algo
+    config = TrainConfig.load(args.config) if args.config else TrainConfig.default(args.task, args.algo or "sac")
+    changes = {k: v for k, v in (("seed", args.seed), ("total_timesteps", args.steps), ("algo", args.algo))
+               if v is not None}
     config = config.replace(**changes) if changes else config
     out = Path(args.out or f"runs/{args.task}_{config.algo}_seed{config.seed}")
     print(f"training {config.algo.upper()} on {config.env_id} for {config.total_timesteps} env steps -> {out}")
@@ -220,7 +219,7 @@ def build_parser() -> argparse.ArgumentParser:
                            description="Train a policy; checkpoints, TensorBoard logs and a training curve go to "
                            "the run folder, and --resume continues an interrupted run.")
     train.add_argument("task", choices=["throw"], help="which policy: throw (Task 2, Throw-v0)")
-    train.add_argument("--algo", choices=["sac", "ddpg"], default="sac", help="algorithm (default sac)")
+    train.add_argument("--algo", choices=["sac", "ddpg"], help="algorithm (default: the config's, else sac)")
     train.add_argument("--config", metavar="FILE", help="YAML config (default: the shipped paper config)")
     train.add_argument("--seed", type=int, help="override the config's seed")
     train.add_argument("--steps", type=int, help="override the config's total env steps")

@@ -40,6 +40,7 @@ class TrainConfig:
     learning_starts: int = 256
     net_arch: list[int] = field(default_factory=lambda: [256, 256])
     action_noise_sigma: float = 0.1  #: DDPG exploration noise (Gaussian, in action units)
+    ent_coef: str | float = "auto"  #: SAC entropy coefficient: "auto" (learned, the paper's SB3 default) or fixed
     eval_every: int = 1000  #: env steps between evaluations for the training curve
     eval_episodes: int = 50
     eval_seed: int = 1_000_000  #: evaluation-during-training seeds start here (never the test seeds)
@@ -60,6 +61,8 @@ class TrainConfig:
             value = getattr(self, name)
             if not isinstance(value, (int, float)) or not lo < value <= hi:
                 raise ConfigError(f"{name}: expected a number in ({lo}, {hi}], got {value!r}")
+        if not (self.ent_coef == "auto" or (isinstance(self.ent_coef, (int, float)) and self.ent_coef > 0)):
+            raise ConfigError(f"ent_coef: expected 'auto' or a positive number, got {self.ent_coef!r}")
         if not self.net_arch or not all(isinstance(n, int) and n > 0 for n in self.net_arch):
             raise ConfigError(f"net_arch: expected a list of positive layer widths, got {self.net_arch!r}")
 

@@ -106,6 +106,7 @@ class Run:
         )
         if cfg.algo == "sac":
             kwargs["target_update_interval"] = cfg.target_update_interval
+            kwargs["ent_coef"] = cfg.ent_coef
         else:
             n = env.action_space.shape[0]
             kwargs["action_noise"] = NormalActionNoise(np.zeros(n), cfg.action_noise_sigma * np.ones(n))
