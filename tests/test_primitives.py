@@ -127,3 +127,9 @@ def test_infeasible_throws_are_rejected_before_moving(throw_ready, args, match: 
 def test_throw_rejects_nan(throw_ready) -> None:
     with pytest.raises(ActionError, match="tau"):
         throw_ready[0].throw(-3.0, -1.2, float("nan"), 0.5)
+
+
+def test_release_at_the_start_of_the_swing(throw_ready) -> None:
+    result = _throw(throw_ready, 1.3, 0.0)  # t_r = 0 and no latency: the jaws open at once
+    assert result.info["release_time"] < 0.1
+    assert throw_ready[0].cell.held_object() is None

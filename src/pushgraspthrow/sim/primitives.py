@@ -236,7 +236,7 @@ class Primitives:
         end = start.copy()
         end[SHOULDER] = j_f
         swing = JointPath(np.stack([start, end]), tau)
-        c.set_gripper_opening(MAX_OPENING, delay=t_r + latency) if t_r + latency > 0 else None
+        c.set_gripper_opening(MAX_OPENING, delay=t_r + latency)  # a zero delay opens at once
         release: dict[str, Any] = {}
         body = c.object_bodies[held]
         t_swing = c.time
