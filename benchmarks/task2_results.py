@@ -1,9 +1,9 @@
 """Task 2 results table: every trained seed's policy and the baselines, with and without latency.
 
 Usage:
-    python benchmarks/task2_results.py --runs runs --seeds 0 1 2 --episodes 500
+    python benchmarks/task2_results.py --runs runs --seeds 0 1 2 --episodes 500 --configs sac ddpg sac-lowent
 
-For each algorithm and training seed it evaluates ``runs/throw_<algo>_seed<k>/model.zip`` on the
+For each training configuration and seed it evaluates ``runs/throw_<config>_seed<k>/model.zip`` on the
 same ``--episodes`` test throws (episode seeds 0 .. episodes-1, never used in training), with the
 release latency randomised and without it; the kernel and ballistic baselines run on the same
 throws. Prints a markdown table (mean +- std over training seeds) and writes the raw summaries to
@@ -27,6 +27,8 @@ def main() -> None:
     parser.add_argument("--seeds", type=int, nargs="+", default=[0, 1, 2])
     parser.add_argument("--episodes", type=int, default=500)
     parser.add_argument("--out", default="results/task2")
+    parser.add_argument("--configs", nargs="+", default=["sac", "ddpg"],
+                        help="training configurations (runs/throw_<config>_seed<k>), e.g. sac ddpg sac-lowent")
     args = parser.parse_args()
     rows: dict[tuple[str, bool], list[dict]] = {}
     training: dict[str, list[dict]] = {}
@@ -34,16 +36,18 @@ def main() -> None:
         base = evaluate_task2(["kernel", "ballistic"], args.episodes, 0, latency=latency, out_dir=args.out)
         for r in base["results"]:
             rows[(r["algo"], latency)] = [r]
-        for algo in ("sac", "ddpg"):
+        for config in args.configs:
+            algo = config.split("-")[0]  # a named variant such as sac-lowent is an SAC policy
             for seed in args.seeds:
-                run = Path(args.runs) / f"throw_{algo}_seed{seed}"
+                run = Path(args.runs) / f"throw_{config}_seed{seed}"
                 if not (run / "model.zip").is_file():
                     continue
                 rep = evaluate_task2([algo], args.episodes, 0, latency=latency,
-                                     policy_files={algo: str(run / "model.zip")}, out_dir=Path(args.out) / f"seed{seed}")
-                rows.setdefault((algo, latency), []).append({**rep["results"][0], "training_seed": seed})
+                                     policy_files={algo: str(run / "model.zip")},
+                                     out_dir=Path(args.out) / f"{config}_seed{seed}")
+                rows.setdefault((config, latency), []).append({**rep["results"][0], "training_seed": seed})
                 if latency:
-                    training.setdefault(algo, []).append(json.loads((run / "meta.json").read_text()))
+                    training.setdefault(config, []).append(json.loads((run / "meta.json").read_text()))
     Path(args.out).mkdir(parents=True, exist_ok=True)
     summary = {"episodes": args.episodes, "rows": {f"{a}|{'latency' if lat else 'no-latency'}": v
                                                    for (a, lat), v in rows.items()}, "training": training}
@@ -51,7 +55,7 @@ def main() -> None:
 
     print("| policy | training seeds | success, latency 0-50 ms | success, no latency | median landing error | paper (sim) |")
     print("|---|---|---|---|---|---|")
-    for algo in ("sac", "ddpg", "ballistic", "kernel"):
+    for algo in (*args.configs, "ballistic", "kernel"):
         with_lat, without = rows.get((algo, True), []), rows.get((algo, False), [])
         if not with_lat:
             continue
@@ -61,7 +65,7 @@ def main() -> None:
             return f"{s.mean():.1f} +- {s.std():.1f}%" if len(s) > 1 else f"{s[0]:.1f}%"
 
         err = np.median([r["landing_error_median"] for r in with_lat]) * 100
-        seeds = len(with_lat) if algo in ("sac", "ddpg") else "-"
+        seeds = len(with_lat) if algo in args.configs else "-"
         paper = f"{PAPER_SIM[algo] * 100:.0f}%" if algo in PAPER_SIM else "-"
         print(f"| {algo} | {seeds} | {fmt(with_lat)} | {fmt(without)} | {err:.1f} cm | {paper} |")
     print()
@@ -71,7 +75,7 @@ def main() -> None:
         for m in metas:
             hit = m["steps_to_threshold"]
             wall_hit = "-"
-            csv_path = Path(args.runs) / f"throw_{algo}_seed{m['seed']}" / "curve.csv"
+            csv_path = Path(args.runs) / f"throw_{algo}_seed{m['seed']}" / "curve.csv"  # algo: the config name
             if hit is not None and csv_path.is_file():
                 for line in csv_path.read_text().splitlines()[1:]:
                     steps, wall, *_ = line.split(",")
