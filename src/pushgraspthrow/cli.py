@@ -43,7 +43,7 @@ def _demo(args: argparse.Namespace) -> int:
     latency = float(rng.uniform(0.0, 0.05))
     thrower = None
     if not scenario.basket.reachable:
-        throw_env = None if args.throw_policy in ("sac", "ddpg") else gym.make("pushgraspthrow/Throw-v0").unwrapped
+        throw_env = gym.make("pushgraspthrow/Throw-v0").unwrapped if args.throw_policy == "ballistic" else None
         thrower = ThrowController(make_policy(args.throw_policy, throw_env), kernel)
     frame = RayCastCamera(cell.model, "topdown").render(cell.data)
     topdown = save_topdown(frame, out / "topdown.png", title=f"scenario {scenario.name} (seed {args.seed})")
@@ -144,7 +144,7 @@ def _teach(args: argparse.Namespace) -> int:
 
 
 def _eval(args: argparse.Namespace) -> int:
-    from pushgraspthrow.eval.task2 import POLICIES, evaluate_task2, load_baskets
+    from pushgraspthrow.eval.task2 import LEARNED, POLICIES, evaluate_task2, load_baskets
 
     algos = [a.strip() for a in args.algo.split(",") if a.strip()]
     bad = [a for a in algos if a not in POLICIES]
@@ -153,8 +153,8 @@ def _eval(args: argparse.Namespace) -> int:
     files = {}
     for item in args.policy or []:
         algo, sep, path = item.partition("=")
-        if not sep or algo not in ("sac", "ddpg"):
-            raise PgtError(f"--policy: expected sac=FILE or ddpg=FILE, got {item!r}")
+        if not sep or algo not in LEARNED:
+            raise PgtError(f"--policy: expected NAME=FILE with NAME in {list(LEARNED)}, got {item!r}")
         files[algo] = path
     if args.episodes < 1:
         raise PgtError(f"--episodes: expected a positive number, got {args.episodes}")
@@ -189,7 +189,7 @@ def build_parser() -> argparse.ArgumentParser:
     demo.add_argument("--scripted", action="store_true", help="scripted pushes (currently the only mode)")
     demo.add_argument("--basket", choices=["near", "far"], default="far",
                       help="far (default): beyond reach, thrown into; near: reachable, placed into")
-    demo.add_argument("--throw-policy", choices=["sac", "ddpg", "ballistic", "kernel"], default="sac",
+    demo.add_argument("--throw-policy", choices=["sac", "ddpg", "sac-lowent", "ballistic", "kernel"], default="sac",
                       help="throw policy for a far basket (default: the shipped SAC policy)")
     demo.add_argument("--seed", type=int, default=0, help="scenario seed (default 0)")
     demo.add_argument("--scenario", metavar="FILE", help="scenario JSON file instead of a sampled one")
@@ -235,7 +235,7 @@ def build_parser() -> argparse.ArgumentParser:
                         "for several.")
     ev.add_argument("suite", choices=["task2"], help="task2: throw into a randomly placed basket (Throw-v0)")
     ev.add_argument("--algo", default="sac,ddpg,kernel,ballistic",
-                    help="comma-separated policies: sac, ddpg (shipped or --policy), kernel, ballistic")
+                    help="comma-separated policies: sac, ddpg, sac-lowent (shipped or --policy), kernel, ballistic")
     ev.add_argument("--episodes", type=int, default=100, help="episodes per policy (default 100)")
     ev.add_argument("--seed", type=int, default=0, help="first episode seed (default 0)")
     ev.add_argument("--json", metavar="FILE", help="write the summary JSON here")

@@ -1,6 +1,6 @@
 """Task 2 evaluation: throw into randomly placed baskets, learned policies beside baselines.
 
-Policies: ``sac`` / ``ddpg`` (shipped or given files), ``kernel`` (the taught kernel, no
+Policies: ``sac`` / ``ddpg`` / ``sac-lowent`` (shipped or given files), ``kernel`` (the taught kernel, no
 residual) and ``ballistic`` (projectile-motion baseline). Every policy sees the same baskets and
 latencies (episode ``i`` uses seed ``seed + i``). Per-episode records are kept so tables and
 plots can be rebuilt without rerunning.
@@ -23,7 +23,10 @@ from pushgraspthrow.files import read_json
 from pushgraspthrow.policies import Policy, as_policy, load_sb3, shipped_path
 from pushgraspthrow.sim.scenario import BasketSpec
 
-POLICIES = ("sac", "ddpg", "kernel", "ballistic")
+#: Policy names: learned (shipped as policies/throw_<name>.zip; "sac-lowent" is an SAC policy
+#: trained with the named config throw_sac-lowent.yaml) and the two baselines.
+LEARNED = ("sac", "ddpg", "sac-lowent")
+POLICIES = (*LEARNED, "kernel", "ballistic")
 PAPER_SIM = {"sac": 0.95, "ddpg": 0.92}
 
 
@@ -50,8 +53,8 @@ def make_policy(name: str, env: ThrowEnv, policy_file: str | Path | None = None)
         from pushgraspthrow.throwing.ballistic import BallisticThrower
 
         return BallisticThrower(env)
-    if name in ("sac", "ddpg"):
-        return as_policy(load_sb3(policy_file or shipped_path("throw", name), name))
+    if name in LEARNED:
+        return as_policy(load_sb3(policy_file or shipped_path("throw", name), name.split("-")[0]))
     raise ConfigError(f"policy: expected one of {POLICIES}, got {name!r}")
 
 
