@@ -21,6 +21,38 @@ import numpy as np
 from pushgraspthrow.eval.task2 import PAPER_SIM, evaluate_task2
 
 
+def keep_training_records(runs: str, configs: list[str], seeds: list[int], out: Path) -> None:
+    """Copy each run's config, meta and curve (not its weights) and plot all curves together."""
+    import shutil
+
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(7, 4), constrained_layout=True)
+    for i, config in enumerate(configs):
+        for seed in seeds:
+            run = Path(runs) / f"throw_{config}_seed{seed}"
+            if not (run / "meta.json").is_file():  # finished runs only
+                continue
+            dest = out / run.name
+            dest.mkdir(parents=True, exist_ok=True)
+            for name in ("config.yaml", "meta.json", "curve.csv"):
+                shutil.copyfile(run / name, dest / name)
+            rows = [line.split(",") for line in (run / "curve.csv").read_text().splitlines()[1:]]
+            ax.plot([int(r[0]) for r in rows], [100 * float(r[2]) for r in rows], color=f"C{i}", alpha=0.8,
+                    label=config if seed == seeds[0] else None)
+    ax.set_xlabel("env steps (one throw each)")
+    ax.set_ylabel("success on 100 training-eval throws [%]")
+    ax.set_ylim(40, 100)
+    ax.grid(alpha=0.3)
+    ax.legend()
+    ax.set_title("Throw-v0 training curves, one line per seed")
+    fig.savefig(out / "curves.png", dpi=100)
+    plt.close(fig)
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--runs", default="runs")
@@ -49,6 +81,7 @@ def main() -> None:
                 if latency:
                     training.setdefault(config, []).append(json.loads((run / "meta.json").read_text()))
     Path(args.out).mkdir(parents=True, exist_ok=True)
+    keep_training_records(args.runs, args.configs, args.seeds, Path(args.out) / "training")
     summary = {"episodes": args.episodes, "rows": {f"{a}|{'latency' if lat else 'no-latency'}": v
                                                    for (a, lat), v in rows.items()}, "training": training}
     (Path(args.out) / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")

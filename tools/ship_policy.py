@@ -1,0 +1,38 @@
+"""Copy a finished training run's policy into the package, with its provenance beside it.
+
+Usage:
+    python tools/ship_policy.py runs/throw_sac_seed0 throw_sac ["pgt train throw --algo sac --seed 0"]
+
+Writes ``src/pushgraspthrow/policies/<name>.zip`` (the SB3 model) and ``<name>.json``: the run's
+meta.json (env steps, wall clock, git revision, versions, final evaluation), its resolved config,
+the command, and the whole training curve.
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+import shutil
+import sys
+from pathlib import Path
+
+import yaml
+
+POLICIES = Path(__file__).resolve().parents[1] / "src" / "pushgraspthrow" / "policies"
+
+
+def main() -> None:
+    run, name = Path(sys.argv[1]), sys.argv[2]
+    command = sys.argv[3] if len(sys.argv) > 3 else ""
+    meta = json.loads((run / "meta.json").read_text())
+    meta["config"] = yaml.safe_load((run / "config.yaml").read_text())
+    meta["command"] = command
+    with open(run / "curve.csv") as f:
+        meta["curve"] = [{k: float(v) for k, v in row.items()} for row in csv.DictReader(f)]
+    shutil.copyfile(run / "model.zip", POLICIES / f"{name}.zip")
+    (POLICIES / f"{name}.json").write_text(json.dumps(meta, indent=1) + "\n")
+    print(f"shipped {run} as policies/{name}.zip ({(POLICIES / f'{name}.zip').stat().st_size / 1e6:.1f} MB)")
+
+
+if __name__ == "__main__":
+    main()
