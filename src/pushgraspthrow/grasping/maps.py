@@ -12,7 +12,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from pushgraspthrow.perception.heightmap import Grid, Heightmap
+from pushgraspthrow.perception.heightmap import Grid
 
 #: The push policy's state is a 50 x 50 grasp-quality map (the paper's MDP).
 POLICY_MAP_SIZE = 50
@@ -58,9 +58,3 @@ class GraspMaps:
 def target_quality(maps: GraspMaps, target_mask: np.ndarray) -> float:
     """The target's grasp quality: the best quality over its mask (0 when it is not visible)."""
     return float(maps.quality[target_mask].max()) if target_mask.any() else 0.0
-
-
-def empty_maps(heightmap: Heightmap) -> GraspMaps:
-    """All-zero maps on the heightmap's grid."""
-    z = np.zeros(heightmap.height.shape, dtype=np.float32)
-    return GraspMaps(quality=z.copy(), angle=z.copy(), width=z.copy(), grid=heightmap.grid)

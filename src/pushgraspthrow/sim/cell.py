@@ -143,7 +143,6 @@ class WorkCell:
         self._gripper_mask = np.isin(np.arange(m.ngeom), list(self.gripper_geoms))
         self._object_index = np.full(m.ngeom, -1)
         self._object_index[self.object_geoms] = np.arange(len(self.object_geoms))
-        self.basket_geoms = frozenset(g for g in range(m.ngeom) if (m.geom(g).name or "").startswith("basket"))
         self.recorder: Callable[[WorkCell], None] | None = None
         self.record_fps = 25.0
         self._grip_force = self.config.grip_force

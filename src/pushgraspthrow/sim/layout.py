@@ -26,12 +26,6 @@ FLOOR_Z = -0.75
 MAX_PENETRATION = 0.03
 
 
-def workspace_centre() -> np.ndarray:
-    """Centre of the workspace on the table top, (x, y, z)."""
-    x0, x1, y0, y1 = WORKSPACE
-    return np.array([(x0 + x1) / 2, (y0 + y1) / 2, TABLE_Z])
-
-
 def in_workspace(xy: np.ndarray, margin: float = 0.0) -> bool:
     """Whether a point's (x, y) lies inside the walled workspace, shrunk by ``margin``."""
     x0, x1, y0, y1 = WORKSPACE
