@@ -82,3 +82,12 @@ def test_fixed_baskets_and_config_errors() -> None:
     assert seen == [(1.2, 0.1), (1.5, -0.2), (1.2, 0.1)]
     with pytest.raises(ConfigError, match="latency"):
         ThrowEnv(latency=(0.2, 0.1))
+
+
+def test_rgb_array_rendering() -> None:
+    env = ThrowEnv(render_mode="rgb_array")
+    env.reset(seed=0)
+    frame = env.render()
+    assert frame.shape == (360, 480, 3) and frame.dtype == np.uint8 and frame.std() > 5
+    env.close()
+    assert ThrowEnv().render() is None
