@@ -143,8 +143,31 @@ def _teach(args: argparse.Namespace) -> int:
     return 0
 
 
+def _eval_grasping(args: argparse.Namespace) -> int:
+    from pushgraspthrow.eval.grasping import evaluate_grasping
+    from pushgraspthrow.sim.scenario import Scenario
+
+    scenarios = [Scenario.load(args.scenarios)] if args.scenarios else None
+    summary, records = evaluate_grasping(args.suite, args.algo, args.episodes, args.seed, scenarios)
+    out = Path(args.out or f"results/{args.suite}")
+    out.mkdir(parents=True, exist_ok=True)
+    with open(out / f"{args.suite}_{args.algo}_seed{args.seed}.jsonl", "w") as f:
+        f.writelines(json.dumps(r) + "\n" for r in records)
+    print(f"{args.suite}: {summary['episodes']} grasps with {args.algo}, seed {args.seed}: success "
+          f"{summary['success_rate'] * 100:.1f}% ({summary['wall_s']:.0f} s); records in {out}")
+    if args.json:
+        Path(args.json).parent.mkdir(parents=True, exist_ok=True)
+        Path(args.json).write_text(json.dumps(summary, indent=2) + "\n")
+    return 0
+
+
 def _eval(args: argparse.Namespace) -> int:
     from pushgraspthrow.eval.task2 import LEARNED, POLICIES, evaluate_task2, load_baskets
+
+    if args.suite.startswith("grasp-"):
+        if args.algo == "sac,ddpg,kernel,ballistic":  # the task2 default
+            args.algo = "analytic"
+        return _eval_grasping(args)
 
     algos = [a.strip() for a in args.algo.split(",") if a.strip()]
     bad = [a for a in algos if a not in POLICIES]
@@ -159,7 +182,7 @@ def _eval(args: argparse.Namespace) -> int:
     if args.episodes < 1:
         raise PgtError(f"--episodes: expected a positive number, got {args.episodes}")
     baskets = load_baskets(args.scenarios) if args.scenarios else None
-    out = Path(args.out)
+    out = Path(args.out or f"results/{args.suite}")
     report = evaluate_task2(algos, args.episodes, args.seed, latency=not args.no_latency, baskets=baskets,
                             policy_files=files, out_dir=out)
     print(f"{report['suite']}: {args.episodes} throws per policy, seed {args.seed}")
@@ -233,16 +256,20 @@ def build_parser() -> argparse.ArgumentParser:
                         "uses seed SEED + i). Writes per-episode records (JSONL) and plots to --out, and a JSON "
                         "summary to --json: one object for one policy, or {suite, seed, episodes, results: [...]} "
                         "for several.")
-    ev.add_argument("suite", choices=["task2"], help="task2: throw into a randomly placed basket (Throw-v0)")
+    ev.add_argument("suite", choices=["task2", "grasp-isolated", "grasp-clutter"],
+                    help="task2: throw into a randomly placed basket (Throw-v0); grasp-isolated / grasp-clutter: "
+                    "execute the top-ranked grasp on one / six household-like objects")
     ev.add_argument("--algo", default="sac,ddpg,kernel,ballistic",
-                    help="comma-separated policies: sac, ddpg, sac-lowent (shipped or --policy), kernel, ballistic")
+                    help="task2: comma-separated policies: sac, ddpg, sac-lowent (shipped or --policy), kernel, "
+                    "ballistic; grasp suites: analytic (the jaw-fit scorer)")
     ev.add_argument("--episodes", type=int, default=100, help="episodes per policy (default 100)")
     ev.add_argument("--seed", type=int, default=0, help="first episode seed (default 0)")
     ev.add_argument("--json", metavar="FILE", help="write the summary JSON here")
-    ev.add_argument("--scenarios", metavar="FILE", help='basket positions: {"baskets": [{"pos": [x, y]}, ...]}')
+    ev.add_argument("--scenarios", metavar="FILE",
+                    help='task2: basket positions {"baskets": [{"pos": [x, y]}, ...]}; grasp suites: a scenario file')
     ev.add_argument("--policy", action="append", metavar="ALGO=FILE", help="evaluate this SB3 model file instead")
     ev.add_argument("--no-latency", action="store_true", help="no gripper-release latency")
-    ev.add_argument("--out", default="results/task2", help="folder for records and plots (default results/task2)")
+    ev.add_argument("--out", help="folder for records and plots (default results/<suite>)")
     ev.set_defaults(func=_eval)
 
     teach = sub.add_parser("teach", help="record a throwing kernel by kinesthetic teaching",

@@ -372,3 +372,38 @@ def single_object(shape: str = "box", size: tuple[float, ...] = (CUBE_HALF,) * 3
     obj.pos = (xy[0], xy[1], obj.half_height)
     return Scenario(objects=[obj], target="target", basket=basket, name=f"single-{shape}")
 
+
+
+#: Household-like object classes: (shape, half-size ranges [m], mass range [kg]), upright.
+HOUSEHOLD = {
+    "sponge": ("box", ((0.02, 0.035), (0.03, 0.05), (0.015, 0.025)), (0.02, 0.06)),
+    "block": ("box", ((0.015, 0.03), (0.015, 0.03), (0.015, 0.04)), (0.05, 0.2)),
+    "can": ("cylinder", ((0.02, 0.033), (0.03, 0.06)), (0.1, 0.35)),
+    "ball": ("sphere", ((0.02, 0.035),), (0.03, 0.15)),
+}
+
+
+def _household(name: str, kind: str, xy: np.ndarray, rgba: tuple, rng: np.random.Generator) -> ObjectSpec:
+    shape, ranges, (m0, m1) = HOUSEHOLD[kind]
+    size = tuple(float(rng.uniform(lo, hi)) for lo, hi in ranges)
+    spec = ObjectSpec(name=name, shape=shape, size=size, mass=float(rng.uniform(m0, m1)),
+                      friction=float(rng.uniform(0.4, 1.0)), rgba=rgba, pos=(float(xy[0]), float(xy[1]), 0.1),
+                      quat=_yaw_quat(float(rng.uniform(-math.pi, math.pi))))
+    spec.pos = (float(xy[0]), float(xy[1]), spec.half_height)
+    return spec
+
+
+def sample_household(rng: np.random.Generator, n_objects: int = 1, basket: BasketSpec | None = None) -> Scenario:
+    """``n_objects`` household-like objects (sponges, blocks, cans, balls) standing apart in the
+    workspace; the first is the (green) target."""
+    x0, x1, y0, y1 = WORKSPACE
+    objects: list[ObjectSpec] = []
+    for _ in range(200 * n_objects):
+        if len(objects) == n_objects:
+            break
+        xy = np.array([rng.uniform(x0 + 0.06, x1 - 0.06), rng.uniform(y0 + 0.06, y1 - 0.06)])
+        if all(np.hypot(*(xy - np.array(o.pos[:2]))) > 0.1 for o in objects):
+            rgba = TARGET_RGBA if not objects else DISTRACTOR_RGBAS[len(objects) % len(DISTRACTOR_RGBAS)]
+            kind = str(rng.choice(sorted(HOUSEHOLD)))
+            objects.append(_household("target" if not objects else f"obj{len(objects)}", kind, xy, rgba, rng))
+    return Scenario(objects=objects, target="target", basket=basket, name=f"household-{n_objects}")
