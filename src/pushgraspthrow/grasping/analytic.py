@@ -68,14 +68,18 @@ class JawFitScorer:
     Args:
         n_angles: jaw angles tried over [0, pi).
         min_height: cells higher than this above the table are occupied [m].
-        finger_space: free space a finger needs beside the object, along the jaw [m].
+        jaw_margin: how far the open jaws stand off the slice on each side [m].
+        finger_thickness: finger (with pad) thickness along the jaw [m]; a finger needs
+            jaw_margin + finger_thickness of free space beside the slice.
         finger_width: finger width across the jaw [m].
     """
 
-    def __init__(self, n_angles: int = 16, min_height: float = 0.01, finger_space: float = 0.033,
-                 finger_width: float = 0.025) -> None:
+    def __init__(self, n_angles: int = 16, min_height: float = 0.01, jaw_margin: float = 0.02,
+                 finger_thickness: float = 0.028, finger_width: float = 0.025) -> None:
         self.angles = np.arange(n_angles) * math.pi / n_angles
-        self.min_height, self.finger_space, self.finger_width = min_height, finger_space, finger_width
+        self.min_height, self.jaw_margin, self.finger_width = min_height, jaw_margin, finger_width
+        # the open jaw stands jaw_margin off the slice on each side; the finger behind it needs room too
+        self.finger_space = jaw_margin + finger_thickness
 
     def __call__(self, heightmap: Heightmap, target_mask: np.ndarray | None = None) -> GraspMaps:
         """Grasp maps of a heightmap. With ``target_mask``, grasps centred on the target count
@@ -107,7 +111,7 @@ class JawFitScorer:
         rot = rotate(occ.astype(np.uint8)) > 0
         start, end, free_before, free_after = _runs(rot)
         length = (end - start + 1) * cell
-        need = length + 2 * 0.01  # open 1 cm wider than the slice on each side
+        need = length + 2 * self.jaw_margin  # the opening to approach with
         space = self.finger_space / cell
         ok = rot & (need <= MAX_OPENING) & (free_before >= space) & (free_after >= space)
         if target_mask is not None:
@@ -123,5 +127,5 @@ class JawFitScorer:
         q = np.where(ok, np.clip(1 - along**2, 0, 1), 0.0)
         unrotate = lambda a: ndimage.rotate(a.astype(np.float32), -deg, reshape=False, order=0,  # noqa: E731
                                             mode="constant", cval=0)
-        return unrotate(q), unrotate(np.where(ok, np.minimum(need + 0.02, MAX_OPENING), 0)), unrotate(
+        return unrotate(q), unrotate(np.where(ok, need, 0)), unrotate(
             np.where(ok, length, 0))
