@@ -12,6 +12,7 @@ import numpy as np
 
 from pushgraspthrow import __version__
 from pushgraspthrow.errors import PgtError
+from pushgraspthrow.files import write_json, write_jsonl
 
 
 def _demo(args: argparse.Namespace) -> int:
@@ -143,6 +144,10 @@ def _teach(args: argparse.Namespace) -> int:
     return 0
 
 
+#: Policies evaluated when --algo is not given.
+DEFAULT_EVAL_ALGOS = {"task2": "sac,ddpg,kernel,ballistic", "grasp-isolated": "analytic", "grasp-clutter": "analytic"}
+
+
 def _eval_grasping(args: argparse.Namespace) -> int:
     from pushgraspthrow.eval.grasping import evaluate_grasping
     from pushgraspthrow.sim.scenario import Scenario
@@ -150,23 +155,22 @@ def _eval_grasping(args: argparse.Namespace) -> int:
     scenarios = [Scenario.load(args.scenarios)] if args.scenarios else None
     summary, records = evaluate_grasping(args.suite, args.algo, args.episodes, args.seed, scenarios)
     out = Path(args.out or f"results/{args.suite}")
-    out.mkdir(parents=True, exist_ok=True)
-    with open(out / f"{args.suite}_{args.algo}_seed{args.seed}.jsonl", "w") as f:
-        f.writelines(json.dumps(r) + "\n" for r in records)
+    write_jsonl(out / f"{args.suite}_{args.algo}_seed{args.seed}.jsonl", records)
     print(f"{args.suite}: {summary['episodes']} grasps with {args.algo}, seed {args.seed}: success "
           f"{summary['success_rate'] * 100:.1f}% ({summary['wall_s']:.0f} s); records in {out}")
     if args.json:
-        Path(args.json).parent.mkdir(parents=True, exist_ok=True)
-        Path(args.json).write_text(json.dumps(summary, indent=2) + "\n")
+        write_json(args.json, summary)
     return 0
 
 
 def _eval(args: argparse.Namespace) -> int:
     from pushgraspthrow.eval.task2 import LEARNED, POLICIES, evaluate_task2, load_baskets
 
+    if args.episodes < 1:
+        raise PgtError(f"--episodes: expected a positive number, got {args.episodes}")
+    if args.algo is None:
+        args.algo = DEFAULT_EVAL_ALGOS[args.suite]
     if args.suite.startswith("grasp-"):
-        if args.algo == "sac,ddpg,kernel,ballistic":  # the task2 default
-            args.algo = "analytic"
         return _eval_grasping(args)
 
     algos = [a.strip() for a in args.algo.split(",") if a.strip()]
@@ -179,8 +183,6 @@ def _eval(args: argparse.Namespace) -> int:
         if not sep or algo not in LEARNED:
             raise PgtError(f"--policy: expected NAME=FILE with NAME in {list(LEARNED)}, got {item!r}")
         files[algo] = path
-    if args.episodes < 1:
-        raise PgtError(f"--episodes: expected a positive number, got {args.episodes}")
     baskets = load_baskets(args.scenarios) if args.scenarios else None
     out = Path(args.out or f"results/{args.suite}")
     report = evaluate_task2(algos, args.episodes, args.seed, latency=not args.no_latency, baskets=baskets,
@@ -192,8 +194,7 @@ def _eval(args: argparse.Namespace) -> int:
         print(f"| {r['algo']} | {r['success_rate'] * 100:.1f}% | {r['landing_error_median'] * 100:.1f} cm | {r['wall_s']:.0f} |")
     payload = report["results"][0] if len(report["results"]) == 1 else report
     if args.json:
-        Path(args.json).parent.mkdir(parents=True, exist_ok=True)
-        Path(args.json).write_text(json.dumps(payload, indent=2) + "\n")
+        write_json(args.json, payload)
     print(f"records and plots in {out}")
     return 0
 
@@ -259,9 +260,9 @@ def build_parser() -> argparse.ArgumentParser:
     ev.add_argument("suite", choices=["task2", "grasp-isolated", "grasp-clutter"],
                     help="task2: throw into a randomly placed basket (Throw-v0); grasp-isolated / grasp-clutter: "
                     "execute the top-ranked grasp on one / six household-like objects")
-    ev.add_argument("--algo", default="sac,ddpg,kernel,ballistic",
-                    help="task2: comma-separated policies: sac, ddpg, sac-lowent (shipped or --policy), kernel, "
-                    "ballistic; grasp suites: analytic (the jaw-fit scorer)")
+    ev.add_argument("--algo", help="task2: comma-separated policies: sac, ddpg, sac-lowent (shipped or --policy), "
+                    "kernel, ballistic (default sac,ddpg,kernel,ballistic); grasp suites: analytic (the jaw-fit "
+                    "scorer, the default)")
     ev.add_argument("--episodes", type=int, default=100, help="episodes per policy (default 100)")
     ev.add_argument("--seed", type=int, default=0, help="first episode seed (default 0)")
     ev.add_argument("--json", metavar="FILE", help="write the summary JSON here")

@@ -1,4 +1,4 @@
-"""Reading the project's JSON files (scenarios, kernels, basket lists) with errors that name them."""
+"""The project's JSON files: reading them with errors that name them, writing summaries and records."""
 
 from __future__ import annotations
 
@@ -17,3 +17,18 @@ def read_json(path: str | Path, what: str, error: type[PgtError]) -> Any:
         raise error(f"{path}: no such {what} file") from None
     except (json.JSONDecodeError, UnicodeDecodeError) as err:
         raise error(f"{path}: not valid JSON ({err})") from None
+
+
+def write_json(path: str | Path, data: Any) -> None:
+    """Write ``data`` as indented JSON, creating the folder."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(json.dumps(data, indent=2) + "\n")
+
+
+def write_jsonl(path: str | Path, records: list[dict[str, Any]]) -> None:
+    """Write one JSON object per line (per-episode records), creating the folder."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    with open(path, "w") as f:
+        f.writelines(json.dumps(r) + "\n" for r in records)

@@ -8,7 +8,6 @@ plots can be rebuilt without rerunning.
 
 from __future__ import annotations
 
-import json
 import math
 import time
 from pathlib import Path
@@ -19,7 +18,7 @@ import numpy as np
 
 from pushgraspthrow.envs.throw import ThrowEnv
 from pushgraspthrow.errors import ConfigError
-from pushgraspthrow.files import read_json
+from pushgraspthrow.files import read_json, write_jsonl
 from pushgraspthrow.policies import Policy, as_policy, load_sb3, shipped_path
 from pushgraspthrow.sim.scenario import BasketSpec
 
@@ -106,8 +105,7 @@ def evaluate_task2(algos: list[str], episodes: int, seed: int, latency: bool = T
         out = Path(out_dir)
         out.mkdir(parents=True, exist_ok=True)
         for algo, records in all_records.items():
-            with open(out / f"{suite}_{algo}_seed{seed}.jsonl", "w") as f:
-                f.writelines(json.dumps(r) + "\n" for r in records)
+            write_jsonl(out / f"{suite}_{algo}_seed{seed}.jsonl", records)
         plot_task2(all_records, out, suite, seed)
     env.close()
     return {"suite": suite, "seed": seed, "episodes": episodes, "latency": latency, "results": results}
