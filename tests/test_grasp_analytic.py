@@ -13,6 +13,8 @@ from pushgraspthrow.perception.camera import RayCastCamera
 from pushgraspthrow.perception.heightmap import HeightmapBuilder
 from pushgraspthrow.perception.target import detect_target
 from pushgraspthrow.sim.cell import WorkCell
+from pushgraspthrow.sim.layout import WORKSPACE
+from pushgraspthrow.sim.primitives import Primitives
 from pushgraspthrow.sim.scenario import TARGET_RGBA, ObjectSpec, Scenario, sample_cubic
 
 
@@ -49,3 +51,19 @@ def test_boxed_in_target_is_not_graspable(seed: int) -> None:
     assert target_quality(maps, target.mask) < 0.7  # below the paper's grasp threshold: push first
     assert maps.best() is not None  # other cubes remain graspable
     assert maps.policy_map().shape == (POLICY_MAP_SIZE, POLICY_MAP_SIZE)
+
+
+@pytest.mark.parametrize("xy", [(0.62, 0.0), (0.28, 0.05), (0.45, -0.165), (0.57, 0.12)])
+def test_fingers_stay_off_the_walls(xy: tuple[float, float]) -> None:
+    """A box near a wall (or in a corner) is grasped with both fingers inside the workspace."""
+    box = ObjectSpec(name="target", shape="box", size=(0.022, 0.03, 0.03), mass=0.05, friction=0.7, rgba=TARGET_RGBA,
+                     pos=(*xy, 0.03), quat=(math.cos(0.3), 0, 0, math.sin(0.3)))
+    scorer = JawFitScorer()
+    grasp = scorer(_heightmap(Scenario(objects=[box], target="target"))).best()
+    assert grasp is not None
+    reach = grasp.width / 2 + scorer.finger_space - scorer.jaw_margin  # jaw centre to a finger's outer face
+    ends = np.array([grasp.x, grasp.y]) + np.outer([-1, 1], [math.cos(grasp.angle), math.sin(grasp.angle)]) * reach
+    x0, x1, y0, y1 = WORKSPACE
+    assert (ends[:, 0] > x0).all() and (ends[:, 0] < x1).all() and (ends[:, 1] > y0).all() and (ends[:, 1] < y1).all()
+    assert Primitives(WorkCell(Scenario(objects=[box], target="target"))).grasp(
+        grasp.x, grasp.y, grasp.angle, grasp.width).ok

@@ -23,10 +23,7 @@ from pushgraspthrow.sim.cell import MAX_OPENING
 
 
 def _runs(occ: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-    """Per cell of each row: start/end column of its occupied run, free cells before/after it.
-
-    The image border counts as occupied (the workspace walls stand there).
-    """
+    """Per cell of each row: start/end column of its occupied run, free cells before/after it."""
     h, w = occ.shape
     idx = np.broadcast_to(np.arange(w), (h, w))
     left = np.pad(occ, ((0, 0), (1, 0)))[:, :-1]
@@ -72,12 +69,16 @@ class JawFitScorer:
         finger_thickness: finger (with pad) thickness along the jaw [m]; a finger needs
             jaw_margin + finger_thickness of free space beside the slice.
         finger_width: finger width across the jaw [m].
+        wall_clearance: how far the fingers stay off the workspace walls [m] (against the
+            map's 4 mm rounding and the jaws' footprint approximations).
     """
 
     def __init__(self, n_angles: int = 16, min_height: float = 0.01, jaw_margin: float = 0.02,
-                 finger_thickness: float = 0.028, finger_width: float = 0.025) -> None:
+                 finger_thickness: float = 0.028, finger_width: float = 0.025,
+                 wall_clearance: float = 0.008) -> None:
         self.angles = np.arange(n_angles) * math.pi / n_angles
         self.min_height, self.jaw_margin, self.finger_width = min_height, jaw_margin, finger_width
+        self.wall_clearance = wall_clearance
         # the open jaw stands jaw_margin off the slice on each side; the finger behind it needs room too
         self.finger_space = jaw_margin + finger_thickness
 
@@ -86,11 +87,17 @@ class JawFitScorer:
         only if the jaws close on the target alone (their slice stays inside its mask): touching
         neighbours would otherwise make a two-object grasp look good."""
         occ = heightmap.height > self.min_height
-        # the outermost cells see the inner faces of the workspace walls; the scorer treats the
-        # border itself as a wall, so they are not objects to grasp
+        # the outermost cells see the inner faces of the workspace walls: not objects to grasp
         occ[[0, -1], :] = occ[:, [0, -1]] = False
         cell = heightmap.grid.size
-        per_angle = [self._score_rotated(occ, theta, cell, target_mask) for theta in self.angles]
+        # the walls stand at the map's edge: a ring of occupied cells wider than a finger's room,
+        # starting wall_clearance inside the map, so that fingers that would land on a wall find
+        # no space there at any jaw angle
+        pad, inset = int(math.ceil(1.5 * self.finger_space / cell)), max(1, round(self.wall_clearance / cell))
+        walled = np.pad(occ[inset:-inset, inset:-inset], pad + inset, constant_values=True)
+        mask = None if target_mask is None else np.pad(target_mask, pad, constant_values=False)
+        inner = (slice(pad, -pad), slice(pad, -pad))
+        per_angle = [[a[inner] for a in self._score_rotated(walled, theta, cell, mask)] for theta in self.angles]
         fits, widths, lengths = (np.stack(x) for x in zip(*per_angle))
         # antipodal preference: the jaws should close across the object's narrowest slice
         shortest = np.where(lengths > 0, lengths, np.inf).min(axis=0)
