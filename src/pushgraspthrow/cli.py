@@ -110,6 +110,8 @@ def _scenario_check(args: argparse.Namespace) -> int:
 
 
 def _train(args: argparse.Namespace) -> int:
+    if args.task == "grasp":
+        return _train_grasp(args)
     from pushgraspthrow.rl.config import TrainConfig
     from pushgraspthrow.rl.train import Run
 
@@ -131,6 +133,23 @@ def _train(args: argparse.Namespace) -> int:
     return 0
 
 
+def _train_grasp(args: argparse.Namespace) -> int:
+    from pushgraspthrow.grasping.train import GraspRun, GraspTrainConfig
+
+    config = GraspTrainConfig(**{k: v for k, v in (("scenes", args.scenes), ("epochs", args.epochs),
+                                                    ("seed", args.seed), ("workers", args.workers)) if v is not None})
+    out = Path(args.out or f"runs/grasp_seed{config.seed}")
+    print(f"grasp network: {config.scenes} scenes of grasp trials, {config.epochs} epochs -> {out}")
+    try:
+        net = GraspRun(config, out).run(resume=args.resume, progress=not args.no_progress)
+    except KeyboardInterrupt:
+        return 130
+    final = net.meta["final"]
+    print(f"done: {net.meta['trials']} trials ({net.meta['trial_success_rate'] * 100:.0f}% succeeded); validation "
+          f"accuracy {final.get('val_accuracy', float('nan')) * 100:.1f}%; weights {out / 'graspnet.pt'}")
+    return 0
+
+
 def _teach(args: argparse.Namespace) -> int:
     from pushgraspthrow.throwing.teach import teach_headless, teach_interactive
 
@@ -145,22 +164,36 @@ def _teach(args: argparse.Namespace) -> int:
 
 
 #: Policies evaluated when --algo is not given.
-DEFAULT_EVAL_ALGOS = {"task2": "sac,ddpg,kernel,ballistic", "grasp-isolated": "analytic", "grasp-clutter": "analytic"}
+DEFAULT_EVAL_ALGOS = {"task2": "sac,ddpg,kernel,ballistic", "grasp-isolated": "network,analytic",
+                      "grasp-clutter": "network,analytic"}
 
 
 def _eval_grasping(args: argparse.Namespace) -> int:
-    from pushgraspthrow.eval.grasping import evaluate_grasping
+    from pushgraspthrow.eval.grasping import GRASPERS, evaluate_grasping
     from pushgraspthrow.sim.scenario import Scenario
 
+    algos = _algo_list(args.algo, GRASPERS)
     scenarios = [Scenario.load(args.scenarios)] if args.scenarios else None
-    summary, records = evaluate_grasping(args.suite, args.algo, args.episodes, args.seed, scenarios)
+    report, records = evaluate_grasping(args.suite, algos, args.episodes, args.seed, scenarios, weights=args.weights)
     out = Path(args.out or f"results/{args.suite}")
-    write_jsonl(out / f"{args.suite}_{args.algo}_seed{args.seed}.jsonl", records)
-    print(f"{args.suite}: {summary['episodes']} grasps with {args.algo}, seed {args.seed}: success "
-          f"{summary['success_rate'] * 100:.1f}% ({summary['wall_s']:.0f} s); records in {out}")
+    for algo, recs in records.items():
+        write_jsonl(out / f"{args.suite}_{algo}_seed{args.seed}.jsonl", recs)
+    print(f"{args.suite}: {args.episodes} scenes, seed {args.seed}; records in {out}")
+    print("| grasper | success | success if q > 0.7 | wall [s] |\n|---|---|---|---|")
+    for r in report["results"]:
+        confident = "-" if r["success_if_q_gt_0.7"] is None else f"{r['success_if_q_gt_0.7'] * 100:.1f}%"
+        print(f"| {r['algo']} | {r['success_rate'] * 100:.1f}% | {confident} | {r['wall_s']:.0f} |")
     if args.json:
-        write_json(args.json, summary)
+        write_json(args.json, report["results"][0] if len(algos) == 1 else report)
     return 0
+
+
+def _algo_list(text: str, valid: tuple[str, ...]) -> list[str]:
+    """A comma-separated --algo list, checked against ``valid``."""
+    algos = [a.strip() for a in text.split(",") if a.strip()]
+    if not algos or any(a not in valid for a in algos):
+        raise PgtError(f"--algo: expected a comma-separated subset of {list(valid)}, got {text!r}")
+    return algos
 
 
 def _eval(args: argparse.Namespace) -> int:
@@ -173,10 +206,7 @@ def _eval(args: argparse.Namespace) -> int:
     if args.suite.startswith("grasp-"):
         return _eval_grasping(args)
 
-    algos = [a.strip() for a in args.algo.split(",") if a.strip()]
-    bad = [a for a in algos if a not in POLICIES]
-    if bad or not algos:
-        raise PgtError(f"--algo: expected a comma-separated subset of {list(POLICIES)}, got {args.algo!r}")
+    algos = _algo_list(args.algo, POLICIES)
     files = {}
     for item in args.policy or []:
         algo, sep, path = item.partition("=")
@@ -242,12 +272,18 @@ def build_parser() -> argparse.ArgumentParser:
     train = sub.add_parser("train", help="train a policy with SB3 (SAC or DDPG)",
                            description="Train a policy; checkpoints, TensorBoard logs and a training curve go to "
                            "the run folder, and --resume continues an interrupted run.")
-    train.add_argument("task", choices=["throw"], help="which policy: throw (Task 2, Throw-v0)")
-    train.add_argument("--algo", choices=["sac", "ddpg"], help="algorithm (default: the config's, else sac)")
-    train.add_argument("--config", metavar="FILE", help="YAML config (default: the shipped paper config)")
+    train.add_argument("task", choices=["throw", "grasp"],
+                       help="throw: the Task 2 throw policy (Throw-v0); grasp: generate grasp-trial data and train "
+                       "the grasp network")
+    train.add_argument("--algo", choices=["sac", "ddpg"], help="throw: algorithm (default: the config's, else sac)")
+    train.add_argument("--config", metavar="FILE", help="throw: YAML config (default: the shipped paper config)")
     train.add_argument("--seed", type=int, help="override the config's seed")
-    train.add_argument("--steps", type=int, help="override the config's total env steps")
-    train.add_argument("--out", metavar="DIR", help="run folder (default runs/<task>_<algo>_seed<seed>)")
+    train.add_argument("--steps", type=int, help="throw: override the config's total env steps")
+    train.add_argument("--scenes", type=int, help="grasp: scenes of grasp trials (default 1600, ~14 trials each)")
+    train.add_argument("--epochs", type=int, help="grasp: training epochs (default 30)")
+    train.add_argument("--workers", type=int, help="grasp: processes generating data (default 2)")
+    train.add_argument("--out", metavar="DIR", help="run folder (default runs/<task>_<algo>_seed<seed>, "
+                       "runs/grasp_seed<seed>)")
     train.add_argument("--resume", action="store_true", help="continue the run in --out from its checkpoint")
     train.add_argument("--no-progress", action="store_true", help="no progress bar")
     train.set_defaults(func=_train)
@@ -261,14 +297,16 @@ def build_parser() -> argparse.ArgumentParser:
                     help="task2: throw into a randomly placed basket (Throw-v0); grasp-isolated / grasp-clutter: "
                     "execute the top-ranked grasp on one / six household-like objects")
     ev.add_argument("--algo", help="task2: comma-separated policies: sac, ddpg, sac-lowent (shipped or --policy), "
-                    "kernel, ballistic (default sac,ddpg,kernel,ballistic); grasp suites: analytic (the jaw-fit "
-                    "scorer, the default)")
+                    "kernel, ballistic (default sac,ddpg,kernel,ballistic); grasp suites: network (the grasp network, "
+                    "shipped or --weights), analytic (the jaw-fit scorer) (default network,analytic)")
     ev.add_argument("--episodes", type=int, default=100, help="episodes per policy (default 100)")
     ev.add_argument("--seed", type=int, default=0, help="first episode seed (default 0)")
     ev.add_argument("--json", metavar="FILE", help="write the summary JSON here")
     ev.add_argument("--scenarios", metavar="FILE",
                     help='task2: basket positions {"baskets": [{"pos": [x, y]}, ...]}; grasp suites: a scenario file')
     ev.add_argument("--policy", action="append", metavar="ALGO=FILE", help="evaluate this SB3 model file instead")
+    ev.add_argument("--weights", metavar="FILE", help="grasp suites: grasp network weights to use instead of the "
+                    "shipped ones")
     ev.add_argument("--no-latency", action="store_true", help="no gripper-release latency")
     ev.add_argument("--out", help="folder for records and plots (default results/<suite>)")
     ev.set_defaults(func=_eval)

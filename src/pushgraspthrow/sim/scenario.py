@@ -393,16 +393,18 @@ def _household(name: str, kind: str, xy: np.ndarray, rgba: tuple, rng: np.random
     return spec
 
 
-def sample_household(rng: np.random.Generator, n_objects: int = 1, basket: BasketSpec | None = None) -> Scenario:
-    """``n_objects`` household-like objects (sponges, blocks, cans, balls) standing apart in the
-    workspace; the first is the (green) target."""
+def sample_household(rng: np.random.Generator, n_objects: int = 1, basket: BasketSpec | None = None,
+                     spacing: float = 0.1) -> Scenario:
+    """``n_objects`` household-like objects (sponges, blocks, cans, balls) standing at least
+    ``spacing`` apart (centre to centre) in the workspace; the first is the (green) target.
+    A spacing under 0.12 m may spawn the largest objects touching (the physics separates them)."""
     x0, x1, y0, y1 = WORKSPACE
     objects: list[ObjectSpec] = []
     for _ in range(200 * n_objects):
         if len(objects) == n_objects:
             break
         xy = np.array([rng.uniform(x0 + 0.06, x1 - 0.06), rng.uniform(y0 + 0.06, y1 - 0.06)])
-        if all(np.hypot(*(xy - np.array(o.pos[:2]))) > 0.1 for o in objects):
+        if all(np.hypot(*(xy - np.array(o.pos[:2]))) > spacing for o in objects):
             rgba = TARGET_RGBA if not objects else DISTRACTOR_RGBAS[len(objects) % len(DISTRACTOR_RGBAS)]
             kind = str(rng.choice(sorted(HOUSEHOLD)))
             objects.append(_household("target" if not objects else f"obj{len(objects)}", kind, xy, rgba, rng))
