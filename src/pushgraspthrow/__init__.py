@@ -15,5 +15,6 @@ __version__ = "0.1.0"
 from gymnasium.envs.registration import register  # noqa: E402
 
 register(id="pushgraspthrow/Throw-v0", entry_point="pushgraspthrow.envs.throw:ThrowEnv")
+register(id="pushgraspthrow/PushGrasp-v0", entry_point="pushgraspthrow.envs.push_grasp:PushGraspEnv")
 
 __all__ = ["ActionError", "ConfigError", "PgtError", "ScenarioError", "SimulationError", "__version__"]

@@ -1,0 +1,268 @@
+"""Task 1 of the paper: push objects apart until the target is graspable, then grasp it.
+
+``pushgraspthrow/PushGrasp-v0``. Every step the robot looks (RGB-D -> heightmap -> target mask
+-> grasp-quality map from the grasp network); if the target's best grasp quality exceeds
+``grasp_threshold`` (0.7, the paper's rule) it grasps, otherwise it executes the policy's push
+and looks again. Simulator state is used only for the reward's success check and the
+workspace check, never for the policy's observation.
+
+## Configurations
+``state="paper"`` (default): the paper's 2511-dim state. ``state="crop"``: a compact state for
+CPU training (a 16 x 16 window of the grasp-quality map and of the heightmap, 8 mm cells,
+centred on the target, plus the same 11 numbers: 523 floats).
+``action="paper"`` (default): push start anywhere in the workspace. ``action="target"``: push
+start placed relative to the target (polar offset), which most pushes worth making need.
+
+## Action space
+``Box(-1, 1, (4,), float32)``. ``paper``: push start x, y (mapped onto the workspace), push
+direction (a * pi), push length ((a + 1) / 2 * 0.2 m). ``target``: the start is the target
+centre plus r (cos phi, sin phi) with phi = a0 * pi and r = 3-12 cm (a1), the direction is
+phi + pi + a2 * pi (a2 = 0 pushes toward the target), the length 2-15 cm (a3). The push
+starts 2.5 cm above the table. Finite values outside [-1, 1] are clipped; NaN/inf raise
+``ActionError``. When the target is not visible, "the target" is the centroid of everything seen
+(the robot pushes the pile and looks again).
+
+## Observation space
+``paper``: 2500 grasp qualities (the 50 x 50 map, row-major, rows along world x) followed by 11
+numbers; ``crop``: 256 qualities + 256 heights [dm] + the same 11 numbers:
+
+| index (from the end) | meaning | unit |
+|---|---|---|
+| -11 .. -9 | last push start point x, y, z (zeros before the first push) | m |
+| -8, -7 | last push direction, length | rad, m |
+| -6 .. -4 | target x, y, z (the anchor when it is not visible) | m |
+| -3 .. -1 | target grasp quality before the last push, after it, and their difference | - |
+
+## Reward
+1.0 for a successful grasp of the target. After a push: if the target's grasp quality
+improved, ``0.9 exp(-d^2 / 0.001) + 0.1 exp(-d^2 / 0.05)`` with ``d = 1 - beta`` (beta the new
+target quality), else -0.1 (an ineffective push); a failed grasp also gives -0.1.
+
+## Starting state
+A scenario from ``scenarios`` (cycled) or sampled by ``sampler`` (default: the paper's cubic
+training scenes, a target cube boxed in by cubes), settled for 0.3 s, arm at home.
+
+## Episode end
+``terminated`` when a grasp was executed (``info["success"]`` says whether the target is held)
+or the target left the workspace; ``truncated`` after ``max_pushes`` (5) pushes without a grasp.
+``info["failure"]`` names the paper's failure class: ``target_out_of_workspace``,
+``inaccurate_grasp`` or ``push_budget_exhausted``.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+
+from pushgraspthrow.errors import ActionError, ConfigError
+from pushgraspthrow.grasping.maps import Grasp, GraspMaps, target_quality
+from pushgraspthrow.grasping.network import GraspNet
+from pushgraspthrow.perception.camera import RayCastCamera
+from pushgraspthrow.perception.heightmap import Heightmap, HeightmapBuilder
+from pushgraspthrow.perception.target import TargetDetection, detect_target
+from pushgraspthrow.sim.cell import WorkCell
+from pushgraspthrow.sim.layout import WORKSPACE, in_workspace
+from pushgraspthrow.sim.primitives import Primitives
+from pushgraspthrow.sim.scenario import Scenario, sample_cubic
+
+GRASP_THRESHOLD = 0.7
+PUSH_Z = 0.025
+STATES = ("paper", "crop")
+ACTIONS = ("paper", "target")
+CROP = 16  #: crop side in policy-map cells (8 mm)
+Sampler = Callable[[np.random.Generator], Scenario]
+
+
+@dataclass
+class View:
+    """What the robot sees at one moment."""
+
+    heightmap: Heightmap
+    target: TargetDetection
+    maps: GraspMaps
+    quality: float  #: the target's best grasp quality (0 when not visible)
+    anchor: np.ndarray  #: target position, or the centroid of what is seen when it is hidden
+
+
+def improvement_reward(beta: float) -> float:
+    """The paper's reward for a push that improved the target's grasp quality to ``beta``."""
+    d = 1.0 - beta
+    return float(0.9 * math.exp(-d * d / 0.001) + 0.1 * math.exp(-d * d / 0.05))
+
+
+class PushGraspEnv(gym.Env):
+    """Push until the target is graspable, then grasp it (see the module docstring)."""
+
+    metadata = {"render_modes": ["rgb_array"], "render_fps": 4}
+
+    def __init__(self, *, state: str = "paper", action: str = "paper", scenarios: list[Scenario] | None = None,
+                 sampler: Sampler | None = None, grasp_net: Callable[..., GraspMaps] | None = None,
+                 max_pushes: int = 5, grasp_threshold: float = GRASP_THRESHOLD,
+                 render_mode: str | None = None) -> None:
+        if state not in STATES:
+            raise ConfigError(f"state: expected one of {STATES}, got {state!r}")
+        if action not in ACTIONS:
+            raise ConfigError(f"action: expected one of {ACTIONS}, got {action!r}")
+        if max_pushes < 1 or not 0.0 < grasp_threshold < 1.0:
+            raise ConfigError(f"max_pushes >= 1 and 0 < grasp_threshold < 1 expected, got {max_pushes}, {grasp_threshold}")
+        if render_mode not in (None, "rgb_array"):
+            raise ConfigError(f"render_mode: expected None or 'rgb_array', got {render_mode!r}")
+        self.state_kind, self.action_kind = state, action
+        self.scenarios, self.sampler = scenarios, sampler or sample_cubic
+        self.grasp_net = grasp_net or GraspNet.shipped()
+        self.max_pushes, self.grasp_threshold = max_pushes, grasp_threshold
+        self.render_mode = render_mode
+        self.action_space = gym.spaces.Box(-1.0, 1.0, (4,), np.float32)
+        n_quality = 2500 if state == "paper" else CROP * CROP
+        n_height = 0 if state == "paper" else CROP * CROP
+        low = np.concatenate([np.zeros(n_quality + n_height), [-1, -1, 0, -math.pi, 0, -1, -1, 0, 0, 0, -1]])
+        high = np.concatenate([np.ones(n_quality), np.full(n_height, 3.0), [1, 1, 0.5, math.pi, 0.3, 1, 1, 0.5, 1, 1, 1]])
+        low, high = low.astype(np.float32), high.astype(np.float32)
+        self.observation_space = gym.spaces.Box(low, high, dtype=np.float32)
+        self.cell: WorkCell | None = None
+        self._episode = 0
+        self._renderer = None
+
+    # ------------------------------------------------------------------ gymnasium API
+    def reset(self, *, seed: int | None = None, options: dict | None = None) -> tuple[np.ndarray, dict]:
+        super().reset(seed=seed)
+        scenario = (self.scenarios[self._episode % len(self.scenarios)] if self.scenarios
+                    else self.sampler(self.np_random))
+        self._episode += 1
+        self.close_renderer()
+        self.cell = WorkCell(scenario)
+        self.cell.run_for(0.3)
+        self.skills = Primitives(self.cell)
+        self.camera = RayCastCamera(self.cell.model, "topdown")
+        self.builder = HeightmapBuilder(self.camera.intrinsics)
+        self.pushes = 0
+        self.last_push = np.zeros(5)
+        self.view = self.look()
+        self.q_before = self.q_after = self.view.quality
+        return self._observation(), self._info()
+
+    def step(self, action: Any) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
+        if self.cell is None:
+            raise ConfigError("PushGrasp-v0: call reset() before step()")
+        a = np.asarray(action, dtype=np.float64).reshape(-1)
+        if a.shape != (4,) or not np.isfinite(a).all():
+            raise ActionError(f"action: expected 4 finite numbers in [-1, 1], got {np.asarray(action).tolist()}")
+        a = np.clip(a, -1.0, 1.0)
+        if self.view.quality > self.grasp_threshold:  # graspable from the start: grasp, the action is not needed
+            return self._grasp_step(pushed=False)
+        point, direction, length = self.push_from_action(a)
+        result = self.skills.push(point, direction, length)
+        self.pushes += 1
+        self.last_push = np.array([point[0], point[1], point[2], direction, length])
+        self.q_before = self.view.quality
+        self.view = self.look()
+        self.q_after = self.view.quality
+        if not self._target_in_workspace():
+            return self._end(-0.1, terminated=True, failure="target_out_of_workspace", push=result)
+        if self.view.quality > self.grasp_threshold:
+            return self._grasp_step(pushed=True, push=result)
+        reward = improvement_reward(self.q_after) if self.q_after > self.q_before + 1e-6 else -0.1
+        if self.pushes >= self.max_pushes:
+            return self._end(reward, truncated=True, failure="push_budget_exhausted", push=result)
+        return self._observation(), reward, False, False, self._info(push=result)
+
+    def render(self) -> np.ndarray | None:
+        if self.render_mode != "rgb_array" or self.cell is None:
+            return None
+        if self._renderer is None:
+            from pushgraspthrow.viz import FrameRenderer
+
+            self._renderer = FrameRenderer(self.cell.model, "overview")
+        return self._renderer.render(self.cell.data)
+
+    def close_renderer(self) -> None:
+        if self._renderer is not None:
+            self._renderer.close()
+            self._renderer = None
+
+    def close(self) -> None:
+        self.close_renderer()
+
+    # ------------------------------------------------------------------ perception and actions
+    def look(self) -> View:
+        """Perceive the scene: heightmap, target, grasp maps, the target's grasp quality."""
+        heightmap = self.builder.build(self.camera.render(self.cell.data))
+        target = detect_target(heightmap)
+        maps = self.grasp_net(heightmap, target.mask)
+        if target.visible:
+            anchor = target.position
+        else:
+            seen = np.argwhere(heightmap.height > 0.01)
+            xy = heightmap.grid.to_world(seen.mean(axis=0)) if len(seen) else np.array(
+                [(WORKSPACE[0] + WORKSPACE[1]) / 2, (WORKSPACE[2] + WORKSPACE[3]) / 2])
+            anchor = np.array([xy[0], xy[1], 0.0])
+        return View(heightmap, target, maps, target_quality(maps, target.mask), np.asarray(anchor, float))
+
+    def push_from_action(self, a: np.ndarray) -> tuple[np.ndarray, float, float]:
+        """Push start point, direction [rad] and length [m] for a clipped action (module docstring)."""
+        if self.action_kind == "paper":
+            x0, x1, y0, y1 = WORKSPACE
+            point = np.array([x0 + (a[0] + 1) / 2 * (x1 - x0), y0 + (a[1] + 1) / 2 * (y1 - y0), PUSH_Z])
+            return point, float(a[2] * math.pi), float((a[3] + 1) / 2 * 0.2)
+        phi, r = float(a[0] * math.pi), 0.03 + (a[1] + 1) / 2 * 0.09
+        centre = self.view.anchor
+        point = np.array([centre[0] + r * math.cos(phi), centre[1] + r * math.sin(phi), PUSH_Z])
+        direction = math.remainder(phi + math.pi + a[2] * math.pi, 2 * math.pi)
+        return point, direction, float(0.02 + (a[3] + 1) / 2 * 0.13)
+
+    def target_grasp(self) -> Grasp | None:
+        """The best grasp on the target's mask."""
+        return self.view.maps.best(self.view.target.mask) if self.view.target.visible else None
+
+    # ------------------------------------------------------------------ internals
+    def _grasp_step(self, pushed: bool, push: Any = None) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
+        grasp = self.target_grasp()
+        result = self.skills.grasp(grasp.x, grasp.y, grasp.angle, grasp.width)
+        target = self.cell.scenario.target_index
+        ok = bool(result.ok and self.cell.held_object() == target)
+        return self._end(1.0 if ok else -0.1, terminated=True, failure=None if ok else "inaccurate_grasp",
+                         push=push, grasp=result, success=ok)
+
+    def _end(self, reward: float, *, terminated: bool = False, truncated: bool = False, failure: str | None,
+             success: bool = False, **extra: Any) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
+        info = self._info(**extra)
+        info.update(success=success, failure=failure)
+        return self._observation(), float(reward), terminated, truncated, info
+
+    def _target_in_workspace(self) -> bool:
+        pos = self.cell.object_pos(self.cell.scenario.target_index)
+        return bool(in_workspace(pos[:2]) and pos[2] > -0.01)
+
+    def _info(self, **extra: Any) -> dict[str, Any]:
+        return {"pushes": self.pushes, "target_quality": self.view.quality, "target_visible": self.view.target.visible,
+                "visibility": self.view.target.visibility, "success": False, **extra}
+
+    def _observation(self) -> np.ndarray:
+        v = self.view
+        qualities = v.maps.policy_map()
+        if self.state_kind == "paper":
+            image = qualities.reshape(-1)
+        else:
+            image = np.concatenate([_crop(qualities, v.anchor, v.heightmap).reshape(-1),
+                                    _crop(_pooled_height(v.heightmap), v.anchor, v.heightmap).reshape(-1) * 10])
+        numbers = np.concatenate([self.last_push, v.anchor, [self.q_before, self.q_after, self.q_after - self.q_before]])
+        obs = np.concatenate([image, numbers]).astype(np.float32)
+        return np.clip(obs, self.observation_space.low, self.observation_space.high)
+
+
+def _pooled_height(heightmap: Heightmap) -> np.ndarray:
+    h = heightmap.height
+    return h.reshape(50, h.shape[0] // 50, 50, h.shape[1] // 50).max(axis=(1, 3))
+
+
+def _crop(image: np.ndarray, centre: np.ndarray, heightmap: Heightmap) -> np.ndarray:
+    """A CROP x CROP window of a 50 x 50 map centred on world ``centre`` (zeros outside)."""
+    cell = heightmap.grid.to_cell(np.asarray(centre)[:2]) // (heightmap.height.shape[0] // 50)
+    padded = np.pad(image, CROP)
+    r, c = int(cell[0]) + CROP - CROP // 2, int(cell[1]) + CROP - CROP // 2
+    return padded[r:r + CROP, c:c + CROP]
