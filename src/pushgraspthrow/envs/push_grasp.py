@@ -215,6 +215,19 @@ class PushGraspEnv(gym.Env):
         direction = math.remainder(phi + math.pi + a[2] * math.pi, 2 * math.pi)
         return point, direction, float(0.02 + (a[3] + 1) / 2 * 0.13)
 
+    def action_from_push(self, point: np.ndarray, direction: float, length: float) -> np.ndarray:
+        """The action that asks for a push (the inverse of :meth:`push_from_action`, clipped to [-1, 1])."""
+        if self.action_kind == "paper":
+            x0, x1, y0, y1 = WORKSPACE
+            a = [2 * (point[0] - x0) / (x1 - x0) - 1, 2 * (point[1] - y0) / (y1 - y0) - 1, direction / math.pi,
+                 length / 0.1 - 1]
+        else:
+            rel = np.asarray(point[:2]) - self.view.anchor[:2]
+            phi = math.atan2(rel[1], rel[0])
+            a = [phi / math.pi, (np.linalg.norm(rel) - 0.03) / 0.09 * 2 - 1,
+                 math.remainder(direction - phi - math.pi, 2 * math.pi) / math.pi, (length - 0.02) / 0.13 * 2 - 1]
+        return np.clip(np.array(a, dtype=np.float32), -1.0, 1.0)
+
     def target_grasp(self) -> Grasp | None:
         """The best grasp on the target's mask."""
         return self.view.maps.best(self.view.target.mask) if self.view.target.visible else None
