@@ -165,7 +165,8 @@ def _teach(args: argparse.Namespace) -> int:
 
 #: Policies evaluated when --algo is not given.
 DEFAULT_EVAL_ALGOS = {"task2": "sac,ddpg,kernel,ballistic", "grasp-isolated": "network,analytic",
-                      "grasp-clutter": "network,analytic"}
+                      "grasp-clutter": "network,analytic", "cubic": "sac,ddpg,random,heuristic",
+                      "task1": "sac,ddpg,random,heuristic", "piles": "sac,ddpg,random,heuristic"}
 
 
 def _eval_grasping(args: argparse.Namespace) -> int:
@@ -188,6 +189,42 @@ def _eval_grasping(args: argparse.Namespace) -> int:
     return 0
 
 
+def _eval_push(args: argparse.Namespace) -> int:
+    from pushgraspthrow.eval.push import LEARNED, POLICIES, evaluate_push
+    from pushgraspthrow.sim.scenario import Scenario
+
+    algos = _algo_list(args.algo, POLICIES)
+    scenarios = [Scenario.load(args.scenarios)] if args.scenarios else None
+    report, records = evaluate_push(args.suite, algos, args.episodes, args.seed, scenarios,
+                                    policy_files=_policy_files(args.policy, LEARNED))
+    out = Path(args.out or f"results/{args.suite}")
+    for algo, recs in records.items():
+        write_jsonl(out / f"{args.suite}_{algo}_seed{args.seed}.jsonl", recs)
+    print(f"{args.suite}: {args.episodes} episodes per row, seed {args.seed}; records in {out}")
+    print("| policy | row | success | actions | pushes | out of workspace | inaccurate grasp | push budget |")
+    print("|---|---|---|---|---|---|---|---|")
+    for r in report["results"]:
+        for row, t in {**r["rows"], "all": r}.items():
+            f = t["failures"]
+            print(f"| {r['algo']} | {row} | {t['success_rate'] * 100:.1f}% | {t['avg_actions']:.2f} | "
+                  f"{t['avg_pushes']:.2f} | {f['target_out_of_workspace']} | {f['inaccurate_grasp']} | "
+                  f"{f['push_budget_exhausted']} |")
+    if args.json:
+        write_json(args.json, report["results"][0] if len(algos) == 1 else report)
+    return 0
+
+
+def _policy_files(items: list[str] | None, learned: tuple[str, ...]) -> dict[str, str]:
+    """--policy ALGO=FILE options as a dict."""
+    files = {}
+    for item in items or []:
+        algo, sep, path = item.partition("=")
+        if not sep or algo not in learned:
+            raise PgtError(f"--policy: expected ALGO=FILE with ALGO in {list(learned)}, got {item!r}")
+        files[algo] = path
+    return files
+
+
 def _algo_list(text: str, valid: tuple[str, ...]) -> list[str]:
     """A comma-separated --algo list, checked against ``valid``."""
     algos = [a.strip() for a in text.split(",") if a.strip()]
@@ -197,6 +234,7 @@ def _algo_list(text: str, valid: tuple[str, ...]) -> list[str]:
 
 
 def _eval(args: argparse.Namespace) -> int:
+    from pushgraspthrow.eval.suites import PUSH_SUITES
     from pushgraspthrow.eval.task2 import LEARNED, POLICIES, evaluate_task2, load_baskets
 
     if args.episodes < 1:
@@ -205,14 +243,11 @@ def _eval(args: argparse.Namespace) -> int:
         args.algo = DEFAULT_EVAL_ALGOS[args.suite]
     if args.suite.startswith("grasp-"):
         return _eval_grasping(args)
+    if args.suite in PUSH_SUITES:
+        return _eval_push(args)
 
     algos = _algo_list(args.algo, POLICIES)
-    files = {}
-    for item in args.policy or []:
-        algo, sep, path = item.partition("=")
-        if not sep or algo not in LEARNED:
-            raise PgtError(f"--policy: expected NAME=FILE with NAME in {list(LEARNED)}, got {item!r}")
-        files[algo] = path
+    files = _policy_files(args.policy, LEARNED)
     baskets = load_baskets(args.scenarios) if args.scenarios else None
     out = Path(args.out or f"results/{args.suite}")
     report = evaluate_task2(algos, args.episodes, args.seed, latency=not args.no_latency, baskets=baskets,
@@ -272,13 +307,13 @@ def build_parser() -> argparse.ArgumentParser:
     train = sub.add_parser("train", help="train a policy with SB3 (SAC or DDPG)",
                            description="Train a policy; checkpoints, TensorBoard logs and a training curve go to "
                            "the run folder, and --resume continues an interrupted run.")
-    train.add_argument("task", choices=["throw", "grasp"],
-                       help="throw: the Task 2 throw policy (Throw-v0); grasp: generate grasp-trial data and train "
-                       "the grasp network")
-    train.add_argument("--algo", choices=["sac", "ddpg"], help="throw: algorithm (default: the config's, else sac)")
-    train.add_argument("--config", metavar="FILE", help="throw: YAML config (default: the shipped paper config)")
+    train.add_argument("task", choices=["push", "throw", "grasp"],
+                       help="push: the Task 1 push policy (PushGrasp-v0); throw: the Task 2 throw policy "
+                       "(Throw-v0); grasp: generate grasp-trial data and train the grasp network")
+    train.add_argument("--algo", choices=["sac", "ddpg"], help="push/throw: algorithm (default: the config's, else sac)")
+    train.add_argument("--config", metavar="FILE", help="push/throw: YAML config (default: the shipped paper config)")
     train.add_argument("--seed", type=int, help="override the config's seed")
-    train.add_argument("--steps", type=int, help="throw: override the config's total env steps")
+    train.add_argument("--steps", type=int, help="push/throw: override the config's total env steps")
     train.add_argument("--scenes", type=int, help="grasp: scenes of grasp trials (default 1600, ~14 trials each)")
     train.add_argument("--epochs", type=int, help="grasp: training epochs (default 30)")
     train.add_argument("--workers", type=int, help="grasp: processes generating data (default 2)")
@@ -293,17 +328,22 @@ def build_parser() -> argparse.ArgumentParser:
                         "uses seed SEED + i). Writes per-episode records (JSONL) and plots to --out, and a JSON "
                         "summary to --json: one object for one policy, or {suite, seed, episodes, results: [...]} "
                         "for several.")
-    ev.add_argument("suite", choices=["task2", "grasp-isolated", "grasp-clutter"],
-                    help="task2: throw into a randomly placed basket (Throw-v0); grasp-isolated / grasp-clutter: "
+    ev.add_argument("suite", choices=["cubic", "task1", "piles", "task2", "grasp-isolated", "grasp-clutter"],
+                    help="cubic / task1 / piles: push until the target is graspable and grasp it (PushGrasp-v0; "
+                    "cubic: the training distribution, task1: ten fixed cubic scenes, piles: 10 household objects "
+                    "with the target fully / partially visible / hidden; --episodes per scene or class); "
+                    "task2: throw into a randomly placed basket (Throw-v0); grasp-isolated / grasp-clutter: "
                     "execute the top-ranked grasp on one / six household-like objects")
-    ev.add_argument("--algo", help="task2: comma-separated policies: sac, ddpg, sac-lowent (shipped or --policy), "
+    ev.add_argument("--algo", help="cubic/task1/piles: comma-separated push policies: sac, ddpg (shipped or "
+                    "--policy), random, heuristic (default all four); "
+                    "task2: comma-separated policies: sac, ddpg, sac-lowent (shipped or --policy), "
                     "kernel, ballistic (default sac,ddpg,kernel,ballistic); grasp suites: network (the grasp network, "
                     "shipped or --weights), analytic (the jaw-fit scorer) (default network,analytic)")
     ev.add_argument("--episodes", type=int, default=100, help="episodes per policy (default 100)")
     ev.add_argument("--seed", type=int, default=0, help="first episode seed (default 0)")
     ev.add_argument("--json", metavar="FILE", help="write the summary JSON here")
     ev.add_argument("--scenarios", metavar="FILE",
-                    help='task2: basket positions {"baskets": [{"pos": [x, y]}, ...]}; grasp suites: a scenario file')
+                    help='task2: basket positions {"baskets": [{"pos": [x, y]}, ...]}; other suites: a scenario file')
     ev.add_argument("--policy", action="append", metavar="ALGO=FILE", help="evaluate this SB3 model file instead")
     ev.add_argument("--weights", metavar="FILE", help="grasp suites: grasp network weights to use instead of the "
                     "shipped ones")

@@ -39,7 +39,8 @@ improved, ``0.9 exp(-d^2 / 0.001) + 0.1 exp(-d^2 / 0.05)`` with ``d = 1 - beta``
 target quality), else -0.1 (an ineffective push); a failed grasp also gives -0.1.
 
 ## Starting state
-A scenario from ``scenarios`` (cycled) or sampled by ``sampler`` (default: the paper's cubic
+``reset(options={"scenario": s})`` starts from scenario ``s``; otherwise one from ``scenarios``
+(cycled) or sampled by ``sampler`` (default: the paper's cubic
 training scenes, a target cube boxed in by cubes), settled for 0.3 s, arm at home.
 
 ## Episode end
@@ -64,7 +65,7 @@ from pushgraspthrow.grasping.maps import Grasp, GraspMaps, target_quality
 from pushgraspthrow.grasping.network import GraspNet
 from pushgraspthrow.perception.camera import RayCastCamera
 from pushgraspthrow.perception.heightmap import Heightmap, HeightmapBuilder
-from pushgraspthrow.perception.target import TargetDetection, detect_target
+from pushgraspthrow.perception.target import TargetDetection, TargetModel, detect_target
 from pushgraspthrow.sim.cell import WorkCell
 from pushgraspthrow.sim.layout import WORKSPACE, in_workspace
 from pushgraspthrow.sim.primitives import Primitives
@@ -131,8 +132,12 @@ class PushGraspEnv(gym.Env):
     # ------------------------------------------------------------------ gymnasium API
     def reset(self, *, seed: int | None = None, options: dict | None = None) -> tuple[np.ndarray, dict]:
         super().reset(seed=seed)
-        scenario = (self.scenarios[self._episode % len(self.scenarios)] if self.scenarios
-                    else self.sampler(self.np_random))
+        if options and options.get("scenario") is not None:
+            scenario = options["scenario"]
+        elif self.scenarios:
+            scenario = self.scenarios[self._episode % len(self.scenarios)]
+        else:
+            scenario = self.sampler(self.np_random)
         self._episode += 1
         self.close_renderer()
         self.cell = WorkCell(scenario)
@@ -140,6 +145,7 @@ class PushGraspEnv(gym.Env):
         self.skills = Primitives(self.cell)
         self.camera = RayCastCamera(self.cell.model, "topdown")
         self.builder = HeightmapBuilder(self.camera.intrinsics)
+        self.target_model = TargetModel.for_object(scenario.objects[scenario.target_index])
         self.pushes = 0
         self.last_push = np.zeros(5)
         self.view = self.look()
@@ -192,7 +198,7 @@ class PushGraspEnv(gym.Env):
     def look(self) -> View:
         """Perceive the scene: heightmap, target, grasp maps, the target's grasp quality."""
         heightmap = self.builder.build(self.camera.render(self.cell.data))
-        target = detect_target(heightmap)
+        target = detect_target(heightmap, self.target_model)
         maps = self.grasp_net(heightmap, target.mask)
         if target.visible:
             anchor = target.position

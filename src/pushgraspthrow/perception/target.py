@@ -9,6 +9,7 @@ so a partly covered target reports a fraction and a hidden one reports ``visible
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -16,7 +17,7 @@ from scipy import ndimage
 
 from pushgraspthrow.errors import ConfigError
 from pushgraspthrow.perception.heightmap import Heightmap
-from pushgraspthrow.sim.scenario import TARGET_RGBA
+from pushgraspthrow.sim.scenario import TARGET_RGBA, ObjectSpec
 
 
 @dataclass(frozen=True)
@@ -35,6 +36,16 @@ class TargetModel:
             raise ConfigError(f"target rgb: expected 3 numbers in [0, 1], got {self.rgb}")
         if self.top_area <= 0:
             raise ConfigError(f"target top_area: expected a positive area in m^2, got {self.top_area}")
+
+    @classmethod
+    def for_object(cls, spec: ObjectSpec) -> TargetModel:
+        """The description of a scenario's target object (its colour and top-view area): what a
+        user tells the robot to look for, not where it is."""
+        if spec.shape == "box":
+            area = 4 * spec.size[0] * spec.size[1]
+        else:  # cylinder or sphere: a disc from above
+            area = math.pi * spec.size[0] ** 2
+        return cls(rgb=tuple(spec.rgba[:3]), top_area=area)
 
 
 @dataclass

@@ -1,0 +1,106 @@
+"""Task 1 evaluation: singulate and grasp the target on the ``cubic``, ``task1`` and ``piles`` suites.
+
+Push policies: ``sac`` / ``ddpg`` (shipped as ``policies/push_<algo>.zip`` with the env
+configuration they were trained in, or given files), ``random`` and ``heuristic`` (see
+:mod:`pushgraspthrow.eval.push_baselines`). Every policy sees the same episodes. Per-episode
+records keep the row (scenario or visibility class), pushes, grasps, outcome and failure class,
+so the paper's Tables II/III can be rebuilt without rerunning.
+"""
+
+from __future__ import annotations
+
+import json
+import time
+from collections import Counter
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from pushgraspthrow.envs.push_grasp import PushGraspEnv
+from pushgraspthrow.errors import ConfigError
+from pushgraspthrow.eval.push_baselines import HeuristicPush, RandomPush
+from pushgraspthrow.eval.suites import suite_episodes
+from pushgraspthrow.policies import Policy, as_policy, load_sb3, shipped_path
+from pushgraspthrow.sim.scenario import Scenario
+
+LEARNED = ("sac", "ddpg")
+POLICIES = (*LEARNED, "random", "heuristic")
+FAILURES = ("target_out_of_workspace", "inaccurate_grasp", "push_budget_exhausted")
+#: The env configuration the shipped push policies were trained in (and baselines act in).
+DEFAULT_ENV = {"state": "crop", "action": "target"}
+PAPER = {"task1": {"sac": (0.94, 2.66), "ddpg": (0.86, 3.75)},
+         "piles": {"sac": {"full": 1.0, "partial": 1.0, "hidden": 0.8}, "ddpg": {"full": 0.8, "partial": 0.8, "hidden": 0.6}}}
+
+
+def policy_env_config(algo: str, policy_file: str | Path | None = None) -> dict[str, Any]:
+    """The env configuration a learned policy was trained in (from the JSON beside its file)."""
+    path = Path(policy_file or shipped_path("push", algo)).with_suffix(".json")
+    if not path.is_file():
+        return dict(DEFAULT_ENV)
+    meta = json.loads(path.read_text())
+    return {k: meta.get("env_kwargs", {}).get(k, v) for k, v in DEFAULT_ENV.items()}
+
+
+def make_push_policy(name: str, env: PushGraspEnv, seed: int = 0, policy_file: str | Path | None = None) -> Policy:
+    """The ``obs -> action`` callable for a push policy name."""
+    if name == "random":
+        return RandomPush(env, seed)
+    if name == "heuristic":
+        return HeuristicPush(env)
+    if name in LEARNED:
+        return as_policy(load_sb3(policy_file or shipped_path("push", name), name))
+    raise ConfigError(f"push policy: expected one of {POLICIES}, got {name!r}")
+
+
+def run_episode(env: PushGraspEnv, policy: Policy, scenario: Scenario) -> dict[str, Any]:
+    """One episode on ``scenario``: pushes until the env grasps, truncates or loses the target."""
+    obs, info = env.reset(options={"scenario": scenario})
+    start_visibility = info["visibility"]
+    done, steps = False, 0
+    while not done:
+        obs, _, terminated, truncated, info = env.step(policy(obs))
+        steps += 1
+        done = terminated or truncated
+    grasps = int(info.get("grasp") is not None)
+    return {"success": bool(info["success"]), "pushes": int(info["pushes"]), "grasps": grasps,
+            "actions": int(info["pushes"]) + grasps, "failure": info.get("failure"),
+            "start_visibility": round(float(start_visibility), 3)}
+
+
+def summarize(records: list[dict[str, Any]]) -> dict[str, Any]:
+    """Success rate, average actions and pushes, and failure counts of a set of episodes."""
+    ok = np.array([r["success"] for r in records])
+    counts = Counter(r["failure"] for r in records if r["failure"])
+    return {"episodes": len(records), "success_rate": float(ok.mean()),
+            "avg_actions": float(np.mean([r["actions"] for r in records])),
+            "avg_pushes": float(np.mean([r["pushes"] for r in records])),
+            "failures": {f: int(counts.get(f, 0)) for f in FAILURES}}
+
+
+def evaluate_push(suite: str, algos: list[str], episodes: int, seed: int, scenarios: list[Scenario] | None = None,
+                  policy_files: dict[str, str] | None = None, env_config: dict[str, Any] | None = None,
+                  progress: bool = True) -> tuple[dict[str, Any], dict[str, list[dict[str, Any]]]]:
+    """Evaluate push policies on a suite (``episodes`` per row: per scenario for task1, per
+    visibility class for piles). Returns the report and the per-episode records per algo."""
+    from tqdm import tqdm
+
+    if episodes < 1:
+        raise ConfigError(f"--episodes: expected a positive number, got {episodes}")
+    plan = ([(s.name or f"scenario-{i}", s) for i, s in enumerate(scenarios) for _ in range(episodes)]
+            if scenarios else suite_episodes(suite, episodes, seed))
+    files = policy_files or {}
+    results, all_records = [], {}
+    for algo in algos:
+        config = env_config or (policy_env_config(algo, files.get(algo)) if algo in LEARNED else DEFAULT_ENV)
+        env = PushGraspEnv(**config)
+        policy = make_push_policy(algo, env, seed, files.get(algo))
+        t0 = time.perf_counter()
+        records = []
+        for i, (row, scenario) in enumerate(tqdm(plan, desc=f"{suite} {algo}", unit="episode", disable=not progress)):
+            records.append({"episode": i, "row": row, **run_episode(env, policy, scenario)})
+        rows = {row: summarize([r for r in records if r["row"] == row]) for row in dict.fromkeys(r["row"] for r in records)}
+        results.append({"suite": suite, "algo": algo, **summarize(records), "rows": rows, "env": config,
+                        "wall_s": round(time.perf_counter() - t0, 2)})
+        all_records[algo] = records
+    return {"suite": suite, "seed": seed, "episodes": episodes, "results": results}, all_records

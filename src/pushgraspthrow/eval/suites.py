@@ -1,0 +1,149 @@
+"""Task 1 scenario suites: ``cubic`` (the training distribution), ``task1`` (ten fixed cubic
+test scenarios) and ``piles`` (piles of 10 household-like objects, target fully visible,
+partially visible or hidden).
+
+``task1`` scenario #1 is drawn like training; #2-#10 are novel: other cube counts and sizes, the
+target against a wall or in a corner, tight packs (:func:`task1_scenarios`; the same scenes are
+shipped as files under ``assets/scenarios/task1`` for ``--scenarios``). A fixed scene is run
+many times with a small seeded placement jitter (+-3 mm, +-3 deg per object, as when a person
+rebuilds it on a real table), so its success rate is a rate and not one coin flip.
+
+Piles are dropped and settled in simulation, then classified by what the camera sees of the
+target (visibility >= 0.9: fully, 0.15-0.9: partially, below or not detected: hidden), with
+seeded re-draws until the requested class comes out.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import replace
+from importlib import resources
+from pathlib import Path
+
+import numpy as np
+
+from pushgraspthrow.errors import ConfigError
+from pushgraspthrow.sim.scenario import (
+    CUBE_HALF, DISTRACTOR_RGBAS, HOUSEHOLD, TARGET_RGBA, ObjectSpec, Scenario, _household, _yaw_quat, sample_cubic,
+)
+
+VISIBILITY_CLASSES = ("full", "partial", "hidden")
+PUSH_SUITES = ("cubic", "task1", "piles")
+
+
+def _cubes(cells: list[tuple[float, float]], origin: tuple[float, float], yaw: float, half: float = CUBE_HALF,
+           gap: float = 0.004, target: int = 0, name: str = "") -> Scenario:
+    """Cubes on a grid (cell units of one cube plus ``gap``), turned by ``yaw`` about ``origin``."""
+    c, s = math.cos(yaw), math.sin(yaw)
+    step = 2 * half + gap
+    objects = []
+    for i, (u, v) in enumerate(cells):
+        x, y = origin[0] + step * (c * u - s * v), origin[1] + step * (s * u + c * v)
+        rgba = TARGET_RGBA if i == target else DISTRACTOR_RGBAS[len(objects) % len(DISTRACTOR_RGBAS)]
+        objects.append(ObjectSpec(name="target" if i == target else f"cube{i}", shape="box", size=(half,) * 3,
+                                  mass=0.08, friction=0.65, rgba=rgba, pos=(x, y, half), quat=_yaw_quat(yaw)))
+    return Scenario(objects=objects, target="target", name=name)
+
+
+def task1_scenarios() -> list[Scenario]:
+    """The ten fixed Task 1 test scenarios (#1 like training, #2-#10 novel)."""
+    first = sample_cubic(np.random.default_rng(20240101), n_distractors=2)
+    wall_x = 0.65 - CUBE_HALF - 0.003  # against the far wall
+    return [
+        replace(first, name="task1-01-like-training"),
+        _cubes([(0, 0), (1, 0), (0, 1), (0, -1)], (0.45, 0.0), 0.3, name="task1-02-tee"),
+        _cubes([(0, 0), (-1, 0), (0, -1), (0, 1)], (wall_x, 0.02), 0.0, name="task1-03-against-wall"),
+        _cubes([(0, 0), (-1, 0), (0, -1)], (wall_x, 0.2 - CUBE_HALF - 0.003), 0.0, name="task1-04-corner"),
+        _cubes([(u, v) for u in (-1, 0, 1) for v in (-1, 0, 1)], (0.45, 0.0), 0.5, target=4, gap=0.002,
+               name="task1-05-tight-3x3"),
+        _cubes([(1, 0), (0, 0), (2, 0), (3, 0), (0, 1), (1, 1), (2, 1), (3, 1)], (0.38, -0.08), -0.4,
+               name="task1-06-two-rows"),
+        _cubes([(0, 0), (1, 0), (0, 1), (-1, 0)], (0.45, 0.05), 0.8, half=0.02, name="task1-07-small-cubes"),
+        _cubes([(0, 0), (1, 0), (0, -1), (-1, 0), (0, 1)], (0.46, -0.02), 0.2, half=0.03, gap=0.003,
+               name="task1-08-large-cubes-cross"),
+        _cubes([(0, 0), (1, 0), (1, 1), (0, 1), (-1, 1), (-1, 0)], (0.4, 0.06), -0.9, name="task1-09-pack-of-six"),
+        _cubes([(0, 0), (0, 1), (0, -1), (1, 1), (1, -1), (-1, 0), (-1, 1), (-1, -1)], (0.5, -0.06), 1.2,
+               name="task1-10-eight-neighbours"),
+    ]
+
+
+def shipped_task1_dir() -> Path:
+    """Folder of the shipped Task 1 scenario files (task1-01-....json ...)."""
+    return Path(str(resources.files("pushgraspthrow").joinpath("assets", "scenarios", "task1")))
+
+
+def jitter(scenario: Scenario, rng: np.random.Generator, pos: float = 0.003, yaw_deg: float = 3.0) -> Scenario:
+    """The scenario with every object moved by up to ``pos`` [m] and turned by up to ``yaw_deg``."""
+    objects = []
+    for o in scenario.objects:
+        dx, dy = rng.uniform(-pos, pos, 2)
+        dq = _yaw_quat(math.radians(rng.uniform(-yaw_deg, yaw_deg)))
+        w0, x0, y0, z0 = o.quat
+        w1, _, _, z1 = dq  # a turn about z composed with the object's orientation
+        quat = (w1 * w0 - z1 * z0, w1 * x0 - z1 * y0, w1 * y0 + z1 * x0, w1 * z0 + z1 * w0)
+        objects.append(replace(o, pos=(o.pos[0] + dx, o.pos[1] + dy, o.pos[2]), quat=quat))
+    return replace(scenario, objects=objects)
+
+
+def sample_pile(rng: np.random.Generator, visibility: str, max_tries: int = 40) -> Scenario:
+    """A settled pile of 10 household-like objects whose target is ``visibility`` (see module doc)."""
+    from pushgraspthrow.perception.camera import RayCastCamera
+    from pushgraspthrow.perception.heightmap import HeightmapBuilder
+    from pushgraspthrow.perception.target import TargetModel, detect_target
+    from pushgraspthrow.sim.cell import WorkCell
+
+    if visibility not in VISIBILITY_CLASSES:
+        raise ConfigError(f"visibility: expected one of {VISIBILITY_CLASSES}, got {visibility!r}")
+    for _ in range(max_tries):
+        scenario = _drop_pile(rng, visibility)
+        cell = WorkCell(scenario)
+        cell.run_for(1.5)
+        camera = RayCastCamera(cell.model, "topdown")
+        heightmap = HeightmapBuilder(camera.intrinsics).build(camera.render(cell.data))
+        target = scenario.objects[scenario.target_index]
+        seen = detect_target(heightmap, TargetModel.for_object(target))
+        got = "hidden" if not seen.visible or seen.visibility < 0.15 else "full" if seen.visibility >= 0.9 else "partial"
+        if got == visibility:
+            return _settled(scenario, cell, f"pile-{visibility}")
+    raise ConfigError(f"no {visibility} pile in {max_tries} draws")
+
+
+def _drop_pile(rng: np.random.Generator, visibility: str) -> Scenario:
+    """Target on the table, nine objects dropped around (or, for a hidden target, onto) it."""
+    centre = np.array([rng.uniform(0.38, 0.52), rng.uniform(-0.08, 0.08)])
+    # the target is a box (a sponge) whose top view the detector knows
+    target = _household("target", "sponge", centre, TARGET_RGBA, rng)
+    objects = [target]
+    spread = {"full": 0.09, "partial": 0.05, "hidden": 0.03}[visibility]
+    kinds = sorted(HOUSEHOLD)
+    for k in range(9):
+        angle = rng.uniform(0, 2 * math.pi)
+        r = rng.uniform(0.0, spread) if visibility == "hidden" and k < 2 else rng.uniform(spread, spread + 0.06)
+        xy = centre + r * np.array([math.cos(angle), math.sin(angle)])
+        xy = np.clip(xy, [0.29, -0.16], [0.61, 0.16])
+        o = _household(f"obj{k + 1}", str(rng.choice(kinds)), xy, DISTRACTOR_RGBAS[k % len(DISTRACTOR_RGBAS)], rng)
+        o.pos = (o.pos[0], o.pos[1], o.pos[2] + 0.06 + 0.07 * k)  # dropped one above the other
+        objects.append(o)
+    return Scenario(objects=objects, target="target", name=f"pile-{visibility}")
+
+
+def _settled(scenario: Scenario, cell, name: str) -> Scenario:
+    """The scenario with the objects at their simulated rest poses."""
+    objects = [replace(o, pos=tuple(float(v) for v in cell.object_pos(i)),
+                       quat=tuple(float(v) for v in cell.object_quat(i))) for i, o in enumerate(scenario.objects)]
+    return replace(scenario, objects=objects, name=name)
+
+
+def suite_episodes(suite: str, episodes: int, seed: int) -> list[tuple[str, Scenario]]:
+    """``(row, scenario)`` for each episode of a suite; episode i draws from seed + i.
+
+    cubic: one row; task1: ten rows (episodes per scenario); piles: three rows (per visibility)."""
+    if suite == "cubic":
+        return [("cubic", sample_cubic(np.random.default_rng(seed + i))) for i in range(episodes)]
+    if suite == "task1":
+        return [(s.name, jitter(s, np.random.default_rng(seed + i))) for s in task1_scenarios()
+                for i in range(episodes)]
+    if suite == "piles":
+        return [(v, sample_pile(np.random.default_rng([seed + i, k]), v)) for k, v in enumerate(VISIBILITY_CLASSES)
+                for i in range(episodes)]
+    raise ConfigError(f"suite: expected one of {PUSH_SUITES}, got {suite!r}")

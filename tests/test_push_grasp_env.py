@@ -1,0 +1,130 @@
+"""PushGrasp-v0 (Task 1), its scenario suites and the push baselines."""
+
+from __future__ import annotations
+
+import math
+import warnings
+
+import gymnasium as gym
+import numpy as np
+import pytest
+
+import pushgraspthrow  # noqa: F401  (registers the envs)
+from pushgraspthrow.envs.push_grasp import PushGraspEnv, improvement_reward
+from pushgraspthrow.errors import ActionError, ConfigError
+from pushgraspthrow.eval.push import run_episode, summarize
+from pushgraspthrow.eval.push_baselines import HeuristicPush, RandomPush
+from pushgraspthrow.eval.suites import jitter, sample_pile, shipped_task1_dir, task1_scenarios
+from pushgraspthrow.grasping.analytic import JawFitScorer
+from pushgraspthrow.sim.scenario import Scenario
+
+
+def _env(**kwargs) -> PushGraspEnv:
+    return PushGraspEnv(grasp_net=JawFitScorer(), **kwargs)
+
+
+@pytest.mark.parametrize("config", [{"state": "paper", "action": "paper"}, {"state": "crop", "action": "target"}])
+def test_env_passes_gymnasium_and_sb3_checks(config: dict) -> None:
+    from gymnasium.utils.env_checker import check_env
+    from stable_baselines3.common.env_checker import check_env as sb3_check_env
+
+    env = _env(**config)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        check_env(env, skip_render_check=True)
+        sb3_check_env(env, warn=True)
+    assert env.observation_space.shape == ((2511,) if config["state"] == "paper" else (523,))
+
+
+def test_registered_env_uses_the_paper_state_by_default() -> None:
+    env = gym.make("pushgraspthrow/PushGrasp-v0", grasp_net=JawFitScorer())
+    assert env.observation_space.shape == (2511,) and env.action_space.shape == (4,)
+
+
+def test_same_seed_same_episode() -> None:
+    def rollout() -> list:
+        env = _env(state="crop", action="target")
+        obs, _ = env.reset(seed=3)
+        out = [obs]
+        for a in ([0.2, -0.5, 0.1, 0.3], [-0.7, 0.4, -0.2, 0.0]):
+            obs, reward, terminated, truncated, _ = env.step(np.array(a, np.float32))
+            out += [obs, reward]
+            if terminated or truncated:
+                break
+        return out
+
+    first, second = rollout(), rollout()
+    for a, b in zip(first, second):
+        np.testing.assert_array_equal(a, b)
+
+
+def test_bad_actions_are_named() -> None:
+    env = _env()
+    with pytest.raises(ConfigError, match="reset"):
+        env.step(np.zeros(4))
+    env.reset(seed=0)
+    with pytest.raises(ActionError, match="finite"):
+        env.step(np.array([np.nan, 0, 0, 0]))
+    with pytest.raises(ActionError, match="4 finite numbers"):
+        env.step(np.zeros(3))
+    with pytest.raises(ConfigError, match="state"):
+        _env(state="pixels")
+
+
+def test_paper_reward() -> None:
+    assert improvement_reward(1.0) == pytest.approx(1.0)
+    assert improvement_reward(0.9) == pytest.approx(0.9 * math.exp(-10) + 0.1 * math.exp(-0.2))
+    assert improvement_reward(0.2) < 0.01  # far from graspable: hardly any credit
+
+
+@pytest.mark.parametrize("action", ["paper", "target"])
+def test_push_parametrisation_round_trip(action: str) -> None:
+    env = _env(action=action)
+    env.reset(seed=1)
+    centre = env.view.anchor
+    point = np.array([centre[0] + 0.05, centre[1] - 0.04, 0.025])
+    a = env.action_from_push(point, 0.7, 0.1)
+    p, direction, length = env.push_from_action(a)
+    np.testing.assert_allclose(p, point, atol=1e-6)
+    assert math.remainder(direction - 0.7, 2 * math.pi) == pytest.approx(0.0, abs=1e-6)
+    assert length == pytest.approx(0.1, abs=1e-6)
+
+
+def test_task1_scenarios_are_novel_and_start_ungraspable() -> None:
+    scenarios = task1_scenarios()
+    assert len(scenarios) == 10 and len({s.name for s in scenarios}) == 10
+    env = _env()
+    for s in scenarios:
+        env.reset(options={"scenario": s})
+        assert env.view.target.visible and env.view.quality < 0.7, s.name
+    for s in scenarios:  # the shipped files are these scenarios
+        assert Scenario.load(shipped_task1_dir() / f"{s.name}.json").to_dict() == s.to_dict()
+
+
+def test_jitter_is_small_and_seeded() -> None:
+    s = task1_scenarios()[4]
+    a, b = jitter(s, np.random.default_rng(7)), jitter(s, np.random.default_rng(7))
+    assert a.to_dict() == b.to_dict()
+    moved = np.array([o.pos for o in a.objects]) - np.array([o.pos for o in s.objects])
+    assert np.abs(moved).max() <= 0.003 + 1e-9 and np.abs(moved).max() > 0
+
+
+def test_heuristic_singulates_a_tee() -> None:
+    env = _env(state="crop", action="target")
+    record = run_episode(env, HeuristicPush(env), task1_scenarios()[1])
+    assert record["success"] and 1 <= record["pushes"] <= 3 and record["actions"] == record["pushes"] + 1
+
+
+def test_hidden_target_is_reported_and_the_pile_is_pushed() -> None:
+    pile = sample_pile(np.random.default_rng([0, 2]), "hidden")
+    env = _env(state="crop", action="target")
+    env.reset(options={"scenario": pile})
+    assert env.view.quality == 0.0
+    seen = env.view.heightmap.height > 0.01
+    centroid = env.view.heightmap.grid.to_world(np.argwhere(seen).mean(axis=0))
+    if not env.view.target.visible:
+        np.testing.assert_allclose(env.view.anchor[:2], centroid, atol=1e-9)
+    record = run_episode(env, RandomPush(env, 0), pile)
+    assert record["pushes"] >= 1
+    table = summarize([record, {**record, "success": True, "failure": None}])
+    assert table["success_rate"] == pytest.approx(0.5 if not record["success"] else 1.0)
