@@ -1,4 +1,4 @@
-"""Speed of perception on one core: ray-cast RGB-D, heightmap, target detection, analytic grasp maps.
+"""Speed of perception on one core: ray-cast RGB-D, heightmap, target detection, grasp maps (network, analytic).
 
 Usage:
     python benchmarks/bench_perception.py [--repeats 50] [--json benchmarks/results/perception.json]
@@ -17,8 +17,10 @@ from datetime import date
 from pathlib import Path
 
 import numpy as np
+import torch
 
 from pushgraspthrow.grasping.analytic import JawFitScorer
+from pushgraspthrow.grasping.network import GraspNet
 from pushgraspthrow.perception.camera import RayCastCamera
 from pushgraspthrow.perception.heightmap import HeightmapBuilder
 from pushgraspthrow.perception.target import detect_target
@@ -34,8 +36,11 @@ def main() -> None:
     if hasattr(os, "sched_setaffinity"):
         os.sched_setaffinity(0, {sorted(os.sched_getaffinity(0))[0]})
     times: dict[str, list[float]] = {"render (ray cast, 320x240)": [], "heightmap (RGB-D to 100x100)": [],
-                                     "target detection": [], "analytic grasp maps (16 angles)": []}
+                                     "target detection": [], "grasp network (100x100 maps)": [],
+                                     "analytic grasp maps (16 angles)": []}
     scorer = JawFitScorer()
+    torch.set_num_threads(1)
+    net = GraspNet.shipped()
     for seed in range(5):
         cell = WorkCell(sample_cubic(np.random.default_rng(seed)))
         camera = RayCastCamera(cell.model, "topdown")
@@ -50,6 +55,9 @@ def main() -> None:
             t = time.perf_counter()
             target = detect_target(hm)
             times["target detection"].append(time.perf_counter() - t)
+            t = time.perf_counter()
+            net(hm)
+            times["grasp network (100x100 maps)"].append(time.perf_counter() - t)
             t = time.perf_counter()
             scorer(hm, target.mask)
             times["analytic grasp maps (16 angles)"].append(time.perf_counter() - t)

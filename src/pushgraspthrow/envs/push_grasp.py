@@ -61,7 +61,7 @@ import gymnasium as gym
 import numpy as np
 
 from pushgraspthrow.errors import ActionError, ConfigError
-from pushgraspthrow.grasping.maps import Grasp, GraspMaps, target_quality
+from pushgraspthrow.grasping.maps import Grasp, GraspMaps, grasp_region, target_quality
 from pushgraspthrow.grasping.network import GraspNet
 from pushgraspthrow.perception.camera import RayCastCamera
 from pushgraspthrow.perception.heightmap import Heightmap, HeightmapBuilder
@@ -235,8 +235,8 @@ class PushGraspEnv(gym.Env):
         return np.clip(np.array(a, dtype=np.float32), -1.0, 1.0)
 
     def target_grasp(self) -> Grasp | None:
-        """The best grasp on the target's mask."""
-        return self.view.maps.best(self.view.target.mask) if self.view.target.visible else None
+        """The best grasp centred near the middle of the target's mask (see ``grasp_region``)."""
+        return self.view.maps.best(grasp_region(self.view.target.mask)) if self.view.target.visible else None
 
     # ------------------------------------------------------------------ internals
     def _grasp_step(self, pushed: bool, push: Any = None) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:

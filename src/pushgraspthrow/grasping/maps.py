@@ -55,6 +55,24 @@ class GraspMaps:
         return self.quality.reshape(size, h // size, size, w // size).max(axis=(1, 3))
 
 
+#: Target grasps are centred within this fraction of the target's equivalent radius of its centroid.
+CORE_FRACTION = 0.35
+
+
+def grasp_region(mask: np.ndarray) -> np.ndarray:
+    """The cells of an object's mask where a grasp on it may be centred: near the centre of its
+    top view (the paper grasps near the centre of mass; a grasp on an object's edge is how a
+    boxed-in object gets picked in simulation, and is not what the push-or-grasp rule means)."""
+    cells = np.argwhere(mask)
+    if not len(cells):
+        return mask.copy()
+    centre = cells.mean(axis=0)
+    radius = max(1.0, CORE_FRACTION * np.sqrt(len(cells) / np.pi))
+    rows, cols = np.indices(mask.shape)
+    return mask & ((rows - centre[0]) ** 2 + (cols - centre[1]) ** 2 <= radius**2)
+
+
 def target_quality(maps: GraspMaps, target_mask: np.ndarray) -> float:
-    """The target's grasp quality: the best quality over its mask (0 when it is not visible)."""
-    return float(maps.quality[target_mask].max()) if target_mask.any() else 0.0
+    """The target's grasp quality: the best quality over its grasp region (0 when it is not visible)."""
+    region = grasp_region(target_mask)
+    return float(maps.quality[region].max()) if region.any() else 0.0

@@ -191,7 +191,7 @@ class GraspRun:
                         "wall_s": row["wall_s"]}, ckpt)
             write_json(self.folder / "curve.json", curve)
         meta = {"config": asdict(cfg), "git": git, "pushgraspthrow": pushgraspthrow.__version__,
-                "torch": torch.__version__, "scenes": n, "trials": int(len(data["success"])),
+                "torch": str(torch.__version__), "scenes": n, "trials": int(len(data["success"])),
                 "trial_success_rate": float(data["success"].mean()), "final": curve[-1] if curve else {},
                 "command": f"pgt train grasp --scenes {cfg.scenes} --epochs {cfg.epochs} --seed {cfg.seed}"}
         net = GraspNet(model.eval(), meta)

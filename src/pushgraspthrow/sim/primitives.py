@@ -39,7 +39,7 @@ class Failure(str, Enum):
     UNREACHABLE = "unreachable"  # target outside the arm's reach
     IK_FAILED = "ik_failed"  # no joint solution along the requested tool path
     COLLISION = "collision"  # the robot touched the table, a wall or the basket; motion stopped
-    BLOCKED = "blocked"  # the tool met an object while descending to the push start
+    BLOCKED = "blocked"  # the tool met an object while descending (to a push start or around a grasp)
     NOTHING_GRASPED = "nothing_grasped"  # jaws closed on nothing
     DROPPED = "dropped"  # object lost during lift or shake
     NOTHING_HELD = "nothing_held"  # place/throw called with an empty gripper
@@ -139,7 +139,8 @@ class Primitives:
     def grasp(self, x: float, y: float, angle_rad: float, width_m: float, z: float | None = None) -> PrimitiveResult:
         """Top-down grasp at (x, y) with jaws closing along world yaw ``angle_rad``.
 
-        The jaws open to ``width_m`` (clipped to 0..0.14 m), descend to ``z`` (default: below the
+        The jaws open to ``width_m`` (clipped to 0..0.14 m), descend (stopping with ``blocked`` if they
+        touch any object on the way) to ``z`` (default: below the
         surface seen under (x, y) by min(grasp_depth, half its height)), close with the grip force,
         lift and shake. Success: an object is held between both pads after the shake.
         """
@@ -162,7 +163,11 @@ class Primitives:
         failure = self._move_to(np.array([x, y, travel]), yaw)
         if failure is None:
             self._wait_gripper(width)
-            failure = self._line(np.array([x, y, z]), yaw, self.cfg.approach_speed / 2)
+            # the open jaws must come down around the object: landing on anything (a neighbour,
+            # or the object itself when the opening is too small) stops the descent, as a
+            # force-guarded approach on a real arm would
+            failure = self._line(np.array([x, y, z]), yaw, self.cfg.approach_speed / 2,
+                                 stop=c.gripper_touches_objects, stop_reason=Failure.BLOCKED)
         if failure is not None:
             self._retreat(travel, yaw)
             return self._done(False, failure, _MESSAGES[failure], t0, **info)
@@ -446,7 +451,7 @@ _MESSAGES = {
     Failure.UNREACHABLE: "target outside the arm's reach",
     Failure.IK_FAILED: "no inverse-kinematics solution along the tool path",
     Failure.COLLISION: "the robot touched the table, a wall or the basket; motion stopped",
-    Failure.BLOCKED: "an object blocks the push start point",
+    Failure.BLOCKED: "the tool met an object on its way down (push start or grasp approach)",
     Failure.NOTHING_GRASPED: "the jaws closed on nothing",
     Failure.DROPPED: "the object slipped out during lift or shake",
     Failure.NOTHING_HELD: "the gripper holds no object",
