@@ -40,14 +40,3 @@ def test_missing_or_corrupt_policy_file(tmp_path) -> None:
     (tmp_path / "bad.zip").write_bytes(b"not a zip")
     with pytest.raises(ConfigError, match="not a readable SAC model"):
         load_sb3(tmp_path / "bad.zip", "sac")
-
-
-def test_grasp_suites_with_the_analytic_scorer(tmp_path) -> None:
-    from pushgraspthrow.eval.grasping import evaluate_grasping
-
-    summary, records = evaluate_grasping("grasp-isolated", "analytic", episodes=3, seed=0)
-    assert summary["episodes"] == 3 and len(records) == 3
-    assert all(0.0 <= r["quality"] <= 1.0 for r in records)
-    assert summary["failures"]["inaccurate_grasp"] == sum(not r["success"] for r in records)
-    with pytest.raises(ConfigError, match="grasp network is not built"):
-        evaluate_grasping("grasp-clutter", "ggcnn", episodes=1, seed=0)

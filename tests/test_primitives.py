@@ -35,6 +35,15 @@ def test_grasp_on_empty_table_reports_nothing_grasped() -> None:
     assert not result.ok and result.reason is Failure.NOTHING_GRASPED
 
 
+def test_grasp_approach_stops_on_landing_on_an_object() -> None:
+    """Jaws opened too narrow for the cube come down on its top: the guarded descent stops."""
+    skills = make_skills(single_object())
+    before = skills.cell.object_pos(0)
+    result = skills.grasp(0.45, 0.0, 0.0, 0.035)
+    assert not result.ok and result.reason is Failure.BLOCKED
+    assert np.linalg.norm(skills.cell.object_pos(0) - before) < 0.005  # not bulldozed
+
+
 @pytest.mark.parametrize("direction", [0.0, math.pi / 2, -3 * math.pi / 4])
 def test_push_moves_a_free_cube_by_the_commanded_length_and_direction(direction: float) -> None:
     skills = make_skills(single_object(xy=(0.45, 0.0)))

@@ -63,3 +63,25 @@ def test_bad_config_file(tmp_path) -> None:
         TrainConfig.load(tmp_path / "c.yaml")
     with pytest.raises(ConfigError, match="no default config"):
         TrainConfig.default("push", "td3")
+
+
+@pytest.mark.parametrize(("name", "obs_dim"), [("push_sac", 2511), ("push_ddpg", 2511)])
+def test_push_configs_build_the_paper_env(name: str, obs_dim: int) -> None:
+    import gymnasium as gym
+
+    task, algo = name.split("_")
+    config = TrainConfig.default(task, algo)
+    assert (config.learning_rate, config.batch_size, config.gamma, config.tau, config.net_arch) == (
+        3e-4, 256, 0.99, 0.005, [256, 256])  # the paper's hyperparameters
+    env = gym.make(config.env_id, **config.env_kwargs)
+    assert env.observation_space.shape == (obs_dim,)
+
+
+def test_named_crop_config_is_compact() -> None:
+    from importlib import resources
+
+    import gymnasium as gym
+
+    path = resources.files("pushgraspthrow").joinpath("rl", "configs", "push_sac-crop.yaml")
+    config = TrainConfig.load(str(path))
+    assert gym.make(config.env_id, **config.env_kwargs).observation_space.shape == (523,)

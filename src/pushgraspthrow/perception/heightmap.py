@@ -83,10 +83,11 @@ class HeightmapBuilder:
         u, v = np.meshgrid(np.arange(intrinsics.width) + 0.5, np.arange(intrinsics.height) + 0.5)
         self._rays = np.stack([(u - intrinsics.cx) / intrinsics.fx, (v - intrinsics.cy) / intrinsics.fy], -1).reshape(-1, 2)
         self._roi_key: bytes | None = None
-        self._roi_mask = np.ones(len(self._rays), dtype=bool)
+        self._roi_index, self._roi_dirs = np.zeros(0, np.int64), np.zeros((0, 3))
 
-    def _roi(self, pose: np.ndarray) -> np.ndarray:
-        """Pixels that can see the grid (between the table and 0.25 m above it), cached per pose."""
+    def _roi(self, pose: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Pixels that can see the grid (between the table and 0.25 m above it) and their world
+        ray directions scaled to unit z-depth, cached per camera pose."""
         key = pose.tobytes()
         if self._roi_key != key:
             x0, x1, y0, y1 = self.grid.bounds
@@ -95,9 +96,13 @@ class HeightmapBuilder:
             k = self.k
             u, v = cam[:, 0] / cam[:, 2] * k.fx + k.cx, cam[:, 1] / cam[:, 2] * k.fy + k.cy
             us, vs = self._rays[:, 0] * k.fx + k.cx, self._rays[:, 1] * k.fy + k.cy
-            self._roi_mask = (us >= u.min() - 1) & (us <= u.max() + 1) & (vs >= v.min() - 1) & (vs <= v.max() + 1)
+            mask = (us >= u.min() - 1) & (us <= u.max() + 1) & (vs >= v.min() - 1) & (vs <= v.max() + 1)
+            rays = self._rays[mask]
+            rot = pose[:3, :3]
+            self._roi_index = np.flatnonzero(mask)
+            self._roi_dirs = rays[:, :1] * rot[:, 0] + rays[:, 1:2] * rot[:, 1] + rot[:, 2]
             self._roi_key = key
-        return self._roi_mask
+        return self._roi_index, self._roi_dirs
 
     def build(self, frame: RGBDFrame) -> Heightmap:
         """The heightmap of one frame (see the module docstring)."""
@@ -105,17 +110,17 @@ class HeightmapBuilder:
         if frame.intrinsics != self.k:
             raise ConfigError("frame intrinsics differ from the builder's; make a HeightmapBuilder for this camera")
         pose = np.asarray(frame.world_from_camera, dtype=np.float64)
-        depth = np.asarray(frame.depth, dtype=np.float64).reshape(-1)
-        valid = np.isfinite(depth) & (depth > 0) & self._roi(pose)
-        z = depth[valid]
-        rays = self._rays[valid]
-        rot, t = pose[:3, :3], pose[:3, 3]
-        world = (rays[:, :1] * rot[:, 0] + rays[:, 1:2] * rot[:, 1] + rot[:, 2]) * z[:, None] + t
-        colors = frame.rgb.reshape(-1, 3)[valid]
+        index, dirs = self._roi(pose)
+        z = np.asarray(frame.depth, dtype=np.float64).reshape(-1)[index]
+        valid = np.isfinite(z) & (z > 0)
+        world = dirs[valid] * z[valid, None] + pose[:3, 3]
+        colors = frame.rgb.reshape(-1, 3)[index[valid]]
         h, w = self.grid.shape
-        cells = self.grid.to_cell(world)
-        inside = (cells[:, 0] >= 0) & (cells[:, 0] < h) & (cells[:, 1] >= 0) & (cells[:, 1] < w)
-        flat = cells[inside, 0] * w + cells[inside, 1]
+        x0, _, y0, _ = self.grid.bounds
+        rows = np.floor((world[:, 0] - x0) / self.grid.size).astype(np.int64)
+        cols = np.floor((world[:, 1] - y0) / self.grid.size).astype(np.int64)
+        inside = (rows >= 0) & (rows < h) & (cols >= 0) & (cols < w)
+        flat = rows[inside] * w + cols[inside]
         heights = world[inside, 2] - TABLE_Z
         # keep the highest point per cell, and the colour of that point
         height = np.full(h * w, -np.inf)
