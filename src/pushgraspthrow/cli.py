@@ -18,11 +18,14 @@ from pushgraspthrow.files import write_json, write_jsonl
 def _demo(args: argparse.Namespace) -> int:
     import gymnasium as gym
 
+    from pushgraspthrow.envs.push_grasp import PushGraspEnv
+    from pushgraspthrow.eval.push import DEFAULT_ENV, make_push_policy, policy_env_config
     from pushgraspthrow.eval.task2 import make_policy
     from pushgraspthrow.perception.camera import RayCastCamera
-    from pushgraspthrow.scripted import run_episode
+    from pushgraspthrow.pipeline import run_pipeline
+    from pushgraspthrow.policies import shipped_path
     from pushgraspthrow.sim.cell import WorkCell
-    from pushgraspthrow.sim.primitives import PrimitiveConfig, Primitives
+    from pushgraspthrow.sim.primitives import PrimitiveConfig
     from pushgraspthrow.sim.scenario import Scenario, sample_basket, sample_cubic
     from pushgraspthrow.throwing.controller import ThrowController
     from pushgraspthrow.throwing.kernel import ThrowKernel
@@ -38,45 +41,53 @@ def _demo(args: argparse.Namespace) -> int:
         raise PgtError("the demo needs a scenario with a basket (add a 'basket' entry to the file)")
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
-    cell = WorkCell(scenario)
     kernel = ThrowKernel.load()
-    skills = Primitives(cell, PrimitiveConfig(throw_pose=kernel.pose))
     latency = float(rng.uniform(0.0, 0.05))
     thrower = None
     if not scenario.basket.reachable:
         throw_env = gym.make("pushgraspthrow/Throw-v0").unwrapped if args.throw_policy == "ballistic" else None
         thrower = ThrowController(make_policy(args.throw_policy, throw_env), kernel)
-    frame = RayCastCamera(cell.model, "topdown").render(cell.data)
+    push_name = args.push_policy or ("sac" if shipped_path("push", "sac").is_file() else "heuristic")
+    config = policy_env_config(push_name) if push_name in ("sac", "ddpg") else DEFAULT_ENV
+    env = PushGraspEnv(**config, primitive_config=PrimitiveConfig(throw_pose=kernel.pose))
+    push_policy = make_push_policy(push_name, env, args.seed)
+    frame = RayCastCamera(WorkCell(scenario).model, "topdown").render(WorkCell(scenario).data)
     topdown = save_topdown(frame, out / "topdown.png", title=f"scenario {scenario.name} (seed {args.seed})")
-    recorder = None
-    if not args.no_video:
-        recorder = VideoRecorder(cell, camera="closeup" if thrower is None else "overview", backend=args.render)
-        cell.recorder = recorder
+    recorders: list[VideoRecorder] = []
+
+    def attach(cell: WorkCell) -> None:
+        if not args.no_video:
+            recorders.append(VideoRecorder(cell, camera="closeup" if thrower is None else "overview",
+                                           backend=args.render))
+            cell.recorder = recorders[-1]
+
     how = "place" if thrower is None else f"throw ({args.throw_policy}, release latency {latency * 1000:.0f} ms)"
     print(f"pgt demo: {len(scenario.objects)} objects, target {scenario.target!r}, basket "
-          f"{scenario.basket.distance:.2f} m away -> scripted pushes (privileged object poses), grasp, {how}")
-    log = run_episode(skills, thrower=thrower, latency=latency)
-    for i, (push, result) in enumerate(log.pushes, 1):
-        print(f"  push {i}: from ({push.point[0]:.3f}, {push.point[1]:.3f}) m, direction "
-              f"{np.degrees(push.direction):.0f} deg, length {push.length:.2f} m -> {result}")
+          f"{scenario.basket.distance:.2f} m away -> perception + grasp network, pushes by {push_name}, grasp when "
+          f"the target's grasp quality > {env.grasp_threshold}, {how}")
+    log = run_pipeline(env, scenario, push_policy, thrower, latency, on_start=attach)
+    for i, p in enumerate(log.pushes, 1):
+        print(f"  target grasp quality {p.quality_before:.2f} -> push {i}: from ({p.point[0]:.3f}, {p.point[1]:.3f}) m, "
+              f"direction {np.degrees(p.direction):.0f} deg, length {p.length:.2f} m -> {p.result}; "
+              f"quality now {p.quality_after:.2f}")
     if log.grasp is not None:
-        print(f"  grasp: {log.grasp}")
-    if log.place is not None and thrower is None:
-        print(f"  place: {log.place}")
-    elif log.place is not None:
-        j_i, j_f, tau, t_r = log.place.info.get("params", (np.nan,) * 4)
-        rest = log.place.info.get("rest_pos", [np.nan] * 3)
-        print(f"  throw: j_i={j_i:.2f} rad, j_f={j_f:.2f} rad, tau={tau:.2f} s, t_r={t_r:.2f} s -> {log.place} "
-              f"(came to rest {log.place.info.get('error', np.nan) * 100:.0f} cm from the basket centre at "
+        print(f"  target grasp quality {log.grasp_quality:.2f} > {env.grasp_threshold} -> grasp: {log.grasp}")
+    if log.delivery is not None and thrower is None:
+        print(f"  place: {log.delivery}")
+    elif log.delivery is not None:
+        j_i, j_f, tau, t_r = log.delivery.info.get("params", (np.nan,) * 4)
+        rest = log.delivery.info.get("rest_pos", [np.nan] * 3)
+        print(f"  throw: j_i={j_i:.2f} rad, j_f={j_f:.2f} rad, tau={tau:.2f} s, t_r={t_r:.2f} s -> {log.delivery} "
+              f"(came to rest {log.delivery.info.get('error', np.nan) * 100:.0f} cm from the basket centre at "
               f"({rest[0]:.2f}, {rest[1]:.2f}))")
     written = [topdown]
-    if recorder is not None:
-        written.append(recorder.save(out / ("demo.gif" if args.gif else "demo.mp4")))
-    outcome = "success" if log.success else "failure"
+    if recorders:
+        written.append(recorders[-1].save(out / ("demo.gif" if args.gif else "demo.mp4")))
+    outcome = "success" if log.success else f"failure ({log.failure})"
     last = "place" if thrower is None else "throw"
     print(f"{outcome}: {len(log.pushes)} push(es), grasp {'ok' if log.grasp and log.grasp.ok else 'failed'}, "
-          f"{last} {'ok' if log.success else 'missed' if log.place else 'not done'}; {cell.time:.1f} s simulated in "
-          f"{time.perf_counter() - wall0:.1f} s wall; wrote {', '.join(str(p) for p in written)}")
+          f"{last} {'ok' if log.success else 'missed' if log.delivery else 'not done'}; {env.cell.time:.1f} s "
+          f"simulated in {time.perf_counter() - wall0:.1f} s wall; wrote {', '.join(str(p) for p in written)}")
     return 0 if log.success else 1
 
 
@@ -271,11 +282,13 @@ def build_parser() -> argparse.ArgumentParser:
     sub = parser.add_subparsers(dest="command", required=True)
 
     demo = sub.add_parser("demo", help="run one episode and write a video and a top-down picture",
-                          description="Singulate and grasp a target cube on a sampled cubic scenario, then throw it "
-                          "into a basket beyond reach with the shipped throw policy (or place it into a near "
-                          "basket). Until push policies ship, the pushes are scripted from the simulator's object "
-                          "poses; --scripted selects that mode explicitly.")
-    demo.add_argument("--scripted", action="store_true", help="scripted pushes (currently the only mode)")
+                          description="The whole pipeline on a sampled cubic scenario: the top-down RGB-D camera "
+                          "and the grasp network rate the target; while its grasp quality is at most 0.7 the push "
+                          "policy pushes (shipped SAC by default), then the robot grasps it and throws it into a "
+                          "basket beyond reach with the shipped throw policy (or places it into a near basket). "
+                          "Prints every decision and writes a video and a top-down picture.")
+    demo.add_argument("--push-policy", choices=["sac", "ddpg", "heuristic", "random"],
+                      help="push policy (default: the shipped SAC policy, else the heuristic baseline)")
     demo.add_argument("--basket", choices=["near", "far"], default="far",
                       help="far (default): beyond reach, thrown into; near: reachable, placed into")
     demo.add_argument("--throw-policy", choices=["sac", "ddpg", "sac-lowent", "ballistic", "kernel"], default="sac",

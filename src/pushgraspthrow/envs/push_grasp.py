@@ -68,7 +68,7 @@ from pushgraspthrow.perception.heightmap import Heightmap, HeightmapBuilder
 from pushgraspthrow.perception.target import TargetDetection, TargetModel, detect_target
 from pushgraspthrow.sim.cell import WorkCell
 from pushgraspthrow.sim.layout import WORKSPACE, in_workspace
-from pushgraspthrow.sim.primitives import Primitives
+from pushgraspthrow.sim.primitives import PrimitiveConfig, Primitives
 from pushgraspthrow.sim.scenario import Scenario, sample_cubic
 
 GRASP_THRESHOLD = 0.7
@@ -104,7 +104,7 @@ class PushGraspEnv(gym.Env):
     def __init__(self, *, state: str = "paper", action: str = "paper", scenarios: list[Scenario] | None = None,
                  sampler: Sampler | None = None, grasp_net: Callable[..., GraspMaps] | None = None,
                  max_pushes: int = 5, grasp_threshold: float = GRASP_THRESHOLD,
-                 render_mode: str | None = None) -> None:
+                 primitive_config: PrimitiveConfig | None = None, render_mode: str | None = None) -> None:
         if state not in STATES:
             raise ConfigError(f"state: expected one of {STATES}, got {state!r}")
         if action not in ACTIONS:
@@ -117,6 +117,7 @@ class PushGraspEnv(gym.Env):
         self.scenarios, self.sampler = scenarios, sampler or sample_cubic
         self.grasp_net = grasp_net or GraspNet.shipped()
         self.max_pushes, self.grasp_threshold = max_pushes, grasp_threshold
+        self.primitive_config = primitive_config
         self.render_mode = render_mode
         self.action_space = gym.spaces.Box(-1.0, 1.0, (4,), np.float32)
         n_quality = 2500 if state == "paper" else CROP * CROP
@@ -142,7 +143,7 @@ class PushGraspEnv(gym.Env):
         self.close_renderer()
         self.cell = WorkCell(scenario)
         self.cell.run_for(0.3)
-        self.skills = Primitives(self.cell)
+        self.skills = Primitives(self.cell, self.primitive_config)
         self.camera = RayCastCamera(self.cell.model, "topdown")
         self.builder = HeightmapBuilder(self.camera.intrinsics)
         self.target_model = TargetModel.for_object(scenario.objects[scenario.target_index])

@@ -38,8 +38,8 @@ def policy_env_config(algo: str, policy_file: str | Path | None = None) -> dict[
     path = Path(policy_file or shipped_path("push", algo)).with_suffix(".json")
     if not path.is_file():
         return dict(DEFAULT_ENV)
-    meta = json.loads(path.read_text())
-    return {k: meta.get("env_kwargs", {}).get(k, v) for k, v in DEFAULT_ENV.items()}
+    env_kwargs = json.loads(path.read_text()).get("config", {}).get("env_kwargs", {})
+    return {k: env_kwargs.get(k, v) for k, v in DEFAULT_ENV.items()}
 
 
 def make_push_policy(name: str, env: PushGraspEnv, seed: int = 0, policy_file: str | Path | None = None) -> Policy:
