@@ -1,4 +1,4 @@
-"""The pgt command: help on every subcommand, scenario tools, and the scripted demo."""
+"""The pgt command: help on every subcommand, scenario tools, and the demo."""
 
 from __future__ import annotations
 

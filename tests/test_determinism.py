@@ -4,20 +4,25 @@ from __future__ import annotations
 
 import numpy as np
 
-from pushgraspthrow.scripted import run_episode
-from pushgraspthrow.sim.cell import WorkCell
-from pushgraspthrow.sim.primitives import Primitives
+from pushgraspthrow.envs.push_grasp import PushGraspEnv
+from pushgraspthrow.eval.push_baselines import HeuristicPush
+from pushgraspthrow.grasping.analytic import JawFitScorer
+from pushgraspthrow.pipeline import run_pipeline
 from pushgraspthrow.sim.scenario import sample_basket, sample_cubic
 
 
 def _episode(seed: int) -> tuple[np.ndarray, list]:
     rng = np.random.default_rng(seed)
-    cell = WorkCell(sample_cubic(rng, basket=sample_basket(rng, "near")))
-    trace = []
-    cell.recorder = lambda c: trace.append(c.data.qpos.copy())
-    cell.record_fps = 10
-    log = run_episode(Primitives(cell), max_pushes=2)
-    return np.array(trace), [str(r) for _, r in log.pushes]
+    scenario = sample_cubic(rng, basket=sample_basket(rng, "near"))
+    env = PushGraspEnv(state="crop", action="target", grasp_net=JawFitScorer(), max_pushes=2)
+    trace: list[np.ndarray] = []
+
+    def record(cell) -> None:
+        cell.recorder = lambda c: trace.append(c.data.qpos.copy())
+        cell.record_fps = 10
+
+    log = run_pipeline(env, scenario, HeuristicPush(env), on_start=record)
+    return np.array(trace), [str(p.result) for p in log.pushes] + [str(log.grasp), str(log.delivery)]
 
 
 def test_same_seed_gives_the_same_trajectory() -> None:

@@ -8,7 +8,11 @@ import numpy as np
 import pytest
 
 from pushgraspthrow.errors import ScenarioError
-from pushgraspthrow.scripted import plan_grasp_axis
+from pushgraspthrow.grasping.analytic import JawFitScorer
+from pushgraspthrow.grasping.maps import target_quality
+from pushgraspthrow.perception.camera import RayCastCamera
+from pushgraspthrow.perception.heightmap import HeightmapBuilder
+from pushgraspthrow.perception.target import detect_target
 from pushgraspthrow.sim.cell import WorkCell
 from pushgraspthrow.sim.layout import UR5E_REACH, in_workspace
 from pushgraspthrow.sim.scenario import BasketSpec, Scenario, sample_basket, sample_cubic
@@ -30,7 +34,10 @@ def test_cubic_scenarios_start_ungraspable_and_inside_the_workspace(seed: int) -
     assert gaps.min() > 0.05  # 5 cm cubes do not overlap
     cell = WorkCell(scenario)
     cell.run_for(0.3)
-    assert plan_grasp_axis(cell, scenario.target_index) is None  # no jaw axis fits
+    camera = RayCastCamera(cell.model, "topdown")
+    heightmap = HeightmapBuilder(camera.intrinsics).build(camera.render(cell.data))
+    target = detect_target(heightmap)
+    assert target_quality(JawFitScorer()(heightmap, target.mask), target.mask) < 0.7  # no jaw fits the target
 
 
 def test_basket_placement_near_is_reachable_far_is_not() -> None:
