@@ -128,3 +128,19 @@ def test_hidden_target_is_reported_and_the_pile_is_pushed() -> None:
     assert record["pushes"] >= 1
     table = summarize([record, {**record, "success": True, "failure": None}])
     assert table["success_rate"] == pytest.approx(0.5 if not record["success"] else 1.0)
+
+
+def test_unstable_physics_ends_the_episode_with_a_named_failure(monkeypatch) -> None:
+    from pushgraspthrow.errors import SimulationError
+
+    env = _env(state="crop", action="target")
+    env.reset(seed=0)
+
+    def explode(*args, **kwargs):
+        raise SimulationError("simulation unstable at t=1.000s")
+
+    monkeypatch.setattr(env.skills, "push", explode)
+    obs, reward, terminated, truncated, info = env.step(np.zeros(4, np.float32))
+    assert terminated and not truncated and reward == -0.1
+    assert info["failure"] == "unstable_simulation" and "unstable" in info["error"]
+    assert env.observation_space.contains(obs)

@@ -47,7 +47,9 @@ training scenes, a target cube boxed in by cubes), settled for 0.3 s, arm at hom
 ``terminated`` when a grasp was executed (``info["success"]`` says whether the target is held)
 or the target left the workspace; ``truncated`` after ``max_pushes`` (5) pushes without a grasp.
 ``info["failure"]`` names the paper's failure class: ``target_out_of_workspace``,
-``inaccurate_grasp`` or ``push_budget_exhausted``.
+``inaccurate_grasp`` or ``push_budget_exhausted``. Should the physics become unstable during a
+step (a :class:`~pushgraspthrow.errors.SimulationError`), the episode terminates with reward
+-0.1, ``info["failure"] = "unstable_simulation"`` and the message in ``info["error"]``.
 """
 
 from __future__ import annotations
@@ -60,7 +62,7 @@ from typing import Any
 import gymnasium as gym
 import numpy as np
 
-from pushgraspthrow.errors import ActionError, ConfigError
+from pushgraspthrow.errors import ActionError, ConfigError, SimulationError
 from pushgraspthrow.grasping.maps import Grasp, GraspMaps, grasp_region, target_quality
 from pushgraspthrow.grasping.network import GraspNet
 from pushgraspthrow.perception.camera import RayCastCamera
@@ -160,6 +162,12 @@ class PushGraspEnv(gym.Env):
         if a.shape != (4,) or not np.isfinite(a).all():
             raise ActionError(f"action: expected 4 finite numbers in [-1, 1], got {np.asarray(action).tolist()}")
         a = np.clip(a, -1.0, 1.0)
+        try:
+            return self._act(a)
+        except SimulationError as err:  # documented: the episode ends, the next reset builds a fresh cell
+            return self._end(-0.1, terminated=True, failure="unstable_simulation", error=str(err))
+
+    def _act(self, a: np.ndarray) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
         if self.view.quality > self.grasp_threshold:  # graspable from the start: grasp, the action is not needed
             return self._grasp_step(pushed=False)
         point, direction, length = self.push_from_action(a)

@@ -26,7 +26,7 @@ from pushgraspthrow.sim.scenario import Scenario
 
 LEARNED = ("sac", "ddpg")
 POLICIES = (*LEARNED, "random", "heuristic")
-FAILURES = ("target_out_of_workspace", "inaccurate_grasp", "push_budget_exhausted")
+FAILURES = ("target_out_of_workspace", "inaccurate_grasp", "push_budget_exhausted", "unstable_simulation")
 #: The env configuration the shipped push policies were trained in (and baselines act in).
 DEFAULT_ENV = {"state": "crop", "action": "target"}
 PAPER = {"task1": {"sac": (0.94, 2.66), "ddpg": (0.86, 3.75)},
