@@ -17,9 +17,11 @@ from pushgraspthrow.grasping.network import GGCNN, GraspNet, shipped_weights
 from pushgraspthrow.grasping.train import GraspRun, GraspTrainConfig, augment, label_maps
 from pushgraspthrow.perception.camera import RayCastCamera
 from pushgraspthrow.perception.heightmap import Heightmap, HeightmapBuilder
-from pushgraspthrow.perception.target import detect_target
+from pushgraspthrow.perception.target import TargetModel, detect_target
+from pushgraspthrow.eval.suites import task1_scenarios
 from pushgraspthrow.sim.cell import WorkCell
-from pushgraspthrow.sim.scenario import TARGET_RGBA, ObjectSpec, Scenario, sample_cubic
+from pushgraspthrow.sim.primitives import Primitives
+from pushgraspthrow.sim.scenario import TARGET_RGBA, ObjectSpec, Scenario
 
 
 def _heightmap(scenario: Scenario) -> Heightmap:
@@ -144,14 +146,22 @@ def test_shipped_weights_have_provenance(shipped: GraspNet) -> None:
 
 @pytest.mark.parametrize("yaw", [0.0, 0.7, 2.2])
 def test_shipped_net_grasps_a_free_box_across_its_short_side(shipped: GraspNet, yaw: float) -> None:
-    grasp = shipped(_heightmap(_box(yaw, (0.42, 0.05)))).best()
+    scenario = _box(yaw, (0.42, 0.05))
+    grasp = shipped(_heightmap(scenario)).best()
     assert grasp is not None and grasp.quality > 0.7
-    assert math.hypot(grasp.x - 0.42, grasp.y - 0.05) < 0.015
+    rel = np.array([grasp.x - 0.42, grasp.y - 0.05])
+    along_short = rel @ np.array([math.cos(yaw), math.sin(yaw)])
+    along_long = rel @ np.array([-math.sin(yaw), math.cos(yaw)])
+    assert abs(along_short) < 0.008 and abs(along_long) < 0.03  # on the box, between its long faces
     assert _angle_off(grasp.angle, yaw) < math.radians(25)
+    cell = WorkCell(scenario)
+    assert Primitives(cell).grasp(grasp.x, grasp.y, grasp.angle, grasp.width).ok
 
 
-@pytest.mark.parametrize("seed", range(4))
-def test_shipped_net_sees_a_boxed_in_target_as_ungraspable(shipped: GraspNet, seed: int) -> None:
-    hm = _heightmap(sample_cubic(np.random.default_rng(seed)))
-    target = detect_target(hm)
+@pytest.mark.parametrize("index", [4, 7, 8, 9])  # tight 3x3, cross, pack of six, eight neighbours
+def test_shipped_net_sees_a_boxed_in_target_as_ungraspable(shipped: GraspNet, index: int) -> None:
+    scenario = task1_scenarios()[index]
+    hm = _heightmap(scenario)
+    target = detect_target(hm, TargetModel.for_object(scenario.objects[scenario.target_index]))
+    assert target.visible
     assert target_quality(shipped(hm), target.mask) < 0.7  # the paper's rule: push first

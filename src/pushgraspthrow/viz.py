@@ -103,3 +103,39 @@ def save_topdown(frame: RGBDFrame, path: str | Path, title: str = "") -> Path:
     fig.savefig(path, dpi=100)
     plt.close(fig)
     return path
+
+
+def save_grasp_maps(heightmap, maps, path: str | Path, target_mask: np.ndarray | None = None, title: str = "") -> Path:
+    """Save a heightmap beside its grasp-quality map, with the best grasp (and the target's) drawn
+    as jaw lines (world x down the rows, world y along the columns, as the grid is stored)."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig, axes = plt.subplots(1, 3, figsize=(11, 3.8), constrained_layout=True)
+    axes[0].imshow(heightmap.color)
+    axes[0].set_title("colour (top-down)")
+    im = axes[1].imshow(heightmap.height * 100, cmap="viridis")
+    fig.colorbar(im, ax=axes[1], label="height [cm]")
+    axes[1].set_title("heightmap")
+    im = axes[2].imshow(maps.quality, cmap="magma", vmin=0, vmax=1)
+    fig.colorbar(im, ax=axes[2], label="grasp quality")
+    axes[2].set_title("grasp quality (network)")
+    size = heightmap.grid.size
+    for mask, colour in ((None, "cyan"), (target_mask, "lime")):
+        grasp = maps.best(mask) if mask is None or mask.any() else None
+        if grasp is None:
+            continue
+        r, c = heightmap.grid.to_cell(np.array([grasp.x, grasp.y]))
+        half = grasp.width / 2 / size
+        dr, dc = np.cos(grasp.angle) * half, np.sin(grasp.angle) * half
+        for ax in axes:
+            ax.plot([c - dc, c + dc], [r - dr, r + dr], color=colour, lw=2)
+            ax.plot(c, r, "o", color=colour, ms=4)
+    if target_mask is not None and target_mask.any():
+        axes[2].contour(target_mask, levels=[0.5], colors="lime", linewidths=1)
+    for ax in axes:
+        ax.set_xticks([])
+        ax.set_yticks([])
+    fig.suptitle(title or "best grasp (cyan) and best target grasp (green)")
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
