@@ -61,3 +61,16 @@ def test_demo_throws_with_the_shipped_policy_and_writes_video_and_picture(tmp_pa
     assert (out / "demo.gif").stat().st_size > 10_000
     assert text.strip().splitlines()[-1].startswith("success:")
     assert "throw (sac" in text and "throw ok" in text
+
+
+def test_push_eval_writes_the_design_json_fields(tmp_path) -> None:
+    out = tmp_path / "task1.json"
+    assert main(["eval", "task1", "--algo", "heuristic", "--episodes", "1", "--json", str(out),
+                 "--out", str(tmp_path)]) == 0
+    summary = json.loads(out.read_text())
+    assert {"suite", "algo", "episodes", "success_rate", "avg_actions", "avg_pushes", "failures", "wall_s"} <= set(summary)
+    assert summary["suite"] == "task1" and len(summary["rows"]) == 10
+    assert set(summary["failures"]) >= {"target_out_of_workspace", "inaccurate_grasp", "push_budget_exhausted"}
+    records = (tmp_path / "task1_heuristic_seed0.jsonl").read_text().splitlines()
+    assert len(records) == 10
+    assert main(["eval", "cubic", "--algo", "heuristic,telepathy", "--episodes", "1"]) == 2
