@@ -25,14 +25,15 @@ from pushgraspthrow.eval.push import PAPER, evaluate_push, summarize
 from pushgraspthrow.files import write_json, write_jsonl
 from pushgraspthrow.rl.train import git_revision
 
-CHUNK = 25
+CHUNK = 20
 
 
-def _job(args: tuple[str, str, int, int, dict]) -> tuple[str, str, list[dict]]:
+def _job(args: tuple[str, list[str], int, int, dict]) -> list[tuple[str, str, list[dict]]]:
+    """One chunk of a suite for every policy (the scenes, piles included, are built once)."""
     torch.set_num_threads(1)
-    suite, algo, seed, episodes, files = args
-    _, records = evaluate_push(suite, [algo], episodes, seed, policy_files=files, progress=False)
-    return suite, algo, [{**r, "seed": seed + r["episode"] % episodes} for r in records[algo]]
+    suite, algos, seed, episodes, files = args
+    _, records = evaluate_push(suite, algos, episodes, seed, policy_files=files, progress=False)
+    return [(suite, algo, [{**r, "seed": seed + r["episode"] % episodes} for r in records[algo]]) for algo in algos]
 
 
 def main() -> None:
@@ -46,10 +47,10 @@ def main() -> None:
     args = parser.parse_args()
     files = dict(item.split("=", 1) for item in args.policy)
     t0 = time.perf_counter()
-    jobs = [(suite, algo, args.seed + k, min(CHUNK, args.episodes - k), files)
-            for suite in args.suites for algo in args.algos for k in range(0, args.episodes, CHUNK)]
+    jobs = [(suite, args.algos, args.seed + k, min(CHUNK, args.episodes - k), files)
+            for suite in args.suites for k in range(0, args.episodes, CHUNK)]
     with get_context("spawn").Pool(args.workers) as pool:
-        parts = pool.map(_job, jobs, chunksize=1)
+        parts = [part for job in pool.map(_job, jobs, chunksize=1) for part in job]
     summary = {"date": date.today().isoformat(), "git": git_revision(), "episodes_per_row": args.episodes,
                "seed": args.seed, "paper": PAPER, "suites": {}}
     for suite in args.suites:
