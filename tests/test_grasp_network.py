@@ -100,14 +100,14 @@ def test_training_resumes_exactly(tmp_path: Path) -> None:
     for folder in ("straight", "resumed"):
         (tmp_path / folder / "data").mkdir(parents=True)
         _synthetic_shard(tmp_path / folder / "data", np.random.default_rng(0))
-    cfg = GraspTrainConfig(scenes=SHARD_SCENES, epochs=2, batch_size=8, width=4, workers=1)
+    cfg = GraspTrainConfig(scenes=SHARD_SCENES, round2_scenes=0, epochs=2, batch_size=8, width=4, workers=1)
     straight = GraspRun(cfg, tmp_path / "straight").run(progress=False)
     GraspRun(GraspTrainConfig(**{**cfg.__dict__, "epochs": 1}), tmp_path / "resumed").run(progress=False)
     resumed = GraspRun(cfg, tmp_path / "resumed").run(resume=True, progress=False)
     for a, b in zip(straight.model.state_dict().values(), resumed.model.state_dict().values()):
         torch.testing.assert_close(a, b)
     assert len(resumed.meta["final"]) and resumed.meta["final"]["epoch"] == 2
-    assert (tmp_path / "resumed" / "curve.json").exists() and (tmp_path / "resumed" / "graspnet.json").exists()
+    assert (tmp_path / "resumed" / "curve_round1.json").exists() and (tmp_path / "resumed" / "graspnet.json").exists()
 
 
 def test_weights_file_round_trip_and_bad_files(tmp_path: Path) -> None:

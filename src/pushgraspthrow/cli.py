@@ -147,10 +147,12 @@ def _train(args: argparse.Namespace) -> int:
 def _train_grasp(args: argparse.Namespace) -> int:
     from pushgraspthrow.grasping.train import GraspRun, GraspTrainConfig
 
-    config = GraspTrainConfig(**{k: v for k, v in (("scenes", args.scenes), ("epochs", args.epochs),
+    config = GraspTrainConfig(**{k: v for k, v in (("scenes", args.scenes), ("round2_scenes", args.round2_scenes),
+                                                    ("epochs", args.epochs),
                                                     ("seed", args.seed), ("workers", args.workers)) if v is not None})
     out = Path(args.out or f"runs/grasp_seed{config.seed}")
-    print(f"grasp network: {config.scenes} scenes of grasp trials, {config.epochs} epochs -> {out}")
+    print(f"grasp network: {config.scenes} + {config.round2_scenes} scenes of grasp trials, {config.epochs} epochs "
+          f"per round -> {out}")
     try:
         net = GraspRun(config, out).run(resume=args.resume, progress=not args.no_progress)
     except KeyboardInterrupt:
@@ -327,8 +329,10 @@ def build_parser() -> argparse.ArgumentParser:
     train.add_argument("--config", metavar="FILE", help="push/throw: YAML config (default: the shipped paper config)")
     train.add_argument("--seed", type=int, help="override the config's seed")
     train.add_argument("--steps", type=int, help="push/throw: override the config's total env steps")
-    train.add_argument("--scenes", type=int, help="grasp: scenes of grasp trials (default 1600, ~14 trials each)")
-    train.add_argument("--epochs", type=int, help="grasp: training epochs (default 30)")
+    train.add_argument("--scenes", type=int, help="grasp: round-1 scenes of grasp trials (default 1000, 16 trials each)")
+    train.add_argument("--round2-scenes", type=int, help="grasp: round-2 scenes labelling the round-1 network's own "
+                       "proposals (default 600; 0: one round)")
+    train.add_argument("--epochs", type=int, help="grasp: training epochs per round (default 20)")
     train.add_argument("--workers", type=int, help="grasp: processes generating data (default 2)")
     train.add_argument("--out", metavar="DIR", help="run folder (default runs/<task>_<algo>_seed<seed>, "
                        "runs/grasp_seed<seed>)")

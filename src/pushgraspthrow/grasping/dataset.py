@@ -18,6 +18,7 @@ and ``success`` (bool).
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -27,6 +28,7 @@ from scipy import ndimage
 
 from pushgraspthrow.errors import ConfigError, SimulationError
 from pushgraspthrow.grasping.analytic import JawFitScorer
+from pushgraspthrow.grasping.maps import GraspMaps
 from pushgraspthrow.perception.camera import RayCastCamera
 from pushgraspthrow.perception.heightmap import Heightmap, HeightmapBuilder
 from pushgraspthrow.sim.cell import MAX_OPENING, WorkCell
@@ -44,6 +46,7 @@ class TrialPlan:
 
     analytic: int = 10  #: proposals at cells where the scorer fits a jaw (its angle and opening)
     infeasible: int = 6  #: proposals on or next to objects where no jaw fits (random angle)
+    network: int = 0  #: proposals of a previous network (its angle and opening), across its quality range
 
 
 def sample_training_scene(rng: np.random.Generator) -> Scenario:
@@ -91,7 +94,24 @@ def propose(heightmap: Heightmap, rng: np.random.Generator, plan: TrialPlan = Tr
     return out
 
 
-def scene_trials(seed: int, plan: TrialPlan = TrialPlan()) -> tuple[np.ndarray, list[dict]] | None:
+def propose_network(heightmap: Heightmap, rng: np.random.Generator, grasper: Callable[[Heightmap], GraspMaps],
+                    n: int) -> list[tuple[int, int, float, float, float]]:
+    """``n`` candidates of a grasp network on object cells, one per quality decile (its angle and
+    opening): a second round labels what the network itself would execute."""
+    maps = grasper(heightmap)
+    deciles = np.minimum((maps.quality * 10).astype(int), 9)
+    on_objects = heightmap.height > 0.005
+    out = []
+    for b in rng.permutation(10)[:n]:
+        cells = np.argwhere((deciles == b) & on_objects)
+        if len(cells):
+            r, c = cells[rng.integers(len(cells))]
+            out.append((int(r), int(c), float(maps.angle[r, c]), float(maps.width[r, c]), float(maps.quality[r, c])))
+    return out
+
+
+def scene_trials(seed: int, plan: TrialPlan = TrialPlan(),
+                 grasper: Callable[[Heightmap], GraspMaps] | None = None) -> tuple[np.ndarray, list[dict]] | None:
     """Sample scene ``seed``, perceive it, and execute every candidate from the same state.
 
     Returns the heightmap and the trial records, or None if the scene's physics failed.
@@ -105,7 +125,10 @@ def scene_trials(seed: int, plan: TrialPlan = TrialPlan()) -> tuple[np.ndarray, 
         start = cell.snapshot()
         primitives = Primitives(cell)
         trials = []
-        for r, c, angle, width, quality in propose(heightmap, rng, plan):
+        candidates = propose(heightmap, rng, plan) if plan.analytic or plan.infeasible else []
+        if plan.network and grasper is not None:
+            candidates += propose_network(heightmap, rng, grasper, plan.network)
+        for r, c, angle, width, quality in candidates:
             cell.restore(start)
             x, y = heightmap.grid.to_world(np.array([r, c]))
             under = _object_under(cell, x, y)
@@ -118,11 +141,15 @@ def scene_trials(seed: int, plan: TrialPlan = TrialPlan()) -> tuple[np.ndarray, 
     return heightmap.height.astype(np.float32), trials
 
 
-def write_shard(path: Path, seeds: range, plan: TrialPlan = TrialPlan()) -> int:
-    """Generate the scenes ``seeds`` into one shard file; returns the number of trials."""
+def write_shard(path: Path, seeds: range, plan: TrialPlan = TrialPlan(), proposer: str | None = None) -> int:
+    """Generate the scenes ``seeds`` into one shard file (``proposer``: weights of the network whose
+    proposals a second round labels); returns the number of trials."""
+    from pushgraspthrow.grasping.network import GraspNet
+
+    grasper = GraspNet.load(proposer) if proposer else None
     heights, rows = [], []
     for seed in seeds:
-        result = scene_trials(seed, plan)
+        result = scene_trials(seed, plan, grasper)
         if result is None:
             continue
         rows += [(len(heights), t) for t in result[1]]
@@ -166,13 +193,18 @@ def load_shards(folder: Path, count: int) -> dict[str, np.ndarray]:
     return out
 
 
-def _write_indexed(args: tuple[str, int, int]) -> int:
-    folder, index, base = args
-    return write_shard(shard_path(Path(folder), index), shard_seeds(index, base))
+#: The second (on-policy) round: network proposals only, on scenes of its own seed range.
+ROUND2_PLAN = TrialPlan(analytic=0, infeasible=0, network=10)
+ROUND2_SEED_BASE = DATA_SEED_BASE + 1_000_000
+
+
+def _write_indexed(args: tuple[str, int, int, TrialPlan, str | None]) -> int:
+    folder, index, base, plan, proposer = args
+    return write_shard(shard_path(Path(folder), index), shard_seeds(index, base), plan, proposer)
 
 
 def generate(folder: str | Path, scenes: int, workers: int = 1, base_seed: int = DATA_SEED_BASE,
-             progress: bool = True) -> int:
+             progress: bool = True, plan: TrialPlan = TrialPlan(), proposer: str | None = None) -> int:
     """Make sure ``folder`` holds the shards of the first ``scenes`` scenes (missing shards are
     generated, ``workers`` processes in parallel); returns the number of new trials."""
     from multiprocessing import get_context
@@ -181,7 +213,7 @@ def generate(folder: str | Path, scenes: int, workers: int = 1, base_seed: int =
 
     folder = Path(folder)
     folder.mkdir(parents=True, exist_ok=True)
-    todo = [(str(folder), i, base_seed) for i in range(math.ceil(scenes / SHARD_SCENES))
+    todo = [(str(folder), i, base_seed, plan, proposer) for i in range(math.ceil(scenes / SHARD_SCENES))
             if not shard_path(folder, i).exists()]
     bar = tqdm(total=len(todo), desc="grasp data shards", unit="shard", disable=not progress or not todo)
     new = 0
@@ -196,3 +228,11 @@ def generate(folder: str | Path, scenes: int, workers: int = 1, base_seed: int =
             bar.update()
     bar.close()
     return new
+
+
+def join(*datasets: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
+    """Datasets from :func:`load_shards` concatenated (scene indices re-based)."""
+    offsets = np.cumsum([0] + [len(d["heights"]) for d in datasets[:-1]])
+    out = {k: np.concatenate([d[k] for d in datasets]) for k in datasets[0] if k != "scene"}
+    out["scene"] = np.concatenate([d["scene"] + o for d, o in zip(datasets, offsets)])
+    return out

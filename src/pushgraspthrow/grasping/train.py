@@ -6,9 +6,10 @@ executed ones. Cells far from every object (> 2.4 cm) are certain failures (noth
 on) and are labelled 0 with a small weight. Training augments with the 8 flips/rotations of
 the square map, turning the angle targets with them.
 
-A run folder holds ``data/`` (the shards), ``checkpoint.pt`` (model, optimiser, epoch, RNG:
-``--resume`` continues from it), ``curve.json`` (losses and validation metrics per epoch),
-``graspnet.pt`` and ``graspnet.json`` (final weights and provenance).
+A run folder holds ``data/`` and ``round2/`` (the shards), ``checkpoint_<round>.pt`` (model,
+optimiser, epoch, RNG: ``--resume`` continues from it), ``curve_<round>.json`` (losses and
+validation metrics per epoch), ``graspnet_round1.pt`` (the round-2 proposer), ``graspnet.pt`` and
+``graspnet.json`` (final weights and provenance).
 """
 
 from __future__ import annotations
@@ -28,7 +29,7 @@ from tqdm import tqdm
 import pushgraspthrow
 from pushgraspthrow.errors import ConfigError
 from pushgraspthrow.files import write_json
-from pushgraspthrow.grasping.dataset import SHARD_SCENES, generate, load_shards
+from pushgraspthrow.grasping.dataset import ROUND2_PLAN, ROUND2_SEED_BASE, SHARD_SCENES, generate, join, load_shards
 from pushgraspthrow.grasping.network import GGCNN, GraspNet, network_input
 from pushgraspthrow.rl.train import git_revision
 from pushgraspthrow.sim.cell import MAX_OPENING
@@ -38,8 +39,9 @@ from pushgraspthrow.sim.cell import MAX_OPENING
 class GraspTrainConfig:
     """Data and optimisation settings of a grasp network run."""
 
-    scenes: int = 1600  #: training scenes (trials per scene: see dataset.TrialPlan)
-    epochs: int = 30
+    scenes: int = 1000  #: round-1 scenes (analytic proposals; trials per scene: see dataset.TrialPlan)
+    round2_scenes: int = 600  #: round-2 scenes (the round-1 network's proposals); 0: one round
+    epochs: int = 20
     batch_size: int = 32
     lr: float = 1e-3
     width: int = 16  #: channels of the first layer
@@ -148,10 +150,38 @@ class GraspRun:
         self.folder.mkdir(parents=True, exist_ok=True)
 
     def run(self, resume: bool = False, progress: bool = True) -> GraspNet:
-        """Generate missing data, train (from the checkpoint with ``resume``), write the weights."""
+        """Generate missing data, train (from the checkpoints with ``resume``), write the weights.
+
+        Round 1 learns from the analytic proposals; with ``round2_scenes`` a second round labels
+        the round-1 network's own proposals (across its quality range) and retrains on both, so
+        that the quality it predicts is the success of the grasp it would execute."""
         cfg, t0, git = self.cfg, time.perf_counter(), git_revision()
         generate(self.folder / "data", cfg.scenes, workers=cfg.workers, progress=progress)
         data = load_shards(self.folder / "data", math.ceil(cfg.scenes / SHARD_SCENES))
+        model, curve = self._fit(data, "round1", resume, progress)
+        if cfg.round2_scenes:
+            first = self.folder / "graspnet_round1.pt"
+            GraspNet(model.eval()).save(first)
+            generate(self.folder / "round2", cfg.round2_scenes, workers=cfg.workers, base_seed=ROUND2_SEED_BASE,
+                     progress=progress, plan=ROUND2_PLAN, proposer=str(first))
+            data = join(data, load_shards(self.folder / "round2", math.ceil(cfg.round2_scenes / SHARD_SCENES)))
+            model, curve = self._fit(data, "round2", resume, progress)
+        meta = {"config": asdict(cfg), "git": git, "pushgraspthrow": pushgraspthrow.__version__,
+                "torch": str(torch.__version__), "scenes": int(len(data["heights"])),
+                "trials": int(len(data["success"])), "trial_success_rate": float(data["success"].mean()),
+                "final": curve[-1] if curve else {}, "wall_s": round(time.perf_counter() - t0, 1),
+                "command": f"pgt train grasp --scenes {cfg.scenes} --round2-scenes {cfg.round2_scenes} "
+                           f"--epochs {cfg.epochs} --seed {cfg.seed}"}
+        net = GraspNet(model.eval(), meta)
+        net.save(self.folder / "graspnet.pt")
+        write_json(self.folder / "graspnet.json", meta)
+        return net
+
+    def _fit(self, data: dict[str, np.ndarray], stage: str, resume: bool,
+             progress: bool) -> tuple[GGCNN, list[dict[str, Any]]]:
+        """Train a fresh network on ``data`` (the last ``val_fraction`` of its scenes held out),
+        checkpointing every epoch to ``checkpoint_<stage>.pt``."""
+        cfg, t0 = self.cfg, time.perf_counter()
         labels = label_maps(data, cfg.background_weight)
         n = len(data["heights"])
         n_val = max(1, int(round(n * cfg.val_fraction)))
@@ -162,7 +192,7 @@ class GraspRun:
         opt = torch.optim.Adam(model.parameters(), lr=cfg.lr)
         curve: list[dict[str, Any]] = []
         start_epoch, wall0 = 0, 0.0
-        ckpt = self.folder / "checkpoint.pt"
+        ckpt = self.folder / f"checkpoint_{stage}.pt"
         if resume and ckpt.exists():
             state = torch.load(ckpt, map_location="cpu", weights_only=False)
             model.load_state_dict(state["model"])
@@ -170,7 +200,7 @@ class GraspRun:
             torch.set_rng_state(state["torch_rng"])
             rng.bit_generator.state = state["numpy_rng"]
             start_epoch, curve, wall0 = state["epoch"], state["curve"], state["wall_s"]
-        bar = tqdm(range(start_epoch, cfg.epochs), desc="grasp net epochs", disable=not progress)
+        bar = tqdm(range(start_epoch, cfg.epochs), desc=f"grasp net {stage} epochs", disable=not progress)
         for epoch in bar:
             order = rng.permutation(train_idx)
             sums: dict[str, float] = {}
@@ -182,20 +212,12 @@ class GraspRun:
                 opt.step()
                 for key, value in parts.items():
                     sums[key] = sums.get(key, 0.0) + value * len(batch["input"])
-            row = {"epoch": epoch + 1, **{f"train_{k}": v / len(order) for k, v in sums.items()},
+            row = {"stage": stage, "epoch": epoch + 1, **{f"train_{k}": v / len(order) for k, v in sums.items()},
                    **validation_metrics(model, data, val_idx), "wall_s": wall0 + time.perf_counter() - t0}
             curve.append(row)
             bar.set_postfix(loss=f"{row['train_quality']:.3f}", val_acc=f"{row.get('val_accuracy', 0):.3f}")
             torch.save({"model": model.state_dict(), "optimizer": opt.state_dict(), "epoch": epoch + 1,
                         "torch_rng": torch.get_rng_state(), "numpy_rng": rng.bit_generator.state, "curve": curve,
                         "wall_s": row["wall_s"]}, ckpt)
-            write_json(self.folder / "curve.json", curve)
-        meta = {"config": asdict(cfg), "git": git, "pushgraspthrow": pushgraspthrow.__version__,
-                "torch": str(torch.__version__), "scenes": n, "trials": int(len(data["success"])),
-                "trial_success_rate": float(data["success"].mean()), "final": curve[-1] if curve else {},
-                "command": f"pgt train grasp --scenes {cfg.scenes} --epochs {cfg.epochs} --seed {cfg.seed}"}
-        net = GraspNet(model.eval(), meta)
-        net.save(self.folder / "graspnet.pt")
-        write_json(self.folder / "graspnet.json", meta)
-        return net
-
+            write_json(self.folder / f"curve_{stage}.json", curve)
+        return model, curve
