@@ -46,7 +46,7 @@ def test_eval_rejects_unknown_policies_and_writes_json(tmp_path, capsys) -> None
 
 
 def test_demo_places_into_a_near_basket(tmp_path, capsys) -> None:
-    code = main(["demo", "--seed", "1", "--basket", "near", "--no-video", "--out", str(tmp_path)])
+    code = main(["demo", "--seed", "2", "--basket", "near", "--no-video", "--out", str(tmp_path)])
     text = capsys.readouterr().out
     assert code == 0, text
     assert "place: ok" in text
@@ -54,13 +54,14 @@ def test_demo_places_into_a_near_basket(tmp_path, capsys) -> None:
 
 def test_demo_throws_with_the_shipped_policy_and_writes_video_and_picture(tmp_path, capsys) -> None:
     out = tmp_path / "demo"
-    code = main(["demo", "--seed", "0", "--out", str(out), "--gif", "--render", "raycast"])
+    code = main(["demo", "--seed", "3", "--out", str(out), "--gif", "--render", "raycast"])
     text = capsys.readouterr().out
     assert code == 0, text
     assert (out / "topdown.png").stat().st_size > 10_000
     assert (out / "demo.gif").stat().st_size > 10_000
     assert text.strip().splitlines()[-1].startswith("success:")
     assert "throw (sac" in text and "throw ok" in text
+    assert "push 1:" in text and "grasp: ok" in text
 
 
 def test_push_eval_writes_the_design_json_fields(tmp_path) -> None:

@@ -120,7 +120,10 @@ def save_grasp_maps(heightmap, maps, path: str | Path, target_mask: np.ndarray |
     fig.colorbar(im, ax=axes[2], label="grasp quality")
     axes[2].set_title("grasp quality (network)")
     size = heightmap.grid.size
-    for mask, colour in ((None, "cyan"), (target_mask, "lime")):
+    from pushgraspthrow.grasping.maps import grasp_region
+
+    region = None if target_mask is None else grasp_region(target_mask)
+    for mask, colour in ((None, "cyan"), (region, "lime")):
         grasp = maps.best(mask) if mask is None or mask.any() else None
         if grasp is None:
             continue
@@ -135,7 +138,7 @@ def save_grasp_maps(heightmap, maps, path: str | Path, target_mask: np.ndarray |
     for ax in axes:
         ax.set_xticks([])
         ax.set_yticks([])
-    fig.suptitle(title or "best grasp (cyan) and best target grasp (green)")
+    fig.suptitle(title or "best grasp (cyan) and best grasp centred on the target (green)")
     fig.savefig(path, dpi=110)
     plt.close(fig)
     return path
