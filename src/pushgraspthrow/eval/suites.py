@@ -8,7 +8,8 @@ shipped as files under ``assets/scenarios/task1`` for ``--scenarios``). A fixed 
 many times with a small seeded placement jitter (+-3 mm, +-3 deg per object, as when a person
 rebuilds it on a real table), so its success rate is a rate and not one coin flip.
 
-Piles are dropped and settled in simulation, then classified by what the camera sees of the
+Piles are dropped and settled in simulation (a pile with an object outside the walls is drawn
+again), then classified by what the camera sees of the
 target (visibility >= 0.9: fully, 0.15-0.9: partially, below or not detected: hidden), with
 seeded re-draws until the requested class comes out.
 """
@@ -23,6 +24,7 @@ from pathlib import Path
 import numpy as np
 
 from pushgraspthrow.errors import ConfigError
+from pushgraspthrow.sim.layout import in_workspace
 from pushgraspthrow.sim.scenario import (
     CUBE_HALF, DISTRACTOR_RGBAS, HOUSEHOLD, TARGET_RGBA, ObjectSpec, Scenario, _household, _yaw_quat, sample_cubic,
 )
@@ -98,6 +100,9 @@ def sample_pile(rng: np.random.Generator, visibility: str, max_tries: int = 40) 
         scenario = _drop_pile(rng, visibility)
         cell = WorkCell(scenario)
         cell.run_for(1.5)
+        rest = cell.object_positions()
+        if not all(in_workspace(p[:2]) and p[2] > 0 for p in rest):  # something rolled out: draw again
+            continue
         camera = RayCastCamera(cell.model, "topdown")
         heightmap = HeightmapBuilder(camera.intrinsics).build(camera.render(cell.data))
         target = scenario.objects[scenario.target_index]
