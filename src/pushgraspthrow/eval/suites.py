@@ -87,7 +87,7 @@ def jitter(scenario: Scenario, rng: np.random.Generator, pos: float = 0.003, yaw
     return replace(scenario, objects=objects)
 
 
-def sample_pile(rng: np.random.Generator, visibility: str, max_tries: int = 40) -> Scenario:
+def sample_pile(rng: np.random.Generator, visibility: str, max_tries: int = 200) -> Scenario:
     """A settled pile of 10 household-like objects whose target is ``visibility`` (see module doc)."""
     from pushgraspthrow.perception.camera import RayCastCamera
     from pushgraspthrow.perception.heightmap import HeightmapBuilder
