@@ -14,6 +14,7 @@ results/task1_summary.json; prints markdown tables like the paper's Tables II an
 from __future__ import annotations
 
 import argparse
+import json
 import time
 from datetime import date
 from multiprocessing import get_context
@@ -71,7 +72,11 @@ def main() -> None:
                       f"{t['avg_pushes']:.2f} | {f['target_out_of_workspace']} | {f['inaccurate_grasp']} | "
                       f"{f['push_budget_exhausted']} |")
     summary["wall_s"] = round(time.perf_counter() - t0, 1)
-    write_json("results/task1_summary.json", summary)
+    path = Path("results/task1_summary.json")
+    if path.exists():  # keep the suites measured by earlier runs
+        earlier = json.loads(path.read_text())
+        summary["suites"] = {**earlier.get("suites", {}), **summary["suites"]}
+    write_json(path, summary)
     print(f"\nwall {summary['wall_s']:.0f} s on {args.workers} processes; summary in results/task1_summary.json")
 
 
