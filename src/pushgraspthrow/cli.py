@@ -51,7 +51,8 @@ def _demo(args: argparse.Namespace) -> int:
     config = policy_env_config(push_name) if push_name in ("sac", "ddpg") else DEFAULT_ENV
     env = PushGraspEnv(**config, primitive_config=PrimitiveConfig(throw_pose=kernel.pose))
     push_policy = make_push_policy(push_name, env, args.seed)
-    frame = RayCastCamera(WorkCell(scenario).model, "topdown").render(WorkCell(scenario).data)
+    first_look = WorkCell(scenario)
+    frame = RayCastCamera(first_look.model, "topdown").render(first_look.data)
     topdown = save_topdown(frame, out / "topdown.png", title=f"scenario {scenario.name} (seed {args.seed})")
     recorders: list[VideoRecorder] = []
 

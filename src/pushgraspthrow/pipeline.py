@@ -63,13 +63,12 @@ def run_pipeline(env: PushGraspEnv, scenario: Scenario, push_policy: Policy, thr
     done, info = False, {}
     while not done:
         before = env.view.quality
-        action = np.clip(np.asarray(push_policy(obs), dtype=np.float64), -1.0, 1.0)
-        planned = env.push_from_action(action) if before <= env.grasp_threshold else None
-        obs, _, terminated, truncated, info = env.step(action)
+        obs, _, terminated, truncated, info = env.step(push_policy(obs))
         done = terminated or truncated
-        if info.get("push") is not None and planned is not None:
-            point, direction, length = planned
-            log.pushes.append(PushRecord(before, point, direction, length, info["push"], env.q_after))
+        if info.get("push") is not None:
+            x, y, z, direction, length = env.last_push  # what the env executed (clipped action)
+            log.pushes.append(PushRecord(before, np.array([x, y, z]), float(direction), float(length), info["push"],
+                                         env.q_after))
         if info.get("grasp") is not None:
             log.grasp_quality = env.q_after if info.get("push") is not None else before
             log.grasp = info["grasp"]

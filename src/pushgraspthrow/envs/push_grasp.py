@@ -63,7 +63,7 @@ import gymnasium as gym
 import numpy as np
 
 from pushgraspthrow.errors import ActionError, ConfigError, SimulationError
-from pushgraspthrow.grasping.maps import Grasp, GraspMaps, grasp_region, target_quality
+from pushgraspthrow.grasping.maps import Grasp, GraspMaps, grasp_region, max_pool, target_quality
 from pushgraspthrow.grasping.network import GraspNet
 from pushgraspthrow.perception.camera import RayCastCamera
 from pushgraspthrow.perception.heightmap import Heightmap, HeightmapBuilder
@@ -277,15 +277,10 @@ class PushGraspEnv(gym.Env):
             image = qualities.reshape(-1)
         else:
             image = np.concatenate([_crop(qualities, v.anchor, v.heightmap).reshape(-1),
-                                    _crop(_pooled_height(v.heightmap), v.anchor, v.heightmap).reshape(-1) * 10])
+                                    _crop(max_pool(v.heightmap.height), v.anchor, v.heightmap).reshape(-1) * 10])
         numbers = np.concatenate([self.last_push, v.anchor, [self.q_before, self.q_after, self.q_after - self.q_before]])
         obs = np.concatenate([image, numbers]).astype(np.float32)
         return np.clip(obs, self.observation_space.low, self.observation_space.high)
-
-
-def _pooled_height(heightmap: Heightmap) -> np.ndarray:
-    h = heightmap.height
-    return h.reshape(50, h.shape[0] // 50, 50, h.shape[1] // 50).max(axis=(1, 3))
 
 
 def _crop(image: np.ndarray, centre: np.ndarray, heightmap: Heightmap) -> np.ndarray:

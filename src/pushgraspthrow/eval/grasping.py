@@ -22,8 +22,7 @@ from pushgraspthrow.errors import ConfigError
 from pushgraspthrow.grasping.analytic import JawFitScorer
 from pushgraspthrow.grasping.maps import Grasp, GraspMaps
 from pushgraspthrow.grasping.network import GraspNet
-from pushgraspthrow.perception.camera import RayCastCamera
-from pushgraspthrow.perception.heightmap import Heightmap, HeightmapBuilder
+from pushgraspthrow.perception.heightmap import Heightmap, topdown_heightmap
 from pushgraspthrow.sim.cell import WorkCell
 from pushgraspthrow.sim.primitives import Primitives
 from pushgraspthrow.sim.scenario import Scenario, sample_household
@@ -50,8 +49,7 @@ def suite_scenario(suite: str, seed: int) -> Scenario:
 def _settled(scenario: Scenario) -> tuple[WorkCell, Heightmap]:
     cell = WorkCell(scenario)
     cell.run_for(0.3)  # let the scene settle before looking
-    camera = RayCastCamera(cell.model, "topdown")
-    return cell, HeightmapBuilder(camera.intrinsics).build(camera.render(cell.data))
+    return cell, topdown_heightmap(cell.model, cell.data)
 
 
 def _execute(cell: WorkCell, grasp: Grasp) -> dict[str, Any]:

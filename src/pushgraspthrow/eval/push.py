@@ -9,7 +9,6 @@ so the paper's Tables II/III can be rebuilt without rerunning.
 
 from __future__ import annotations
 
-import json
 import time
 from collections import Counter
 from pathlib import Path
@@ -21,6 +20,7 @@ from pushgraspthrow.envs.push_grasp import PushGraspEnv
 from pushgraspthrow.errors import ConfigError
 from pushgraspthrow.eval.push_baselines import HeuristicPush, RandomPush
 from pushgraspthrow.eval.suites import suite_episodes
+from pushgraspthrow.files import read_json
 from pushgraspthrow.policies import Policy, as_policy, load_sb3, shipped_path
 from pushgraspthrow.sim.scenario import Scenario
 
@@ -38,7 +38,7 @@ def policy_env_config(algo: str, policy_file: str | Path | None = None) -> dict[
     path = Path(policy_file or shipped_path("push", algo)).with_suffix(".json")
     if not path.is_file():
         return dict(DEFAULT_ENV)
-    env_kwargs = json.loads(path.read_text()).get("config", {}).get("env_kwargs", {})
+    env_kwargs = read_json(path, "policy provenance", ConfigError).get("config", {}).get("env_kwargs", {})
     return {k: env_kwargs.get(k, v) for k, v in DEFAULT_ENV.items()}
 
 

@@ -89,8 +89,7 @@ def jitter(scenario: Scenario, rng: np.random.Generator, pos: float = 0.003, yaw
 
 def sample_pile(rng: np.random.Generator, visibility: str, max_tries: int = 200) -> Scenario:
     """A settled pile of 10 household-like objects whose target is ``visibility`` (see module doc)."""
-    from pushgraspthrow.perception.camera import RayCastCamera
-    from pushgraspthrow.perception.heightmap import HeightmapBuilder
+    from pushgraspthrow.perception.heightmap import topdown_heightmap
     from pushgraspthrow.perception.target import TargetModel, detect_target
     from pushgraspthrow.sim.cell import WorkCell
 
@@ -103,8 +102,7 @@ def sample_pile(rng: np.random.Generator, visibility: str, max_tries: int = 200)
         rest = cell.object_positions()
         if not all(in_workspace(p[:2]) and p[2] > 0 for p in rest):  # something rolled out: draw again
             continue
-        camera = RayCastCamera(cell.model, "topdown")
-        heightmap = HeightmapBuilder(camera.intrinsics).build(camera.render(cell.data))
+        heightmap = topdown_heightmap(cell.model, cell.data)
         target = scenario.objects[scenario.target_index]
         seen = detect_target(heightmap, TargetModel.for_object(target))
         got = "hidden" if not seen.visible or seen.visibility < 0.15 else "full" if seen.visibility >= 0.9 else "partial"

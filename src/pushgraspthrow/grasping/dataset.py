@@ -29,8 +29,7 @@ from scipy import ndimage
 from pushgraspthrow.errors import ConfigError, SimulationError
 from pushgraspthrow.grasping.analytic import JawFitScorer
 from pushgraspthrow.grasping.maps import GraspMaps
-from pushgraspthrow.perception.camera import RayCastCamera
-from pushgraspthrow.perception.heightmap import Heightmap, HeightmapBuilder
+from pushgraspthrow.perception.heightmap import Heightmap, topdown_heightmap
 from pushgraspthrow.sim.cell import MAX_OPENING, WorkCell
 from pushgraspthrow.sim.primitives import Primitives
 from pushgraspthrow.sim.scenario import Scenario, sample_cubic, sample_household
@@ -57,11 +56,6 @@ def sample_training_scene(rng: np.random.Generator) -> Scenario:
         return sample_cubic(rng)
     n = int(rng.integers(1, 9))
     return sample_household(rng, n, spacing=float(rng.uniform(0.07, 0.12)))
-
-
-def perceive(cell: WorkCell, camera: RayCastCamera, builder: HeightmapBuilder) -> Heightmap:
-    """The heightmap the robot sees now (RGB-D from the top-down camera)."""
-    return builder.build(camera.render(cell.data))
 
 
 def _object_under(cell: WorkCell, x: float, y: float) -> int:
@@ -120,8 +114,7 @@ def scene_trials(seed: int, plan: TrialPlan = TrialPlan(),
     try:
         cell = WorkCell(sample_training_scene(rng))
         cell.run_for(0.4)
-        camera = RayCastCamera(cell.model, "topdown")
-        heightmap = perceive(cell, camera, HeightmapBuilder(camera.intrinsics))
+        heightmap = topdown_heightmap(cell.model, cell.data)
         start = cell.snapshot()
         primitives = Primitives(cell)
         trials = []

@@ -49,10 +49,15 @@ class GraspMaps:
 
     def policy_map(self, size: int = POLICY_MAP_SIZE) -> np.ndarray:
         """The quality map max-pooled to ``size`` x ``size`` (the push policy's input)."""
-        h, w = self.quality.shape
-        if h % size or w % size:
-            raise ValueError(f"the {h}x{w} grid does not pool evenly to {size}x{size}")
-        return self.quality.reshape(size, h // size, size, w // size).max(axis=(1, 3))
+        return max_pool(self.quality, size)
+
+
+def max_pool(image: np.ndarray, size: int = POLICY_MAP_SIZE) -> np.ndarray:
+    """An (H, W) map max-pooled to ``size`` x ``size`` (H and W multiples of ``size``)."""
+    h, w = image.shape
+    if h % size or w % size:
+        raise ValueError(f"the {h}x{w} grid does not pool evenly to {size}x{size}")
+    return image.reshape(size, h // size, size, w // size).max(axis=(1, 3))
 
 
 #: Target grasps are centred within this fraction of the target's equivalent radius of its centroid.

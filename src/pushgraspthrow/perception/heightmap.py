@@ -15,7 +15,7 @@ import numpy as np
 from scipy import ndimage
 
 from pushgraspthrow.errors import ConfigError
-from pushgraspthrow.perception.camera import CameraIntrinsics, RGBDFrame
+from pushgraspthrow.perception.camera import CameraIntrinsics, RayCastCamera, RGBDFrame
 from pushgraspthrow.sim.layout import TABLE_Z, WORKSPACE
 
 
@@ -142,3 +142,10 @@ def _fill(height: np.ndarray, color: np.ndarray, holes: np.ndarray) -> tuple[np.
         return np.zeros_like(height), color
     idx = ndimage.distance_transform_edt(holes, return_distances=False, return_indices=True)
     return height[tuple(idx)], color[tuple(idx)]
+
+
+def topdown_heightmap(model, data, camera: str = "topdown") -> Heightmap:
+    """One look through a simulated camera: ray-cast RGB-D of the current state, then its heightmap.
+    (Builds the camera each call; for repeated looks keep a camera and a HeightmapBuilder.)"""
+    cam = RayCastCamera(model, camera)
+    return HeightmapBuilder(cam.intrinsics).build(cam.render(data))
