@@ -12,13 +12,17 @@ CPU training (a 16 x 16 window of the grasp-quality map and of the heightmap, 8 
 centred on the target, plus the same 11 numbers: 523 floats).
 ``action="paper"`` (default): push start anywhere in the workspace. ``action="target"``: push
 start placed relative to the target (polar offset), which most pushes worth making need.
+``action="residual"``: the policy corrects the push that the hand-written singulation rule
+(:mod:`pushgraspthrow.envs.singulation`) proposes for the current view (residual policy
+learning: the zero action is the rule's push); the observation then ends with that proposal.
 
 ## Action space
 ``Box(-1, 1, (4,), float32)``. ``paper``: push start x, y (mapped onto the workspace), push
 direction (a * pi), push length ((a + 1) / 2 * 0.2 m). ``target``: the start is the target
 centre plus r (cos phi, sin phi) with phi = a0 * pi and r = 3-12 cm (a1), the direction is
-phi + pi + a2 * pi (a2 = 0 pushes toward the target), the length 2-15 cm (a3). The push
-starts 2.5 cm above the table. Finite values outside [-1, 1] are clipped; NaN/inf raise
+phi + pi + a2 * pi (a2 = 0 pushes toward the target), the length 2-15 cm (a3). ``residual``:
+the proposed start is shifted by a0, a1 * 3 cm along x, y, the direction turned by a2 * 45 deg and
+the length changed by a3 * 4 cm (kept within 2-20 cm). The push starts 2.5 cm above the table. Finite values outside [-1, 1] are clipped; NaN/inf raise
 ``ActionError``. When the target is not visible, "the target" is the centroid of everything seen
 (the robot pushes the pile and looks again).
 
@@ -32,6 +36,9 @@ numbers; ``crop``: 256 qualities + 256 heights [dm] + the same 11 numbers:
 | -8, -7 | last push direction, length | rad, m |
 | -6 .. -4 | target x, y, z (the anchor when it is not visible) | m |
 | -3 .. -1 | target grasp quality before the last push, after it, and their difference | - |
+
+With ``action="residual"`` five more numbers follow: the proposed push's start relative to the
+target (x, y [m]), the cosine and sine of its direction and its length [m].
 
 ## Reward
 1.0 for a successful grasp of the target. After a push: if the target's grasp quality
@@ -68,16 +75,17 @@ from pushgraspthrow.grasping.network import GraspNet
 from pushgraspthrow.perception.camera import RayCastCamera
 from pushgraspthrow.perception.heightmap import Heightmap, HeightmapBuilder
 from pushgraspthrow.perception.target import TargetDetection, TargetModel, detect_target
+from pushgraspthrow.envs.singulation import PUSH_Z, heuristic_push
 from pushgraspthrow.sim.cell import WorkCell
 from pushgraspthrow.sim.layout import WORKSPACE, in_workspace
 from pushgraspthrow.sim.primitives import PrimitiveConfig, Primitives
 from pushgraspthrow.sim.scenario import Scenario, sample_cubic
 
 GRASP_THRESHOLD = 0.7
-PUSH_Z = 0.025
 STATES = ("paper", "crop")
-ACTIONS = ("paper", "target")
+ACTIONS = ("paper", "target", "residual")
 CROP = 16  #: crop side in policy-map cells (8 mm)
+RESIDUAL = np.array([0.03, 0.03, math.pi / 4, 0.04])  #: full-scale corrections of the residual action
 Sampler = Callable[[np.random.Generator], Scenario]
 
 
@@ -90,6 +98,7 @@ class View:
     maps: GraspMaps
     quality: float  #: the target's best grasp quality (0 when not visible)
     anchor: np.ndarray  #: target position, or the centroid of what is seen when it is hidden
+    proposal: tuple[np.ndarray, float, float] | None = None  #: the rule's push (residual action only)
 
 
 def improvement_reward(beta: float) -> float:
@@ -126,6 +135,8 @@ class PushGraspEnv(gym.Env):
         n_height = 0 if state == "paper" else CROP * CROP
         low = np.concatenate([np.zeros(n_quality + n_height), [-1, -1, 0, -math.pi, 0, -1, -1, 0, 0, 0, -1]])
         high = np.concatenate([np.ones(n_quality), np.full(n_height, 3.0), [1, 1, 0.5, math.pi, 0.3, 1, 1, 0.5, 1, 1, 1]])
+        if action == "residual":
+            low, high = np.concatenate([low, [-0.5, -0.5, -1, -1, 0]]), np.concatenate([high, [0.5, 0.5, 1, 1, 0.3]])
         low, high = low.astype(np.float32), high.astype(np.float32)
         self.observation_space = gym.spaces.Box(low, high, dtype=np.float32)
         self.cell: WorkCell | None = None
@@ -216,7 +227,10 @@ class PushGraspEnv(gym.Env):
             xy = heightmap.grid.to_world(seen.mean(axis=0)) if len(seen) else np.array(
                 [(WORKSPACE[0] + WORKSPACE[1]) / 2, (WORKSPACE[2] + WORKSPACE[3]) / 2])
             anchor = np.array([xy[0], xy[1], 0.0])
-        return View(heightmap, target, maps, target_quality(maps, target.mask), np.asarray(anchor, float))
+        view = View(heightmap, target, maps, target_quality(maps, target.mask), np.asarray(anchor, float))
+        if self.action_kind == "residual":
+            view.proposal = heuristic_push(view)
+        return view
 
     def push_from_action(self, a: np.ndarray) -> tuple[np.ndarray, float, float]:
         """Push start point, direction [rad] and length [m] for a clipped action (module docstring)."""
@@ -224,6 +238,11 @@ class PushGraspEnv(gym.Env):
             x0, x1, y0, y1 = WORKSPACE
             point = np.array([x0 + (a[0] + 1) / 2 * (x1 - x0), y0 + (a[1] + 1) / 2 * (y1 - y0), PUSH_Z])
             return point, float(a[2] * math.pi), float((a[3] + 1) / 2 * 0.2)
+        if self.action_kind == "residual":
+            base, direction, length = self.view.proposal
+            point = np.array([base[0] + a[0] * RESIDUAL[0], base[1] + a[1] * RESIDUAL[1], PUSH_Z])
+            direction = math.remainder(direction + a[2] * RESIDUAL[2], 2 * math.pi)
+            return point, direction, float(np.clip(length + a[3] * RESIDUAL[3], 0.02, 0.2))
         phi, r = float(a[0] * math.pi), 0.03 + (a[1] + 1) / 2 * 0.09
         centre = self.view.anchor
         point = np.array([centre[0] + r * math.cos(phi), centre[1] + r * math.sin(phi), PUSH_Z])
@@ -236,6 +255,10 @@ class PushGraspEnv(gym.Env):
             x0, x1, y0, y1 = WORKSPACE
             a = [2 * (point[0] - x0) / (x1 - x0) - 1, 2 * (point[1] - y0) / (y1 - y0) - 1, direction / math.pi,
                  length / 0.1 - 1]
+        elif self.action_kind == "residual":
+            base, base_direction, base_length = self.view.proposal
+            a = [*((np.asarray(point[:2]) - base[:2]) / RESIDUAL[:2]),
+                 math.remainder(direction - base_direction, 2 * math.pi) / RESIDUAL[2], (length - base_length) / RESIDUAL[3]]
         else:
             rel = np.asarray(point[:2]) - self.view.anchor[:2]
             phi = math.atan2(rel[1], rel[0])
@@ -279,6 +302,9 @@ class PushGraspEnv(gym.Env):
             image = np.concatenate([_crop(qualities, v.anchor, v.heightmap).reshape(-1),
                                     _crop(max_pool(v.heightmap.height), v.anchor, v.heightmap).reshape(-1) * 10])
         numbers = np.concatenate([self.last_push, v.anchor, [self.q_before, self.q_after, self.q_after - self.q_before]])
+        if v.proposal is not None:
+            start, direction, length = v.proposal
+            numbers = np.concatenate([numbers, start[:2] - v.anchor[:2], [math.cos(direction), math.sin(direction), length]])
         obs = np.concatenate([image, numbers]).astype(np.float32)
         return np.clip(obs, self.observation_space.low, self.observation_space.high)
 

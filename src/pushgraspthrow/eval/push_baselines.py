@@ -1,25 +1,16 @@
-"""Push baselines for Task 1, working from perception only (heightmap + target mask).
+"""Push baselines for Task 1, working from perception only.
 
-``random``: a uniformly random action. ``heuristic``: a hand-written singulation rule: for each
-jaw axis through the target it measures what blocks the finger room on either side; along the
-least blocked axis it pushes the blocking neighbour sideways, out of the jaws' corridor (from
-the side where the closed jaws fit on the table). With no such push it pushes the target itself
-along the freest direction, and a hidden target is uncovered by pushing through the pile.
+``random``: a uniformly random action. ``heuristic``: the hand-written singulation rule of
+:mod:`pushgraspthrow.envs.singulation` (push the neighbour that blocks the least-blocked jaw
+axis sideways, out of the jaws' corridor).
 """
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
-from scipy import ndimage
 
-from pushgraspthrow.envs.push_grasp import PUSH_Z, PushGraspEnv
-from pushgraspthrow.sim.layout import WORKSPACE, in_workspace
-
-FINGER_ROOM = 0.05  #: free space a finger needs beside the target [m]
-CORRIDOR = 0.025  #: half width of the jaws' corridor [m]
-PUSHER_REACH = 0.028  #: closed jaws reach ahead of the TCP [m]
+from pushgraspthrow.envs.push_grasp import PushGraspEnv
+from pushgraspthrow.envs.singulation import heuristic_push
 
 
 class RandomPush:
@@ -34,87 +25,11 @@ class RandomPush:
 
 
 class HeuristicPush:
-    """The hand-written singulation rule of the module docstring, as an ``obs -> action`` policy
-    that reads the env's current view (so it works with either state configuration)."""
+    """The singulation rule as an ``obs -> action`` policy that reads the env's current view (so it
+    works with every state and action configuration)."""
 
     def __init__(self, env: PushGraspEnv) -> None:
         self.env = env
 
     def __call__(self, obs: np.ndarray) -> np.ndarray:
-        return self.env.action_from_push(*self.plan())
-
-    def plan(self) -> tuple[np.ndarray, float, float]:
-        """Push start point, direction and length for the current view."""
-        view = self.env.view
-        hm = view.heightmap
-        occ = hm.height > 0.01
-        xy = hm.grid.to_world(np.argwhere(np.ones_like(occ)))  # world (x, y) of every cell, row-major
-        occupied = xy[occ.reshape(-1)]
-        if not view.target.visible:
-            return self._through(view.anchor[:2], occupied)
-        mask = ndimage.binary_dilation(view.target.mask, iterations=2)
-        others = xy[(occ & ~mask).reshape(-1)]
-        centre = view.anchor[:2]
-        target_cells = xy[view.target.mask.reshape(-1)]
-        best = None
-        for k in range(8):
-            axis = np.array([math.cos(k * math.pi / 8), math.sin(k * math.pi / 8)])
-            perp = np.array([-axis[1], axis[0]])
-            half = np.abs((target_cells - centre) @ axis).max()
-            for side in (1, -1):
-                rel = others - centre
-                along, across = side * rel @ axis, rel @ perp
-                zone = (along > half) & (along < half + FINGER_ROOM) & (np.abs(across) < CORRIDOR)
-                # how blocked the axis is: both sides' zones count; push the worse side's blocker
-                other = (-along > half) & (-along < half + FINGER_ROOM) & (np.abs(across) < CORRIDOR)
-                if not zone.any():
-                    continue
-                cost = zone.sum() + other.sum()
-                if best is None or cost < best[0]:
-                    best = (cost, others[zone].mean(axis=0), perp)
-        if best is None:  # nothing blocks any axis (the net may still doubt): nudge the target
-            return self._through(centre, occupied)
-        _, blocker, perp = best
-        for back in (0.0, 0.03, 0.06):  # from further off when something stands beside the blocker
-            for sign in (1, -1):
-                direction = sign * perp
-                start = blocker - direction * (CORRIDOR + PUSHER_REACH + 0.02 + back)
-                if _free(start, direction, occupied):
-                    return np.array([start[0], start[1], PUSH_Z]), math.atan2(direction[1], direction[0]), 0.11 + back
-        return self._through(centre, occupied)
-
-    def _through(self, centre: np.ndarray, occupied: np.ndarray) -> tuple[np.ndarray, float, float]:
-        """Push along the freest of 16 directions through ``centre``, from a free start behind it."""
-        for back in (0.0, 0.03, 0.06):  # boxed in all round: push the neighbour behind too
-            best, best_room = None, -1.0
-            for k in range(16):
-                u = np.array([math.cos(k * math.pi / 8), math.sin(k * math.pi / 8)])
-                start = centre - u * (CORRIDOR + PUSHER_REACH + 0.015 + back)
-                if not _free(start, u, occupied):
-                    continue
-                rel = occupied - centre
-                ahead = (rel @ u > 0.03) & (np.abs(rel @ np.array([-u[1], u[0]])) < CORRIDOR)
-                room = float(np.min(rel[ahead] @ u)) if ahead.any() else _room_to_wall(centre, u)
-                if room > best_room:
-                    best, best_room = (start, math.atan2(u[1], u[0])), room
-            if best is not None:
-                return np.array([best[0][0], best[0][1], PUSH_Z]), best[1], 0.1 + back
-        # nowhere to come down: a push that will report "blocked"
-        return np.array([centre[0] - 0.08, centre[1], PUSH_Z]), 0.0, 0.1
-
-
-def _free(start: np.ndarray, direction: np.ndarray, occupied: np.ndarray, margin: float = 0.01) -> bool:
-    """Whether the closed jaws (5.6 cm along the push, 2.5 cm across, plus ``margin``) can come
-    down at ``start`` without touching anything seen."""
-    if not in_workspace(start, margin=0.02):
-        return False
-    rel = occupied - start
-    along, across = np.abs(rel @ direction), np.abs(rel @ np.array([-direction[1], direction[0]]))
-    return bool(not ((along < PUSHER_REACH + margin) & (across < 0.0125 + margin)).any())
-
-
-def _room_to_wall(p: np.ndarray, u: np.ndarray) -> float:
-    x0, x1, y0, y1 = WORKSPACE
-    ts = [t for t in ((x1 - p[0]) / u[0] if u[0] > 1e-9 else math.inf, (x0 - p[0]) / u[0] if u[0] < -1e-9 else math.inf,
-                      (y1 - p[1]) / u[1] if u[1] > 1e-9 else math.inf, (y0 - p[1]) / u[1] if u[1] < -1e-9 else math.inf)]
-    return float(min(ts))
+        return self.env.action_from_push(*heuristic_push(self.env.view))

@@ -1,0 +1,104 @@
+"""A hand-written singulation rule that works from perception only (heightmap + target mask).
+
+For each jaw axis through the target it measures what blocks the finger room on either side;
+along the least blocked axis it pushes the blocking neighbour sideways, out of the jaws'
+corridor (from the side where the closed jaws fit on the table). With no such push it pushes
+the target itself along the freest direction, and a hidden target is uncovered by pushing
+through the pile. It is the ``heuristic`` baseline of Task 1 and the base push of the
+``action="residual"`` configuration of PushGrasp-v0.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import TYPE_CHECKING
+
+import numpy as np
+from scipy import ndimage
+
+from pushgraspthrow.sim.layout import WORKSPACE, in_workspace
+
+if TYPE_CHECKING:
+    from pushgraspthrow.envs.push_grasp import View
+
+PUSH_Z = 0.025  #: push height above the table [m]
+FINGER_ROOM = 0.05  #: free space a finger needs beside the target [m]
+CORRIDOR = 0.025  #: half width of the jaws' corridor [m]
+PUSHER_REACH = 0.028  #: closed jaws reach ahead of the TCP [m]
+
+
+def heuristic_push(view: View) -> tuple[np.ndarray, float, float]:
+    """The rule's push for ``view``: start point, direction [rad] and length [m]."""
+    hm = view.heightmap
+    occ = hm.height > 0.01
+    xy = hm.grid.to_world(np.argwhere(np.ones_like(occ)))  # world (x, y) of every cell, row-major
+    occupied = xy[occ.reshape(-1)]
+    if not view.target.visible:
+        return _through(view.anchor[:2], occupied)
+    mask = ndimage.binary_dilation(view.target.mask, iterations=2)
+    others = xy[(occ & ~mask).reshape(-1)]
+    centre = view.anchor[:2]
+    target_cells = xy[view.target.mask.reshape(-1)]
+    best = None
+    for k in range(8):
+        axis = np.array([math.cos(k * math.pi / 8), math.sin(k * math.pi / 8)])
+        perp = np.array([-axis[1], axis[0]])
+        half = np.abs((target_cells - centre) @ axis).max()
+        for side in (1, -1):
+            rel = others - centre
+            along, across = side * rel @ axis, rel @ perp
+            zone = (along > half) & (along < half + FINGER_ROOM) & (np.abs(across) < CORRIDOR)
+            # how blocked the axis is: both sides' zones count; push the worse side's blocker
+            other = (-along > half) & (-along < half + FINGER_ROOM) & (np.abs(across) < CORRIDOR)
+            if not zone.any():
+                continue
+            cost = zone.sum() + other.sum()
+            if best is None or cost < best[0]:
+                best = (cost, others[zone].mean(axis=0), perp)
+    if best is None:  # nothing blocks any axis (the net may still doubt): nudge the target
+        return _through(centre, occupied)
+    _, blocker, perp = best
+    for back in (0.0, 0.03, 0.06):  # from further off when something stands beside the blocker
+        for sign in (1, -1):
+            direction = sign * perp
+            start = blocker - direction * (CORRIDOR + PUSHER_REACH + 0.02 + back)
+            if _free(start, direction, occupied):
+                return np.array([start[0], start[1], PUSH_Z]), math.atan2(direction[1], direction[0]), 0.11 + back
+    return _through(centre, occupied)
+
+def _through(centre: np.ndarray, occupied: np.ndarray) -> tuple[np.ndarray, float, float]:
+    """Push along the freest of 16 directions through ``centre``, from a free start behind it."""
+    for back in (0.0, 0.03, 0.06):  # boxed in all round: push the neighbour behind too
+        best, best_room = None, -1.0
+        for k in range(16):
+            u = np.array([math.cos(k * math.pi / 8), math.sin(k * math.pi / 8)])
+            start = centre - u * (CORRIDOR + PUSHER_REACH + 0.015 + back)
+            if not _free(start, u, occupied):
+                continue
+            rel = occupied - centre
+            ahead = (rel @ u > 0.03) & (np.abs(rel @ np.array([-u[1], u[0]])) < CORRIDOR)
+            room = float(np.min(rel[ahead] @ u)) if ahead.any() else _room_to_wall(centre, u)
+            if room > best_room:
+                best, best_room = (start, math.atan2(u[1], u[0])), room
+        if best is not None:
+            return np.array([best[0][0], best[0][1], PUSH_Z]), best[1], 0.1 + back
+    # nowhere to come down: a push that will report "blocked"
+    return np.array([centre[0] - 0.08, centre[1], PUSH_Z]), 0.0, 0.1
+
+
+
+def _free(start: np.ndarray, direction: np.ndarray, occupied: np.ndarray, margin: float = 0.01) -> bool:
+    """Whether the closed jaws (5.6 cm along the push, 2.5 cm across, plus ``margin``) can come
+    down at ``start`` without touching anything seen."""
+    if not in_workspace(start, margin=0.02):
+        return False
+    rel = occupied - start
+    along, across = np.abs(rel @ direction), np.abs(rel @ np.array([-direction[1], direction[0]]))
+    return bool(not ((along < PUSHER_REACH + margin) & (across < 0.0125 + margin)).any())
+
+
+def _room_to_wall(p: np.ndarray, u: np.ndarray) -> float:
+    x0, x1, y0, y1 = WORKSPACE
+    ts = [t for t in ((x1 - p[0]) / u[0] if u[0] > 1e-9 else math.inf, (x0 - p[0]) / u[0] if u[0] < -1e-9 else math.inf,
+                      (y1 - p[1]) / u[1] if u[1] > 1e-9 else math.inf, (y0 - p[1]) / u[1] if u[1] < -1e-9 else math.inf)]
+    return float(min(ts))

@@ -1,0 +1,27 @@
+# Task 1 (PushGrasp-v0), DDPG, named configuration "residual": residual policy learning on the
+# perception-only singulation rule (envs/singulation.py). The policy sees the crop state (16x16
+# target-centred windows of grasp map and heightmap + the paper's 11 numbers) plus the rule's
+# proposed push (528 floats) and outputs a bounded correction of it (the zero action is the
+# rule's push). The paper's hyperparameters except 2 gradient steps per env step (env steps
+# cost ~0.2 s on this CPU, a gradient step ~5 ms). See envs/push_grasp.py.
+env_id: pushgraspthrow/PushGrasp-v0
+algo: ddpg
+total_timesteps: 15000
+seed: 0
+env_kwargs: {state: crop, action: residual}
+learning_rate: 3.0e-4
+batch_size: 256
+gamma: 0.99
+buffer_size: 100000
+tau: 0.005
+train_freq: 1
+gradient_steps: 2
+target_update_interval: 1
+learning_starts: 256
+net_arch: [256, 256]
+action_noise_sigma: 0.1
+eval_every: 1000
+eval_episodes: 30
+success_threshold: 0.9
+checkpoint_every: 500
+torch_threads: 1
