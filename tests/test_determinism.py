@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from pushgraspthrow.envs.push_grasp import PushGraspEnv
+from pushgraspthrow.envs.push_grasp_throw import PushGraspThrowEnv
 from pushgraspthrow.eval.push_baselines import HeuristicPush
 from pushgraspthrow.grasping.analytic import JawFitScorer
 from pushgraspthrow.pipeline import run_pipeline
@@ -14,14 +14,14 @@ from pushgraspthrow.sim.scenario import sample_basket, sample_cubic
 def _episode(seed: int) -> tuple[np.ndarray, list]:
     rng = np.random.default_rng(seed)
     scenario = sample_cubic(rng, basket=sample_basket(rng, "near"))
-    env = PushGraspEnv(state="crop", action="target", grasp_net=JawFitScorer(), max_pushes=2)
+    env = PushGraspThrowEnv(state="crop", action="target", grasp_net=JawFitScorer(), max_pushes=2)
     trace: list[np.ndarray] = []
 
     def record(cell) -> None:
         cell.recorder = lambda c: trace.append(c.data.qpos.copy())
         cell.record_fps = 10
 
-    log = run_pipeline(env, scenario, HeuristicPush(env), on_start=record)
+    log = run_pipeline(env, scenario, HeuristicPush(env), seed=seed, on_start=record)
     return np.array(trace), [str(p.result) for p in log.pushes] + [str(log.grasp), str(log.delivery)]
 
 

@@ -16,5 +16,6 @@ from gymnasium.envs.registration import register  # noqa: E402
 
 register(id="pushgraspthrow/Throw-v0", entry_point="pushgraspthrow.envs.throw:ThrowEnv")
 register(id="pushgraspthrow/PushGrasp-v0", entry_point="pushgraspthrow.envs.push_grasp:PushGraspEnv")
+register(id="pushgraspthrow/PushGraspThrow-v0", entry_point="pushgraspthrow.envs.push_grasp_throw:PushGraspThrowEnv")
 
 __all__ = ["ActionError", "ConfigError", "PgtError", "ScenarioError", "SimulationError", "__version__"]

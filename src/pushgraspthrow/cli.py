@@ -18,14 +18,13 @@ from pushgraspthrow.files import write_json, write_jsonl
 def _demo(args: argparse.Namespace) -> int:
     import gymnasium as gym
 
-    from pushgraspthrow.envs.push_grasp import PushGraspEnv
+    from pushgraspthrow.envs.push_grasp_throw import PushGraspThrowEnv
     from pushgraspthrow.eval.push import DEFAULT_ENV, make_push_policy, policy_env_config
     from pushgraspthrow.eval.task2 import make_policy
     from pushgraspthrow.perception.camera import RayCastCamera
     from pushgraspthrow.pipeline import run_pipeline
     from pushgraspthrow.policies import shipped_path
     from pushgraspthrow.sim.cell import WorkCell
-    from pushgraspthrow.sim.primitives import PrimitiveConfig
     from pushgraspthrow.sim.scenario import Scenario, sample_basket, sample_cubic
     from pushgraspthrow.throwing.controller import ThrowController
     from pushgraspthrow.throwing.kernel import ThrowKernel
@@ -42,15 +41,13 @@ def _demo(args: argparse.Namespace) -> int:
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     kernel = ThrowKernel.load()
-    latency = float(rng.uniform(0.0, 0.05))
-    thrower = None
-    if not scenario.basket.reachable:
-        throw_env = gym.make("pushgraspthrow/Throw-v0").unwrapped if args.throw_policy == "ballistic" else None
-        thrower = ThrowController(make_policy(args.throw_policy, throw_env), kernel)
+    throw_env = gym.make("pushgraspthrow/Throw-v0").unwrapped if args.throw_policy == "ballistic" else None
+    thrower = ThrowController(make_policy(args.throw_policy, throw_env), kernel)
     push_name = args.push_policy or ("sac" if shipped_path("push", "sac").is_file() else "heuristic")
     config = policy_env_config(push_name) if push_name in ("sac", "ddpg") else DEFAULT_ENV
-    env = PushGraspEnv(**config, primitive_config=PrimitiveConfig(throw_pose=kernel.pose))
+    env = PushGraspThrowEnv(**config, thrower=thrower)
     push_policy = make_push_policy(push_name, env, args.seed)
+    throws = not scenario.basket.reachable
     first_look = WorkCell(scenario)
     frame = RayCastCamera(first_look.model, "topdown").render(first_look.data)
     topdown = save_topdown(frame, out / "topdown.png", title=f"scenario {scenario.name} (seed {args.seed})")
@@ -58,34 +55,35 @@ def _demo(args: argparse.Namespace) -> int:
 
     def attach(cell: WorkCell) -> None:
         if not args.no_video:
-            recorders.append(VideoRecorder(cell, camera="closeup" if thrower is None else "overview",
+            recorders.append(VideoRecorder(cell, camera="overview" if throws else "closeup",
                                            backend=args.render))
             cell.recorder = recorders[-1]
 
-    how = "place" if thrower is None else f"throw ({args.throw_policy}, release latency {latency * 1000:.0f} ms)"
+    how = f"throw ({args.throw_policy})" if throws else "place"
     print(f"pgt demo: {len(scenario.objects)} objects, target {scenario.target!r}, basket "
           f"{scenario.basket.distance:.2f} m away -> perception + grasp network, pushes by {push_name}, grasp when "
           f"the target's grasp quality > {env.grasp_threshold}, {how}")
-    log = run_pipeline(env, scenario, push_policy, thrower, latency, on_start=attach)
+    log = run_pipeline(env, scenario, push_policy, seed=args.seed, on_start=attach)
     for i, p in enumerate(log.pushes, 1):
         print(f"  target grasp quality {p.quality_before:.2f} -> push {i}: from ({p.point[0]:.3f}, {p.point[1]:.3f}) m, "
               f"direction {np.degrees(p.direction):.0f} deg, length {p.length:.2f} m -> {p.result}; "
               f"quality now {p.quality_after:.2f}")
     if log.grasp is not None:
         print(f"  target grasp quality {log.grasp_quality:.2f} > {env.grasp_threshold} -> grasp: {log.grasp}")
-    if log.delivery is not None and thrower is None:
+    if log.delivery is not None and not throws:
         print(f"  place: {log.delivery}")
     elif log.delivery is not None:
         j_i, j_f, tau, t_r = log.delivery.info.get("params", (np.nan,) * 4)
         rest = log.delivery.info.get("rest_pos", [np.nan] * 3)
-        print(f"  throw: j_i={j_i:.2f} rad, j_f={j_f:.2f} rad, tau={tau:.2f} s, t_r={t_r:.2f} s -> {log.delivery} "
+        print(f"  throw: j_i={j_i:.2f} rad, j_f={j_f:.2f} rad, tau={tau:.2f} s, t_r={t_r:.2f} s, release latency "
+              f"{log.latency * 1000:.0f} ms -> {log.delivery} "
               f"(came to rest {log.delivery.info.get('error', np.nan) * 100:.0f} cm from the basket centre at "
               f"({rest[0]:.2f}, {rest[1]:.2f}))")
     written = [topdown]
     if recorders:
         written.append(recorders[-1].save(out / ("demo.gif" if args.gif else "demo.mp4")))
     outcome = "success" if log.success else f"failure ({log.failure})"
-    last = "place" if thrower is None else "throw"
+    last = "throw" if throws else "place"
     print(f"{outcome}: {len(log.pushes)} push(es), grasp {'ok' if log.grasp and log.grasp.ok else 'failed'}, "
           f"{last} {'ok' if log.success else 'missed' if log.delivery else 'not done'}; {env.cell.time:.1f} s "
           f"simulated in {time.perf_counter() - wall0:.1f} s wall; wrote {', '.join(str(p) for p in written)}")

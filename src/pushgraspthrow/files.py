@@ -32,3 +32,19 @@ def write_jsonl(path: str | Path, records: list[dict[str, Any]]) -> None:
     path.parent.mkdir(parents=True, exist_ok=True)
     with open(path, "w") as f:
         f.writelines(json.dumps(r) + "\n" for r in records)
+
+
+def read_jsonl(path: str | Path, what: str = "records", error: type[PgtError] = PgtError) -> list[dict[str, Any]]:
+    """Read one JSON object per line; a missing or malformed file raises ``error`` naming it and the line."""
+    try:
+        lines = Path(path).read_text().splitlines()
+    except FileNotFoundError:
+        raise error(f"{path}: no such {what} file") from None
+    records = []
+    for n, line in enumerate(lines, 1):
+        if line.strip():
+            try:
+                records.append(json.loads(line))
+            except json.JSONDecodeError as err:
+                raise error(f"{path}, line {n}: not valid JSON ({err})") from None
+    return records

@@ -1,11 +1,11 @@
 """The whole system on one scene: look, push until the target is graspable, grasp, then place
 the object in a reachable basket or throw it into one beyond reach.
 
-Perception, the grasp network and the push-or-grasp rule are those of
-:class:`~pushgraspthrow.envs.push_grasp.PushGraspEnv` (one piece of code for Task 1 and the
-pipeline); the push policy is any ``obs -> action`` callable (a learned SB3 policy via
-:func:`~pushgraspthrow.policies.as_policy`, or a baseline), the throw a
-:class:`~pushgraspthrow.throwing.controller.ThrowController`.
+One episode of :class:`~pushgraspthrow.envs.push_grasp_throw.PushGraspThrowEnv` (Task 3; its
+perception, grasp network and push-or-grasp rule are those of Task 1's PushGrasp-v0, and its
+throw a :class:`~pushgraspthrow.throwing.controller.ThrowController`), logged decision by
+decision. The push policy is any ``obs -> action`` callable (a learned SB3 policy via
+:func:`~pushgraspthrow.policies.as_policy`, or a baseline).
 """
 
 from __future__ import annotations
@@ -16,12 +16,11 @@ from typing import Any
 
 import numpy as np
 
-from pushgraspthrow.envs.push_grasp import PushGraspEnv
+from pushgraspthrow.envs.push_grasp_throw import PushGraspThrowEnv
 from pushgraspthrow.policies import Policy
 from pushgraspthrow.sim.cell import WorkCell
 from pushgraspthrow.sim.primitives import PrimitiveResult
 from pushgraspthrow.sim.scenario import Scenario
-from pushgraspthrow.throwing.controller import ThrowController
 
 
 @dataclass
@@ -45,21 +44,23 @@ class PipelineLog:
     grasp: PrimitiveResult | None = None
     delivery: PrimitiveResult | None = None  #: the place, or the throw for a basket beyond reach
     failure: str | None = None  #: target_out_of_workspace, inaccurate_grasp, push_budget_exhausted, throw_miss
+    latency: float = 0.0  #: the gripper-release latency of the throw [s]
 
     @property
     def success(self) -> bool:
         return self.delivery is not None and self.delivery.ok
 
 
-def run_pipeline(env: PushGraspEnv, scenario: Scenario, push_policy: Policy, thrower: ThrowController | None = None,
-                 latency: float = 0.0, on_start: Callable[[WorkCell], Any] | None = None) -> PipelineLog:
+def run_pipeline(env: PushGraspThrowEnv, scenario: Scenario, push_policy: Policy, seed: int | None = None,
+                 on_start: Callable[[WorkCell], Any] | None = None) -> PipelineLog:
     """Singulate, grasp and deliver the target of ``scenario`` (see the module docstring).
 
-    ``on_start`` is called with the freshly built cell (e.g. to attach a video recorder)."""
-    obs, _ = env.reset(options={"scenario": scenario})
+    ``seed`` seeds the episode (the release latency); ``on_start`` is called with the freshly
+    built cell (e.g. to attach a video recorder)."""
+    obs, _ = env.reset(seed=seed, options={"scenario": scenario})
     if on_start is not None:
         on_start(env.cell)
-    log = PipelineLog()
+    log = PipelineLog(latency=env.latency)
     done, info = False, {}
     while not done:
         before = env.view.quality
@@ -72,16 +73,5 @@ def run_pipeline(env: PushGraspEnv, scenario: Scenario, push_policy: Policy, thr
         if info.get("grasp") is not None:
             log.grasp_quality = env.q_after if info.get("push") is not None else before
             log.grasp = info["grasp"]
-    log.failure = info.get("failure")
-    if not info.get("success"):
-        return log
-    basket = scenario.basket
-    if basket is None:
-        return log
-    if basket.reachable or thrower is None:
-        log.delivery = env.skills.place(basket)
-    else:
-        log.delivery = thrower.throw(env.skills, basket, latency=latency)
-    if not log.delivery.ok:
-        log.failure = "throw_miss"
+    log.delivery, log.failure = info.get("delivery"), info.get("failure")
     return log

@@ -23,6 +23,7 @@ from pathlib import Path
 
 import numpy as np
 
+from pushgraspthrow.envs.push_grasp_throw import sample_task3
 from pushgraspthrow.errors import ConfigError
 from pushgraspthrow.sim.layout import in_workspace
 from pushgraspthrow.sim.scenario import (
@@ -30,7 +31,7 @@ from pushgraspthrow.sim.scenario import (
 )
 
 VISIBILITY_CLASSES = ("full", "partial", "hidden")
-PUSH_SUITES = ("cubic", "task1", "piles")
+PUSH_SUITES = ("cubic", "task1", "piles", "task3")
 
 
 def _cubes(cells: list[tuple[float, float]], origin: tuple[float, float], yaw: float, half: float = CUBE_HALF,
@@ -140,7 +141,8 @@ def _settled(scenario: Scenario, cell, name: str) -> Scenario:
 def suite_episodes(suite: str, episodes: int, seed: int) -> list[tuple[str, Scenario]]:
     """``(row, scenario)`` for each episode of a suite; episode i draws from seed + i.
 
-    cubic: one row; task1: ten rows (episodes per scenario); piles: three rows (per visibility)."""
+    cubic: one row; task1: ten rows (episodes per scenario); piles: three rows (per visibility);
+    task3: one row of cubic scenes with a basket beyond reach."""
     if suite == "cubic":
         return [("cubic", sample_cubic(np.random.default_rng(seed + i))) for i in range(episodes)]
     if suite == "task1":
@@ -149,4 +151,6 @@ def suite_episodes(suite: str, episodes: int, seed: int) -> list[tuple[str, Scen
     if suite == "piles":
         return [(v, sample_pile(np.random.default_rng([seed + i, k]), v)) for k, v in enumerate(VISIBILITY_CLASSES)
                 for i in range(episodes)]
+    if suite == "task3":
+        return [("task3", sample_task3(np.random.default_rng(seed + i))) for i in range(episodes)]
     raise ConfigError(f"suite: expected one of {PUSH_SUITES}, got {suite!r}")

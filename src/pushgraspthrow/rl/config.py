@@ -41,6 +41,10 @@ class TrainConfig:
     net_arch: list[int] = field(default_factory=lambda: [256, 256])
     action_noise_sigma: float = 0.1  #: DDPG exploration noise (Gaussian, in action units)
     ent_coef: str | float = "auto"  #: SAC entropy coefficient: "auto" (learned, the paper's SB3 default) or fixed
+    #: "zero": the actor starts at the zero action (SAC: exploration std 0.2), so that a residual
+    #: policy begins as its base controller; "default": SB3's initialisation
+    actor_init: str = "default"
+    actor_warmup: int = 0  #: env steps during which only the critic learns (the actor keeps its initialisation)
     eval_every: int = 1000  #: env steps between evaluations for the training curve
     eval_episodes: int = 50
     eval_seed: int = 1_000_000  #: evaluation-during-training seeds start here (never the test seeds)
@@ -63,6 +67,10 @@ class TrainConfig:
                 raise ConfigError(f"{name}: expected a number in ({lo}, {hi}], got {value!r}")
         if not (self.ent_coef == "auto" or (isinstance(self.ent_coef, (int, float)) and self.ent_coef > 0)):
             raise ConfigError(f"ent_coef: expected 'auto' or a positive number, got {self.ent_coef!r}")
+        if self.actor_init not in ("default", "zero"):
+            raise ConfigError(f"actor_init: expected 'default' or 'zero', got {self.actor_init!r}")
+        if not isinstance(self.actor_warmup, int) or isinstance(self.actor_warmup, bool) or self.actor_warmup < 0:
+            raise ConfigError(f"actor_warmup: expected a non-negative integer, got {self.actor_warmup!r}")
         if not self.net_arch or not all(isinstance(n, int) and n > 0 for n in self.net_arch):
             raise ConfigError(f"net_arch: expected a list of positive layer widths, got {self.net_arch!r}")
 

@@ -68,15 +68,42 @@ def evaluate(model: Any, env: gym.Env, episodes: int, seed: int) -> dict[str, fl
     return {"success_rate": float(np.mean(successes)), "mean_return": float(np.mean(returns))}
 
 
+def zero_actor(model: Any) -> None:
+    """Make the actor output the zero action (SAC: mean 0, std 0.2), e.g. to start a residual
+    policy as its base controller."""
+    with torch.no_grad():
+        if isinstance(model, SAC):
+            for layer, bias in ((model.actor.mu, 0.0), (model.actor.log_std, float(np.log(0.2)))):
+                layer.weight.zero_()
+                layer.bias.fill_(bias)
+        else:
+            last = model.actor.mu[-2]
+            last.weight.zero_()
+            last.bias.zero_()
+            model.actor_target.load_state_dict(model.actor.state_dict())
+
+
 class _Progress(BaseCallback):
-    """Periodic evaluation (curve.csv/png, TensorBoard) and atomic checkpoints."""
+    """Periodic evaluation (curve.csv/png, TensorBoard), atomic checkpoints, and the actor warm-up
+    (the actor's weights are put back after every update until ``actor_warmup`` steps)."""
 
     def __init__(self, run: Run) -> None:
         super().__init__()
         self.run = run
+        self.frozen: dict[str, torch.Tensor] | None = None
+
+    def _on_training_start(self) -> None:
+        if self.num_timesteps < self.run.config.actor_warmup:
+            self.frozen = {k: v.clone() for k, v in self.model.actor.state_dict().items()}
 
     def _on_step(self) -> bool:
         cfg, n = self.run.config, self.num_timesteps
+        if self.frozen is not None:
+            self.model.actor.load_state_dict(self.frozen)
+            if hasattr(self.model, "actor_target"):
+                self.model.actor_target.load_state_dict(self.frozen)
+            if n >= cfg.actor_warmup:
+                self.frozen = None
         if n % cfg.eval_every == 0:
             self.run.record_eval(self.model, self.logger)
         if n % cfg.checkpoint_every == 0:
@@ -193,6 +220,8 @@ class Run:
             torch.manual_seed(cfg.seed)
             env.reset(seed=cfg.seed)
             model = self._new_model(env)
+            if cfg.actor_init == "zero":
+                zero_actor(model)
         (self.out / "config.yaml").write_text(yaml.safe_dump(cfg.to_dict(), sort_keys=False))
         self._git = git_revision()  # the code that trains, recorded before anything can change
         self._t0 = time.perf_counter()

@@ -2,7 +2,8 @@
 # perception-only singulation rule (envs/singulation.py). The policy sees the crop state (16x16
 # target-centred windows of grasp map and heightmap + the paper's 11 numbers) plus the rule's
 # proposed push (528 floats) and outputs a bounded correction of it (the zero action is the
-# rule's push). The paper's hyperparameters except 2 gradient steps per env step (env steps
+# rule's push): the actor starts at the zero action and only the critic learns for the first
+# 1000 steps. The paper's hyperparameters except 2 gradient steps per env step (env steps
 # cost ~0.2 s on this CPU, a gradient step ~5 ms). See envs/push_grasp.py.
 env_id: pushgraspthrow/PushGrasp-v0
 algo: sac
@@ -25,3 +26,5 @@ eval_episodes: 30
 success_threshold: 0.9
 checkpoint_every: 500
 torch_threads: 1
+actor_init: zero
+actor_warmup: 1000

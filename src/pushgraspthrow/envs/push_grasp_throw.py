@@ -1,0 +1,82 @@
+"""Task 3 of the paper: push until the target is graspable, grasp it, and throw it into a basket
+beyond the arm's reach (or place it into a reachable one).
+
+``pushgraspthrow/PushGraspThrow-v0`` is :class:`~pushgraspthrow.envs.push_grasp.PushGraspEnv`
+(same observation, actions, push-or-grasp rule and configurations) whose episodes go on after a
+successful grasp: the object is delivered to the scenario's basket by a
+:class:`~pushgraspthrow.throwing.controller.ThrowController` (default: the shipped SAC throw
+policy on the shipped kernel) when the basket is out of reach, or placed into it otherwise. The
+push policy is what is learned here; the throw is part of the environment.
+
+Starting state: like PushGrasp-v0, but the default sampler draws a cubic scene with a basket
+beyond reach (1.0-1.6 m, within +-25 deg, see :func:`~pushgraspthrow.sim.scenario.sample_basket`);
+a given scenario without a basket is a :class:`~pushgraspthrow.errors.ConfigError`. The
+gripper-release latency of each throw is drawn uniformly from ``latency`` (default 0-50 ms, as
+in Throw-v0).
+
+Reward and episode end: as PushGrasp-v0, except that the final reward is 1.0 only when the
+object comes to rest in the basket; a grasp whose throw (or place) misses gives -0.1 and
+``info["failure"] = "throw_miss"``. ``info["delivery"]`` holds the throw or place result.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from pushgraspthrow.envs.push_grasp import PushGraspEnv
+from pushgraspthrow.errors import ConfigError
+from pushgraspthrow.sim.primitives import PrimitiveConfig
+from pushgraspthrow.sim.scenario import Scenario, sample_basket, sample_cubic
+from pushgraspthrow.throwing.controller import ThrowController
+from pushgraspthrow.throwing.kernel import ThrowKernel
+
+
+def sample_task3(rng: np.random.Generator) -> Scenario:
+    """A Task 3 scene: the cubic training scene with a basket beyond the arm's reach."""
+    return sample_cubic(rng, basket=sample_basket(rng, "far"))
+
+
+def shipped_thrower() -> ThrowController:
+    """The shipped SAC throw policy on the shipped kernel."""
+    from pushgraspthrow.policies import as_policy, load_sb3, shipped_path
+
+    return ThrowController(as_policy(load_sb3(shipped_path("throw", "sac"), "sac")), ThrowKernel.load())
+
+
+class PushGraspThrowEnv(PushGraspEnv):
+    """Singulate, grasp and throw (see the module docstring); keyword arguments as PushGraspEnv."""
+
+    def __init__(self, *, thrower: ThrowController | None = None, latency: tuple[float, float] = (0.0, 0.05),
+                 **kwargs: Any) -> None:
+        if not 0.0 <= latency[0] <= latency[1] <= 0.5:
+            raise ConfigError(f"latency: expected 0 <= low <= high <= 0.5 s, got {latency}")
+        self.thrower = thrower or shipped_thrower()
+        kwargs.setdefault("sampler", sample_task3)
+        kwargs.setdefault("primitive_config", PrimitiveConfig(throw_pose=self.thrower.kernel.pose))
+        super().__init__(**kwargs)
+        self.latency_range = latency
+        self.latency = 0.0
+
+    def reset(self, *, seed: int | None = None, options: dict | None = None) -> tuple[np.ndarray, dict]:
+        obs, info = super().reset(seed=seed, options=options)
+        if self.cell.scenario.basket is None:
+            raise ConfigError("PushGraspThrow-v0: the scenario has no basket (add a 'basket' entry)")
+        self.latency = float(self.np_random.uniform(*self.latency_range))
+        return obs, {**info, "latency": self.latency}
+
+    def _grasp_step(self, pushed: bool, push: Any = None) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
+        obs, reward, terminated, truncated, info = super()._grasp_step(pushed, push)
+        if not info["success"]:
+            return obs, reward, terminated, truncated, info
+        basket = self.cell.scenario.basket
+        if basket.reachable:
+            delivery = self.skills.place(basket)
+        else:
+            delivery = self.thrower.throw(self.skills, basket, latency=self.latency)
+        info.update(delivery=delivery, latency=self.latency, grasped=True)
+        if not delivery.ok:
+            info.update(success=False, failure="throw_miss")
+            return obs, -0.1, terminated, truncated, info
+        return obs, reward, terminated, truncated, info
