@@ -1,7 +1,7 @@
 """Task 1 results: push policies and baselines on the task1, piles and cubic suites.
 
 Usage:
-    python benchmarks/push_results.py [--algos sac ddpg random heuristic] [--suites task1 piles cubic]
+    python benchmarks/push_results.py [--algos sac ddpg random heuristic] [--suites task1 piles cubic task3]
                                       [--episodes 100] [--seed 0] [--workers 2] [--policy sac=FILE ...]
                                       [--resume]
 
@@ -45,8 +45,7 @@ def _job(args: tuple[str, list[str], int, int, dict]) -> None:
     suite, algos, seed, episodes, files = args
     _, records = evaluate_push(suite, algos, episodes, seed, policy_files=files, progress=False)
     for algo in algos:
-        write_jsonl(_chunk_file(suite, algo, seed, episodes),
-                    [{**r, "seed": seed + r["episode"] % episodes} for r in records[algo]])
+        write_jsonl(_chunk_file(suite, algo, seed, episodes), records[algo])
 
 
 def main() -> None:
@@ -76,8 +75,9 @@ def main() -> None:
                "seed": args.seed, "paper": PAPER, "suites": {}}
     for suite in args.suites:
         print(f"\n### {suite} ({args.episodes} episodes per row)\n")
-        print("| policy | row | success | actions | pushes | out of workspace | inaccurate grasp | push budget |")
-        print("|---|---|---|---|---|---|---|---|")
+        print("| policy | row | success | actions | pushes | out of workspace | inaccurate grasp | push budget | "
+              "throw miss |")
+        print("|---|---|---|---|---|---|---|---|---|")
         for algo in args.algos:
             records = [r for s, a, recs in parts if s == suite and a == algo for r in recs]
             records.sort(key=lambda r: (r["row"], r["seed"]))
@@ -91,7 +91,7 @@ def main() -> None:
                 f = t["failures"]
                 print(f"| {algo} | {row} | {t['success_rate'] * 100:.1f}% | {t['avg_actions']:.2f} | "
                       f"{t['avg_pushes']:.2f} | {f['target_out_of_workspace']} | {f['inaccurate_grasp']} | "
-                      f"{f['push_budget_exhausted']} |")
+                      f"{f['push_budget_exhausted']} | {f['throw_miss']} |")
     summary["wall_s"] = round(time.perf_counter() - t0, 1)
     path = Path("results/task1_summary.json")
     if path.exists():  # keep the suites and policies measured by earlier runs

@@ -23,7 +23,8 @@ def _env(**kwargs) -> PushGraspEnv:
     return PushGraspEnv(grasp_net=JawFitScorer(), **kwargs)
 
 
-@pytest.mark.parametrize("config", [{"state": "paper", "action": "paper"}, {"state": "crop", "action": "target"}])
+@pytest.mark.parametrize("config", [{"state": "paper", "action": "paper"}, {"state": "crop", "action": "target"},
+                                    {"state": "crop", "action": "residual"}])
 def test_env_passes_gymnasium_and_sb3_checks(config: dict) -> None:
     from gymnasium.utils.env_checker import check_env
     from stable_baselines3.common.env_checker import check_env as sb3_check_env
@@ -33,7 +34,8 @@ def test_env_passes_gymnasium_and_sb3_checks(config: dict) -> None:
         warnings.simplefilter("error")
         check_env(env, skip_render_check=True)
         sb3_check_env(env, warn=True)
-    assert env.observation_space.shape == ((2511,) if config["state"] == "paper" else (523,))
+    expected = {"paper": 2511, "target": 523, "residual": 528}[config["action"]]
+    assert env.observation_space.shape == (expected,)
 
 
 def test_registered_env_uses_the_paper_state_by_default() -> None:
@@ -77,17 +79,38 @@ def test_paper_reward() -> None:
     assert improvement_reward(0.2) < 0.01  # far from graspable: hardly any credit
 
 
-@pytest.mark.parametrize("action", ["paper", "target"])
+@pytest.mark.parametrize("action", ["paper", "target", "residual"])
 def test_push_parametrisation_round_trip(action: str) -> None:
     env = _env(action=action)
     env.reset(seed=1)
-    centre = env.view.anchor
+    centre, angle, size = env.view.anchor, 0.7, 0.1
+    if action == "residual":  # within reach of the rule's proposal
+        start, base_angle, base_size = env.view.proposal
+        centre, angle, size = start - np.array([0.04, -0.02, 0.0]), base_angle + 0.3, base_size - 0.01
     point = np.array([centre[0] + 0.05, centre[1] - 0.04, 0.025])
-    a = env.action_from_push(point, 0.7, 0.1)
+    a = env.action_from_push(point, angle, size)
     p, direction, length = env.push_from_action(a)
     np.testing.assert_allclose(p, point, atol=1e-6)
-    assert math.remainder(direction - 0.7, 2 * math.pi) == pytest.approx(0.0, abs=1e-6)
-    assert length == pytest.approx(0.1, abs=1e-6)
+    assert math.remainder(direction - angle, 2 * math.pi) == pytest.approx(0.0, abs=1e-6)
+    assert length == pytest.approx(size, abs=1e-6)
+
+
+def test_residual_zero_action_is_the_rules_push() -> None:
+    from pushgraspthrow.envs.singulation import heuristic_push
+
+    env = _env(state="crop", action="residual")
+    obs, _ = env.reset(seed=2)
+    point, direction, length = heuristic_push(env.view)
+    p, d, n = env.push_from_action(np.zeros(4))
+    np.testing.assert_array_equal(p, point)
+    assert (d, n) == pytest.approx((direction, length))
+    np.testing.assert_allclose(obs[-5:], [*(point[:2] - env.view.anchor[:2]), math.cos(direction),
+                                          math.sin(direction), length], atol=1e-6)
+    np.testing.assert_array_equal(HeuristicPush(env)(obs), np.zeros(4, np.float32))
+    p, d, n = env.push_from_action(np.ones(4))  # full-scale corrections: 3 cm, 45 deg, 4 cm
+    np.testing.assert_allclose(p[:2] - point[:2], [0.03, 0.03], atol=1e-9)
+    assert math.remainder(d - direction, 2 * math.pi) == pytest.approx(math.pi / 4)
+    assert n == pytest.approx(min(length + 0.04, 0.2))
 
 
 def test_task1_scenarios_are_novel_and_start_ungraspable() -> None:
@@ -124,7 +147,7 @@ def test_hidden_target_is_reported_and_the_pile_is_pushed() -> None:
     centroid = env.view.heightmap.grid.to_world(np.argwhere(seen).mean(axis=0))
     if not env.view.target.visible:
         np.testing.assert_allclose(env.view.anchor[:2], centroid, atol=1e-9)
-    record = run_episode(env, RandomPush(env, 0), pile)
+    record = run_episode(env, RandomPush(env), pile)
     assert record["pushes"] >= 1
     table = summarize([record, {**record, "success": True, "failure": None}])
     assert table["success_rate"] == pytest.approx(0.5 if not record["success"] else 1.0)

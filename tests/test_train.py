@@ -85,3 +85,30 @@ def test_named_crop_config_is_compact() -> None:
     path = resources.files("pushgraspthrow").joinpath("rl", "configs", "push_sac-crop.yaml")
     config = TrainConfig.load(str(path))
     assert gym.make(config.env_id, **config.env_kwargs).observation_space.shape == (523,)
+
+
+@pytest.mark.parametrize("algo", ["sac", "ddpg"])
+def test_zero_actor_init_and_warmup_keep_the_actor_at_zero(tmp_path, algo: str) -> None:
+    import numpy as np
+
+    config = _tiny(algo, 60).replace(actor_init="zero", actor_warmup=100, learning_starts=20)
+    run = Run(config, tmp_path / "run")
+    model = run.train(progress_bar=False)
+    obs, _ = run.eval_env.reset(seed=0)
+    np.testing.assert_array_equal(model.predict(obs, deterministic=True)[0], np.zeros(4))  # still the base policy
+    trained = Run(config.replace(actor_warmup=20, total_timesteps=60), tmp_path / "run2").train(progress_bar=False)
+    assert np.abs(trained.predict(obs, deterministic=True)[0]).max() > 0  # after the warm-up the actor learns
+    with pytest.raises(ConfigError, match="actor_init"):
+        config.replace(actor_init="ones")
+
+
+def test_residual_configs_start_from_the_rule() -> None:
+    from importlib import resources
+
+    import gymnasium as gym
+
+    for algo in ("sac", "ddpg"):
+        path = resources.files("pushgraspthrow").joinpath("rl", "configs", f"push_{algo}-residual.yaml")
+        config = TrainConfig.load(str(path))
+        assert config.env_kwargs["action"] == "residual" and config.actor_init == "zero"
+        assert gym.make(config.env_id, **config.env_kwargs).observation_space.shape == (528,)

@@ -19,7 +19,7 @@ def _demo(args: argparse.Namespace) -> int:
     import gymnasium as gym
 
     from pushgraspthrow.envs.push_grasp_throw import PushGraspThrowEnv
-    from pushgraspthrow.eval.push import DEFAULT_ENV, make_push_policy, policy_env_config
+    from pushgraspthrow.eval.push import make_push_policy, policy_env_config
     from pushgraspthrow.eval.task2 import make_policy
     from pushgraspthrow.perception.camera import RayCastCamera
     from pushgraspthrow.pipeline import run_pipeline
@@ -44,7 +44,7 @@ def _demo(args: argparse.Namespace) -> int:
     throw_env = gym.make("pushgraspthrow/Throw-v0").unwrapped if args.throw_policy == "ballistic" else None
     thrower = ThrowController(make_policy(args.throw_policy, throw_env), kernel)
     push_name = args.push_policy or ("sac" if shipped_path("push", "sac").is_file() else "heuristic")
-    config = policy_env_config(push_name) if push_name in ("sac", "ddpg") else DEFAULT_ENV
+    config = policy_env_config(push_name)
     env = PushGraspThrowEnv(**config, thrower=thrower)
     push_policy = make_push_policy(push_name, env, args.seed)
     throws = not scenario.basket.reachable
@@ -178,7 +178,8 @@ def _teach(args: argparse.Namespace) -> int:
 #: Policies evaluated when --algo is not given.
 DEFAULT_EVAL_ALGOS = {"task2": "sac,ddpg,kernel,ballistic", "grasp-isolated": "network,analytic",
                       "grasp-clutter": "network,analytic", "cubic": "sac,ddpg,random,heuristic",
-                      "task1": "sac,ddpg,random,heuristic", "piles": "sac,ddpg,random,heuristic"}
+                      "task1": "sac,ddpg,random,heuristic", "piles": "sac,ddpg,random,heuristic",
+                      "task3": "sac,ddpg,random,heuristic"}
 
 
 def _eval_grasping(args: argparse.Namespace) -> int:
@@ -208,19 +209,19 @@ def _eval_push(args: argparse.Namespace) -> int:
     algos = _algo_list(args.algo, POLICIES)
     scenarios = [Scenario.load(args.scenarios)] if args.scenarios else None
     report, records = evaluate_push(args.suite, algos, args.episodes, args.seed, scenarios,
-                                    policy_files=_policy_files(args.policy, LEARNED))
+                                    policy_files=_policy_files(args.policy, LEARNED), workers=args.workers)
     out = Path(args.out or f"results/{args.suite}")
     for algo, recs in records.items():
         write_jsonl(out / f"{args.suite}_{algo}_seed{args.seed}.jsonl", recs)
     print(f"{args.suite}: {args.episodes} episodes per row, seed {args.seed}; records in {out}")
-    print("| policy | row | success | actions | pushes | out of workspace | inaccurate grasp | push budget |")
-    print("|---|---|---|---|---|---|---|---|")
+    print("| policy | row | success | actions | pushes | out of workspace | inaccurate grasp | push budget | throw miss |")
+    print("|---|---|---|---|---|---|---|---|---|")
     for r in report["results"]:
         for row, t in {**r["rows"], "all": r}.items():
             f = t["failures"]
             print(f"| {r['algo']} | {row} | {t['success_rate'] * 100:.1f}% | {t['avg_actions']:.2f} | "
                   f"{t['avg_pushes']:.2f} | {f['target_out_of_workspace']} | {f['inaccurate_grasp']} | "
-                  f"{f['push_budget_exhausted']} |")
+                  f"{f['push_budget_exhausted']} | {f['throw_miss']} |")
     if args.json:
         write_json(args.json, report["results"][0] if len(algos) == 1 else report)
     return 0
@@ -345,13 +346,15 @@ def build_parser() -> argparse.ArgumentParser:
                         "uses seed SEED + i). Writes per-episode records (JSONL) and plots to --out, and a JSON "
                         "summary to --json: one object for one policy, or {suite, seed, episodes, results: [...]} "
                         "for several.")
-    ev.add_argument("suite", choices=["cubic", "task1", "piles", "task2", "grasp-isolated", "grasp-clutter"],
+    ev.add_argument("suite", choices=["cubic", "task1", "piles", "task2", "task3", "grasp-isolated", "grasp-clutter"],
                     help="cubic / task1 / piles: push until the target is graspable and grasp it (PushGrasp-v0; "
                     "cubic: the training distribution, task1: ten fixed cubic scenes, piles: 10 household objects "
                     "with the target fully / partially visible / hidden; --episodes per scene or class); "
+                    "task3: the same, then throw the target into a basket beyond reach (PushGraspThrow-v0, shipped "
+                    "SAC throw policy); "
                     "task2: throw into a randomly placed basket (Throw-v0); grasp-isolated / grasp-clutter: "
                     "execute the top-ranked grasp on one / six household-like objects")
-    ev.add_argument("--algo", help="cubic/task1/piles: comma-separated push policies: sac, ddpg (shipped or "
+    ev.add_argument("--algo", help="cubic/task1/piles/task3: comma-separated push policies: sac, ddpg (shipped or "
                     "--policy), random, heuristic (default all four); "
                     "task2: comma-separated policies: sac, ddpg, sac-lowent (shipped or --policy), "
                     "kernel, ballistic (default sac,ddpg,kernel,ballistic); grasp suites: network (the grasp network, "
@@ -364,6 +367,8 @@ def build_parser() -> argparse.ArgumentParser:
     ev.add_argument("--policy", action="append", metavar="ALGO=FILE", help="evaluate this SB3 model file instead")
     ev.add_argument("--weights", metavar="FILE", help="grasp suites: grasp network weights to use instead of the "
                     "shipped ones")
+    ev.add_argument("--workers", type=int, default=1, help="cubic/task1/piles/task3: processes (default 1; "
+                    "2 uses both cores of a 2-core machine; records do not depend on it)")
     ev.add_argument("--no-latency", action="store_true", help="no gripper-release latency")
     ev.add_argument("--out", help="folder for records and plots (default results/<suite>)")
     ev.set_defaults(func=_eval)

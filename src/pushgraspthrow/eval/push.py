@@ -11,12 +11,15 @@ from __future__ import annotations
 
 import time
 from collections import Counter
+from contextlib import nullcontext
 from pathlib import Path
 from typing import Any
 
 import numpy as np
+import torch
 
 from pushgraspthrow.envs.push_grasp import PushGraspEnv
+from pushgraspthrow.envs.push_grasp_throw import PushGraspThrowEnv
 from pushgraspthrow.errors import ConfigError
 from pushgraspthrow.eval.push_baselines import HeuristicPush, RandomPush
 from pushgraspthrow.eval.suites import suite_episodes
@@ -26,15 +29,22 @@ from pushgraspthrow.sim.scenario import Scenario
 
 LEARNED = ("sac", "ddpg")
 POLICIES = (*LEARNED, "random", "heuristic")
-FAILURES = ("target_out_of_workspace", "inaccurate_grasp", "push_budget_exhausted", "unstable_simulation")
-#: The env configuration the shipped push policies were trained in (and baselines act in).
+FAILURES = ("target_out_of_workspace", "inaccurate_grasp", "push_budget_exhausted", "throw_miss", "unstable_simulation")
+CHUNK = 10  #: episodes per work item with several workers
+#: The env configuration a learned policy file without provenance is taken to use.
 DEFAULT_ENV = {"state": "crop", "action": "target"}
+#: Where the baselines act: random pushes start 3-12 cm from the target; the rule acts through the
+#: residual action, whose zero action is exactly its push (the target action would clip it).
+BASELINE_ENV = {"random": DEFAULT_ENV, "heuristic": {"state": "crop", "action": "residual"}}
 PAPER = {"task1": {"sac": (0.94, 2.66), "ddpg": (0.86, 3.75)},
          "piles": {"sac": {"full": 1.0, "partial": 1.0, "hidden": 0.8}, "ddpg": {"full": 0.8, "partial": 0.8, "hidden": 0.6}}}
 
 
 def policy_env_config(algo: str, policy_file: str | Path | None = None) -> dict[str, Any]:
-    """The env configuration a learned policy was trained in (from the JSON beside its file)."""
+    """The env configuration a policy acts in: for a learned one, the one it was trained in (from
+    the JSON beside its file); for a baseline, ``BASELINE_ENV``."""
+    if algo in BASELINE_ENV:
+        return dict(BASELINE_ENV[algo])
     path = Path(policy_file or shipped_path("push", algo)).with_suffix(".json")
     if not path.is_file():
         return dict(DEFAULT_ENV)
@@ -43,9 +53,9 @@ def policy_env_config(algo: str, policy_file: str | Path | None = None) -> dict[
 
 
 def make_push_policy(name: str, env: PushGraspEnv, seed: int = 0, policy_file: str | Path | None = None) -> Policy:
-    """The ``obs -> action`` callable for a push policy name."""
+    """The ``obs -> action`` callable for a push policy name (``random`` draws from the env's generator)."""
     if name == "random":
-        return RandomPush(env, seed)
+        return RandomPush(env)
     if name == "heuristic":
         return HeuristicPush(env)
     if name in LEARNED:
@@ -53,9 +63,14 @@ def make_push_policy(name: str, env: PushGraspEnv, seed: int = 0, policy_file: s
     raise ConfigError(f"push policy: expected one of {POLICIES}, got {name!r}")
 
 
-def run_episode(env: PushGraspEnv, policy: Policy, scenario: Scenario) -> dict[str, Any]:
+def make_env(suite: str, config: dict[str, Any]) -> PushGraspEnv:
+    """PushGraspThrow-v0 for task3, PushGrasp-v0 for the other suites, in env configuration ``config``."""
+    return PushGraspThrowEnv(**config) if suite == "task3" else PushGraspEnv(**config)
+
+
+def run_episode(env: PushGraspEnv, policy: Policy, scenario: Scenario, seed: int | None = None) -> dict[str, Any]:
     """One episode on ``scenario``: pushes until the env grasps, truncates or loses the target."""
-    obs, info = env.reset(options={"scenario": scenario})
+    obs, info = env.reset(seed=seed, options={"scenario": scenario})
     start_visibility = info["visibility"]
     done, steps = False, 0
     while not done:
@@ -63,9 +78,65 @@ def run_episode(env: PushGraspEnv, policy: Policy, scenario: Scenario) -> dict[s
         steps += 1
         done = terminated or truncated
     grasps = int(info.get("grasp") is not None)
-    return {"success": bool(info["success"]), "pushes": int(info["pushes"]), "grasps": grasps,
-            "actions": int(info["pushes"]) + grasps, "failure": info.get("failure"),
-            "start_visibility": round(float(start_visibility), 3)}
+    record = {"success": bool(info["success"]), "pushes": int(info["pushes"]), "grasps": grasps,
+              "actions": int(info["pushes"]) + grasps, "failure": info.get("failure"),
+              "start_visibility": round(float(start_visibility), 3)}
+    delivery = info.get("delivery")
+    if delivery is not None:
+        record.update(basket_distance=round(scenario.basket.distance, 4), latency=round(info["latency"], 4),
+                      throw_error=round(float(delivery.info.get("error", np.nan)), 4))
+    return record
+
+
+def _run_chunk(job: tuple[str, str, dict[str, Any], str | None, list[tuple[int, str, int, Scenario]]]) -> list[dict]:
+    """Episodes of one policy in a fresh env (in a worker process or in this one)."""
+    suite, algo, config, policy_file, episodes = job
+    torch.set_num_threads(1)
+    env = make_env(suite, config)
+    policy = make_push_policy(algo, env, policy_file=policy_file)
+    return [{"episode": i, "row": row, "seed": seed, **run_episode(env, policy, scenario, seed)}
+            for i, row, seed, scenario in episodes]
+
+
+def evaluate_push(suite: str, algos: list[str], episodes: int, seed: int, scenarios: list[Scenario] | None = None,
+                  policy_files: dict[str, str] | None = None, env_config: dict[str, Any] | None = None,
+                  progress: bool = True, workers: int = 1) -> tuple[dict[str, Any], dict[str, list[dict[str, Any]]]]:
+    """Evaluate push policies on a suite (``episodes`` per row: per scenario for task1, per
+    visibility class for piles). Returns the report and the per-episode records per algo.
+
+    Episode records are the same for any number of ``workers`` (each episode resets with its seed)."""
+    from multiprocessing import get_context
+
+    from tqdm import tqdm
+
+    if episodes < 1:
+        raise ConfigError(f"--episodes: expected a positive number, got {episodes}")
+    if workers < 1:
+        raise ConfigError(f"--workers: expected a positive number, got {workers}")
+    plan = ([(s.name or f"scenario-{i}", seed + k, s) for i, s in enumerate(scenarios) for k in range(episodes)]
+            if scenarios else suite_episodes(suite, episodes, seed))
+    numbered = [(i, row, s, scenario) for i, (row, s, scenario) in enumerate(plan)]
+    files = policy_files or {}
+    results, all_records = [], {}
+    for algo in algos:
+        config = env_config or policy_env_config(algo, files.get(algo))
+        if algo in LEARNED:  # a missing or corrupt policy file fails here, before any work starts
+            load_sb3(files.get(algo) or shipped_path("push", algo), algo)
+        size = max(1, min(CHUNK, -(-len(numbered) // workers)))
+        jobs = [(suite, algo, config, files.get(algo), numbered[k:k + size]) for k in range(0, len(numbered), size)]
+        t0 = time.perf_counter()
+        bar = tqdm(total=len(numbered), desc=f"{suite} {algo}", unit="episode", disable=not progress)
+        records: list[dict[str, Any]] = []
+        with get_context("spawn").Pool(workers) if workers > 1 else nullcontext() as pool:
+            for chunk in (pool.imap(_run_chunk, jobs) if pool else map(_run_chunk, jobs)):
+                records.extend(chunk)
+                bar.update(len(chunk))
+        bar.close()
+        rows = {row: summarize([r for r in records if r["row"] == row]) for row in dict.fromkeys(r["row"] for r in records)}
+        results.append({"suite": suite, "algo": algo, **summarize(records), "rows": rows, "env": config,
+                        "wall_s": round(time.perf_counter() - t0, 2), "workers": workers})
+        all_records[algo] = records
+    return {"suite": suite, "seed": seed, "episodes": episodes, "results": results}, all_records
 
 
 def summarize(records: list[dict[str, Any]]) -> dict[str, Any]:
@@ -76,31 +147,3 @@ def summarize(records: list[dict[str, Any]]) -> dict[str, Any]:
             "avg_actions": float(np.mean([r["actions"] for r in records])),
             "avg_pushes": float(np.mean([r["pushes"] for r in records])),
             "failures": {f: int(counts.get(f, 0)) for f in FAILURES}}
-
-
-def evaluate_push(suite: str, algos: list[str], episodes: int, seed: int, scenarios: list[Scenario] | None = None,
-                  policy_files: dict[str, str] | None = None, env_config: dict[str, Any] | None = None,
-                  progress: bool = True) -> tuple[dict[str, Any], dict[str, list[dict[str, Any]]]]:
-    """Evaluate push policies on a suite (``episodes`` per row: per scenario for task1, per
-    visibility class for piles). Returns the report and the per-episode records per algo."""
-    from tqdm import tqdm
-
-    if episodes < 1:
-        raise ConfigError(f"--episodes: expected a positive number, got {episodes}")
-    plan = ([(s.name or f"scenario-{i}", s) for i, s in enumerate(scenarios) for _ in range(episodes)]
-            if scenarios else suite_episodes(suite, episodes, seed))
-    files = policy_files or {}
-    results, all_records = [], {}
-    for algo in algos:
-        config = env_config or (policy_env_config(algo, files.get(algo)) if algo in LEARNED else DEFAULT_ENV)
-        env = PushGraspEnv(**config)
-        policy = make_push_policy(algo, env, seed, files.get(algo))
-        t0 = time.perf_counter()
-        records = []
-        for i, (row, scenario) in enumerate(tqdm(plan, desc=f"{suite} {algo}", unit="episode", disable=not progress)):
-            records.append({"episode": i, "row": row, **run_episode(env, policy, scenario)})
-        rows = {row: summarize([r for r in records if r["row"] == row]) for row in dict.fromkeys(r["row"] for r in records)}
-        results.append({"suite": suite, "algo": algo, **summarize(records), "rows": rows, "env": config,
-                        "wall_s": round(time.perf_counter() - t0, 2)})
-        all_records[algo] = records
-    return {"suite": suite, "seed": seed, "episodes": episodes, "results": results}, all_records

@@ -14,14 +14,14 @@ from pushgraspthrow.envs.singulation import heuristic_push
 
 
 class RandomPush:
-    """Uniformly random actions (seeded)."""
+    """Uniformly random actions, drawn from the env's generator (so a seeded reset fixes them)."""
 
-    def __init__(self, env: PushGraspEnv, seed: int = 0) -> None:
-        self.space = env.action_space
-        self.rng = np.random.default_rng(seed)
+    def __init__(self, env: PushGraspEnv) -> None:
+        self.env = env
 
     def __call__(self, obs: np.ndarray) -> np.ndarray:
-        return self.rng.uniform(self.space.low, self.space.high).astype(np.float32)
+        space = self.env.action_space
+        return self.env.np_random.uniform(space.low, space.high).astype(np.float32)
 
 
 class HeuristicPush:

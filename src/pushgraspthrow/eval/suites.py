@@ -138,19 +138,20 @@ def _settled(scenario: Scenario, cell, name: str) -> Scenario:
     return replace(scenario, objects=objects, name=name)
 
 
-def suite_episodes(suite: str, episodes: int, seed: int) -> list[tuple[str, Scenario]]:
-    """``(row, scenario)`` for each episode of a suite; episode i draws from seed + i.
+def suite_episodes(suite: str, episodes: int, seed: int) -> list[tuple[str, int, Scenario]]:
+    """``(row, episode seed, scenario)`` for each episode of a suite; episode i of a row draws
+    its scenario from seed + i (and the env is reset with that seed).
 
     cubic: one row; task1: ten rows (episodes per scenario); piles: three rows (per visibility);
     task3: one row of cubic scenes with a basket beyond reach."""
+    seeds = range(seed, seed + episodes)
     if suite == "cubic":
-        return [("cubic", sample_cubic(np.random.default_rng(seed + i))) for i in range(episodes)]
+        return [("cubic", s, sample_cubic(np.random.default_rng(s))) for s in seeds]
     if suite == "task1":
-        return [(s.name, jitter(s, np.random.default_rng(seed + i))) for s in task1_scenarios()
-                for i in range(episodes)]
+        return [(t.name, s, jitter(t, np.random.default_rng(s))) for t in task1_scenarios() for s in seeds]
     if suite == "piles":
-        return [(v, sample_pile(np.random.default_rng([seed + i, k]), v)) for k, v in enumerate(VISIBILITY_CLASSES)
-                for i in range(episodes)]
+        return [(v, s, sample_pile(np.random.default_rng([s, k]), v)) for k, v in enumerate(VISIBILITY_CLASSES)
+                for s in seeds]
     if suite == "task3":
-        return [("task3", sample_task3(np.random.default_rng(seed + i))) for i in range(episodes)]
+        return [("task3", s, sample_task3(np.random.default_rng(s))) for s in seeds]
     raise ConfigError(f"suite: expected one of {PUSH_SUITES}, got {suite!r}")

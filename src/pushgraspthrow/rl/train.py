@@ -85,7 +85,8 @@ def zero_actor(model: Any) -> None:
 
 class _Progress(BaseCallback):
     """Periodic evaluation (curve.csv/png, TensorBoard), atomic checkpoints, and the actor warm-up
-    (the actor's weights are put back after every update until ``actor_warmup`` steps)."""
+    (the actor's weights are put back after every update, before the next action, until
+    ``actor_warmup`` steps)."""
 
     def __init__(self, run: Run) -> None:
         super().__init__()
@@ -96,14 +97,22 @@ class _Progress(BaseCallback):
         if self.num_timesteps < self.run.config.actor_warmup:
             self.frozen = {k: v.clone() for k, v in self.model.actor.state_dict().items()}
 
-    def _on_step(self) -> bool:
-        cfg, n = self.run.config, self.num_timesteps
+    def _restore_actor(self) -> None:
         if self.frozen is not None:
             self.model.actor.load_state_dict(self.frozen)
             if hasattr(self.model, "actor_target"):
                 self.model.actor_target.load_state_dict(self.frozen)
-            if n >= cfg.actor_warmup:
+            if self.num_timesteps >= self.run.config.actor_warmup:
                 self.frozen = None
+
+    def _on_rollout_start(self) -> None:
+        self._restore_actor()
+
+    def _on_training_end(self) -> None:
+        self._restore_actor()
+
+    def _on_step(self) -> bool:
+        cfg, n = self.run.config, self.num_timesteps
         if n % cfg.eval_every == 0:
             self.run.record_eval(self.model, self.logger)
         if n % cfg.checkpoint_every == 0:

@@ -1,0 +1,48 @@
+"""Task 3: PushGraspThrow-v0, the task3 suite, and evaluation with several workers."""
+
+from __future__ import annotations
+
+import gymnasium as gym
+import numpy as np
+import pytest
+
+import pushgraspthrow  # noqa: F401  (registers the envs)
+from pushgraspthrow.envs.push_grasp_throw import PushGraspThrowEnv
+from pushgraspthrow.errors import ConfigError
+from pushgraspthrow.eval.push import evaluate_push, run_episode
+from pushgraspthrow.eval.push_baselines import HeuristicPush
+from pushgraspthrow.eval.suites import suite_episodes
+from pushgraspthrow.grasping.analytic import JawFitScorer
+from pushgraspthrow.sim.scenario import sample_basket, single_object
+
+
+def test_task3_suite_puts_the_basket_beyond_reach() -> None:
+    episodes = suite_episodes("task3", 3, 0)
+    assert [seed for _, seed, _ in episodes] == [0, 1, 2]
+    assert all(s.basket is not None and not s.basket.reachable for _, _, s in episodes)
+    assert suite_episodes("task3", 3, 0)[2][2].to_dict() == episodes[2][2].to_dict()  # seeded
+
+
+def test_a_grasped_target_is_thrown_and_the_outcome_recorded() -> None:
+    env = gym.make("pushgraspthrow/PushGraspThrow-v0", state="crop", action="target", grasp_net=JawFitScorer()).unwrapped
+    scenario = single_object(basket=sample_basket(np.random.default_rng(1), "far"))
+    record = run_episode(env, HeuristicPush(env), scenario, seed=4)
+    assert record["pushes"] == 0 and record["grasps"] == 1  # a lone cube is grasped at once
+    assert 0.0 <= record["latency"] <= 0.05 and record["basket_distance"] > 0.85
+    assert record["success"] == (record["failure"] is None)
+    assert record["failure"] in (None, "throw_miss") and np.isfinite(record["throw_error"])
+    assert record["success"] == (record["throw_error"] < 0.2)  # in the basket means close to its centre
+
+
+def test_a_scenario_without_basket_is_refused() -> None:
+    env = PushGraspThrowEnv(state="crop", action="target", grasp_net=JawFitScorer())
+    with pytest.raises(ConfigError, match="basket"):
+        env.reset(options={"scenario": single_object()})
+    with pytest.raises(ConfigError, match="latency"):
+        PushGraspThrowEnv(latency=(0.1, 0.0))
+
+
+def test_records_do_not_depend_on_the_number_of_workers() -> None:
+    one = evaluate_push("cubic", ["random"], 3, 7, progress=False)[1]["random"]
+    two = evaluate_push("cubic", ["random"], 3, 7, progress=False, workers=2)[1]["random"]
+    assert one == two and [r["seed"] for r in one] == [7, 8, 9]
