@@ -277,6 +277,16 @@ def _eval(args: argparse.Namespace) -> int:
     return 0
 
 
+def _report(args: argparse.Namespace) -> int:
+    from pushgraspthrow.report import report
+
+    t0 = time.perf_counter()
+    tables, plots = report(args.results, args.markdown)
+    print(f"rebuilt {len(tables)} tables ({', '.join(tables)}) in {args.markdown} and {len(plots)} plots in "
+          f"{Path(args.results) / 'plots'} from the records in {args.results} ({time.perf_counter() - t0:.1f} s)")
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of ``pgt``."""
     parser = argparse.ArgumentParser(prog="pgt", description="Push, grasp and throw with a simulated UR5e.")
@@ -372,6 +382,16 @@ def build_parser() -> argparse.ArgumentParser:
     ev.add_argument("--no-latency", action="store_true", help="no gripper-release latency")
     ev.add_argument("--out", help="folder for records and plots (default results/<suite>)")
     ev.set_defaults(func=_eval)
+
+    rep = sub.add_parser("report", help="rebuild the result tables and plots from saved records",
+                         description="Rebuild the paper's tables (Task 1 per scenario, piles by visibility, Task 2, "
+                         "Task 3, grasping) with the paper's numbers beside ours, from the per-episode records that "
+                         "`pgt eval` and the benchmarks/ scripts save under results/. Tables replace the blocks "
+                         "between '<!-- pgt report: NAME -->' and '<!-- pgt report end -->' in the markdown file "
+                         "(missing blocks are appended); plots go to results/plots/.")
+    rep.add_argument("--results", default="results", help="records folder (default results)")
+    rep.add_argument("--markdown", default="RESULTS.md", help="markdown file to update (default RESULTS.md)")
+    rep.set_defaults(func=_report)
 
     teach = sub.add_parser("teach", help="record a throwing kernel by kinesthetic teaching",
                            description="Kinesthetic teaching of the throwing kernel: the shoulder is put in "

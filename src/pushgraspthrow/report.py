@@ -1,0 +1,299 @@
+"""``pgt report``: rebuild the result tables of RESULTS.md and their plots from saved records.
+
+Every evaluation writes per-episode records (JSONL) under ``results/``; this module reads them
+back and writes the paper's tables with the paper's numbers beside ours. In RESULTS.md each
+table lives between ``<!-- pgt report: NAME -->`` and ``<!-- pgt report end -->``; the report
+replaces what is between the markers and leaves the prose around them alone (a missing block
+is appended at the end). Plots go to ``results/plots/``.
+
+Record files read (``S`` the evaluation's first seed, ``T`` a training seed):
+
+- Task 1 / piles / Task 3: ``results/<suite>/<suite>_<algo>_seed<S>.jsonl`` (``pgt eval``,
+  ``benchmarks/push_results.py``);
+- Task 2: ``results/task2/<algo>_seed<T>/task2[-no-latency]_<algo>_seed<S>.jsonl`` for the
+  learned policies (one folder per configuration and training seed) and ``results/task2/task2[-no-latency]_<algo>_seed<S>.jsonl``
+  for the baselines (``benchmarks/task2_results.py``);
+- grasping: ``results/grasp_summary.json`` (``benchmarks/grasp_results.py``).
+"""
+
+from __future__ import annotations
+
+import re
+from collections import Counter
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from pushgraspthrow.errors import ConfigError
+from pushgraspthrow.files import read_json, read_jsonl
+
+#: The paper's numbers (Kasaei & Kasaei, ICRA 2024). Task 1: real robot; others: simulation.
+PAPER = {
+    "task1": {"sac": (0.94, 2.66), "ddpg": (0.86, 3.75)},
+    "piles": {"sac": {"full": (1.0, 2.9), "partial": (1.0, 3.1), "hidden": (0.8, 3.5)},
+              "ddpg": {"full": (0.8, None), "partial": (0.8, None), "hidden": (0.6, None)}},
+    "task2": {"sac": 0.95, "ddpg": 0.92},
+    "task3": {"sac": (0.88, 1.8), "ddpg": (0.79, 2.7)},
+}
+ORDER = ("sac", "ddpg", "sac-lowent", "heuristic", "random", "ballistic", "kernel")
+FAILURES = ("target_out_of_workspace", "inaccurate_grasp", "push_budget_exhausted", "throw_miss")
+BEGIN, END = "<!-- pgt report: {} -->", "<!-- pgt report end -->"
+
+
+def _algos(names: Any) -> list[str]:
+    return sorted(names, key=lambda a: (ORDER.index(a) if a in ORDER else len(ORDER), a))
+
+
+def push_records(results: Path, suite: str) -> dict[str, list[dict[str, Any]]]:
+    """Per-episode records of a push suite, per policy."""
+    out: dict[str, list[dict[str, Any]]] = {}
+    for path in sorted((results / suite).glob(f"{suite}_*_seed*.jsonl")):
+        algo = re.fullmatch(rf"{suite}_(.+)_seed\d+", path.stem).group(1)
+        out.setdefault(algo, []).extend(read_jsonl(path, "records", ConfigError))
+    return {a: out[a] for a in _algos(out)}
+
+
+def _pct(x: float) -> str:
+    return f"{100 * x:.1f}%"
+
+
+def _rate(records: list[dict[str, Any]]) -> tuple[float, float]:
+    return float(np.mean([r["success"] for r in records])), float(np.mean([r["actions"] for r in records]))
+
+
+def task1_table(records: dict[str, list[dict[str, Any]]]) -> str:
+    """Paper Table II: success and actions per task1 scenario and policy."""
+    algos = list(records)
+    rows = list(dict.fromkeys(r["row"] for recs in records.values() for r in recs))
+    head = "| scenario | " + " | ".join(f"{a} success | {a} actions" for a in algos) + " |"
+    lines = [head, "|---|" + "---|---|" * len(algos)]
+    for row in rows + ["all"]:
+        cells = []
+        for a in algos:
+            recs = [r for r in records[a] if row == "all" or r["row"] == row]
+            ok, actions = _rate(recs) if recs else (np.nan, np.nan)
+            cells.append(f"{_pct(ok)} | {actions:.2f}")
+        name = f"**all** ({len([r for r in records[algos[0]] if row == 'all' or r['row'] == row])} per policy)" \
+            if row == "all" else row
+        lines.append(f"| {name} | " + " | ".join(cells) + " |")
+    paper = [f"{_pct(PAPER['task1'][a][0])} | {PAPER['task1'][a][1]:.2f}" if a in PAPER["task1"] else "- | -"
+             for a in algos]
+    lines.append("| paper (real robot) | " + " | ".join(paper) + " |")
+    return "\n".join(lines)
+
+
+def piles_table(records: dict[str, list[dict[str, Any]]]) -> str:
+    """Paper Table III: success and actions per visibility class and policy."""
+    lines = ["| policy | fully visible | partially visible | hidden | paper (sim): fully / partially / hidden |",
+             "|---|---|---|---|---|"]
+    for a, recs in records.items():
+        cells = []
+        for v in ("full", "partial", "hidden"):
+            sub = [r for r in recs if r["row"] == v]
+            ok, actions = _rate(sub) if sub else (np.nan, np.nan)
+            cells.append(f"{_pct(ok)}, {actions:.2f} actions ({len(sub)})")
+        paper = PAPER["piles"].get(a)
+        ref = " / ".join(_pct(paper[v][0]) + (f", {paper[v][1]}" if paper[v][1] else "")
+                         for v in ("full", "partial", "hidden")) if paper else "-"
+        lines.append(f"| {a} | " + " | ".join(cells) + f" | {ref} |")
+    return "\n".join(lines)
+
+
+def suite_table(records: dict[str, list[dict[str, Any]]], paper: dict[str, tuple[float, float]]) -> str:
+    """One row per policy: success, pushes, actions and failure classes (Task 3, cubic)."""
+    lines = ["| push policy | episodes | success | pushes / episode | actions | " + " | ".join(FAILURES)
+             + " | paper (sim): success, pushes |", "|---|---|---|---|---|" + "---|" * len(FAILURES) + "---|"]
+    for a, recs in records.items():
+        ok, actions = _rate(recs)
+        counts = Counter(r["failure"] for r in recs)
+        ref = f"{_pct(paper[a][0])}, {paper[a][1]}" if a in paper else "-"
+        lines.append(f"| {a} | {len(recs)} | {_pct(ok)} | {np.mean([r['pushes'] for r in recs]):.2f} | {actions:.2f} | "
+                     + " | ".join(str(counts.get(f, 0)) for f in FAILURES) + f" | {ref} |")
+    return "\n".join(lines)
+
+
+def task2_records(results: Path) -> dict[str, dict[str, list[list[dict[str, Any]]]]]:
+    """Task 2 records: {algo: {"latency" | "no-latency": [records of each training seed]}}."""
+    out: dict[str, dict[str, list[list[dict[str, Any]]]]] = {}
+    folder = results / "task2"
+    for path in sorted(folder.glob("*/task2*_seed*.jsonl")) + sorted(folder.glob("task2*_seed*.jsonl")):
+        if path.parent.name in ("shipped", "training"):
+            continue
+        m = re.fullmatch(r"task2(-no-latency)?_(.+)_seed\d+", path.stem)
+        key = "no-latency" if m.group(1) else "latency"
+        # a learned run's folder names its configuration (its records name only the algorithm)
+        algo = m.group(2) if path.parent == folder else re.fullmatch(r"(.+)_seed\d+", path.parent.name).group(1)
+        out.setdefault(algo, {}).setdefault(key, []).append(read_jsonl(path, "records", ConfigError))
+    return {a: out[a] for a in _algos(out)}
+
+
+def task2_table(records: dict[str, dict[str, list[list[dict[str, Any]]]]]) -> str:
+    """Task 2: success with and without release latency (mean +- std over training seeds)."""
+    def cell(runs: list[list[dict[str, Any]]]) -> str:
+        rates = [np.mean([r["success"] for r in recs]) for recs in runs]
+        return _pct(float(np.mean(rates))) + (f" +- {100 * np.std(rates):.1f}" if len(rates) > 1 else "")
+
+    lines = ["| policy | training seeds | throws per seed | success, latency 0-50 ms | success, no latency | "
+             "median landing error | paper (sim) |", "|---|---|---|---|---|---|---|"]
+    for a, by in records.items():
+        runs = by.get("latency", [])
+        errors = [r["error"] for recs in runs for r in recs if r.get("error") is not None]
+        paper = PAPER["task2"].get(a)
+        lines.append(f"| {a} | {len(runs)} | {len(runs[0]) if runs else 0} | {cell(runs) if runs else '-'} | "
+                     f"{cell(by['no-latency']) if by.get('no-latency') else '-'} | "
+                     f"{100 * np.median(errors):.1f} cm | {_pct(paper) if paper else '-'} |")
+    return "\n".join(lines)
+
+
+def grasp_table(summary: dict[str, Any]) -> str:
+    """Grasping: top-grasp success of each grasper (mean +- std over seed blocks) and calibration."""
+    suites = summary["suites"]
+    graspers = list(next(iter(suites.values())))
+    lines = ["| grasper | " + " | ".join(f"{s} ({summary['episodes'] * len(summary['seeds'])} trials)" for s in suites)
+             + " |", "|---|" + "---|" * len(suites)]
+    for g in graspers:
+        lines.append(f"| {g} | " + " | ".join(f"{_pct(suites[s][g]['mean'])} +- {100 * suites[s][g]['std']:.1f}"
+                                               for s in suites) + " |")
+    cal = summary["calibration"]
+    lines.append(f"\nCalibration: of {cal['n_q_gt_0.7']} grasps with predicted quality > 0.7 (of {cal['trials']} "
+                 f"drawn across the quality deciles), {_pct(cal['success_if_q_gt_0.7'])} succeeded.")
+    return "\n".join(lines)
+
+
+# ---------------------------------------------------------------------------------------------- plots
+def plot_push(task1: dict[str, list[dict[str, Any]]], suites: dict[str, dict[str, list[dict[str, Any]]]],
+              out: Path) -> list[Path]:
+    """Success per task1 scenario, the actions histogram, and failure classes per suite."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    written = []
+    if task1:
+        rows = list(dict.fromkeys(r["row"] for recs in task1.values() for r in recs))
+        fig, ax = plt.subplots(figsize=(10, 3.8), constrained_layout=True)
+        width = 0.8 / len(task1)
+        for k, (a, recs) in enumerate(task1.items()):
+            ok = [np.mean([r["success"] for r in recs if r["row"] == row]) * 100 for row in rows]
+            ax.bar(np.arange(len(rows)) + k * width, ok, width, label=a)
+        ax.set_xticks(np.arange(len(rows)) + 0.4 - width / 2, [r.replace("task1-", "#") for r in rows], rotation=30,
+                      ha="right", fontsize=8)
+        ax.set_ylabel("success [%]")
+        ax.set_ylim(0, 105)
+        ax.legend(fontsize=8, ncol=len(task1))
+        ax.set_title("Task 1: success per scenario")
+        written.append(out / "task1_success.png")
+        fig.savefig(written[-1], dpi=100)
+        plt.close(fig)
+
+        fig, ax = plt.subplots(figsize=(6, 3.5), constrained_layout=True)
+        bins = np.arange(0.5, 7.5)
+        ax.hist([[r["actions"] for r in recs] for recs in task1.values()], bins=bins, label=list(task1))
+        ax.set_xlabel("actions per episode (pushes + grasp)")
+        ax.set_ylabel("episodes")
+        ax.legend(fontsize=8)
+        ax.set_title("Task 1: actions per episode")
+        written.append(out / "task1_actions.png")
+        fig.savefig(written[-1], dpi=100)
+        plt.close(fig)
+
+    present = {s: r for s, r in suites.items() if r}
+    if present:
+        fig, axes = plt.subplots(1, len(present), figsize=(4 * len(present), 3.5), constrained_layout=True,
+                                 squeeze=False)
+        for ax, (suite, records) in zip(axes[0], present.items()):
+            bottom = np.zeros(len(records))
+            for f in FAILURES:
+                share = np.array([100 * np.mean([r["failure"] == f for r in recs]) for recs in records.values()])
+                ax.bar(list(records), share, bottom=bottom, label=f.replace("_", " "))
+                bottom += share
+            ax.set_title(f"{suite}: failures")
+            ax.set_ylabel("episodes [%]")
+            ax.tick_params(axis="x", labelsize=8)
+        axes[0][0].legend(fontsize=7)
+        written.append(out / "failures.png")
+        fig.savefig(written[-1], dpi=100)
+        plt.close(fig)
+    return written
+
+
+def plot_landing(records: dict[str, dict[str, list[list[dict[str, Any]]]]], out: Path) -> Path | None:
+    """Task 2: where the thrown cube came to rest, relative to the basket centre."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    if not records:
+        return None
+    fig, ax = plt.subplots(figsize=(5, 5), constrained_layout=True)
+    for a, by in records.items():
+        recs = by.get("latency", [[]])[0]
+        d = np.array([np.subtract(r["rest_pos"][:2], r["basket"]) for r in recs if r.get("rest_pos")])
+        if len(d):
+            ax.scatter(d[:, 0] * 100, d[:, 1] * 100, s=6, alpha=0.5, label=a)
+    ax.add_patch(plt.Circle((0, 0), 15, fill=False, color="k", lw=1))
+    ax.set_aspect("equal")
+    ax.set_xlim(-60, 60)
+    ax.set_ylim(-60, 60)
+    ax.set_xlabel("x from basket centre [cm]")
+    ax.set_ylabel("y from basket centre [cm]")
+    ax.legend(fontsize=8)
+    ax.set_title("Task 2: resting points (circle: basket)")
+    path = out / "task2_landing.png"
+    fig.savefig(path, dpi=100)
+    plt.close(fig)
+    return path
+
+
+# ---------------------------------------------------------------------------------------------- main
+def build_tables(results: Path) -> dict[str, str]:
+    """Every table the records allow, by block name."""
+    tables = {}
+    if (task1 := push_records(results, "task1")):
+        tables["task1"] = task1_table(task1)
+    if (piles := push_records(results, "piles")):
+        tables["piles"] = piles_table(piles)
+    if (cubic := push_records(results, "cubic")):
+        tables["cubic"] = suite_table(cubic, {})
+    if (task2 := task2_records(results)):
+        tables["task2"] = task2_table(task2)
+    if (task3 := push_records(results, "task3")):
+        tables["task3"] = suite_table(task3, PAPER["task3"])
+    if (results / "grasp_summary.json").is_file():
+        tables["grasping"] = grasp_table(read_json(results / "grasp_summary.json", "grasp summary", ConfigError))
+    return tables
+
+
+def update_markdown(text: str, tables: dict[str, str]) -> str:
+    """Replace each table's block between its markers (append blocks that are missing)."""
+    for name, table in tables.items():
+        begin = BEGIN.format(name)
+        block = f"{begin}\n{table}\n{END}"
+        pattern = re.compile(re.escape(begin) + r".*?" + re.escape(END), re.S)
+        if pattern.search(text):
+            text = pattern.sub(lambda _: block, text, count=1)
+        else:
+            text = text.rstrip("\n") + f"\n\n## {name} (generated by `pgt report`)\n\n{block}\n"
+    return text
+
+
+def report(results: str | Path = "results", markdown: str | Path = "RESULTS.md") -> tuple[dict[str, str], list[Path]]:
+    """Rebuild the tables in ``markdown`` and the plots in ``results/plots`` from the records."""
+    results = Path(results)
+    if not results.is_dir():
+        raise ConfigError(f"{results}: no results folder (run an evaluation first, e.g. `pgt eval task1`)")
+    tables = build_tables(results)
+    if not tables:
+        raise ConfigError(f"{results}: no evaluation records found")
+    markdown = Path(markdown)
+    text = markdown.read_text() if markdown.is_file() else "# Results\n"
+    markdown.write_text(update_markdown(text, tables))
+    plots = results / "plots"
+    plots.mkdir(parents=True, exist_ok=True)
+    suites = {s: push_records(results, s) for s in ("task1", "piles", "cubic", "task3")}
+    written = plot_push(suites["task1"], suites, plots)
+    landing = plot_landing(task2_records(results), plots)
+    return tables, written + ([landing] if landing else [])
