@@ -28,7 +28,7 @@ def _demo(args: argparse.Namespace) -> int:
     from pushgraspthrow.sim.scenario import Scenario, sample_basket, sample_cubic
     from pushgraspthrow.throwing.controller import ThrowController
     from pushgraspthrow.throwing.kernel import ThrowKernel
-    from pushgraspthrow.viz import VideoRecorder, save_topdown
+    from pushgraspthrow.viz import VideoRecorder, perception_panel, save_topdown
 
     wall0 = time.perf_counter()
     rng = np.random.default_rng(args.seed)
@@ -56,14 +56,25 @@ def _demo(args: argparse.Namespace) -> int:
     def attach(cell: WorkCell) -> None:
         if not args.no_video:
             recorders.append(VideoRecorder(cell, camera="overview" if throws else "closeup",
-                                           backend=args.render))
+                                           backend=args.render, overlay=True))
             cell.recorder = recorders[-1]
+
+    def decide(obs: np.ndarray) -> np.ndarray:
+        """The push policy's action, with the perception panel of this decision put in the video."""
+        action = push_policy(obs)
+        if recorders:
+            view = env.view
+            graspable = view.quality > env.grasp_threshold
+            recorders[-1].panel = perception_panel(
+                view, push=None if graspable else env.push_from_action(np.clip(np.asarray(action, float), -1, 1)),
+                grasp=env.target_grasp() if graspable else None, threshold=env.grasp_threshold)
+        return action
 
     how = f"throw ({args.throw_policy})" if throws else "place"
     print(f"pgt demo: {len(scenario.objects)} objects, target {scenario.target!r}, basket "
           f"{scenario.basket.distance:.2f} m away -> perception + grasp network, pushes by {push_name}, grasp when "
           f"the target's grasp quality > {env.grasp_threshold}, {how}")
-    log = run_pipeline(env, scenario, push_policy, seed=args.seed, on_start=attach)
+    log = run_pipeline(env, scenario, decide, seed=args.seed, on_start=attach)
     for i, p in enumerate(log.pushes, 1):
         print(f"  target grasp quality {p.quality_before:.2f} -> push {i}: from ({p.point[0]:.3f}, {p.point[1]:.3f}) m, "
               f"direction {np.degrees(p.direction):.0f} deg, length {p.length:.2f} m -> {p.result}; "

@@ -60,17 +60,22 @@ class FrameRenderer:
 
 
 class VideoRecorder:
-    """Collects frames while the cell steps (install with ``cell.recorder = recorder``)."""
+    """Collects frames while the cell steps (install with ``cell.recorder = recorder``).
+
+    With ``overlay=True`` every frame gets a perception panel on its right (``self.panel``, set
+    with :func:`perception_panel` at each decision; blank until the first)."""
 
     def __init__(self, cell: WorkCell, camera: str = "overview", width: int = 480, height: int = 360,
-                 fps: float = 12.5, backend: str = "auto") -> None:
+                 fps: float = 12.5, backend: str = "auto", overlay: bool = False) -> None:
         self.renderer = FrameRenderer(cell.model, camera, width, height, backend)
         self.fps = fps
         self.frames: list[np.ndarray] = []
+        self.panel = np.full((height, 2 * height, 3), 255, np.uint8) if overlay else None
         cell.record_fps = fps
 
     def __call__(self, cell: WorkCell) -> None:
-        self.frames.append(self.renderer.render(cell.data))
+        frame = self.renderer.render(cell.data)
+        self.frames.append(frame if self.panel is None else np.hstack([frame, self.panel]))
 
     def save(self, path: str | Path) -> Path:
         """Write the frames as MP4 (or GIF, by the suffix); returns the path written."""
@@ -83,6 +88,42 @@ class VideoRecorder:
         else:
             imageio.mimsave(path, self.frames, fps=self.fps, macro_block_size=8)
         return path
+
+
+def perception_panel(view, push: tuple[np.ndarray, float, float] | None = None, grasp=None, height: int = 360,
+                     threshold: float = 0.7) -> np.ndarray:
+    """What the robot saw and decided, as an (height, 2 height, 3) image like the paper's perception
+    figure: the top-down colour heightmap with the target's outline, and the grasp-quality map with
+    the push arrow (red) or the chosen grasp's jaws (green). ``view`` is a PushGrasp-v0 view."""
+    hm, size = view.heightmap, view.heightmap.grid.size
+    fig, axes = plt.subplots(1, 2, figsize=(2 * height / 100, height / 100), dpi=100)
+    fig.subplots_adjust(left=0.01, right=0.99, bottom=0.01, top=0.9, wspace=0.04)
+    axes[0].imshow(hm.color)
+    axes[1].imshow(view.maps.quality, cmap="magma", vmin=0, vmax=1)
+    for ax in axes:
+        if view.target.visible:
+            ax.contour(view.target.mask, levels=[0.5], colors="lime", linewidths=1)
+        ax.set_xticks([])
+        ax.set_yticks([])
+    axes[0].set_title("target" + ("" if view.target.visible else " hidden: push the pile"), fontsize=9)
+    axes[1].set_title(f"grasp quality: target {view.quality:.2f} "
+                      f"{'>' if view.quality > threshold else '<='} {threshold}", fontsize=9)
+    if push is not None:
+        point, direction, length = push
+        r, c = (np.asarray(point[:2]) - (hm.grid.bounds[0], hm.grid.bounds[2])) / size - 0.5  # pixel centres
+        dr, dc = np.cos(direction) * length / size, np.sin(direction) * length / size
+        for ax in axes:
+            ax.annotate("", xy=(c + dc, r + dr), xytext=(c, r), arrowprops={"arrowstyle": "-|>", "color": "red", "lw": 2})
+    if grasp is not None:
+        r, c = (np.array([grasp.x, grasp.y]) - (hm.grid.bounds[0], hm.grid.bounds[2])) / size - 0.5
+        half = grasp.width / 2 / size
+        dr, dc = np.cos(grasp.angle) * half, np.sin(grasp.angle) * half
+        for ax in axes:
+            ax.plot([c - dc, c + dc], [r - dr, r + dr], color="lime", lw=3)
+    fig.canvas.draw()
+    image = np.asarray(fig.canvas.buffer_rgba())[..., :3].copy()
+    plt.close(fig)
+    return image
 
 
 def save_topdown(frame: RGBDFrame, path: str | Path, title: str = "") -> Path:
