@@ -44,6 +44,8 @@ target (x, y [m]), the cosine and sine of its direction and its length [m].
 1.0 for a successful grasp of the target. After a push: if the target's grasp quality
 improved, ``0.9 exp(-d^2 / 0.001) + 0.1 exp(-d^2 / 0.05)`` with ``d = 1 - beta`` (beta the new
 target quality), else -0.1 (an ineffective push); a failed grasp also gives -0.1.
+``action_penalty`` (default 0) subtracts ``action_penalty * mean(a^2)`` on every push: with the
+residual action it keeps a learned correction small unless it pays.
 
 ## Starting state
 ``reset(options={"scenario": s})`` starts from scenario ``s``; otherwise one from ``scenarios``
@@ -114,7 +116,7 @@ class PushGraspEnv(gym.Env):
 
     def __init__(self, *, state: str = "paper", action: str = "paper", scenarios: list[Scenario] | None = None,
                  sampler: Sampler | None = None, grasp_net: Callable[..., GraspMaps] | None = None,
-                 max_pushes: int = 5, grasp_threshold: float = GRASP_THRESHOLD,
+                 max_pushes: int = 5, grasp_threshold: float = GRASP_THRESHOLD, action_penalty: float = 0.0,
                  primitive_config: PrimitiveConfig | None = None, render_mode: str | None = None) -> None:
         if state not in STATES:
             raise ConfigError(f"state: expected one of {STATES}, got {state!r}")
@@ -122,12 +124,14 @@ class PushGraspEnv(gym.Env):
             raise ConfigError(f"action: expected one of {ACTIONS}, got {action!r}")
         if max_pushes < 1 or not 0.0 < grasp_threshold < 1.0:
             raise ConfigError(f"max_pushes >= 1 and 0 < grasp_threshold < 1 expected, got {max_pushes}, {grasp_threshold}")
+        if not 0.0 <= action_penalty <= 1.0:
+            raise ConfigError(f"action_penalty: expected a number in [0, 1], got {action_penalty}")
         if render_mode not in (None, "rgb_array"):
             raise ConfigError(f"render_mode: expected None or 'rgb_array', got {render_mode!r}")
         self.state_kind, self.action_kind = state, action
         self.scenarios, self.sampler = scenarios, sampler or sample_cubic
         self.grasp_net = grasp_net or GraspNet.shipped()
-        self.max_pushes, self.grasp_threshold = max_pushes, grasp_threshold
+        self.max_pushes, self.grasp_threshold, self.action_penalty = max_pushes, grasp_threshold, action_penalty
         self.primitive_config = primitive_config
         self.render_mode = render_mode
         self.action_space = gym.spaces.Box(-1.0, 1.0, (4,), np.float32)
@@ -140,6 +144,7 @@ class PushGraspEnv(gym.Env):
         low, high = low.astype(np.float32), high.astype(np.float32)
         self.observation_space = gym.spaces.Box(low, high, dtype=np.float32)
         self.cell: WorkCell | None = None
+        self._penalty = 0.0
         self._episode = 0
         self._renderer = None
 
@@ -179,8 +184,10 @@ class PushGraspEnv(gym.Env):
             return self._end(-0.1, terminated=True, failure="unstable_simulation", error=str(err))
 
     def _act(self, a: np.ndarray) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
+        self._penalty = 0.0
         if self.view.quality > self.grasp_threshold:  # graspable from the start: grasp, the action is not needed
             return self._grasp_step(pushed=False)
+        self._penalty = self.action_penalty * float(np.mean(a * a))
         point, direction, length = self.push_from_action(a)
         result = self.skills.push(point, direction, length)
         self.pushes += 1
@@ -195,7 +202,7 @@ class PushGraspEnv(gym.Env):
         reward = improvement_reward(self.q_after) if self.q_after > self.q_before + 1e-6 else -0.1
         if self.pushes >= self.max_pushes:
             return self._end(reward, truncated=True, failure="push_budget_exhausted", push=result)
-        return self._observation(), reward, False, False, self._info(push=result)
+        return self._observation(), reward - self._penalty, False, False, self._info(push=result)
 
     def render(self) -> np.ndarray | None:
         if self.render_mode != "rgb_array" or self.cell is None:
@@ -283,7 +290,7 @@ class PushGraspEnv(gym.Env):
              success: bool = False, **extra: Any) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
         info = self._info(**extra)
         info.update(success=success, failure=failure)
-        return self._observation(), float(reward), terminated, truncated, info
+        return self._observation(), float(reward) - self._penalty, terminated, truncated, info
 
     def _target_in_workspace(self) -> bool:
         pos = self.cell.object_pos(self.cell.scenario.target_index)

@@ -2,14 +2,15 @@
 # perception-only singulation rule (envs/singulation.py). The policy sees the crop state (16x16
 # target-centred windows of grasp map and heightmap + the paper's 11 numbers) plus the rule's
 # proposed push (528 floats) and outputs a bounded correction of it (the zero action is the
-# rule's push): the actor starts at the zero action and only the critic learns for the first
-# 1000 steps. The paper's hyperparameters except 2 gradient steps per env step (env steps
-# cost ~0.2 s on this CPU, a gradient step ~5 ms). See envs/push_grasp.py.
+# rule's push): the actor starts at the zero action, only the critic learns for the first
+# 1000 steps, and each push costs 0.2 * mean(a^2) (the correction stays small unless it pays).
+# The paper's hyperparameters except 2 gradient steps per env step (env steps cost ~0.2-0.4 s
+# on this CPU, a gradient step ~5 ms). See envs/push_grasp.py.
 env_id: pushgraspthrow/PushGrasp-v0
 algo: sac
-total_timesteps: 15000
+total_timesteps: 8000
 seed: 0
-env_kwargs: {state: crop, action: residual}
+env_kwargs: {state: crop, action: residual, action_penalty: 0.2}
 learning_rate: 3.0e-4
 batch_size: 256
 gamma: 0.99
