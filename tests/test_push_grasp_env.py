@@ -113,6 +113,17 @@ def test_residual_zero_action_is_the_rules_push() -> None:
     assert n == pytest.approx(min(length + 0.04, 0.2))
 
 
+def test_action_penalty_costs_mean_squared_action() -> None:
+    rewards = []
+    for penalty in (0.0, 0.2):
+        env = _env(state="crop", action="residual", action_penalty=penalty)
+        env.reset(seed=2)
+        rewards.append(env.step(np.array([0.5, -0.5, 0.0, 1.0], np.float32))[1])
+    assert rewards[0] - rewards[1] == pytest.approx(0.2 * np.mean([0.25, 0.25, 0.0, 1.0]))
+    with pytest.raises(ConfigError, match="action_penalty"):
+        _env(action_penalty=-1.0)
+
+
 def test_task1_scenarios_are_novel_and_start_ungraspable() -> None:
     scenarios = task1_scenarios()
     assert len(scenarios) == 10 and len({s.name for s in scenarios}) == 10
