@@ -11,7 +11,8 @@ from pushgraspthrow.cli import main
 
 @pytest.mark.parametrize("argv", [["--help"], ["demo", "--help"], ["scenario", "--help"],
                                   ["scenario", "sample", "--help"], ["scenario", "check", "--help"],
-                                  ["train", "--help"], ["eval", "--help"], ["teach", "--help"]])
+                                  ["train", "--help"], ["eval", "--help"], ["teach", "--help"],
+                                  ["report", "--help"]])
 def test_help(argv, capsys) -> None:
     with pytest.raises(SystemExit) as info:
         main(argv)
@@ -59,6 +60,11 @@ def test_demo_throws_with_the_shipped_policy_and_writes_video_and_picture(tmp_pa
     assert code == 0, text
     assert (out / "topdown.png").stat().st_size > 10_000
     assert (out / "demo.gif").stat().st_size > 10_000
+    import imageio.v2 as imageio
+
+    frame = imageio.get_reader(out / "demo.gif").get_data(0)
+    assert frame.shape[:2] == (360, 480 + 720)  # camera view + perception panel (heightmap, grasp map)
+    assert frame[:, 480:].std() > 10  # the panel shows something, not a blank
     assert text.strip().splitlines()[-1].startswith("success:")
     assert "throw (sac" in text and "throw ok" in text
     assert "push 1:" in text and "grasp: ok" in text

@@ -86,7 +86,7 @@ def test_push_parametrisation_round_trip(action: str) -> None:
     centre, angle, size = env.view.anchor, 0.7, 0.1
     if action == "residual":  # within reach of the rule's proposal
         start, base_angle, base_size = env.view.proposal
-        centre, angle, size = start - np.array([0.04, -0.02, 0.0]), base_angle + 0.3, base_size - 0.01
+        centre, angle, size = start - np.array([0.045, -0.035, 0.0]), base_angle + 0.2, base_size - 0.01
     point = np.array([centre[0] + 0.05, centre[1] - 0.04, 0.025])
     a = env.action_from_push(point, angle, size)
     p, direction, length = env.push_from_action(a)
@@ -107,10 +107,10 @@ def test_residual_zero_action_is_the_rules_push() -> None:
     np.testing.assert_allclose(obs[-5:], [*(point[:2] - env.view.anchor[:2]), math.cos(direction),
                                           math.sin(direction), length], atol=1e-6)
     np.testing.assert_array_equal(HeuristicPush(env)(obs), np.zeros(4, np.float32))
-    p, d, n = env.push_from_action(np.ones(4))  # full-scale corrections: 3 cm, 45 deg, 4 cm
-    np.testing.assert_allclose(p[:2] - point[:2], [0.03, 0.03], atol=1e-9)
-    assert math.remainder(d - direction, 2 * math.pi) == pytest.approx(math.pi / 4)
-    assert n == pytest.approx(min(length + 0.04, 0.2))
+    p, d, n = env.push_from_action(np.ones(4))  # full-scale corrections: 1.5 cm, 22.5 deg, 2 cm
+    np.testing.assert_allclose(p[:2] - point[:2], [0.015, 0.015], atol=1e-9)
+    assert math.remainder(d - direction, 2 * math.pi) == pytest.approx(math.pi / 8)
+    assert n == pytest.approx(min(length + 0.02, 0.2))
 
 
 def test_action_penalty_costs_mean_squared_action() -> None:

@@ -210,6 +210,7 @@ def plot_push(task1: dict[str, list[dict[str, Any]]], suites: dict[str, dict[str
                 ax.bar(list(records), share, bottom=bottom, label=f.replace("_", " "))
                 bottom += share
             ax.set_title(f"{suite}: failures")
+            ax.set_ylim(0, 100)
             ax.set_ylabel("episodes [%]")
             ax.tick_params(axis="x", labelsize=8)
         axes[0][0].legend(fontsize=7)

@@ -21,8 +21,8 @@ learning: the zero action is the rule's push); the observation then ends with th
 direction (a * pi), push length ((a + 1) / 2 * 0.2 m). ``target``: the start is the target
 centre plus r (cos phi, sin phi) with phi = a0 * pi and r = 3-12 cm (a1), the direction is
 phi + pi + a2 * pi (a2 = 0 pushes toward the target), the length 2-15 cm (a3). ``residual``:
-the proposed start is shifted by a0, a1 * 3 cm along x, y, the direction turned by a2 * 45 deg and
-the length changed by a3 * 4 cm (kept within 2-20 cm). The push starts 2.5 cm above the table. Finite values outside [-1, 1] are clipped; NaN/inf raise
+the proposed start is shifted by a0, a1 * 1.5 cm along x, y, the direction turned by a2 * 22.5 deg
+and the length changed by a3 * 2 cm (kept within 2-20 cm). The push starts 2.5 cm above the table. Finite values outside [-1, 1] are clipped; NaN/inf raise
 ``ActionError``. When the target is not visible, "the target" is the centroid of everything seen
 (the robot pushes the pile and looks again).
 
@@ -87,7 +87,7 @@ GRASP_THRESHOLD = 0.7
 STATES = ("paper", "crop")
 ACTIONS = ("paper", "target", "residual")
 CROP = 16  #: crop side in policy-map cells (8 mm)
-RESIDUAL = np.array([0.03, 0.03, math.pi / 4, 0.04])  #: full-scale corrections of the residual action
+RESIDUAL = np.array([0.015, 0.015, math.pi / 8, 0.02])  #: full-scale corrections of the residual action
 Sampler = Callable[[np.random.Generator], Scenario]
 
 
