@@ -1,4 +1,4 @@
-"""Task 3: PushGraspThrow-v0, the task3 suite, and evaluation with several workers."""
+"""Task 3: PushGraspThrow-v0 and the task3 suite; evaluations with several workers give the same records."""
 
 from __future__ import annotations
 
@@ -46,3 +46,15 @@ def test_records_do_not_depend_on_the_number_of_workers() -> None:
     one = evaluate_push("cubic", ["random"], 3, 7, progress=False)[1]["random"]
     two = evaluate_push("cubic", ["random"], 3, 7, progress=False, workers=2)[1]["random"]
     assert one == two and [r["seed"] for r in one] == [7, 8, 9]
+
+
+def test_grasp_and_throw_records_do_not_depend_on_the_number_of_workers() -> None:
+    from pushgraspthrow.eval.grasping import evaluate_grasping
+    from pushgraspthrow.eval.task2 import evaluate_task2
+
+    one = evaluate_grasping("grasp-isolated", ["analytic"], 2, 3, progress=False)
+    two = evaluate_grasping("grasp-isolated", ["analytic"], 2, 3, progress=False, workers=2)
+    assert one[1] == two[1] and one[0]["results"][0]["success_rate"] == two[0]["results"][0]["success_rate"]
+    throws = [evaluate_task2(["kernel"], 3, 11, workers=w, out_dir=None)["results"][0]["landing_error_mean"]
+              for w in (1, 2)]
+    assert throws[0] == throws[1]

@@ -199,7 +199,8 @@ def _eval_grasping(args: argparse.Namespace) -> int:
 
     algos = _algo_list(args.algo, GRASPERS)
     scenarios = [Scenario.load(args.scenarios)] if args.scenarios else None
-    report, records = evaluate_grasping(args.suite, algos, args.episodes, args.seed, scenarios, weights=args.weights)
+    report, records = evaluate_grasping(args.suite, algos, args.episodes, args.seed, scenarios, weights=args.weights,
+                                        workers=args.workers)
     out = Path(args.out or f"results/{args.suite}")
     for algo, recs in records.items():
         write_jsonl(out / f"{args.suite}_{algo}_seed{args.seed}.jsonl", recs)
@@ -275,7 +276,7 @@ def _eval(args: argparse.Namespace) -> int:
     baskets = load_baskets(args.scenarios) if args.scenarios else None
     out = Path(args.out or f"results/{args.suite}")
     report = evaluate_task2(algos, args.episodes, args.seed, latency=not args.no_latency, baskets=baskets,
-                            policy_files=files, out_dir=out)
+                            policy_files=files, out_dir=out, workers=args.workers, progress=True)
     print(f"{report['suite']}: {args.episodes} throws per policy, seed {args.seed}")
     print("| policy | success | landing error (median) | wall s |")
     print("|---|---|---|---|")
@@ -388,8 +389,8 @@ def build_parser() -> argparse.ArgumentParser:
     ev.add_argument("--policy", action="append", metavar="ALGO=FILE", help="evaluate this SB3 model file instead")
     ev.add_argument("--weights", metavar="FILE", help="grasp suites: grasp network weights to use instead of the "
                     "shipped ones")
-    ev.add_argument("--workers", type=int, default=1, help="cubic/task1/piles/task3: processes (default 1; "
-                    "2 uses both cores of a 2-core machine; records do not depend on it)")
+    ev.add_argument("--workers", type=int, default=1, help="processes (default 1; 2 uses both cores of a 2-core "
+                    "machine; the records do not depend on it)")
     ev.add_argument("--no-latency", action="store_true", help="no gripper-release latency")
     ev.add_argument("--out", help="folder for records and plots (default results/<suite>)")
     ev.set_defaults(func=_eval)

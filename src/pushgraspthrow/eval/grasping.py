@@ -13,12 +13,14 @@ from __future__ import annotations
 
 import time
 from collections.abc import Callable
+from functools import partial
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
 from pushgraspthrow.errors import ConfigError
+from pushgraspthrow.eval.parallel import map_chunks
 from pushgraspthrow.grasping.analytic import JawFitScorer
 from pushgraspthrow.grasping.maps import Grasp, GraspMaps
 from pushgraspthrow.grasping.network import GraspNet
@@ -68,28 +70,35 @@ def grasp_trial(scenario: Scenario, grasper: Grasper) -> dict[str, Any]:
     return _execute(cell, grasp)
 
 
+def _trials(suite: str, algo: str, weights: str | Path | None, scenarios: list[Scenario] | None, seed: int,
+            indices: list[int]) -> list[dict[str, Any]]:
+    """Grasp trials ``indices`` of one grasper (in a worker process or in this one)."""
+    grasper = make_grasper(algo, weights)
+    return [{"episode": i, "seed": seed + i,
+             **grasp_trial(scenarios[i % len(scenarios)] if scenarios else suite_scenario(suite, seed + i), grasper)}
+            for i in indices]
+
+
 def evaluate_grasping(suite: str, algos: list[str], episodes: int, seed: int,
                       scenarios: list[Scenario] | None = None, weights: str | Path | None = None,
-                      progress: bool = True) -> tuple[dict[str, Any], dict[str, list[dict[str, Any]]]]:
-    """Success rate of each grasper's top-ranked grasp on the same scenes.
+                      progress: bool = True, workers: int = 1) -> tuple[dict[str, Any], dict[str, list[dict[str, Any]]]]:
+    """Success rate of each grasper's top-ranked grasp on the same scenes (records do not depend
+    on ``workers``).
 
     Returns the report ``{suite, seed, episodes, results: [summary per algo]}`` and the
     per-trial records of each algo.
     """
-    from tqdm import tqdm
-
     if suite not in SUITES:
         raise ConfigError(f"suite: expected one of {sorted(SUITES)}, got {suite!r}")
     if episodes < 1:
         raise ConfigError(f"--episodes: expected a positive number, got {episodes}")
-    graspers = {a: make_grasper(a, weights) for a in algos}
+    for algo in algos:  # unknown names and unreadable weights fail here, before any work starts
+        make_grasper(algo, weights)
     results, all_records = [], {}
-    for algo, grasper in graspers.items():
+    for algo in algos:
         t0 = time.perf_counter()
-        records = []
-        for i in tqdm(range(episodes), desc=f"{suite} {algo}", unit="grasp", disable=not progress):
-            scenario = scenarios[i % len(scenarios)] if scenarios else suite_scenario(suite, seed + i)
-            records.append({"episode": i, "seed": seed + i, **grasp_trial(scenario, grasper)})
+        records = map_chunks(partial(_trials, suite, algo, weights, scenarios, seed), list(range(episodes)), workers,
+                             f"{suite} {algo}", progress, unit="grasp")
         success = np.array([r["success"] for r in records])
         quality = np.array([r["quality"] for r in records])
         confident = quality > 0.7

@@ -11,16 +11,16 @@ from __future__ import annotations
 
 import time
 from collections import Counter
-from contextlib import nullcontext
+from functools import partial
 from pathlib import Path
 from typing import Any
 
 import numpy as np
-import torch
 
 from pushgraspthrow.envs.push_grasp import PushGraspEnv
 from pushgraspthrow.envs.push_grasp_throw import PushGraspThrowEnv
 from pushgraspthrow.errors import ConfigError
+from pushgraspthrow.eval.parallel import map_chunks
 from pushgraspthrow.eval.push_baselines import HeuristicPush, RandomPush
 from pushgraspthrow.eval.suites import suite_episodes
 from pushgraspthrow.files import read_json
@@ -30,7 +30,6 @@ from pushgraspthrow.sim.scenario import Scenario
 LEARNED = ("sac", "ddpg")
 POLICIES = (*LEARNED, "random", "heuristic")
 FAILURES = ("target_out_of_workspace", "inaccurate_grasp", "push_budget_exhausted", "throw_miss", "unstable_simulation")
-CHUNK = 10  #: episodes per work item with several workers
 #: The env configuration a learned policy file without provenance is taken to use.
 DEFAULT_ENV = {"state": "crop", "action": "target"}
 #: Where the baselines act: random pushes start 3-12 cm from the target; the rule acts through the
@@ -88,10 +87,9 @@ def run_episode(env: PushGraspEnv, policy: Policy, scenario: Scenario, seed: int
     return record
 
 
-def _run_chunk(job: tuple[str, str, dict[str, Any], str | None, list[tuple[int, str, int, Scenario]]]) -> list[dict]:
+def _run_chunk(suite: str, algo: str, config: dict[str, Any], policy_file: str | None,
+               episodes: list[tuple[int, str, int, Scenario]]) -> list[dict[str, Any]]:
     """Episodes of one policy in a fresh env (in a worker process or in this one)."""
-    suite, algo, config, policy_file, episodes = job
-    torch.set_num_threads(1)
     env = make_env(suite, config)
     policy = make_push_policy(algo, env, policy_file=policy_file)
     return [{"episode": i, "row": row, "seed": seed, **run_episode(env, policy, scenario, seed)}
@@ -105,14 +103,8 @@ def evaluate_push(suite: str, algos: list[str], episodes: int, seed: int, scenar
     visibility class for piles). Returns the report and the per-episode records per algo.
 
     Episode records are the same for any number of ``workers`` (each episode resets with its seed)."""
-    from multiprocessing import get_context
-
-    from tqdm import tqdm
-
     if episodes < 1:
         raise ConfigError(f"--episodes: expected a positive number, got {episodes}")
-    if workers < 1:
-        raise ConfigError(f"--workers: expected a positive number, got {workers}")
     plan = ([(s.name or f"scenario-{i}", seed + k, s) for i, s in enumerate(scenarios) for k in range(episodes)]
             if scenarios else suite_episodes(suite, episodes, seed))
     numbered = [(i, row, s, scenario) for i, (row, s, scenario) in enumerate(plan)]
@@ -122,16 +114,9 @@ def evaluate_push(suite: str, algos: list[str], episodes: int, seed: int, scenar
         config = env_config or policy_env_config(algo, files.get(algo))
         if algo in LEARNED:  # a missing or corrupt policy file fails here, before any work starts
             load_sb3(files.get(algo) or shipped_path("push", algo), algo)
-        size = max(1, min(CHUNK, -(-len(numbered) // workers)))
-        jobs = [(suite, algo, config, files.get(algo), numbered[k:k + size]) for k in range(0, len(numbered), size)]
         t0 = time.perf_counter()
-        bar = tqdm(total=len(numbered), desc=f"{suite} {algo}", unit="episode", disable=not progress)
-        records: list[dict[str, Any]] = []
-        with get_context("spawn").Pool(workers) if workers > 1 else nullcontext() as pool:
-            for chunk in (pool.imap(_run_chunk, jobs) if pool else map(_run_chunk, jobs)):
-                records.extend(chunk)
-                bar.update(len(chunk))
-        bar.close()
+        records = map_chunks(partial(_run_chunk, suite, algo, config, files.get(algo)), numbered, workers,
+                             f"{suite} {algo}", progress)
         rows = {row: summarize([r for r in records if r["row"] == row]) for row in dict.fromkeys(r["row"] for r in records)}
         results.append({"suite": suite, "algo": algo, **summarize(records), "rows": rows, "env": config,
                         "wall_s": round(time.perf_counter() - t0, 2), "workers": workers})

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import math
 import time
+from functools import partial
 from pathlib import Path
 from typing import Any
 
@@ -18,6 +19,7 @@ import numpy as np
 
 from pushgraspthrow.envs.throw import ThrowEnv
 from pushgraspthrow.errors import ConfigError
+from pushgraspthrow.eval.parallel import map_chunks
 from pushgraspthrow.files import read_json, write_jsonl
 from pushgraspthrow.policies import Policy, as_policy, load_sb3, shipped_path
 from pushgraspthrow.sim.scenario import BasketSpec
@@ -57,10 +59,12 @@ def make_policy(name: str, env: ThrowEnv, policy_file: str | Path | None = None)
     raise ConfigError(f"policy: expected one of {POLICIES}, got {name!r}")
 
 
-def run_episodes(policy: Policy, env: ThrowEnv, episodes: int, seed: int) -> list[dict[str, Any]]:
-    """One record per throw: basket, latency, executed parameters, outcome."""
+def run_episodes(policy: Policy, env: ThrowEnv, episodes: int | list[int], seed: int) -> list[dict[str, Any]]:
+    """One record per throw (episodes ``0 .. episodes - 1``, or the listed ones): basket, latency,
+    executed parameters, outcome. Episode i uses seed + i and the i-th of the env's fixed baskets."""
     records = []
-    for i in range(episodes):
+    for i in (range(episodes) if isinstance(episodes, int) else episodes):
+        env._episode = i  # a fixed basket list is indexed by the episode
         obs, _ = env.reset(seed=seed + i)
         _, reward, _, _, info = env.step(policy(obs))
         b = info["basket"]
@@ -86,19 +90,31 @@ def summarize(records: list[dict[str, Any]], algo: str, suite: str, wall_s: floa
     }
 
 
+def _throws(algo: str, policy_file: str | None, env_kwargs: dict[str, Any], seed: int,
+            indices: list[int]) -> list[dict[str, Any]]:
+    """Throws ``indices`` of one policy in a fresh env (in a worker process or in this one)."""
+    env: ThrowEnv = gym.make("pushgraspthrow/Throw-v0", **env_kwargs).unwrapped
+    records = run_episodes(make_policy(algo, env, policy_file), env, indices, seed)
+    env.close()
+    return records
+
+
 def evaluate_task2(algos: list[str], episodes: int, seed: int, latency: bool = True,
                    baskets: list[BasketSpec] | None = None, policy_files: dict[str, str] | None = None,
-                   out_dir: str | Path | None = None) -> dict[str, Any]:
-    """Evaluate each policy on the same throws; write records and plots to ``out_dir``."""
-    kwargs: dict[str, Any] = {} if latency else {"latency": (0.0, 0.0)}
-    env: ThrowEnv = gym.make("pushgraspthrow/Throw-v0", baskets=baskets, **kwargs).unwrapped
+                   out_dir: str | Path | None = None, workers: int = 1, progress: bool = False) -> dict[str, Any]:
+    """Evaluate each policy on the same throws; write records and plots to ``out_dir`` (records
+    do not depend on ``workers``)."""
+    env_kwargs: dict[str, Any] = {"baskets": baskets, **({} if latency else {"latency": (0.0, 0.0)})}
     suite = "task2" if latency else "task2-no-latency"
+    files = policy_files or {}
+    for algo in algos:  # unknown names and unreadable files fail here, before any work starts
+        if algo != "ballistic":
+            make_policy(algo, None, files.get(algo))
     results, all_records = [], {}
     for algo in algos:
-        policy = make_policy(algo, env, (policy_files or {}).get(algo))
-        env._episode = 0  # fixed basket lists restart for every policy
         t0 = time.perf_counter()
-        records = run_episodes(policy, env, episodes, seed)
+        records = map_chunks(partial(_throws, algo, files.get(algo), env_kwargs, seed), list(range(episodes)),
+                             workers, f"{suite} {algo}", progress, unit="throw")
         results.append(summarize(records, algo, suite, time.perf_counter() - t0))
         all_records[algo] = records
     if out_dir is not None:
@@ -107,7 +123,6 @@ def evaluate_task2(algos: list[str], episodes: int, seed: int, latency: bool = T
         for algo, records in all_records.items():
             write_jsonl(out / f"{suite}_{algo}_seed{seed}.jsonl", records)
         plot_task2(all_records, out, suite, seed)
-    env.close()
     return {"suite": suite, "seed": seed, "episodes": episodes, "latency": latency, "results": results}
 
 

@@ -1,0 +1,43 @@
+"""Episodes spread over worker processes, with the same records as one process.
+
+Every evaluation numbers its episodes and derives each one's randomness from its own seed, so
+splitting them into chunks changes nothing but the wall clock. Workers are spawned (not forked:
+MuJoCo and torch state is not fork-safe) and run single-threaded torch.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+from contextlib import nullcontext
+from multiprocessing import get_context
+from typing import Any, TypeVar
+
+from pushgraspthrow.errors import ConfigError
+
+T = TypeVar("T")
+CHUNK = 10  #: episodes per work item
+
+
+def _init_worker() -> None:
+    import torch
+
+    torch.set_num_threads(1)
+
+
+def map_chunks(work: Callable[[Sequence[T]], list[Any]], items: Sequence[T], workers: int = 1, desc: str = "",
+               progress: bool = True, unit: str = "episode") -> list[Any]:
+    """``work`` applied to consecutive chunks of ``items`` on ``workers`` processes (``work`` must
+    be picklable: a module-level function or a ``functools.partial`` of one); results in order."""
+    from tqdm import tqdm
+
+    if not isinstance(workers, int) or workers < 1:
+        raise ConfigError(f"--workers: expected a positive number, got {workers!r}")
+    size = max(1, min(CHUNK, -(-len(items) // workers)))
+    chunks = [items[k:k + size] for k in range(0, len(items), size)]
+    out: list[Any] = []
+    with tqdm(total=len(items), desc=desc, unit=unit, disable=not progress) as bar, \
+            (get_context("spawn").Pool(workers, initializer=_init_worker) if workers > 1 else nullcontext()) as pool:
+        for part in (pool.imap(work, chunks) if pool else map(work, chunks)):
+            out.extend(part)
+            bar.update(len(part))
+    return out
