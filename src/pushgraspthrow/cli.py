@@ -21,6 +21,7 @@ def _demo(args: argparse.Namespace) -> int:
     from pushgraspthrow.envs.push_grasp_throw import PushGraspThrowEnv
     from pushgraspthrow.eval.push import make_push_policy, policy_env_config
     from pushgraspthrow.eval.task2 import make_policy
+    from pushgraspthrow.grasping.maps import grasp_region
     from pushgraspthrow.perception.camera import RayCastCamera
     from pushgraspthrow.pipeline import run_pipeline
     from pushgraspthrow.policies import shipped_path
@@ -59,16 +60,23 @@ def _demo(args: argparse.Namespace) -> int:
                                            backend=args.render, overlay=True))
             cell.recorder = recorders[-1]
 
+    def show_grasp(view) -> None:
+        """A view the robot will grasp from goes into the video with the chosen grasp."""
+        if recorders and view.quality > env.grasp_threshold:
+            grasp = view.maps.best(grasp_region(view.target.mask))
+            recorders[-1].panel = perception_panel(view, grasp=grasp, threshold=env.grasp_threshold)
+
     def decide(obs: np.ndarray) -> np.ndarray:
-        """The push policy's action, with the perception panel of this decision put in the video."""
+        """The push policy's action, with the perception panel of this push put in the video."""
         action = push_policy(obs)
-        if recorders:
-            view = env.view
-            graspable = view.quality > env.grasp_threshold
-            recorders[-1].panel = perception_panel(
-                view, push=None if graspable else env.push_from_action(np.clip(np.asarray(action, float), -1, 1)),
-                grasp=env.target_grasp() if graspable else None, threshold=env.grasp_threshold)
+        if recorders and env.view.quality <= env.grasp_threshold:
+            push = env.push_from_action(np.clip(np.asarray(action, float), -1, 1))
+            recorders[-1].panel = perception_panel(env.view, push=push, threshold=env.grasp_threshold)
+        else:
+            show_grasp(env.view)  # graspable from the start: the env grasps without pushing
         return action
+
+    env.on_look = show_grasp
 
     how = f"throw ({args.throw_policy})" if throws else "place"
     print(f"pgt demo: {len(scenario.objects)} objects, target {scenario.target!r}, basket "
@@ -317,7 +325,7 @@ def build_parser() -> argparse.ArgumentParser:
                       help="far (default): beyond reach, thrown into; near: reachable, placed into")
     demo.add_argument("--throw-policy", choices=["sac", "ddpg", "sac-lowent", "ballistic", "kernel"], default="sac",
                       help="throw policy for a far basket (default: the shipped SAC policy)")
-    demo.add_argument("--seed", type=int, default=3, help="scenario seed (default 3: a scene that needs a push; "
+    demo.add_argument("--seed", type=int, default=1, help="scenario seed (default 1: a scene that needs a push; "
                       "success rates over many scenes are in RESULTS.md)")
     demo.add_argument("--scenario", metavar="FILE", help="scenario JSON file instead of a sampled one")
     demo.add_argument("--out", default="out/demo", help="output folder (default out/demo)")

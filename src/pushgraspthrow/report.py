@@ -249,6 +249,37 @@ def plot_landing(records: dict[str, dict[str, list[list[dict[str, Any]]]]], out:
     return path
 
 
+def plot_training(results: Path, out: Path) -> Path | None:
+    """Task 1 training curves (eval success vs env steps) of every recorded attempt."""
+    import csv
+
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    curves = sorted((results / "task1").glob("training*/*curve.csv"))
+    if not curves:
+        return None
+    fig, ax = plt.subplots(figsize=(8, 4), constrained_layout=True)
+    for path in curves:
+        with open(path) as f:
+            rows = list(csv.DictReader(f))
+        label = f"{path.parent.name}: {path.stem.removesuffix('_curve')}"
+        ax.plot([float(r["env_steps"]) for r in rows], [100 * float(r["success_rate"]) for r in rows], marker="o",
+                ms=3, label=label.replace("training_", "").replace("training: ", "shipped: "))
+    ax.set_xlabel("env steps")
+    ax.set_ylabel("eval success on cubic [%] (30 episodes)")
+    ax.set_ylim(-2, 102)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=6)
+    ax.set_title("Task 1 push-policy training")
+    path = out / "task1_training.png"
+    fig.savefig(path, dpi=100)
+    plt.close(fig)
+    return path
+
+
 # ---------------------------------------------------------------------------------------------- main
 def build_tables(results: Path) -> dict[str, str]:
     """Every table the records allow, by block name."""
@@ -296,5 +327,5 @@ def report(results: str | Path = "results", markdown: str | Path = "RESULTS.md")
     plots.mkdir(parents=True, exist_ok=True)
     suites = {s: push_records(results, s) for s in ("task1", "piles", "cubic", "task3")}
     written = plot_push(suites["task1"], suites, plots)
-    landing = plot_landing(task2_records(results), plots)
-    return tables, written + ([landing] if landing else [])
+    extra = [plot_landing(task2_records(results), plots), plot_training(results, plots)]
+    return tables, written + [p for p in extra if p]

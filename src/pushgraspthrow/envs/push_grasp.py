@@ -144,6 +144,7 @@ class PushGraspEnv(gym.Env):
         low, high = low.astype(np.float32), high.astype(np.float32)
         self.observation_space = gym.spaces.Box(low, high, dtype=np.float32)
         self.cell: WorkCell | None = None
+        self.on_look: Callable[[View], Any] | None = None  #: called with every new view (e.g. to draw it)
         self._penalty = 0.0
         self._episode = 0
         self._renderer = None
@@ -237,6 +238,8 @@ class PushGraspEnv(gym.Env):
         view = View(heightmap, target, maps, target_quality(maps, target.mask), np.asarray(anchor, float))
         if self.action_kind == "residual":
             view.proposal = heuristic_push(view)
+        if self.on_look is not None:
+            self.on_look(view)
         return view
 
     def push_from_action(self, a: np.ndarray) -> tuple[np.ndarray, float, float]:
