@@ -18,3 +18,22 @@ def test_shipped_throw_policy_beats_the_kernel(algo: str) -> None:
     report = evaluate_task2([algo, "kernel"], episodes=30, seed=500)
     learned, kernel = (r["success_rate"] for r in report["results"])
     assert learned >= 0.85 and learned > kernel
+
+
+@pytest.mark.parametrize("algo", ["sac", "ddpg"])
+def test_shipped_push_policy_loads_with_its_env_and_acts(algo: str) -> None:
+    import numpy as np
+
+    from pushgraspthrow.envs.push_grasp import PushGraspEnv
+    from pushgraspthrow.eval.push import make_push_policy, policy_env_config
+
+    meta = json.loads(shipped_path("push", algo).with_suffix(".json").read_text())
+    assert meta["algo"] == algo and meta["env_id"] == "pushgraspthrow/PushGrasp-v0" and meta["git"]
+    assert meta["env_steps"] > 0 and meta["wall_s"] > 0 and meta["curve"]
+    config = policy_env_config(algo)
+    assert config == {"state": "crop", "action": "residual"}  # read from the provenance
+    env = PushGraspEnv(**config)
+    obs, _ = env.reset(seed=1)
+    action = make_push_policy(algo, env)(obs)
+    assert action.shape == (4,) and np.all(np.abs(action) <= 1) and np.isfinite(action).all()
+    assert np.abs(action).max() > 0  # trained: not the rule's zero correction everywhere
