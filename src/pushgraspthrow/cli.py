@@ -47,7 +47,7 @@ def _demo(args: argparse.Namespace) -> int:
     push_name = args.push_policy or ("sac" if shipped_path("push", "sac").is_file() else "heuristic")
     config = policy_env_config(push_name)
     env = PushGraspThrowEnv(**config, thrower=thrower)
-    push_policy = make_push_policy(push_name, env, args.seed)
+    push_policy = make_push_policy(push_name, env)
     throws = not scenario.basket.reachable
     first_look = WorkCell(scenario)
     frame = RayCastCamera(first_look.model, "topdown").render(first_look.data)

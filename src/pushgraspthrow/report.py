@@ -19,13 +19,15 @@ Record files read (``S`` the evaluation's first seed, ``T`` a training seed):
 from __future__ import annotations
 
 import re
-from collections import Counter
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
 from pushgraspthrow.errors import ConfigError
+from pushgraspthrow.eval.push import FAILURES as PUSH_FAILURES
+from pushgraspthrow.eval.push import summarize
+from pushgraspthrow.eval.task2 import plot_task2
 from pushgraspthrow.files import read_json, read_jsonl
 
 #: The paper's numbers (Kasaei & Kasaei, ICRA 2024). Task 1: real robot; others: simulation.
@@ -37,7 +39,7 @@ PAPER = {
     "task3": {"sac": (0.88, 1.8), "ddpg": (0.79, 2.7)},
 }
 ORDER = ("sac", "ddpg", "sac-lowent", "heuristic", "random", "ballistic", "kernel")
-FAILURES = ("target_out_of_workspace", "inaccurate_grasp", "push_budget_exhausted", "throw_miss")
+FAILURES = PUSH_FAILURES[:4]  #: the paper's four classes (unstable simulation is ours, and rare)
 BEGIN, END = "<!-- pgt report: {} -->", "<!-- pgt report end -->"
 
 
@@ -59,7 +61,8 @@ def _pct(x: float) -> str:
 
 
 def _rate(records: list[dict[str, Any]]) -> tuple[float, float]:
-    return float(np.mean([r["success"] for r in records])), float(np.mean([r["actions"] for r in records]))
+    table = summarize(records)
+    return table["success_rate"], table["avg_actions"]
 
 
 def task1_table(records: dict[str, list[dict[str, Any]]]) -> str:
@@ -105,11 +108,10 @@ def suite_table(records: dict[str, list[dict[str, Any]]], paper: dict[str, tuple
     lines = ["| push policy | episodes | success | pushes / episode | actions | " + " | ".join(FAILURES)
              + " | paper (sim): success, pushes |", "|---|---|---|---|---|" + "---|" * len(FAILURES) + "---|"]
     for a, recs in records.items():
-        ok, actions = _rate(recs)
-        counts = Counter(r["failure"] for r in recs)
+        t = summarize(recs)
         ref = f"{_pct(paper[a][0])}, {paper[a][1]}" if a in paper else "-"
-        lines.append(f"| {a} | {len(recs)} | {_pct(ok)} | {np.mean([r['pushes'] for r in recs]):.2f} | {actions:.2f} | "
-                     + " | ".join(str(counts.get(f, 0)) for f in FAILURES) + f" | {ref} |")
+        lines.append(f"| {a} | {t['episodes']} | {_pct(t['success_rate'])} | {t['avg_pushes']:.2f} | "
+                     f"{t['avg_actions']:.2f} | " + " | ".join(str(t["failures"][f]) for f in FAILURES) + f" | {ref} |")
     return "\n".join(lines)
 
 
@@ -221,32 +223,13 @@ def plot_push(task1: dict[str, list[dict[str, Any]]], suites: dict[str, dict[str
 
 
 def plot_landing(records: dict[str, dict[str, list[list[dict[str, Any]]]]], out: Path) -> Path | None:
-    """Task 2: where the thrown cube came to rest, relative to the basket centre."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    if not records:
+    """Task 2: where the thrown cube came to rest and success against basket distance (first
+    training seed of each learned policy, beside the baselines), as ``pgt eval task2`` draws it."""
+    first = {a: by["latency"][0] for a, by in records.items() if by.get("latency")}
+    if not first:
         return None
-    fig, ax = plt.subplots(figsize=(5, 5), constrained_layout=True)
-    for a, by in records.items():
-        recs = by.get("latency", [[]])[0]
-        d = np.array([np.subtract(r["rest_pos"][:2], r["basket"]) for r in recs if r.get("rest_pos")])
-        if len(d):
-            ax.scatter(d[:, 0] * 100, d[:, 1] * 100, s=6, alpha=0.5, label=a)
-    ax.add_patch(plt.Circle((0, 0), 15, fill=False, color="k", lw=1))
-    ax.set_aspect("equal")
-    ax.set_xlim(-60, 60)
-    ax.set_ylim(-60, 60)
-    ax.set_xlabel("x from basket centre [cm]")
-    ax.set_ylabel("y from basket centre [cm]")
-    ax.legend(fontsize=8)
-    ax.set_title("Task 2: resting points (circle: basket)")
-    path = out / "task2_landing.png"
-    fig.savefig(path, dpi=100)
-    plt.close(fig)
-    return path
+    plot_task2(first, out, "task2", 0)
+    return out / "task2_seed0.png"
 
 
 def plot_training(results: Path, out: Path) -> Path | None:

@@ -51,7 +51,7 @@ def policy_env_config(algo: str, policy_file: str | Path | None = None) -> dict[
     return {k: env_kwargs.get(k, v) for k, v in DEFAULT_ENV.items()}
 
 
-def make_push_policy(name: str, env: PushGraspEnv, seed: int = 0, policy_file: str | Path | None = None) -> Policy:
+def make_push_policy(name: str, env: PushGraspEnv, policy_file: str | Path | None = None) -> Policy:
     """The ``obs -> action`` callable for a push policy name (``random`` draws from the env's generator)."""
     if name == "random":
         return RandomPush(env)
