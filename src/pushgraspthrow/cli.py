@@ -21,7 +21,6 @@ def _demo(args: argparse.Namespace) -> int:
     from pushgraspthrow.envs.push_grasp_throw import PushGraspThrowEnv
     from pushgraspthrow.eval.push import make_push_policy, policy_env_config
     from pushgraspthrow.eval.task2 import make_policy
-    from pushgraspthrow.grasping.maps import grasp_region
     from pushgraspthrow.perception.camera import RayCastCamera
     from pushgraspthrow.pipeline import run_pipeline
     from pushgraspthrow.policies import shipped_path
@@ -63,8 +62,7 @@ def _demo(args: argparse.Namespace) -> int:
     def show_grasp(view) -> None:
         """A view the robot will grasp from goes into the video with the chosen grasp."""
         if recorders and view.quality > env.grasp_threshold:
-            grasp = view.maps.best(grasp_region(view.target.mask))
-            recorders[-1].panel = perception_panel(view, grasp=grasp, threshold=env.grasp_threshold)
+            recorders[-1].panel = perception_panel(view, grasp=view.grasp, threshold=env.grasp_threshold)
 
     def decide(obs: np.ndarray) -> np.ndarray:
         """The push policy's action, with the perception panel of this push put in the video."""

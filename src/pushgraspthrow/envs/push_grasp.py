@@ -6,6 +6,13 @@
 and looks again. Simulator state is used only for the reward's success check and the
 workspace check, never for the policy's observation.
 
+The target's grasp quality is the network's best quality over the cells near the middle of
+the target's mask (``grasping.maps.grasp_region``). With ``jaw_check=True`` (default) only
+cells whose grasp (the network's angle and opening there) puts both open fingers down on free
+table in the heightmap count (``grasping.maps.jaws_clear``): the check a force-guarded descent
+makes physically, done on the image first, so that a neighbour under a finger means "push"
+rather than a blocked grasp. ``jaw_check=False`` is the paper's rule on the network alone.
+
 ## Configurations
 ``state="paper"`` (default): the paper's 2511-dim state. ``state="crop"``: a compact state for
 CPU training (a 16 x 16 window of the grasp-quality map and of the heightmap, 8 mm cells,
@@ -72,7 +79,7 @@ import gymnasium as gym
 import numpy as np
 
 from pushgraspthrow.errors import ActionError, ConfigError, SimulationError
-from pushgraspthrow.grasping.maps import Grasp, GraspMaps, grasp_region, max_pool, target_quality
+from pushgraspthrow.grasping.maps import Grasp, GraspMaps, max_pool, target_grasp
 from pushgraspthrow.grasping.network import GraspNet
 from pushgraspthrow.perception.camera import RayCastCamera
 from pushgraspthrow.perception.heightmap import Heightmap, HeightmapBuilder
@@ -100,6 +107,7 @@ class View:
     maps: GraspMaps
     quality: float  #: the target's best grasp quality (0 when not visible)
     anchor: np.ndarray  #: target position, or the centroid of what is seen when it is hidden
+    grasp: Grasp | None = None  #: the grasp on the target that ``quality`` rates (None when not visible)
     proposal: tuple[np.ndarray, float, float] | None = None  #: the rule's push (residual action only)
 
 
@@ -117,6 +125,7 @@ class PushGraspEnv(gym.Env):
     def __init__(self, *, state: str = "paper", action: str = "paper", scenarios: list[Scenario] | None = None,
                  sampler: Sampler | None = None, grasp_net: Callable[..., GraspMaps] | None = None,
                  max_pushes: int = 5, grasp_threshold: float = GRASP_THRESHOLD, action_penalty: float = 0.0,
+                 jaw_check: bool = True,
                  primitive_config: PrimitiveConfig | None = None, render_mode: str | None = None) -> None:
         if state not in STATES:
             raise ConfigError(f"state: expected one of {STATES}, got {state!r}")
@@ -132,6 +141,7 @@ class PushGraspEnv(gym.Env):
         self.scenarios, self.sampler = scenarios, sampler or sample_cubic
         self.grasp_net = grasp_net or GraspNet.shipped()
         self.max_pushes, self.grasp_threshold, self.action_penalty = max_pushes, grasp_threshold, action_penalty
+        self.jaw_check = bool(jaw_check)
         self.primitive_config = primitive_config
         self.render_mode = render_mode
         self.action_space = gym.spaces.Box(-1.0, 1.0, (4,), np.float32)
@@ -235,7 +245,9 @@ class PushGraspEnv(gym.Env):
             xy = heightmap.grid.to_world(seen.mean(axis=0)) if len(seen) else np.array(
                 [(WORKSPACE[0] + WORKSPACE[1]) / 2, (WORKSPACE[2] + WORKSPACE[3]) / 2])
             anchor = np.array([xy[0], xy[1], 0.0])
-        view = View(heightmap, target, maps, target_quality(maps, target.mask), np.asarray(anchor, float))
+        grasp = target_grasp(maps, target.mask, heightmap if self.jaw_check else None) if target.visible else None
+        quality = 0.0 if grasp is None else grasp.quality
+        view = View(heightmap, target, maps, quality, np.asarray(anchor, float), grasp)
         if self.action_kind == "residual":
             view.proposal = heuristic_push(view)
         if self.on_look is not None:
@@ -277,8 +289,8 @@ class PushGraspEnv(gym.Env):
         return np.clip(np.array(a, dtype=np.float32), -1.0, 1.0)
 
     def target_grasp(self) -> Grasp | None:
-        """The best grasp centred near the middle of the target's mask (see ``grasp_region``)."""
-        return self.view.maps.best(grasp_region(self.view.target.mask)) if self.view.target.visible else None
+        """The grasp on the target that the current view rates (see the module docstring)."""
+        return self.view.grasp
 
     # ------------------------------------------------------------------ internals
     def _grasp_step(self, pushed: bool, push: Any = None) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:

@@ -12,7 +12,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from pushgraspthrow.perception.heightmap import Grid
+from pushgraspthrow.perception.heightmap import Grid, Heightmap
+from pushgraspthrow.sim.layout import WORKSPACE
 
 #: The push policy's state is a 50 x 50 grasp-quality map (the paper's MDP).
 POLICY_MAP_SIZE = 50
@@ -77,7 +78,62 @@ def grasp_region(mask: np.ndarray) -> np.ndarray:
     return mask & ((rows - centre[0]) ** 2 + (cols - centre[1]) ** 2 <= radius**2)
 
 
-def target_quality(maps: GraspMaps, target_mask: np.ndarray) -> float:
-    """The target's grasp quality: the best quality over its grasp region (0 when it is not visible)."""
+#: Each finger (with its pad) of the 2F-140 seen from above: thickness along the closing axis
+#: outward from the pad face, and width across it [m]; ``gripper_2f140.xml``.
+FINGER_THICKNESS, FINGER_WIDTH = 0.028, 0.025
+#: Cells higher than this above the table stop a descending finger [m]: the pads reach about
+#: 2 cm below the TCP, which comes down to half the object's height.
+FINGER_STOP_HEIGHT = 0.01
+
+
+def jaws_clear(heightmap: Heightmap, x: np.ndarray, y: np.ndarray, angle: np.ndarray, width: np.ndarray,
+               margin: float = 0.002) -> np.ndarray:
+    """Whether the open jaws of each grasp (arrays of centres, closing angles and openings) come
+    down on free table: no seen cell higher than ``FINGER_STOP_HEIGHT`` under either finger
+    (grown by ``margin``) and both fingers inside the walled workspace.
+
+    This is the geometric check a force-guarded descent makes physically: a finger that lands on
+    a neighbour (or on a wall) ends the grasp as ``blocked``, however good the network rates it.
+    """
+    x, y, angle, width = (np.atleast_1d(np.asarray(v, dtype=float)) for v in (x, y, angle, width))
+    occupied = heightmap.grid.to_world(np.argwhere(heightmap.height > FINGER_STOP_HEIGHT))
+    axis = np.stack([np.cos(angle), np.sin(angle)], axis=-1)  # (n, 2)
+    rel = occupied[None, :, :] - np.stack([x, y], axis=-1)[:, None, :]  # (n, m, 2)
+    along = np.abs(np.einsum("nmk,nk->nm", rel, axis))
+    across = np.abs(rel[..., 0] * -axis[:, None, 1] + rel[..., 1] * axis[:, None, 0])
+    inner = width[:, None] / 2
+    under = (along >= inner - margin) & (along <= inner + FINGER_THICKNESS + margin) & (across <= FINGER_WIDTH / 2 + margin)
+    clear = ~under.any(axis=1)
+    # the fingers' outer corners must stay inside the walls
+    reach = width / 2 + FINGER_THICKNESS + margin
+    half = FINGER_WIDTH / 2 + margin
+    x0, x1, y0, y1 = WORKSPACE
+    for s_along in (1, -1):
+        for s_across in (1, -1):
+            cx = x + s_along * reach * axis[:, 0] - s_across * half * axis[:, 1]
+            cy = y + s_along * reach * axis[:, 1] + s_across * half * axis[:, 0]
+            clear &= (cx > x0) & (cx < x1) & (cy > y0) & (cy < y1)
+    return clear
+
+
+def target_grasp(maps: GraspMaps, target_mask: np.ndarray, heightmap: Heightmap | None = None) -> Grasp | None:
+    """The best grasp centred in the target's grasp region, or None (target not visible).
+
+    With ``heightmap``, only grasps whose jaws come down on free table count
+    (:func:`jaws_clear`), so the grasp-or-push decision does not send the fingers onto a
+    neighbour that the network's receptive field under-weighs."""
     region = grasp_region(target_mask)
-    return float(maps.quality[region].max()) if region.any() else 0.0
+    if heightmap is not None and region.any():
+        cells = np.argwhere(region)
+        xy = maps.grid.to_world(cells)
+        rows, cols = cells.T
+        ok = jaws_clear(heightmap, xy[:, 0], xy[:, 1], maps.angle[rows, cols], maps.width[rows, cols])
+        region = np.zeros_like(region)
+        region[rows[ok], cols[ok]] = True
+    return maps.best(region) if region.any() else None
+
+
+def target_quality(maps: GraspMaps, target_mask: np.ndarray, heightmap: Heightmap | None = None) -> float:
+    """The target's grasp quality: that of :func:`target_grasp` (0 when there is none)."""
+    grasp = target_grasp(maps, target_mask, heightmap)
+    return 0.0 if grasp is None else grasp.quality

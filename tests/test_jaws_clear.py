@@ -1,0 +1,62 @@
+"""The jaw-clearance check that gates the grasp-or-push decision (grasping.maps.jaws_clear)."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from pushgraspthrow.grasping.maps import GraspMaps, jaws_clear, target_grasp
+from pushgraspthrow.perception.heightmap import Grid, Heightmap
+
+
+def _boxes(*boxes: tuple[float, float, float]) -> Heightmap:
+    """A heightmap of 5 cm cubes centred at (x, y) with heights h."""
+    grid = Grid()
+    height = np.zeros(grid.shape)
+    xy = grid.to_world(np.indices(grid.shape).transpose(1, 2, 0))
+    for x, y, h in boxes:
+        height[(np.abs(xy[..., 0] - x) < 0.025) & (np.abs(xy[..., 1] - y) < 0.025)] = h
+    return Heightmap(height, np.zeros((*grid.shape, 3), np.uint8), np.zeros(grid.shape, bool), grid)
+
+
+def test_free_cube_is_clear_at_every_angle() -> None:
+    hm = _boxes((0.45, 0.0, 0.05))
+    angles = np.linspace(0, math.pi, 8, endpoint=False)
+    assert jaws_clear(hm, np.full(8, 0.45), np.zeros(8), angles, np.full(8, 0.09)).all()
+
+
+def test_neighbour_under_a_finger_blocks_only_that_axis() -> None:
+    hm = _boxes((0.45, 0.0, 0.05), (0.45, 0.055, 0.05))  # a neighbour 5 mm off the target's +y face
+    along_y, along_x = jaws_clear(hm, [0.45, 0.45], [0.0, 0.0], [math.pi / 2, 0.0], [0.09, 0.09])
+    assert not along_y and along_x
+
+
+def test_low_clutter_does_not_block() -> None:
+    hm = _boxes((0.45, 0.0, 0.05), (0.45, 0.07, 0.008))  # a flat object under the finger's path
+    assert jaws_clear(hm, 0.45, 0.0, math.pi / 2, 0.09).all()
+
+
+def test_too_small_opening_lands_on_the_object_itself() -> None:
+    hm = _boxes((0.45, 0.0, 0.05))
+    assert not jaws_clear(hm, 0.45, 0.0, 0.0, 0.04).any()
+
+
+def test_fingers_outside_the_walls_are_not_clear() -> None:
+    hm = _boxes((0.62, 0.0, 0.05))  # 3 mm from the far wall (x = 0.65)
+    across_wall, along_wall = jaws_clear(hm, [0.62, 0.62], [0.0, 0.0], [0.0, math.pi / 2], [0.09, 0.09])
+    assert not across_wall and along_wall
+
+
+def test_target_grasp_skips_blocked_cells() -> None:
+    """The network rates a blocked axis best; the gated target grasp takes the clear one."""
+    hm = _boxes((0.45, 0.0, 0.05), (0.45, 0.055, 0.05))
+    grid = hm.grid
+    mask = _boxes((0.45, 0.0, 0.05)).height > 0
+    quality = np.where(mask, 0.9, 0.0).astype(np.float32)
+    angle = np.full(grid.shape, math.pi / 2, np.float32)  # closing along y: onto the neighbour
+    maps = GraspMaps(quality, angle, np.full(grid.shape, 0.09, np.float32), grid)
+    assert target_grasp(maps, mask).quality == np.float32(0.9)  # the network alone would grasp
+    assert target_grasp(maps, mask, hm) is None  # no clear cell: push first
+    maps.angle[:] = 0.0
+    assert target_grasp(maps, mask, hm) is not None
