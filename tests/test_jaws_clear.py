@@ -60,3 +60,29 @@ def test_target_grasp_skips_blocked_cells() -> None:
     assert target_grasp(maps, mask, hm) is None  # no clear cell: push first
     maps.angle[:] = 0.0
     assert target_grasp(maps, mask, hm) is not None
+
+
+def test_task1_wall_and_corner_targets_have_no_clear_grasp_without_moving_wall_side_cubes() -> None:
+    """Why task1 #3 and #4 stay unsolved: with the front cube pushed away (#3), or every
+    neighbour gone (#4), no jaw angle puts both fingers on free table, and the cubes beside the
+    target along the wall can only be pushed into it or into the wall."""
+    from dataclasses import replace
+
+    from pushgraspthrow.eval.suites import task1_scenarios
+    from pushgraspthrow.perception.camera import RayCastCamera
+    from pushgraspthrow.perception.heightmap import HeightmapBuilder
+    from pushgraspthrow.sim.cell import WorkCell
+
+    scenes = {s.name: s for s in task1_scenarios()}
+    wall = scenes["task1-03-against-wall"]
+    corner = scenes["task1-04-corner"]
+    front_gone = replace(wall, objects=[o for o in wall.objects if o.pos[0] > wall.objects[0].pos[0] - 0.03])
+    alone = replace(corner, objects=corner.objects[:1])
+    angles = np.linspace(0, math.pi, 16, endpoint=False)
+    for scene in (front_gone, alone):
+        cell = WorkCell(scene)
+        frame = RayCastCamera(cell.model, "topdown").render(cell.data)
+        hm = HeightmapBuilder(frame.intrinsics).build(frame)
+        x, y = scene.objects[0].pos[:2]
+        for width in (0.07, 0.09, 0.12):
+            assert not jaws_clear(hm, np.full(16, x), np.full(16, y), angles, np.full(16, width)).any()

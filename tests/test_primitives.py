@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 
 from pushgraspthrow.errors import ActionError
+from pushgraspthrow.sim.cell import HOME_Q
 from pushgraspthrow.sim.primitives import Failure, Primitives
 from pushgraspthrow.sim.scenario import BasketSpec, single_object
 
@@ -42,6 +43,15 @@ def test_grasp_approach_stops_on_landing_on_an_object() -> None:
     result = skills.grasp(0.45, 0.0, 0.0, 0.035)
     assert not result.ok and result.reason is Failure.BLOCKED
     assert np.linalg.norm(skills.cell.object_pos(0) - before) < 0.005  # not bulldozed
+
+
+def test_blocked_push_still_returns_home_out_of_the_cameras_view() -> None:
+    """A push that lands on an object stops, and the arm still goes home: the next look must not
+    see the arm over the workspace (it once stayed there and hid the target)."""
+    skills = make_skills(single_object(xy=(0.45, 0.0)))
+    result = skills.push([0.45, 0.0, 0.025], 0.0, 0.1)  # comes down on the cube's top
+    assert not result.ok and result.reason is Failure.BLOCKED
+    assert np.abs(skills.cell.arm_q() - HOME_Q).max() < 0.02
 
 
 @pytest.mark.parametrize("direction", [0.0, math.pi / 2, -3 * math.pi / 4])

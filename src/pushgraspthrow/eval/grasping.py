@@ -22,7 +22,7 @@ import numpy as np
 from pushgraspthrow.errors import ConfigError
 from pushgraspthrow.eval.parallel import map_chunks
 from pushgraspthrow.grasping.analytic import JawFitScorer
-from pushgraspthrow.grasping.maps import Grasp, GraspMaps
+from pushgraspthrow.grasping.maps import Grasp, GraspMaps, jaws_clear
 from pushgraspthrow.grasping.network import GraspNet
 from pushgraspthrow.perception.heightmap import Heightmap, topdown_heightmap
 from pushgraspthrow.sim.cell import WorkCell
@@ -113,7 +113,9 @@ def evaluate_grasping(suite: str, algos: list[str], episodes: int, seed: int,
 
 def calibration_trials(seed: int, grasper: Grasper, per_scene: int = 6, n_objects: int = 6) -> list[dict[str, Any]]:
     """Execute, on one clutter scene, grasps at cells drawn evenly across predicted-quality bins
-    (each from the same settled state); records hold the predicted quality and the outcome."""
+    (each from the same settled state); records hold the predicted quality, whether the jaws
+    come down on free table in the heightmap (:func:`~pushgraspthrow.grasping.maps.jaws_clear`,
+    the check PushGrasp-v0 makes before it grasps) and the outcome."""
     rng = np.random.default_rng(seed)
     cell, heightmap = _settled(sample_household(rng, n_objects))
     maps = grasper(heightmap)
@@ -129,7 +131,8 @@ def calibration_trials(seed: int, grasper: Grasper, per_scene: int = 6, n_object
         x, y = heightmap.grid.to_world(np.array([r, c]))
         cell.restore(start)
         grasp = Grasp(float(x), float(y), float(maps.angle[r, c]), float(maps.width[r, c]), float(maps.quality[r, c]))
-        records.append({"seed": seed, **_execute(cell, grasp)})
+        clear = bool(jaws_clear(heightmap, grasp.x, grasp.y, grasp.angle, grasp.width)[0])
+        records.append({"seed": seed, "jaws_clear": clear, **_execute(cell, grasp)})
     return records
 
 

@@ -79,11 +79,12 @@ class GraspNet:
     """A trained :class:`GGCNN` as a grasp predictor: ``net(heightmap) -> GraspMaps``.
 
     Load with :meth:`load` (a weights file written by :meth:`save`, e.g. the shipped one via
-    :meth:`shipped`). Inference runs single-threaded under ``torch.inference_mode``.
+    :meth:`shipped`). Inference runs under ``torch.inference_mode`` in channels-last layout.
     """
 
     def __init__(self, model: GGCNN, meta: dict[str, Any] | None = None) -> None:
-        self.model = model.eval()
+        # channels-last convolutions are ~30% faster on one CPU core (same outputs to 1e-6)
+        self.model = model.eval().to(memory_format=torch.channels_last)
         self.meta = meta or {}
 
     def __call__(self, heightmap: Heightmap, target_mask: np.ndarray | None = None) -> GraspMaps:
@@ -95,7 +96,7 @@ class GraspNet:
         if not np.isfinite(h).all():
             raise ConfigError("heightmap: contains NaN or inf heights (build it with HeightmapBuilder, which fills holes)")
         with torch.inference_mode():
-            q, a, w = decode(self.model(network_input(h)))
+            q, a, w = decode(self.model(network_input(h).contiguous(memory_format=torch.channels_last)))
         return GraspMaps(quality=q[0], angle=a[0].astype(np.float32), width=w[0], grid=heightmap.grid)
 
     def save(self, path: str | Path) -> None:

@@ -132,7 +132,7 @@ class Primitives:
         if failure is None:
             failure = self._line(end, yaw, self.cfg.push_speed)
         self._retreat(travel, yaw)
-        failure = failure or self.go_home()
+        self.go_home()  # also after a blocked push: the next look must not see the arm
         info["displacement"] = np.linalg.norm(c.object_positions() - before, axis=1).tolist() if len(before) else []
         return self._done(failure is None, failure, "" if failure is None else _MESSAGES[failure], t0, **info)
 
