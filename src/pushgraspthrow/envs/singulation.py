@@ -25,6 +25,9 @@ PUSH_Z = 0.025  #: push height above the table [m]
 FINGER_ROOM = 0.05  #: free space a finger needs beside the target [m]
 CORRIDOR = 0.025  #: half width of the jaws' corridor [m]
 PUSHER_REACH = 0.028  #: closed jaws reach ahead of the TCP [m]
+#: The gripper's palm (``gripper_2f140.xml``): half length along the closing axis (= along the
+#: push), half width across it, and its underside above the TCP [m]. Tall piles reach it.
+PALM_HALF_LENGTH, PALM_HALF_WIDTH, PALM_ABOVE_TCP = 0.1, 0.035, 0.071
 
 
 def heuristic_push(view: View) -> tuple[np.ndarray, float, float]:
@@ -33,8 +36,9 @@ def heuristic_push(view: View) -> tuple[np.ndarray, float, float]:
     occ = hm.height > 0.01
     xy = hm.grid.to_world(np.argwhere(np.ones_like(occ)))  # world (x, y) of every cell, row-major
     occupied = xy[occ.reshape(-1)]
+    tall = xy[(hm.height > PUSH_Z + PALM_ABOVE_TCP - 0.01).reshape(-1)]  # would touch the palm
     if not view.target.visible:
-        return _through(view.anchor[:2], occupied)
+        return _through(view.anchor[:2], occupied, tall)
     mask = ndimage.binary_dilation(view.target.mask, iterations=2)
     others = xy[(occ & ~mask).reshape(-1)]
     centre = view.anchor[:2]
@@ -56,24 +60,24 @@ def heuristic_push(view: View) -> tuple[np.ndarray, float, float]:
             if best is None or cost < best[0]:
                 best = (cost, others[zone].mean(axis=0), perp)
     if best is None:  # nothing blocks any axis (the net may still doubt): nudge the target
-        return _through(centre, occupied)
+        return _through(centre, occupied, tall)
     _, blocker, perp = best
     for back in (0.0, 0.03, 0.06):  # from further off when something stands beside the blocker
         for sign in (1, -1):
             direction = sign * perp
             start = blocker - direction * (CORRIDOR + PUSHER_REACH + 0.02 + back)
-            if _free(start, direction, occupied):
+            if _free(start, direction, occupied, tall):
                 return np.array([start[0], start[1], PUSH_Z]), math.atan2(direction[1], direction[0]), 0.11 + back
-    return _through(centre, occupied)
+    return _through(centre, occupied, tall)
 
-def _through(centre: np.ndarray, occupied: np.ndarray) -> tuple[np.ndarray, float, float]:
+def _through(centre: np.ndarray, occupied: np.ndarray, tall: np.ndarray) -> tuple[np.ndarray, float, float]:
     """Push along the freest of 16 directions through ``centre``, from a free start behind it."""
-    for back in (0.0, 0.03, 0.06):  # boxed in all round: push the neighbour behind too
+    for back in np.arange(0.0, 0.1, 0.015):  # boxed in all round: push the neighbours behind too
         best, best_room = None, -1.0
         for k in range(16):
             u = np.array([math.cos(k * math.pi / 8), math.sin(k * math.pi / 8)])
             start = centre - u * (CORRIDOR + PUSHER_REACH + 0.015 + back)
-            if not _free(start, u, occupied):
+            if not _free(start, u, occupied, tall):
                 continue
             rel = occupied - centre
             ahead = (rel @ u > 0.03) & (np.abs(rel @ np.array([-u[1], u[0]])) < CORRIDOR)
@@ -81,20 +85,26 @@ def _through(centre: np.ndarray, occupied: np.ndarray) -> tuple[np.ndarray, floa
             if room > best_room:
                 best, best_room = (start, math.atan2(u[1], u[0])), room
         if best is not None:
-            return np.array([best[0][0], best[0][1], PUSH_Z]), best[1], 0.1 + back
+            return np.array([best[0][0], best[0][1], PUSH_Z]), best[1], float(0.1 + back)
     # nowhere to come down: a push that will report "blocked"
     return np.array([centre[0] - 0.08, centre[1], PUSH_Z]), 0.0, 0.1
 
 
 
-def _free(start: np.ndarray, direction: np.ndarray, occupied: np.ndarray, margin: float = 0.01) -> bool:
+def _free(start: np.ndarray, direction: np.ndarray, occupied: np.ndarray, tall: np.ndarray,
+          margin: float = 0.01) -> bool:
     """Whether the closed jaws (5.6 cm along the push, 2.5 cm across, plus ``margin``) can come
-    down at ``start`` without touching anything seen."""
+    down at ``start`` without touching anything seen, and the palm above them clears the
+    ``tall`` cells (as the jaws close along the push, the palm reaches 10 cm ahead and behind)."""
     if not in_workspace(start, margin=0.02):
         return False
+    perp = np.array([-direction[1], direction[0]])
     rel = occupied - start
-    along, across = np.abs(rel @ direction), np.abs(rel @ np.array([-direction[1], direction[0]]))
-    return bool(not ((along < PUSHER_REACH + margin) & (across < 0.0125 + margin)).any())
+    along, across = np.abs(rel @ direction), np.abs(rel @ perp)
+    if ((along < PUSHER_REACH + margin) & (across < 0.0125 + margin)).any():
+        return False
+    rel = tall - start
+    return bool(not ((np.abs(rel @ direction) < PALM_HALF_LENGTH + margin) & (np.abs(rel @ perp) < PALM_HALF_WIDTH + margin)).any())
 
 
 def _room_to_wall(p: np.ndarray, u: np.ndarray) -> float:
