@@ -25,6 +25,8 @@ PUSH_Z = 0.025  #: push height above the table [m]
 FINGER_ROOM = 0.05  #: free space a finger needs beside the target [m]
 CORRIDOR = 0.025  #: half width of the jaws' corridor [m]
 PUSHER_REACH = 0.028  #: closed jaws reach ahead of the TCP [m]
+WALL_GAP = 0.01  #: pushes end this far short of the walls [m]
+MIN_PUSH = 0.04  #: pushes shorter than this (cut by a wall) are not worth making [m]
 #: The gripper's palm (``gripper_2f140.xml``): half length along the closing axis (= along the
 #: push), half width across it, and its underside above the TCP [m]. Tall piles reach it.
 PALM_HALF_LENGTH, PALM_HALF_WIDTH, PALM_ABOVE_TCP = 0.1, 0.035, 0.071
@@ -66,8 +68,9 @@ def heuristic_push(view: View) -> tuple[np.ndarray, float, float]:
         for sign in (1, -1):
             direction = sign * perp
             start = blocker - direction * (CORRIDOR + PUSHER_REACH + 0.02 + back)
-            if _free(start, direction, occupied, tall):
-                return np.array([start[0], start[1], PUSH_Z]), math.atan2(direction[1], direction[0]), 0.11 + back
+            length = _short_of_walls(start, direction, 0.11 + back)
+            if length >= MIN_PUSH and _free(start, direction, occupied, tall):
+                return np.array([start[0], start[1], PUSH_Z]), math.atan2(direction[1], direction[0]), length
     return _through(centre, occupied, tall)
 
 def _through(centre: np.ndarray, occupied: np.ndarray, tall: np.ndarray) -> tuple[np.ndarray, float, float]:
@@ -77,15 +80,16 @@ def _through(centre: np.ndarray, occupied: np.ndarray, tall: np.ndarray) -> tupl
         for k in range(16):
             u = np.array([math.cos(k * math.pi / 8), math.sin(k * math.pi / 8)])
             start = centre - u * (CORRIDOR + PUSHER_REACH + 0.015 + back)
-            if not _free(start, u, occupied, tall):
+            length = _short_of_walls(start, u, 0.1 + back)
+            if length < MIN_PUSH or not _free(start, u, occupied, tall):
                 continue
             rel = occupied - centre
             ahead = (rel @ u > 0.03) & (np.abs(rel @ np.array([-u[1], u[0]])) < CORRIDOR)
             room = float(np.min(rel[ahead] @ u)) if ahead.any() else _room_to_wall(centre, u)
             if room > best_room:
-                best, best_room = (start, math.atan2(u[1], u[0])), room
+                best, best_room = (start, math.atan2(u[1], u[0]), length), room
         if best is not None:
-            return np.array([best[0][0], best[0][1], PUSH_Z]), best[1], float(0.1 + back)
+            return np.array([best[0][0], best[0][1], PUSH_Z]), best[1], best[2]
     # nowhere to come down: a push that will report "blocked"
     return np.array([centre[0] - 0.08, centre[1], PUSH_Z]), 0.0, 0.1
 
@@ -105,6 +109,14 @@ def _free(start: np.ndarray, direction: np.ndarray, occupied: np.ndarray, tall: 
         return False
     rel = tall - start
     return bool(not ((np.abs(rel @ direction) < PALM_HALF_LENGTH + margin) & (np.abs(rel @ perp) < PALM_HALF_WIDTH + margin)).any())
+
+
+def _short_of_walls(start: np.ndarray, u: np.ndarray, length: float) -> float:
+    """``length`` cut so that the jaws' front corners stop ``WALL_GAP`` short of the walls: a
+    push into a wall squeezes whatever is in between (MuJoCo may then shoot it over the wall)."""
+    perp = np.array([-u[1], u[0]]) * 0.0125
+    room = min(_room_to_wall(start + side * perp, u) for side in (1, -1)) - PUSHER_REACH - WALL_GAP
+    return float(min(length, room))
 
 
 def _room_to_wall(p: np.ndarray, u: np.ndarray) -> float:
