@@ -62,10 +62,9 @@ def test_target_grasp_skips_blocked_cells() -> None:
     assert target_grasp(maps, mask, hm) is not None
 
 
-def test_task1_wall_and_corner_targets_have_no_clear_grasp_without_moving_wall_side_cubes() -> None:
-    """Why task1 #3 and #4 stay unsolved: with the front cube pushed away (#3), or every
-    neighbour gone (#4), no jaw angle puts both fingers on free table, and the cubes beside the
-    target along the wall can only be pushed into it or into the wall."""
+def test_targets_against_a_wall_have_no_clear_grasp_until_the_cubes_beside_them_move() -> None:
+    """task1 #3 with the front cube gone, and #4's target alone in its corner: no jaw angle puts
+    both fingers on free table (a wall or the cubes along the wall are in the way)."""
     from dataclasses import replace
 
     from pushgraspthrow.eval.suites import task1_scenarios

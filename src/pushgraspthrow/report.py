@@ -159,7 +159,11 @@ def grasp_table(summary: dict[str, Any]) -> str:
                                                for s in suites) + " |")
     cal = summary["calibration"]
     lines.append(f"\nCalibration: of {cal['n_q_gt_0.7']} grasps with predicted quality > 0.7 (of {cal['trials']} "
-                 f"drawn across the quality deciles), {_pct(cal['success_if_q_gt_0.7'])} succeeded.")
+                 f"drawn across the quality deciles), {_pct(cal['success_if_q_gt_0.7'])} succeeded")
+    if "n_q_gt_0.7_and_jaws_clear" in cal:  # what PushGrasp-v0 executes: q > 0.7 and the jaws come down clear
+        lines[-1] += (f"; of the {cal['n_q_gt_0.7_and_jaws_clear']} of them whose jaws come down on free table "
+                      f"(the check PushGrasp-v0 makes), {_pct(cal['success_if_q_gt_0.7_and_jaws_clear'])}")
+    lines[-1] += "."
     return "\n".join(lines)
 
 
