@@ -27,7 +27,8 @@ from pathlib import Path
 import torch
 from tqdm import tqdm
 
-from pushgraspthrow.eval.push import PAPER, evaluate_push, summarize
+from pushgraspthrow.eval.push import evaluate_push, summarize
+from pushgraspthrow.paper import PAPER
 from pushgraspthrow.files import read_jsonl, write_json, write_jsonl
 from pushgraspthrow.rl.train import git_revision
 

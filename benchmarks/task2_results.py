@@ -18,7 +18,8 @@ from pathlib import Path
 
 import numpy as np
 
-from pushgraspthrow.eval.task2 import PAPER_SIM, evaluate_task2
+from pushgraspthrow.eval.task2 import evaluate_task2
+from pushgraspthrow.paper import PAPER
 
 
 def keep_training_records(runs: str, configs: list[str], seeds: list[int], out: Path) -> None:
@@ -99,7 +100,7 @@ def main() -> None:
 
         err = np.median([r["landing_error_median"] for r in with_lat]) * 100
         seeds = len(with_lat) if algo in args.configs else "-"
-        paper = f"{PAPER_SIM[algo] * 100:.0f}%" if algo in PAPER_SIM else "-"
+        paper = f"{PAPER['task2'][algo] * 100:.0f}%" if algo in PAPER["task2"] else "-"
         print(f"| {algo} | {seeds} | {fmt(with_lat)} | {fmt(without)} | {err:.1f} cm | {paper} |")
     print()
     print("| algo | seed | env steps to 95% (training eval) | wall clock to 95% | total env steps | total wall |")

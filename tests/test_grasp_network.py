@@ -11,7 +11,7 @@ import torch
 
 from pushgraspthrow.errors import ConfigError
 from pushgraspthrow.grasping.analytic import JawFitScorer
-from pushgraspthrow.grasping.dataset import SHARD_SCENES, load_shards, scene_trials, shard_path, write_shard
+from pushgraspthrow.grasping.dataset import SHARD_SCENES, load_shards, scene_trials, shard_path
 from pushgraspthrow.grasping.maps import target_quality
 from pushgraspthrow.grasping.network import GGCNN, GraspNet, shipped_weights
 from pushgraspthrow.grasping.train import GraspRun, GraspTrainConfig, augment, label_maps

@@ -29,15 +29,9 @@ from pushgraspthrow.eval.push import FAILURES as PUSH_FAILURES
 from pushgraspthrow.eval.push import summarize
 from pushgraspthrow.eval.task2 import plot_task2
 from pushgraspthrow.files import read_json, read_jsonl
+from pushgraspthrow.paper import PAPER
 
 #: The paper's numbers (Kasaei & Kasaei, ICRA 2024). Task 1: real robot; others: simulation.
-PAPER = {
-    "task1": {"sac": (0.94, 2.66), "ddpg": (0.86, 3.75)},
-    "piles": {"sac": {"full": (1.0, 2.9), "partial": (1.0, 3.1), "hidden": (0.8, 3.5)},
-              "ddpg": {"full": (0.8, None), "partial": (0.8, None), "hidden": (0.6, None)}},
-    "task2": {"sac": 0.95, "ddpg": 0.92},
-    "task3": {"sac": (0.88, 1.8), "ddpg": (0.79, 2.7)},
-}
 ORDER = ("sac", "ddpg", "sac-lowent", "heuristic", "random", "ballistic", "kernel")
 FAILURES = PUSH_FAILURES[:4]  #: the paper's four classes (unstable simulation is ours, and rare)
 BEGIN, END = "<!-- pgt report: {} -->", "<!-- pgt report end -->"

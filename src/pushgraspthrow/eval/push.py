@@ -35,8 +35,6 @@ DEFAULT_ENV = {"state": "crop", "action": "target"}
 #: Where the baselines act: random pushes start 3-12 cm from the target; the rule acts through the
 #: residual action, whose zero action is exactly its push (the target action would clip it).
 BASELINE_ENV = {"random": DEFAULT_ENV, "heuristic": {"state": "crop", "action": "residual"}}
-PAPER = {"task1": {"sac": (0.94, 2.66), "ddpg": (0.86, 3.75)},
-         "piles": {"sac": {"full": 1.0, "partial": 1.0, "hidden": 0.8}, "ddpg": {"full": 0.8, "partial": 0.8, "hidden": 0.6}}}
 
 
 def policy_env_config(algo: str, policy_file: str | Path | None = None) -> dict[str, Any]:

@@ -28,7 +28,6 @@ from pushgraspthrow.sim.scenario import BasketSpec
 #: trained with the named config throw_sac-lowent.yaml) and the two baselines.
 LEARNED = ("sac", "ddpg", "sac-lowent")
 POLICIES = (*LEARNED, "kernel", "ballistic")
-PAPER_SIM = {"sac": 0.95, "ddpg": 0.92}
 
 
 def load_baskets(path: str | Path) -> list[BasketSpec]:
