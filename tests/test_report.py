@@ -40,3 +40,18 @@ def test_report_without_records_is_a_clear_error(tmp_path) -> None:
     (tmp_path / "empty").mkdir()
     with pytest.raises(ConfigError, match="no evaluation records"):
         report(tmp_path / "empty", tmp_path / "R.md")
+
+
+def test_training_table_reads_steps_to_threshold_from_the_curve(tmp_path) -> None:
+    from pushgraspthrow.files import write_json
+    from pushgraspthrow.report import _runs, training_table
+
+    for name, rates in (("throw_sac_seed0", (0.5, 0.96, 0.9)), ("throw_ddpg_seed0", (0.5, 0.8, 0.9))):
+        run = tmp_path / name
+        run.mkdir()
+        write_json(run / "meta.json", {"seed": 0, "threshold": 0.95, "env_steps": 3000, "wall_s": 180.0})
+        rows = [f"{1000 * (i + 1)},{60.0 * (i + 1)},{r},0.0" for i, r in enumerate(rates)]
+        (run / "curve.csv").write_text("env_steps,wall_s,success_rate,mean_return\n" + "\n".join(rows) + "\n")
+    table = training_table(_runs(tmp_path))
+    assert "| throw_sac_seed0 | 0 | 95.0% | 2,000 | 2.0 min | 3,000 | 3.0 min |" in table
+    assert "| throw_ddpg_seed0 | 0 | 95.0% | not reached | - | 3,000 | 3.0 min |" in table

@@ -18,6 +18,7 @@ Record files read (``S`` the evaluation's first seed, ``T`` a training seed):
 
 from __future__ import annotations
 
+import csv
 import re
 from pathlib import Path
 from typing import Any
@@ -161,6 +162,26 @@ def grasp_table(summary: dict[str, Any]) -> str:
     return "\n".join(lines)
 
 
+def training_table(runs: list[Path]) -> str:
+    """Training cost per run folder (its ``meta.json`` and ``curve.csv``): env steps and wall clock
+    to the run's success threshold (the first evaluation at or above it), and in all."""
+    lines = ["| run | seed | threshold | env steps to threshold | wall clock to threshold | env steps | wall clock |",
+             "|---|---|---|---|---|---|---|"]
+    for run in runs:
+        meta = read_json(run / "meta.json", "training meta", ConfigError)
+        with open(run / "curve.csv") as f:
+            reached = next((r for r in csv.DictReader(f) if float(r["success_rate"]) >= meta["threshold"]), None)
+        to = ("not reached", "-") if reached is None else (f"{int(float(reached['env_steps'])):,}",
+                                                          f"{float(reached['wall_s']) / 60:.1f} min")
+        lines.append(f"| {run.name} | {meta['seed']} | {_pct(meta['threshold'])} | {to[0]} | {to[1]} | "
+                     f"{meta['env_steps']:,} | {meta['wall_s'] / 60:.1f} min |")
+    return "\n".join(lines)
+
+
+def _runs(folder: Path) -> list[Path]:
+    return sorted(p.parent for p in folder.glob("*/meta.json") if (p.parent / "curve.csv").is_file())
+
+
 # ---------------------------------------------------------------------------------------------- plots
 def plot_push(task1: dict[str, list[dict[str, Any]]], suites: dict[str, dict[str, list[dict[str, Any]]]],
               out: Path) -> list[Path]:
@@ -232,7 +253,6 @@ def plot_landing(records: dict[str, dict[str, list[list[dict[str, Any]]]]], out:
 
 def plot_training(results: Path, out: Path) -> Path | None:
     """Task 1 training curves (eval success vs env steps) of every recorded attempt."""
-    import csv
 
     import matplotlib
 
@@ -273,6 +293,8 @@ def build_tables(results: Path) -> dict[str, str]:
         tables["cubic"] = suite_table(cubic, {})
     if (task2 := task2_records(results)):
         tables["task2"] = task2_table(task2)
+    if (runs := _runs(results / "task2" / "training")):
+        tables["task2_training"] = training_table(runs)
     if (task3 := push_records(results, "task3")):
         tables["task3"] = suite_table(task3, PAPER["task3"])
     if (results / "grasp_summary.json").is_file():
