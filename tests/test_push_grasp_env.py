@@ -178,3 +178,10 @@ def test_unstable_physics_ends_the_episode_with_a_named_failure(monkeypatch) -> 
     assert terminated and not truncated and reward == -0.1
     assert info["failure"] == "unstable_simulation" and "unstable" in info["error"]
     assert env.observation_space.contains(obs)
+
+
+def test_paper_configuration_grasps_on_the_network_alone_and_evaluations_check_the_jaws() -> None:
+    from pushgraspthrow.eval.push import BASELINE_ENV, policy_env_config
+
+    assert PushGraspEnv.__init__.__kwdefaults__["jaw_check"] is False  # the paper's rule
+    assert all(policy_env_config(a)["jaw_check"] for a in ("sac", "ddpg", *BASELINE_ENV))

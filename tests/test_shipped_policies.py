@@ -31,7 +31,7 @@ def test_shipped_push_policy_loads_with_its_env_and_acts(algo: str) -> None:
     assert meta["algo"] == algo and meta["env_id"] == "pushgraspthrow/PushGrasp-v0" and meta["git"]
     assert meta["env_steps"] > 0 and meta["wall_s"] > 0 and meta["curve"]
     config = policy_env_config(algo)
-    assert config == {"state": "crop", "action": "residual"}  # read from the provenance
+    assert config == {"state": "crop", "action": "residual", "jaw_check": True}  # from the provenance
     env = PushGraspEnv(**config)
     obs, _ = env.reset(seed=1)
     action = make_push_policy(algo, env)(obs)

@@ -7,11 +7,12 @@ and looks again. Simulator state is used only for the reward's success check and
 workspace check, never for the policy's observation.
 
 The target's grasp quality is the network's best quality over the cells near the middle of
-the target's mask (``grasping.maps.grasp_region``). With ``jaw_check=True`` (default) only
-cells whose grasp (the network's angle and opening there) puts both open fingers down on free
-table in the heightmap count (``grasping.maps.jaws_clear``): the check a force-guarded descent
-makes physically, done on the image first, so that a neighbour under a finger means "push"
-rather than a blocked grasp. ``jaw_check=False`` is the paper's rule on the network alone.
+the target's mask (``grasping.maps.grasp_region``): the paper's rule (default). With
+``jaw_check=True`` (the shipped residual configurations and every ``pgt eval``) only cells whose
+grasp (the network's angle and opening there) puts both open fingers down on free table in the
+heightmap count (``grasping.maps.jaws_clear``): the check a force-guarded descent makes
+physically, done on the image first, so that a neighbour under a finger means "push" rather
+than a blocked grasp.
 
 ## Configurations
 ``state="paper"`` (default): the paper's 2511-dim state. ``state="crop"``: a compact state for
@@ -125,7 +126,7 @@ class PushGraspEnv(gym.Env):
     def __init__(self, *, state: str = "paper", action: str = "paper", scenarios: list[Scenario] | None = None,
                  sampler: Sampler | None = None, grasp_net: Callable[..., GraspMaps] | None = None,
                  max_pushes: int = 5, grasp_threshold: float = GRASP_THRESHOLD, action_penalty: float = 0.0,
-                 jaw_check: bool = True,
+                 jaw_check: bool = False,
                  primitive_config: PrimitiveConfig | None = None, render_mode: str | None = None) -> None:
         if state not in STATES:
             raise ConfigError(f"state: expected one of {STATES}, got {state!r}")

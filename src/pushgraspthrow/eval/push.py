@@ -30,11 +30,14 @@ from pushgraspthrow.sim.scenario import Scenario
 LEARNED = ("sac", "ddpg")
 POLICIES = (*LEARNED, "random", "heuristic")
 FAILURES = ("target_out_of_workspace", "inaccurate_grasp", "push_budget_exhausted", "throw_miss", "unstable_simulation")
-#: The env configuration a learned policy file without provenance is taken to use.
-DEFAULT_ENV = {"state": "crop", "action": "target"}
+#: Every evaluation grasps only where the jaws come down clear (PushGrasp-v0's own default,
+#: ``jaw_check=False``, is the paper's rule alone); a policy's provenance may say otherwise.
+#: With the state and action, the env configuration a learned policy file without provenance is
+#: taken to use.
+DEFAULT_ENV = {"state": "crop", "action": "target", "jaw_check": True}
 #: Where the baselines act: random pushes start 3-12 cm from the target; the rule acts through the
 #: residual action, whose zero action is exactly its push (the target action would clip it).
-BASELINE_ENV = {"random": DEFAULT_ENV, "heuristic": {"state": "crop", "action": "residual"}}
+BASELINE_ENV = {"random": DEFAULT_ENV, "heuristic": {"state": "crop", "action": "residual", "jaw_check": True}}
 
 
 def policy_env_config(algo: str, policy_file: str | Path | None = None) -> dict[str, Any]:

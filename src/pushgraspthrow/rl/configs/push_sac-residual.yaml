@@ -5,14 +5,15 @@
 # rule's push). The first 1000 steps explore uniformly over the correction range (so that the
 # critic sees all of it before the actor follows it), the actor starts at the zero action and
 # only the critic learns until step 2000, and each push costs 0.2 * mean(a^2) (the correction
-# stays small unless it pays).
+# stays small unless it pays). The grasp decision checks that the jaws come down clear
+# (jaw_check, as in every evaluation).
 # The paper's hyperparameters except 2 gradient steps per env step (env steps cost ~0.2-0.4 s
 # on this CPU, a gradient step ~5 ms). See envs/push_grasp.py.
 env_id: pushgraspthrow/PushGrasp-v0
 algo: sac
 total_timesteps: 6000
 seed: 0
-env_kwargs: {state: crop, action: residual, action_penalty: 0.2}
+env_kwargs: {state: crop, action: residual, action_penalty: 0.2, jaw_check: true}
 learning_rate: 3.0e-4
 batch_size: 256
 gamma: 0.99
