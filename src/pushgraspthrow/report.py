@@ -72,8 +72,7 @@ def task1_table(records: dict[str, list[dict[str, Any]]]) -> str:
             recs = [r for r in records[a] if row == "all" or r["row"] == row]
             ok, actions = _rate(recs) if recs else (np.nan, np.nan)
             cells.append(f"{_pct(ok)} | {actions:.2f}")
-        name = f"**all** ({len([r for r in records[algos[0]] if row == 'all' or r['row'] == row])} per policy)" \
-            if row == "all" else row
+        name = "**all** (" + ", ".join(f"{a}: {len(records[a])}" for a in algos) + " episodes)" if row == "all" else row
         lines.append(f"| {name} | " + " | ".join(cells) + " |")
     paper = [f"{_pct(PAPER['task1'][a][0])} | {PAPER['task1'][a][1]:.2f}" if a in PAPER["task1"] else "- | -"
              for a in algos]
