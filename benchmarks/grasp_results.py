@@ -69,6 +69,9 @@ def main() -> None:
     table = reliability(calibration)
     plot_reliability(table, Path("docs/grasp_reliability.png"),
                      f"grasp network reliability ({len(calibration)} executed grasps)")
+    clear_records = [r for r in calibration if r["jaws_clear"]]
+    plot_reliability(reliability(clear_records), Path("docs/grasp_reliability_jaws_clear.png"),
+                     f"grasps whose jaws come down clear ({len(clear_records)})")
     q = np.array([r["quality"] for r in calibration])
     ok = np.array([r["success"] for r in calibration])
     clear = np.array([r["jaws_clear"] for r in calibration])
