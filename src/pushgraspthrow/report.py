@@ -262,6 +262,7 @@ def plot_training(results: Path, out: Path) -> Path | None:
     if not curves:
         return None
     fig, ax = plt.subplots(figsize=(8, 4), constrained_layout=True)
+    ax.set_prop_cycle(color=plt.cm.tab20.colors)  # a colour per run (there are more than ten)
     for path in curves:
         with open(path) as f:
             rows = list(csv.DictReader(f))
