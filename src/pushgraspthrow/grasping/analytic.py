@@ -17,7 +17,7 @@ import math
 import numpy as np
 from scipy import ndimage
 
-from pushgraspthrow.grasping.maps import GraspMaps
+from pushgraspthrow.grasping.maps import FINGER_THICKNESS, FINGER_WIDTH, GraspMaps
 from pushgraspthrow.perception.heightmap import Heightmap
 from pushgraspthrow.sim.cell import MAX_OPENING
 
@@ -74,7 +74,7 @@ class JawFitScorer:
     """
 
     def __init__(self, n_angles: int = 16, min_height: float = 0.01, jaw_margin: float = 0.02,
-                 finger_thickness: float = 0.028, finger_width: float = 0.025,
+                 finger_thickness: float = FINGER_THICKNESS, finger_width: float = FINGER_WIDTH,
                  wall_clearance: float = 0.008) -> None:
         self.angles = np.arange(n_angles) * math.pi / n_angles
         self.min_height, self.jaw_margin, self.finger_width = min_height, jaw_margin, finger_width
