@@ -70,7 +70,8 @@ def main() -> None:
     plot_reliability(table, Path("docs/grasp_reliability.png"),
                      f"grasp network reliability ({len(calibration)} executed grasps)")
     clear_records = [r for r in calibration if r["jaws_clear"]]
-    plot_reliability(reliability(clear_records), Path("docs/grasp_reliability_jaws_clear.png"),
+    clear_table = reliability(clear_records)
+    plot_reliability(clear_table, Path("docs/grasp_reliability_jaws_clear.png"),
                      f"grasps whose jaws come down clear ({len(clear_records)})")
     q = np.array([r["quality"] for r in calibration])
     ok = np.array([r["success"] for r in calibration])
@@ -79,7 +80,7 @@ def main() -> None:
     calib = {"trials": len(calibration), "success_if_q_gt_0.7": float(ok[q > 0.7].mean()),
              "n_q_gt_0.7": int((q > 0.7).sum()), "success_if_q_gt_0.7_and_jaws_clear": float(ok[gated].mean()),
              "n_q_gt_0.7_and_jaws_clear": int(gated.sum()), "bins": table,
-             "bins_jaws_clear": reliability([r for r in calibration if r["jaws_clear"]]),
+             "bins_jaws_clear": clear_table,
              "date": date.today().isoformat(), "git": git_revision()}
     if args.calibration_only:
         summary = json.loads(Path("results/grasp_summary.json").read_text())

@@ -20,6 +20,7 @@ import numpy as np
 
 from pushgraspthrow.eval.task2 import evaluate_task2
 from pushgraspthrow.paper import PAPER
+from pushgraspthrow.report import training_table
 
 
 def keep_training_records(runs: str, configs: list[str], seeds: list[int], out: Path) -> None:
@@ -103,21 +104,8 @@ def main() -> None:
         paper = f"{PAPER['task2'][algo] * 100:.0f}%" if algo in PAPER["task2"] else "-"
         print(f"| {algo} | {seeds} | {fmt(with_lat)} | {fmt(without)} | {err:.1f} cm | {paper} |")
     print()
-    print("| algo | seed | env steps to 95% (training eval) | wall clock to 95% | total env steps | total wall |")
-    print("|---|---|---|---|---|---|")
-    for algo, metas in training.items():
-        for m in metas:
-            hit = m["steps_to_threshold"]
-            wall_hit = "-"
-            csv_path = Path(args.runs) / f"throw_{algo}_seed{m['seed']}" / "curve.csv"  # algo: the config name
-            if hit is not None and csv_path.is_file():
-                for line in csv_path.read_text().splitlines()[1:]:
-                    steps, wall, *_ = line.split(",")
-                    if int(steps) == hit:
-                        wall_hit = f"{float(wall) / 60:.1f} min"
-            print(f"| {algo} | {m['seed']} | {hit if hit is not None else 'not reached'} | {wall_hit} | "
-                  f"{m['env_steps']} | {m['wall_s'] / 60:.1f} min |")
-
+    runs = [Path(args.runs) / f"throw_{config}_seed{m['seed']}" for config, metas in training.items() for m in metas]
+    print(training_table(runs))
 
 if __name__ == "__main__":
     main()

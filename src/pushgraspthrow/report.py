@@ -32,7 +32,6 @@ from pushgraspthrow.eval.task2 import plot_task2
 from pushgraspthrow.files import read_json, read_jsonl
 from pushgraspthrow.paper import PAPER
 
-#: The paper's numbers (Kasaei & Kasaei, ICRA 2024). Task 1: real robot; others: simulation.
 ORDER = ("sac", "ddpg", "sac-lowent", "heuristic", "random", "ballistic", "kernel")
 FAILURES = PUSH_FAILURES[:4]  #: the paper's four classes (unstable simulation is ours, and rare)
 BEGIN, END = "<!-- pgt report: {} -->", "<!-- pgt report end -->"
@@ -252,7 +251,6 @@ def plot_landing(records: dict[str, dict[str, list[list[dict[str, Any]]]]], out:
 
 def plot_training(results: Path, out: Path) -> Path | None:
     """Task 1 training curves (eval success vs env steps) of every recorded attempt."""
-
     import matplotlib
 
     matplotlib.use("Agg")

@@ -16,6 +16,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 from scipy import ndimage
 
+from pushgraspthrow.grasping.maps import FINGER_THICKNESS, FINGER_WIDTH
 from pushgraspthrow.sim.layout import WORKSPACE, in_workspace
 
 if TYPE_CHECKING:
@@ -24,7 +25,7 @@ if TYPE_CHECKING:
 PUSH_Z = 0.025  #: push height above the table [m]
 FINGER_ROOM = 0.05  #: free space a finger needs beside the target [m]
 CORRIDOR = 0.025  #: half width of the jaws' corridor [m]
-PUSHER_REACH = 0.028  #: closed jaws reach ahead of the TCP [m]
+PUSHER_REACH = FINGER_THICKNESS  #: closed jaws reach ahead of the TCP (one finger's thickness) [m]
 WALL_GAP = 0.01  #: pushes end this far short of the walls [m]
 MIN_PUSH = 0.04  #: pushes shorter than this (cut by a wall) are not worth making [m]
 #: The gripper's palm (``gripper_2f140.xml``): half length along the closing axis (= along the
@@ -105,7 +106,7 @@ def _free(start: np.ndarray, direction: np.ndarray, occupied: np.ndarray, tall: 
     perp = np.array([-direction[1], direction[0]])
     rel = occupied - start
     along, across = np.abs(rel @ direction), np.abs(rel @ perp)
-    if ((along < PUSHER_REACH + margin) & (across < 0.0125 + margin)).any():
+    if ((along < PUSHER_REACH + margin) & (across < FINGER_WIDTH / 2 + margin)).any():
         return False
     rel = tall - start
     return bool(not ((np.abs(rel @ direction) < PALM_HALF_LENGTH + margin) & (np.abs(rel @ perp) < PALM_HALF_WIDTH + margin)).any())
@@ -114,7 +115,7 @@ def _free(start: np.ndarray, direction: np.ndarray, occupied: np.ndarray, tall: 
 def _short_of_walls(start: np.ndarray, u: np.ndarray, length: float) -> float:
     """``length`` cut so that the jaws' front corners stop ``WALL_GAP`` short of the walls: a
     push into a wall squeezes whatever is in between (MuJoCo may then shoot it over the wall)."""
-    perp = np.array([-u[1], u[0]]) * 0.0125
+    perp = np.array([-u[1], u[0]]) * FINGER_WIDTH / 2
     room = min(_room_to_wall(start + side * perp, u) for side in (1, -1)) - PUSHER_REACH - WALL_GAP
     return float(min(length, room))
 
