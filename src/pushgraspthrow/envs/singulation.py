@@ -28,6 +28,7 @@ CORRIDOR = 0.025  #: half width of the jaws' corridor [m]
 PUSHER_REACH = FINGER_THICKNESS  #: closed jaws reach ahead of the TCP (one finger's thickness) [m]
 WALL_GAP = 0.01  #: pushes end this far short of the walls [m]
 MIN_PUSH = 0.04  #: pushes shorter than this (cut by a wall) are not worth making [m]
+MIN_CARRY = 0.02  #: a push must carry what it meets at least this far [m]
 #: The gripper's palm (``gripper_2f140.xml``): half length along the closing axis (= along the
 #: push), half width across it, and its underside above the TCP [m]. Tall piles reach it.
 PALM_HALF_LENGTH, PALM_HALF_WIDTH, PALM_ABOVE_TCP = 0.1, 0.035, 0.071
@@ -51,6 +52,8 @@ def heuristic_push(view: View) -> tuple[np.ndarray, float, float]:
         axis = np.array([math.cos(k * math.pi / 8), math.sin(k * math.pi / 8)])
         perp = np.array([-axis[1], axis[0]])
         half = np.abs((target_cells - centre) @ axis).max()
+        if _room_to_wall(centre, axis) < half + FINGER_ROOM or _room_to_wall(centre, -axis) < half + FINGER_ROOM:
+            continue  # a wall takes a finger's room: no push frees this axis
         for side in (1, -1):
             rel = others - centre
             along, across = side * rel @ axis, rel @ perp
@@ -63,26 +66,40 @@ def heuristic_push(view: View) -> tuple[np.ndarray, float, float]:
             if best is None or cost < best[0]:
                 best = (cost, others[zone].mean(axis=0), perp)
     if best is None:  # nothing blocks any axis (the net may still doubt): nudge the target
-        return _through(centre, occupied, tall)
+        return _through(centre, occupied, tall, target_cells)
     _, blocker, perp = best
+    target_near = xy[mask.reshape(-1)]
     for back in (0.0, 0.03, 0.06):  # from further off when something stands beside the blocker
         for sign in (1, -1):
             direction = sign * perp
             start = blocker - direction * (CORRIDOR + PUSHER_REACH + 0.02 + back)
             length = _short_of_walls(start, direction, 0.11 + back)
-            if length >= MIN_PUSH and _free(start, direction, occupied, tall):
+            # the jaws must carry the blocker a little way and pass the target by
+            if (length >= MIN_PUSH and _free(start, direction, occupied, tall)
+                    and _first_contact(start, direction, occupied) <= length + PUSHER_REACH - MIN_CARRY
+                    and _first_contact(start, direction, target_near) > length + PUSHER_REACH):
                 return np.array([start[0], start[1], PUSH_Z]), math.atan2(direction[1], direction[0]), length
-    return _through(centre, occupied, tall)
+    return _through(centre, occupied, tall, target_cells)
 
-def _through(centre: np.ndarray, occupied: np.ndarray, tall: np.ndarray) -> tuple[np.ndarray, float, float]:
-    """Push along the freest of 16 directions through ``centre``, from a free start behind it."""
+def _through(centre: np.ndarray, occupied: np.ndarray, tall: np.ndarray,
+             target_cells: np.ndarray | None = None) -> tuple[np.ndarray, float, float]:
+    """Push along the freest of 16 directions through ``centre``, from a free start behind it.
+
+    With the target's cells, the push stops before it brings the target within a finger's room
+    of a wall: a target against a wall can only be grasped with the jaws closing along it."""
     for back in np.arange(0.0, 0.1, 0.015):  # boxed in all round: push the neighbours behind too
         best, best_room = None, -1.0
         for k in range(16):
             u = np.array([math.cos(k * math.pi / 8), math.sin(k * math.pi / 8)])
             start = centre - u * (CORRIDOR + PUSHER_REACH + 0.015 + back)
             length = _short_of_walls(start, u, 0.1 + back)
-            if length < MIN_PUSH or not _free(start, u, occupied, tall):
+            if target_cells is not None:
+                half = np.abs((target_cells - centre) @ u).max()
+                # the pusher's front carries the target's near edge: its centre ends
+                # length + PUSHER_REACH + half ahead of the start
+                length = min(length, _room_to_wall(start, u) - PUSHER_REACH - 2 * half - FINGER_ROOM)
+            if (length < MIN_PUSH or not _free(start, u, occupied, tall)
+                    or _first_contact(start, u, occupied) > length + PUSHER_REACH - MIN_CARRY):
                 continue
             rel = occupied - centre
             ahead = (rel @ u > 0.03) & (np.abs(rel @ np.array([-u[1], u[0]])) < CORRIDOR)
@@ -91,6 +108,8 @@ def _through(centre: np.ndarray, occupied: np.ndarray, tall: np.ndarray) -> tupl
                 best, best_room = (start, math.atan2(u[1], u[0]), length), room
         if best is not None:
             return np.array([best[0][0], best[0][1], PUSH_Z]), best[1], best[2]
+    if target_cells is not None:  # no push keeps the target off the walls: push it anyway
+        return _through(centre, occupied, tall)
     # nowhere to come down: a push that will report "blocked"
     return np.array([centre[0] - 0.08, centre[1], PUSH_Z]), 0.0, 0.1
 
@@ -110,6 +129,15 @@ def _free(start: np.ndarray, direction: np.ndarray, occupied: np.ndarray, tall: 
         return False
     rel = tall - start
     return bool(not ((np.abs(rel @ direction) < PALM_HALF_LENGTH + margin) & (np.abs(rel @ perp) < PALM_HALF_WIDTH + margin)).any())
+
+
+def _first_contact(start: np.ndarray, u: np.ndarray, cells: np.ndarray) -> float:
+    """How far along ``u`` from ``start`` the closed jaws' band (a finger's width across) meets
+    the first of ``cells`` (inf if it meets none)."""
+    rel = cells - start
+    along, across = rel @ u, np.abs(rel @ np.array([-u[1], u[0]]))
+    hit = (along > 0) & (across < FINGER_WIDTH / 2 + 0.005)
+    return float(along[hit].min()) if hit.any() else math.inf
 
 
 def _short_of_walls(start: np.ndarray, u: np.ndarray, length: float) -> float:

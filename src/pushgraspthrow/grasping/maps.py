@@ -116,21 +116,53 @@ def jaws_clear(heightmap: Heightmap, x: np.ndarray, y: np.ndarray, angle: np.nda
     return clear
 
 
+#: A snug grasp opens this much wider than the target's top view on either side [m].
+SNUG_CLEARANCE = 0.012
+
+
+def snug_opening(target_xy: np.ndarray, x: np.ndarray, y: np.ndarray, angle: np.ndarray) -> np.ndarray:
+    """The narrowest opening, per grasp (arrays of centres and closing angles), whose fingers
+    still come down outside the target's top view (``target_xy``, its cells' world (x, y)),
+    with ``SNUG_CLEARANCE`` to spare on either side."""
+    axis = np.stack([np.cos(angle), np.sin(angle)], axis=-1)  # (n, 2)
+    rel = target_xy[None, :, :] - np.stack([x, y], axis=-1)[:, None, :]  # (n, m, 2)
+    reach = np.abs(np.einsum("nmk,nk->nm", rel, axis)).max(axis=1)
+    return 2 * (reach + SNUG_CLEARANCE)
+
+
 def target_grasp(maps: GraspMaps, target_mask: np.ndarray, heightmap: Heightmap | None = None) -> Grasp | None:
     """The best grasp centred in the target's grasp region, or None (target not visible).
 
     With ``heightmap``, only grasps whose jaws come down on free table count
     (:func:`jaws_clear`), so the grasp-or-push decision does not send the fingers onto a
-    neighbour that the network's receptive field under-weighs."""
+    neighbour that the network's receptive field under-weighs. Where the network's opening
+    would land a finger on a neighbour or a wall, the grasp opens just wide enough for the
+    target (:func:`snug_opening`) if that comes down clear: the network opens generously,
+    and a target beside a wall is graspable with the jaws closing along the wall."""
     region = grasp_region(target_mask)
-    if heightmap is not None and region.any():
-        cells = np.argwhere(region)
-        xy = maps.grid.to_world(cells)
-        rows, cols = cells.T
-        ok = jaws_clear(heightmap, xy[:, 0], xy[:, 1], maps.angle[rows, cols], maps.width[rows, cols])
-        region = np.zeros_like(region)
-        region[rows[ok], cols[ok]] = True
-    return maps.best(region) if region.any() else None
+    if not region.any():
+        return None
+    if heightmap is None:
+        return maps.best(region)
+    cells = np.argwhere(region)
+    x, y = maps.grid.to_world(cells).T
+    rows, cols = cells.T
+    angle, width = maps.angle[rows, cols], maps.width[rows, cols].astype(float)
+    ok = jaws_clear(heightmap, x, y, angle, width)
+    # cells are centres: the target reaches half a cell further on either side
+    snug = snug_opening(maps.grid.to_world(np.argwhere(target_mask)), x, y, angle) + maps.grid.size
+    retry = ~ok & (snug < width)
+    if retry.any():
+        snug_ok = jaws_clear(heightmap, x[retry], y[retry], angle[retry], snug[retry])
+        idx = np.flatnonzero(retry)[snug_ok]
+        width[idx], ok[idx] = snug[idx], True
+    if not ok.any():
+        return None
+    quality = maps.quality[rows, cols]
+    k = int(np.argmax(np.where(ok, quality, -1.0)))
+    if quality[k] <= 0:
+        return None
+    return Grasp(float(x[k]), float(y[k]), float(angle[k]), float(width[k]), float(quality[k]))
 
 
 def target_quality(maps: GraspMaps, target_mask: np.ndarray, heightmap: Heightmap | None = None) -> float:
