@@ -74,10 +74,11 @@ def heuristic_push(view: View) -> tuple[np.ndarray, float, float]:
             direction = sign * perp
             start = blocker - direction * (CORRIDOR + PUSHER_REACH + 0.02 + back)
             length = _short_of_walls(start, direction, 0.11 + back)
-            # the jaws must carry the blocker a little way and pass the target by
+            # the jaws must carry the blocker a little way (a solid hit, not a graze) and pass
+            # the target by
             if (length >= MIN_PUSH and _free(start, direction, occupied, tall)
-                    and _first_contact(start, direction, occupied) <= length + PUSHER_REACH - MIN_CARRY
-                    and _first_contact(start, direction, target_near) > length + PUSHER_REACH):
+                    and _first_contact(start, direction, occupied, -0.004) <= length + PUSHER_REACH - MIN_CARRY
+                    and _first_contact(start, direction, target_near, 0.005) > length + PUSHER_REACH):
                 return np.array([start[0], start[1], PUSH_Z]), math.atan2(direction[1], direction[0]), length
     return _through(centre, occupied, tall, target_cells)
 
@@ -99,7 +100,7 @@ def _through(centre: np.ndarray, occupied: np.ndarray, tall: np.ndarray,
                 # length + PUSHER_REACH + half ahead of the start
                 length = min(length, _room_to_wall(start, u) - PUSHER_REACH - 2 * half - FINGER_ROOM)
             if (length < MIN_PUSH or not _free(start, u, occupied, tall)
-                    or _first_contact(start, u, occupied) > length + PUSHER_REACH - MIN_CARRY):
+                    or _first_contact(start, u, occupied, -0.004) > length + PUSHER_REACH - MIN_CARRY):
                 continue
             rel = occupied - centre
             ahead = (rel @ u > 0.03) & (np.abs(rel @ np.array([-u[1], u[0]])) < CORRIDOR)
@@ -131,12 +132,12 @@ def _free(start: np.ndarray, direction: np.ndarray, occupied: np.ndarray, tall: 
     return bool(not ((np.abs(rel @ direction) < PALM_HALF_LENGTH + margin) & (np.abs(rel @ perp) < PALM_HALF_WIDTH + margin)).any())
 
 
-def _first_contact(start: np.ndarray, u: np.ndarray, cells: np.ndarray) -> float:
-    """How far along ``u`` from ``start`` the closed jaws' band (a finger's width across) meets
-    the first of ``cells`` (inf if it meets none)."""
+def _first_contact(start: np.ndarray, u: np.ndarray, cells: np.ndarray, margin: float) -> float:
+    """How far along ``u`` from ``start`` the closed jaws' band (a finger's width across, grown
+    by ``margin`` on either side) meets the first of ``cells`` (inf if it meets none)."""
     rel = cells - start
     along, across = rel @ u, np.abs(rel @ np.array([-u[1], u[0]]))
-    hit = (along > 0) & (across < FINGER_WIDTH / 2 + 0.005)
+    hit = (along > 0) & (across < FINGER_WIDTH / 2 + margin)
     return float(along[hit].min()) if hit.any() else math.inf
 
 
