@@ -85,3 +85,20 @@ def test_targets_against_a_wall_have_no_clear_grasp_until_the_cubes_beside_them_
         x, y = scene.objects[0].pos[:2]
         for width in (0.07, 0.09, 0.12):
             assert not jaws_clear(hm, np.full(16, x), np.full(16, y), angles, np.full(16, width)).any()
+
+
+def test_a_grasp_opens_snug_where_the_networks_opening_lands_on_a_neighbour() -> None:
+    """A neighbour 5 cm off the target's +y face: a 12 cm opening along y lands a finger on it,
+    an opening just wider than the target (5 cm + 2 x SNUG_CLEARANCE + a cell) comes down clear."""
+    from pushgraspthrow.grasping.maps import SNUG_CLEARANCE, snug_opening
+
+    hm = _boxes((0.45, 0.0, 0.05), (0.45, 0.10, 0.05))
+    mask = _boxes((0.45, 0.0, 0.05)).height > 0
+    maps = GraspMaps(np.where(mask, 0.9, 0.0).astype(np.float32), np.full(hm.grid.shape, math.pi / 2, np.float32),
+                     np.full(hm.grid.shape, 0.12, np.float32), hm.grid)
+    assert not jaws_clear(hm, 0.45, 0.0, math.pi / 2, 0.12).any()
+    grasp = target_grasp(maps, mask, hm)
+    assert grasp is not None and grasp.width < 0.12
+    assert jaws_clear(hm, grasp.x, grasp.y, grasp.angle, grasp.width).all()
+    target_xy = hm.grid.to_world(np.argwhere(mask))
+    assert grasp.width >= snug_opening(target_xy, [grasp.x], [grasp.y], [grasp.angle])[0] >= 0.05 + 2 * SNUG_CLEARANCE - 0.004

@@ -6,8 +6,8 @@ import math
 
 import numpy as np
 
-from pushgraspthrow.envs.singulation import PUSH_Z, _free, heuristic_push
-from pushgraspthrow.grasping.maps import GraspMaps
+from pushgraspthrow.envs.singulation import FINGER_ROOM, PUSH_Z, PUSHER_REACH, _free, _room_to_wall, heuristic_push
+from pushgraspthrow.grasping.maps import FINGER_WIDTH, GraspMaps
 from pushgraspthrow.perception.heightmap import Grid, Heightmap
 from pushgraspthrow.perception.target import TargetDetection
 
@@ -50,3 +50,61 @@ def test_boxed_in_target_gets_a_push_from_free_table() -> None:
     u = np.array([math.cos(direction), math.sin(direction)])
     assert start[2] == PUSH_Z and _free(start[:2], u, occupied, np.empty((0, 2)))
     assert 0.05 < length <= 0.2
+
+
+def _view(cubes: list[tuple[float, float]], target: int = 0):
+    """A View of 5 cm cubes centred at ``cubes`` (the first is the target) that the net rates 0."""
+    from pushgraspthrow.envs.push_grasp import View
+
+    grid = Grid()
+    height = np.zeros(grid.shape)
+    xy = grid.to_world(np.indices(grid.shape).transpose(1, 2, 0))
+    masks = [(np.abs(xy[..., 0] - cx) < 0.025) & (np.abs(xy[..., 1] - cy) < 0.025) for cx, cy in cubes]
+    for m in masks:
+        height[m] = 0.05
+    hm = Heightmap(height, np.zeros((*grid.shape, 3), np.uint8), np.zeros(grid.shape, bool), grid)
+    centre = np.array([*cubes[target], 0.05])
+    detection = TargetDetection(visible=True, mask=masks[target], position=centre, visibility=1.0)
+    zeros = np.zeros(grid.shape, np.float32)
+    return View(hm, detection, GraspMaps(zeros, zeros, zeros, grid), 0.0, centre), grid.to_world(np.argwhere(masks[target]))
+
+
+def _swept(start: np.ndarray, direction: float, length: float, cells: np.ndarray) -> np.ndarray:
+    """Cells the closed jaws' front sweeps over (a finger's width across) during the push."""
+    u = np.array([math.cos(direction), math.sin(direction)])
+    rel = cells - start[:2]
+    along, across = rel @ u, np.abs(rel @ np.array([-u[1], u[0]]))
+    return (along > 0) & (along < length + PUSHER_REACH) & (across < FINGER_WIDTH / 2)
+
+
+def test_a_blocker_push_hits_the_blocker_and_passes_the_target_by() -> None:
+    """Target with one neighbour 5 mm off its +y face: the rule pushes the neighbour sideways
+    (along x), its jaws sweep over the neighbour and never over the target."""
+    view, target_xy = _view([(0.45, 0.0), (0.45, 0.055)])
+    start, direction, length = heuristic_push(view)
+    blocker_xy = view.heightmap.grid.to_world(np.argwhere((view.heightmap.height > 0) & ~view.target.mask))
+    assert abs(math.sin(direction)) < 0.4  # sideways to the target-neighbour line
+    assert _swept(start, direction, length, blocker_xy).any()
+    assert not _swept(start, direction, length, target_xy).any()
+
+
+def test_a_target_push_stops_a_finger_room_short_of_the_wall() -> None:
+    """A target 2 cm from the far wall beside a neighbour that blocks the jaws along the wall: whatever
+    the rule pushes, the target does not end up within a finger's room of a wall."""
+    view, target_xy = _view([(0.60, 0.0), (0.60, 0.055)])
+    start, direction, length = heuristic_push(view)
+    u = np.array([math.cos(direction), math.sin(direction)])
+    if _swept(start, direction, length, target_xy).any():  # it pushes the target: predict where it ends
+        half = np.abs((target_xy - view.anchor[:2]) @ u).max()
+        end = start[:2] + u * (length + PUSHER_REACH + half)
+        assert _room_to_wall(end, u) >= half + FINGER_ROOM - 1e-6
+
+
+def test_no_push_goes_to_an_axis_that_a_wall_blocks() -> None:
+    """Target 3 mm from the far wall, one neighbour on its inward side: the jaws cannot close
+    across the wall whatever happens to the neighbour, so the rule does not push it sideways;
+    it pushes the target (along the wall, where the jaws can close)."""
+    view, target_xy = _view([(0.622, 0.0), (0.567, 0.0)])
+    start, direction, length = heuristic_push(view)
+    assert _swept(start, direction, length, target_xy).any()
+    assert abs(math.cos(direction)) < 0.5  # along the wall, not into it

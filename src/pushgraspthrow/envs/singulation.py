@@ -47,28 +47,41 @@ def heuristic_push(view: View) -> tuple[np.ndarray, float, float]:
     others = xy[(occ & ~mask).reshape(-1)]
     centre = view.anchor[:2]
     target_cells = xy[view.target.mask.reshape(-1)]
-    best = None
+    target_near = xy[mask.reshape(-1)]
+    for _, blocker, perp in _blocked_axes(centre, target_cells, others):
+        push = _blocker_push(blocker, perp, occupied, tall, target_near)
+        if push is not None:
+            return push
+    # nothing blocks any axis (the net may still doubt), or no blocker can be pushed: push the target
+    return _through(centre, occupied, tall, target_cells)
+
+
+def _blocked_axes(centre: np.ndarray, target_cells: np.ndarray,
+                  others: np.ndarray) -> list[tuple[int, np.ndarray, np.ndarray]]:
+    """Jaw axes through the target that a push could free, least blocked first: (cost, where the
+    worse side's blocker is, the axis' normal). Both sides' finger room counts towards the cost;
+    axes a wall blocks are left out (no push frees them)."""
+    axes = []
     for k in range(8):
         axis = np.array([math.cos(k * math.pi / 8), math.sin(k * math.pi / 8)])
         perp = np.array([-axis[1], axis[0]])
         half = np.abs((target_cells - centre) @ axis).max()
         if _room_to_wall(centre, axis) < half + FINGER_ROOM or _room_to_wall(centre, -axis) < half + FINGER_ROOM:
-            continue  # a wall takes a finger's room: no push frees this axis
-        for side in (1, -1):
-            rel = others - centre
-            along, across = side * rel @ axis, rel @ perp
-            zone = (along > half) & (along < half + FINGER_ROOM) & (np.abs(across) < CORRIDOR)
-            # how blocked the axis is: both sides' zones count; push the worse side's blocker
-            other = (-along > half) & (-along < half + FINGER_ROOM) & (np.abs(across) < CORRIDOR)
-            if not zone.any():
-                continue
-            cost = zone.sum() + other.sum()
-            if best is None or cost < best[0]:
-                best = (cost, others[zone].mean(axis=0), perp)
-    if best is None:  # nothing blocks any axis (the net may still doubt): nudge the target
-        return _through(centre, occupied, tall, target_cells)
-    _, blocker, perp = best
-    target_near = xy[mask.reshape(-1)]
+            continue
+        rel = others - centre
+        along, across = rel @ axis, np.abs(rel @ perp) < CORRIDOR
+        zones = [(side * along > half) & (side * along < half + FINGER_ROOM) & across for side in (1, -1)]
+        cost = int(zones[0].sum() + zones[1].sum())
+        for zone in zones:
+            if zone.any():
+                axes.append((cost, others[zone].mean(axis=0), perp))
+    return sorted(axes, key=lambda a: a[0])
+
+
+def _blocker_push(blocker: np.ndarray, perp: np.ndarray, occupied: np.ndarray, tall: np.ndarray,
+                  target_near: np.ndarray) -> tuple[np.ndarray, float, float] | None:
+    """A push that carries ``blocker`` sideways out of the jaws' corridor (along ``perp``, from
+    where the closed jaws come down on free table), or None."""
     for back in (0.0, 0.03, 0.06):  # from further off when something stands beside the blocker
         for sign in (1, -1):
             direction = sign * perp
@@ -80,7 +93,8 @@ def heuristic_push(view: View) -> tuple[np.ndarray, float, float]:
                     and _first_contact(start, direction, occupied, -0.004) <= length + PUSHER_REACH - MIN_CARRY
                     and _first_contact(start, direction, target_near, 0.005) > length + PUSHER_REACH):
                 return np.array([start[0], start[1], PUSH_Z]), math.atan2(direction[1], direction[0]), length
-    return _through(centre, occupied, tall, target_cells)
+    return None
+
 
 def _through(centre: np.ndarray, occupied: np.ndarray, tall: np.ndarray,
              target_cells: np.ndarray | None = None) -> tuple[np.ndarray, float, float]:
