@@ -1,11 +1,14 @@
 """A hand-written singulation rule that works from perception only (heightmap + target mask).
 
-For each jaw axis through the target it measures what blocks the finger room on either side;
-along the least blocked axis it pushes the blocking neighbour sideways, out of the jaws'
-corridor (from the side where the closed jaws fit on the table). With no such push it pushes
-the target itself along the freest direction, and a hidden target is uncovered by pushing
-through the pile. It is the ``heuristic`` baseline of Task 1 and the base push of the
-``action="residual"`` configuration of PushGrasp-v0.
+For each jaw axis through the target it measures what blocks the finger room on either side
+(axes that a wall blocks are left out: no push frees them). Along the least blocked axis whose
+blocker can be moved, it pushes the blocking neighbour sideways, out of the jaws' corridor, from
+where the closed jaws come down on free table; the push must hit the blocker solidly and its
+path must pass the target by. With no such push it pushes the target itself along the freest
+direction, stopping before the target comes within a finger's room of a wall (a target
+against a wall can only be grasped with the jaws closing along the wall). A hidden target is
+uncovered by pushing through the pile. It is the ``heuristic`` baseline of Task 1 and the base
+push of the ``action="residual"`` configuration of PushGrasp-v0.
 """
 
 from __future__ import annotations
