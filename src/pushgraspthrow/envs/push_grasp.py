@@ -12,7 +12,8 @@ the target's mask (``grasping.maps.grasp_region``): the paper's rule (default). 
 grasp (the network's angle and opening there) puts both open fingers down on free table in the
 heightmap count (``grasping.maps.jaws_clear``): the check a force-guarded descent makes
 physically, done on the image first, so that a neighbour under a finger means "push" rather
-than a blocked grasp.
+than a blocked grasp. Where the network's (generous) opening would land a finger on something,
+a snug opening just wider than the target's top view is tried there (``grasping.maps.snug_opening``).
 
 ## Configurations
 ``state="paper"`` (default): the paper's 2511-dim state. ``state="crop"``: a compact state for
