@@ -102,3 +102,14 @@ def test_a_grasp_opens_snug_where_the_networks_opening_lands_on_a_neighbour() ->
     assert jaws_clear(hm, grasp.x, grasp.y, grasp.angle, grasp.width).all()
     target_xy = hm.grid.to_world(np.argwhere(mask))
     assert grasp.width >= snug_opening(target_xy, [grasp.x], [grasp.y], [grasp.angle])[0] >= 0.05 + 2 * SNUG_CLEARANCE - 0.004
+
+
+def test_a_tall_neighbour_under_the_palm_blocks_a_grasp_a_low_one_does_not() -> None:
+    """A 2 cm post 9 cm along the closing axis: beyond the fingers, under the palm (10 cm half
+    length). A 5 cm cube's grasp comes down to 2.5 cm, the palm to 9.6 cm: a 12 cm post is in
+    its way, a 6 cm one is not."""
+    for post, clear in ((0.12, False), (0.06, True)):
+        hm = _boxes((0.45, 0.0, 0.05))
+        xy = hm.grid.to_world(np.indices(hm.grid.shape).transpose(1, 2, 0))
+        hm.height[(np.abs(xy[..., 0] - 0.54) < 0.01) & (np.abs(xy[..., 1]) < 0.01)] = post
+        assert bool(jaws_clear(hm, 0.45, 0.0, 0.0, 0.09)[0]) is clear

@@ -264,7 +264,7 @@ class PushGraspEnv(gym.Env):
             return point, float(a[2] * math.pi), float((a[3] + 1) / 2 * 0.2)
         if self.action_kind == "residual":
             base, direction, length = self.view.proposal
-            point = np.array([base[0] + a[0] * RESIDUAL[0], base[1] + a[1] * RESIDUAL[1], PUSH_Z])
+            point = np.array([base[0] + a[0] * RESIDUAL[0], base[1] + a[1] * RESIDUAL[1], base[2]])
             direction = math.remainder(direction + a[2] * RESIDUAL[2], 2 * math.pi)
             return point, direction, float(np.clip(length + a[3] * RESIDUAL[3], 0.02, 0.2))
         phi, r = float(a[0] * math.pi), 0.03 + (a[1] + 1) / 2 * 0.09

@@ -19,7 +19,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 from scipy import ndimage
 
-from pushgraspthrow.grasping.maps import FINGER_THICKNESS, FINGER_WIDTH
+from pushgraspthrow.grasping.maps import FINGER_THICKNESS, FINGER_WIDTH, PALM_ABOVE_TCP, PALM_HALF_LENGTH, PALM_HALF_WIDTH
 from pushgraspthrow.sim.layout import WORKSPACE, in_workspace
 
 if TYPE_CHECKING:
@@ -32,9 +32,13 @@ PUSHER_REACH = FINGER_THICKNESS  #: closed jaws reach ahead of the TCP (one fing
 WALL_GAP = 0.01  #: pushes end this far short of the walls [m]
 MIN_PUSH = 0.04  #: pushes shorter than this (cut by a wall) are not worth making [m]
 MIN_CARRY = 0.02  #: a push must carry what it meets at least this far [m]
-#: The gripper's palm (``gripper_2f140.xml``): half length along the closing axis (= along the
-#: push), half width across it, and its underside above the TCP [m]. Tall piles reach it.
-PALM_HALF_LENGTH, PALM_HALF_WIDTH, PALM_ABOVE_TCP = 0.1, 0.035, 0.071
+#: A target seen less than this fraction of its top view is partly covered.
+PARTLY_HIDDEN = 0.8
+#: The closed jaws' fingertips are this far below the TCP (``PrimitiveConfig.tcp_min_z``) [m].
+FINGERTIP_BELOW_TCP = 0.022
+SWEEP_CLEARANCE = 0.008  #: a sweep's fingertips pass this far above the target's top [m]
+RING_CELLS = 5  #: what covers the target is looked for this many cells around its visible part
+MIN_COVER_CELLS = 8  #: fewer higher cells than this beside the target are noise
 
 
 def heuristic_push(view: View) -> tuple[np.ndarray, float, float]:
@@ -51,12 +55,41 @@ def heuristic_push(view: View) -> tuple[np.ndarray, float, float]:
     centre = view.anchor[:2]
     target_cells = xy[view.target.mask.reshape(-1)]
     target_near = xy[mask.reshape(-1)]
+    if view.target.visibility < PARTLY_HIDDEN:  # something lies on the target: sweep it off first
+        push = _sweep_off(view, xy, centre)
+        if push is not None:
+            return push
     for _, blocker, perp in _blocked_axes(centre, target_cells, others):
         push = _blocker_push(blocker, perp, occupied, tall, target_near)
         if push is not None:
             return push
     # nothing blocks any axis (the net may still doubt), or no blocker can be pushed: push the target
     return _through(centre, occupied, tall, target_cells)
+
+
+def _sweep_off(view: View, xy: np.ndarray, centre: np.ndarray) -> tuple[np.ndarray, float, float] | None:
+    """A push just above the target's top, from over its visible part toward what stands higher
+    beside it (what covers the rest of it), to carry that off; or None."""
+    hm = view.heightmap
+    top = float(hm.height[view.target.mask].max())
+    ring = ndimage.binary_dilation(view.target.mask, iterations=RING_CELLS) & ~view.target.mask
+    over = ring & (hm.height > top + 0.01)
+    if over.sum() < MIN_COVER_CELLS:
+        return None
+    u = xy[over.reshape(-1)].mean(axis=0) - centre
+    reach = float(np.linalg.norm(u))
+    if reach < 1e-6:
+        return None
+    u /= reach
+    z = top + FINGERTIP_BELOW_TCP + SWEEP_CLEARANCE
+    below = xy[(hm.height > z - FINGERTIP_BELOW_TCP - 0.005).reshape(-1)]  # would meet the fingertips
+    palm = xy[(hm.height > z + PALM_ABOVE_TCP - 0.01).reshape(-1)]
+    for back in (0.0, 0.015, 0.03, 0.045):
+        start = centre - u * back
+        length = _short_of_walls(start, u, reach + back + 0.05)
+        if length >= MIN_PUSH and _free(start, u, below, palm, margin=0.005):
+            return np.array([start[0], start[1], z]), math.atan2(u[1], u[0]), length
+    return None
 
 
 def _blocked_axes(centre: np.ndarray, target_cells: np.ndarray,

@@ -84,25 +84,38 @@ FINGER_THICKNESS, FINGER_WIDTH = 0.028, 0.025
 #: Cells higher than this above the table stop a descending finger [m]: the pads reach about
 #: 2 cm below the TCP, which comes down to half the object's height.
 FINGER_STOP_HEIGHT = 0.01
+#: The gripper's palm (``gripper_2f140.xml``): half length along the closing axis, half width
+#: across it, and its underside above the TCP [m]. Tall neighbours reach it.
+PALM_HALF_LENGTH, PALM_HALF_WIDTH, PALM_ABOVE_TCP = 0.1, 0.035, 0.071
+#: A grasp's TCP comes down this far below the surface under it, at most half its height
+#: (``PrimitiveConfig.grasp_depth``) [m].
+GRASP_DEPTH = 0.045
 
 
 def jaws_clear(heightmap: Heightmap, x: np.ndarray, y: np.ndarray, angle: np.ndarray, width: np.ndarray,
                margin: float = 0.002) -> np.ndarray:
     """Whether the open jaws of each grasp (arrays of centres, closing angles and openings) come
     down on free table: no seen cell higher than ``FINGER_STOP_HEIGHT`` under either finger
-    (grown by ``margin``) and both fingers inside the walled workspace.
+    (grown by ``margin``), both fingers inside the walled workspace, and nothing under the palm
+    higher than the palm's underside at the grasp height.
 
     This is the geometric check a force-guarded descent makes physically: a finger that lands on
     a neighbour (or on a wall) ends the grasp as ``blocked``, however good the network rates it.
     """
     x, y, angle, width = (np.atleast_1d(np.asarray(v, dtype=float)) for v in (x, y, angle, width))
-    occupied = heightmap.grid.to_world(np.argwhere(heightmap.height > FINGER_STOP_HEIGHT))
+    cells = np.argwhere(heightmap.height > FINGER_STOP_HEIGHT)
+    occupied, height = heightmap.grid.to_world(cells), heightmap.height[tuple(cells.T)]
     axis = np.stack([np.cos(angle), np.sin(angle)], axis=-1)  # (n, 2)
     rel = occupied[None, :, :] - np.stack([x, y], axis=-1)[:, None, :]  # (n, m, 2)
     along = np.abs(np.einsum("nmk,nk->nm", rel, axis))
     across = np.abs(rel[..., 0] * -axis[:, None, 1] + rel[..., 1] * axis[:, None, 0])
     inner = width[:, None] / 2
     under = (along >= inner - margin) & (along <= inner + FINGER_THICKNESS + margin) & (across <= FINGER_WIDTH / 2 + margin)
+    rows, cols = np.clip(heightmap.grid.to_cell(np.stack([x, y], axis=-1)), 0, np.array(heightmap.height.shape) - 1).T
+    top = heightmap.height[rows, cols]  # the surface the TCP goes down into
+    palm = top - np.minimum(GRASP_DEPTH, top / 2) + PALM_ABOVE_TCP  # the palm's underside at the grasp
+    under |= ((along <= PALM_HALF_LENGTH + margin) & (across <= PALM_HALF_WIDTH + margin)
+              & (height[None, :] > palm[:, None] - margin))
     clear = ~under.any(axis=1)
     # the fingers' outer corners must stay inside the walls
     reach = width / 2 + FINGER_THICKNESS + margin
