@@ -108,3 +108,21 @@ def test_no_push_goes_to_an_axis_that_a_wall_blocks() -> None:
     start, direction, length = heuristic_push(view)
     assert _swept(start, direction, length, target_xy).any()
     assert abs(math.cos(direction)) < 0.5  # along the wall, not into it
+
+
+def test_a_partly_covered_target_gets_a_sweep_above_its_top_toward_the_cover() -> None:
+    """Half the target's top seen, a 9 cm tall box on its +x side: the rule's push starts over the
+    visible half, with the fingertips above the target's top, heading for the box."""
+    from dataclasses import replace
+
+    from pushgraspthrow.envs.singulation import FINGERTIP_BELOW_TCP
+
+    view, _ = _view([(0.45, 0.0)])
+    hm = view.heightmap
+    xy = hm.grid.to_world(np.indices(hm.grid.shape).transpose(1, 2, 0))
+    cover = (xy[..., 0] > 0.45) & (xy[..., 0] < 0.50) & (np.abs(xy[..., 1]) < 0.03)
+    hm.height[cover] = 0.09
+    view.target = replace(view.target, mask=view.target.mask & ~cover, visibility=0.5)
+    start, direction, length = heuristic_push(view)
+    assert start[2] - FINGERTIP_BELOW_TCP > 0.05  # fingertips above the target's 5 cm top
+    assert abs(direction) < math.radians(30) and start[0] < 0.45 and length > 0.04

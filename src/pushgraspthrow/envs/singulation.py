@@ -6,7 +6,8 @@ blocker can be moved, it pushes the blocking neighbour sideways, out of the jaws
 where the closed jaws come down on free table; the push must hit the blocker solidly and its
 path must pass the target by. With no such push it pushes the target itself along the freest
 direction, stopping before the target comes within a finger's room of a wall (a target
-against a wall can only be grasped with the jaws closing along the wall). A hidden target is
+against a wall can only be grasped with the jaws closing along the wall). A partly covered
+target first gets a sweep: a push just above its top, toward what covers it. A hidden target is
 uncovered by pushing through the pile. It is the ``heuristic`` baseline of Task 1 and the base
 push of the ``action="residual"`` configuration of PushGrasp-v0.
 """
