@@ -20,7 +20,8 @@ from typing import TYPE_CHECKING
 import numpy as np
 from scipy import ndimage
 
-from pushgraspthrow.grasping.maps import FINGER_THICKNESS, FINGER_WIDTH, PALM_ABOVE_TCP, PALM_HALF_LENGTH, PALM_HALF_WIDTH
+from pushgraspthrow.grasping.maps import (FINGER_THICKNESS, FINGER_WIDTH, FINGERTIP_BELOW_TCP, PALM_ABOVE_TCP,
+                                         PALM_HALF_LENGTH, PALM_HALF_WIDTH)
 from pushgraspthrow.sim.layout import WORKSPACE, in_workspace
 
 if TYPE_CHECKING:
@@ -35,8 +36,6 @@ MIN_PUSH = 0.04  #: pushes shorter than this (cut by a wall) are not worth makin
 MIN_CARRY = 0.02  #: a push must carry what it meets at least this far [m]
 #: A target seen less than this fraction of its top view is partly covered.
 PARTLY_HIDDEN = 0.8
-#: The closed jaws' fingertips are this far below the TCP (``PrimitiveConfig.tcp_min_z``) [m].
-FINGERTIP_BELOW_TCP = 0.022
 SWEEP_CLEARANCE = 0.008  #: a sweep's fingertips pass this far above the target's top [m]
 RING_CELLS = 5  #: what covers the target is looked for this many cells around its visible part
 MIN_COVER_CELLS = 8  #: fewer higher cells than this beside the target are noise
@@ -105,8 +104,8 @@ def _blocked_axes(centre: np.ndarray, target_cells: np.ndarray,
         half = np.abs((target_cells - centre) @ axis).max()
         if _room_to_wall(centre, axis) < half + FINGER_ROOM or _room_to_wall(centre, -axis) < half + FINGER_ROOM:
             continue
-        rel = others - centre
-        along, across = rel @ axis, np.abs(rel @ perp) < CORRIDOR
+        along, across = _along_across(others, centre, axis)
+        across = across < CORRIDOR
         zones = [(side * along > half) & (side * along < half + FINGER_ROOM) & across for side in (1, -1)]
         cost = int(zones[0].sum() + zones[1].sum())
         for zone in zones:
@@ -153,9 +152,9 @@ def _through(centre: np.ndarray, occupied: np.ndarray, tall: np.ndarray,
             if (length < MIN_PUSH or not _free(start, u, occupied, tall)
                     or _first_contact(start, u, occupied, -0.004) > length + PUSHER_REACH - MIN_CARRY):
                 continue
-            rel = occupied - centre
-            ahead = (rel @ u > 0.03) & (np.abs(rel @ np.array([-u[1], u[0]])) < CORRIDOR)
-            room = float(np.min(rel[ahead] @ u)) if ahead.any() else _room_to_wall(centre, u)
+            along, across = _along_across(occupied, centre, u)
+            ahead = (along > 0.03) & (across < CORRIDOR)
+            room = float(np.min(along[ahead])) if ahead.any() else _room_to_wall(centre, u)
             if room > best_room:
                 best, best_room = (start, math.atan2(u[1], u[0]), length), room
         if best is not None:
@@ -174,20 +173,24 @@ def _free(start: np.ndarray, direction: np.ndarray, occupied: np.ndarray, tall: 
     ``tall`` cells (as the jaws close along the push, the palm reaches 10 cm ahead and behind)."""
     if not in_workspace(start, margin=0.02):
         return False
-    perp = np.array([-direction[1], direction[0]])
-    rel = occupied - start
-    along, across = np.abs(rel @ direction), np.abs(rel @ perp)
-    if ((along < PUSHER_REACH + margin) & (across < FINGER_WIDTH / 2 + margin)).any():
+    along, across = _along_across(occupied, start, direction)
+    if ((np.abs(along) < PUSHER_REACH + margin) & (across < FINGER_WIDTH / 2 + margin)).any():
         return False
-    rel = tall - start
-    return bool(not ((np.abs(rel @ direction) < PALM_HALF_LENGTH + margin) & (np.abs(rel @ perp) < PALM_HALF_WIDTH + margin)).any())
+    along, across = _along_across(tall, start, direction)
+    return bool(not ((np.abs(along) < PALM_HALF_LENGTH + margin) & (across < PALM_HALF_WIDTH + margin)).any())
+
+
+def _along_across(cells: np.ndarray, origin: np.ndarray, u: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Where ``cells`` lie from ``origin``: signed distance along the unit vector ``u``, and
+    unsigned distance across it."""
+    rel = cells - origin
+    return rel @ u, np.abs(rel @ np.array([-u[1], u[0]]))
 
 
 def _first_contact(start: np.ndarray, u: np.ndarray, cells: np.ndarray, margin: float) -> float:
     """How far along ``u`` from ``start`` the closed jaws' band (a finger's width across, grown
     by ``margin`` on either side) meets the first of ``cells`` (inf if it meets none)."""
-    rel = cells - start
-    along, across = rel @ u, np.abs(rel @ np.array([-u[1], u[0]]))
+    along, across = _along_across(cells, start, u)
     hit = (along > 0) & (across < FINGER_WIDTH / 2 + margin)
     return float(along[hit].min()) if hit.any() else math.inf
 

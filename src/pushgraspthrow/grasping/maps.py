@@ -14,6 +14,7 @@ import numpy as np
 
 from pushgraspthrow.perception.heightmap import Grid, Heightmap
 from pushgraspthrow.sim.layout import WORKSPACE
+from pushgraspthrow.sim.primitives import PrimitiveConfig, grasp_height
 
 #: The push policy's state is a 50 x 50 grasp-quality map (the paper's MDP).
 POLICY_MAP_SIZE = 50
@@ -87,9 +88,19 @@ FINGER_STOP_HEIGHT = 0.01
 #: The gripper's palm (``gripper_2f140.xml``): half length along the closing axis, half width
 #: across it, and its underside above the TCP [m]. Tall neighbours reach it.
 PALM_HALF_LENGTH, PALM_HALF_WIDTH, PALM_ABOVE_TCP = 0.1, 0.035, 0.071
-#: A grasp's TCP comes down this far below the surface under it, at most half its height
-#: (``PrimitiveConfig.grasp_depth``) [m].
-GRASP_DEPTH = 0.045
+#: The closed jaws' fingertips are this far below the TCP (``PrimitiveConfig.tcp_min_z`` puts
+#: them 2 mm above the table) [m].
+FINGERTIP_BELOW_TCP = 0.022
+
+
+def _jaw_frame(points: np.ndarray, x: np.ndarray, y: np.ndarray, angle: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Distances (n grasps, m points) of world ``points`` from each grasp centre along its
+    closing axis and across it."""
+    axis = np.stack([np.cos(angle), np.sin(angle)], axis=-1)  # (n, 2)
+    rel = points[None, :, :] - np.stack([x, y], axis=-1)[:, None, :]  # (n, m, 2)
+    along = np.abs(np.einsum("nmk,nk->nm", rel, axis))
+    across = np.abs(rel[..., 0] * -axis[:, None, 1] + rel[..., 1] * axis[:, None, 0])
+    return along, across
 
 
 def jaws_clear(heightmap: Heightmap, x: np.ndarray, y: np.ndarray, angle: np.ndarray, width: np.ndarray,
@@ -105,15 +116,12 @@ def jaws_clear(heightmap: Heightmap, x: np.ndarray, y: np.ndarray, angle: np.nda
     x, y, angle, width = (np.atleast_1d(np.asarray(v, dtype=float)) for v in (x, y, angle, width))
     cells = np.argwhere(heightmap.height > FINGER_STOP_HEIGHT)
     occupied, height = heightmap.grid.to_world(cells), heightmap.height[tuple(cells.T)]
-    axis = np.stack([np.cos(angle), np.sin(angle)], axis=-1)  # (n, 2)
-    rel = occupied[None, :, :] - np.stack([x, y], axis=-1)[:, None, :]  # (n, m, 2)
-    along = np.abs(np.einsum("nmk,nk->nm", rel, axis))
-    across = np.abs(rel[..., 0] * -axis[:, None, 1] + rel[..., 1] * axis[:, None, 0])
+    along, across = _jaw_frame(occupied, x, y, angle)
     inner = width[:, None] / 2
     under = (along >= inner - margin) & (along <= inner + FINGER_THICKNESS + margin) & (across <= FINGER_WIDTH / 2 + margin)
     rows, cols = np.clip(heightmap.grid.to_cell(np.stack([x, y], axis=-1)), 0, np.array(heightmap.height.shape) - 1).T
     top = heightmap.height[rows, cols]  # the surface the TCP goes down into
-    palm = top - np.minimum(GRASP_DEPTH, top / 2) + PALM_ABOVE_TCP  # the palm's underside at the grasp
+    palm = grasp_height(top, PrimitiveConfig.grasp_depth) + PALM_ABOVE_TCP  # the palm's underside at the grasp
     under |= ((along <= PALM_HALF_LENGTH + margin) & (across <= PALM_HALF_WIDTH + margin)
               & (height[None, :] > palm[:, None] - margin))
     clear = ~under.any(axis=1)
@@ -121,10 +129,11 @@ def jaws_clear(heightmap: Heightmap, x: np.ndarray, y: np.ndarray, angle: np.nda
     reach = width / 2 + FINGER_THICKNESS + margin
     half = FINGER_WIDTH / 2 + margin
     x0, x1, y0, y1 = WORKSPACE
+    cos, sin = np.cos(angle), np.sin(angle)
     for s_along in (1, -1):
         for s_across in (1, -1):
-            cx = x + s_along * reach * axis[:, 0] - s_across * half * axis[:, 1]
-            cy = y + s_along * reach * axis[:, 1] + s_across * half * axis[:, 0]
+            cx = x + s_along * reach * cos - s_across * half * sin
+            cy = y + s_along * reach * sin + s_across * half * cos
             clear &= (cx > x0) & (cx < x1) & (cy > y0) & (cy < y1)
     return clear
 
@@ -137,10 +146,8 @@ def snug_opening(target_xy: np.ndarray, x: np.ndarray, y: np.ndarray, angle: np.
     """The narrowest opening, per grasp (arrays of centres and closing angles), whose fingers
     still come down outside the target's top view (``target_xy``, its cells' world (x, y)),
     with ``SNUG_CLEARANCE`` to spare on either side."""
-    axis = np.stack([np.cos(angle), np.sin(angle)], axis=-1)  # (n, 2)
-    rel = target_xy[None, :, :] - np.stack([x, y], axis=-1)[:, None, :]  # (n, m, 2)
-    reach = np.abs(np.einsum("nmk,nk->nm", rel, axis)).max(axis=1)
-    return 2 * (reach + SNUG_CLEARANCE)
+    along, _ = _jaw_frame(target_xy, x, y, np.asarray(angle, dtype=float))
+    return 2 * (along.max(axis=1) + SNUG_CLEARANCE)
 
 
 def target_grasp(maps: GraspMaps, target_mask: np.ndarray, heightmap: Heightmap | None = None) -> Grasp | None:

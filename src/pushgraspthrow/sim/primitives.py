@@ -61,6 +61,12 @@ class PrimitiveResult:
         return "ok" if self.ok else f"{self.reason.value}: {self.message}"
 
 
+def grasp_height(top: Any, depth: float) -> Any:
+    """The TCP height a top-down grasp comes down to over a surface at height ``top``: ``depth``
+    below it, at most half the way down to the table (scalars or arrays)."""
+    return top - np.minimum(depth, (top - TABLE_Z) / 2)
+
+
 @dataclass
 class PrimitiveConfig:
     """Speeds, heights and timings of the primitives (SI units)."""
@@ -149,7 +155,7 @@ class Primitives:
         angle, width = _finite(angle_rad, "grasp angle_rad"), _finite(width_m, "grasp width_m")
         top = self.surface_height(np.array([[x, y]]))[0]
         if z is None:
-            z = top - min(self.cfg.grasp_depth, (top - TABLE_Z) / 2)
+            z = grasp_height(top, self.cfg.grasp_depth)
         z = _finite(z, "grasp z")
         clipped = self._clip_info(width=(width, 0.0, MAX_OPENING), z=(z, self.cfg.tcp_min_z, 0.4))
         z = float(np.clip(z, self.cfg.tcp_min_z, 0.4))
