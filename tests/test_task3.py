@@ -58,3 +58,25 @@ def test_grasp_and_throw_records_do_not_depend_on_the_number_of_workers() -> Non
     throws = [evaluate_task2(["kernel"], 3, 11, workers=w, out_dir=None)["results"][0]["landing_error_mean"]
               for w in (1, 2)]
     assert throws[0] == throws[1]
+
+
+def _torch_threads(items: list[int]) -> list[int]:
+    import torch
+
+    return [torch.get_num_threads() for _ in items]
+
+
+def test_in_process_evaluation_runs_single_threaded_torch_like_the_workers() -> None:
+    # A network's rounding depends on torch's thread count, and that flips push episodes: records
+    # made on one core and on two must be made with the same count.
+    import torch
+
+    from pushgraspthrow.eval.parallel import map_chunks
+
+    before = torch.get_num_threads()
+    torch.set_num_threads(2)
+    try:
+        assert map_chunks(_torch_threads, [0, 1, 2], workers=1, progress=False) == [1, 1, 1]
+        assert torch.get_num_threads() == 2  # the caller's setting is restored
+    finally:
+        torch.set_num_threads(before)

@@ -2,13 +2,16 @@
 
 Every evaluation numbers its episodes and derives each one's randomness from its own seed, so
 splitting them into chunks changes nothing but the wall clock. Workers are spawned (not forked:
-MuJoCo and torch state is not fork-safe) and run single-threaded torch.
+MuJoCo and torch state is not fork-safe). Work always runs on single-threaded torch, in this
+process too: a network's float rounding depends on its thread count, and a push episode is
+chaotic enough that one rounding difference changes its outcome.
 """
 
 from __future__ import annotations
 
 from collections.abc import Callable, Sequence
-from contextlib import nullcontext
+from collections.abc import Iterator
+from contextlib import contextmanager
 from multiprocessing import get_context
 from typing import Any, TypeVar
 
@@ -24,6 +27,19 @@ def _init_worker() -> None:
     torch.set_num_threads(1)
 
 
+@contextmanager
+def _single_threaded_torch() -> Iterator[None]:
+    """Run this process's torch on one thread for the duration, as the workers do."""
+    import torch
+
+    threads = torch.get_num_threads()
+    torch.set_num_threads(1)
+    try:
+        yield None
+    finally:
+        torch.set_num_threads(threads)
+
+
 def map_chunks(work: Callable[[Sequence[T]], list[Any]], items: Sequence[T], workers: int = 1, desc: str = "",
                progress: bool = True, unit: str = "episode") -> list[Any]:
     """``work`` applied to consecutive chunks of ``items`` on ``workers`` processes (``work`` must
@@ -36,7 +52,8 @@ def map_chunks(work: Callable[[Sequence[T]], list[Any]], items: Sequence[T], wor
     chunks = [items[k:k + size] for k in range(0, len(items), size)]
     out: list[Any] = []
     with tqdm(total=len(items), desc=desc, unit=unit, disable=not progress) as bar, \
-            (get_context("spawn").Pool(workers, initializer=_init_worker) if workers > 1 else nullcontext()) as pool:
+            (get_context("spawn").Pool(workers, initializer=_init_worker) if workers > 1
+             else _single_threaded_torch()) as pool:
         for part in (pool.imap(work, chunks) if pool else map(work, chunks)):
             out.extend(part)
             bar.update(len(part))
