@@ -91,3 +91,16 @@ def test_rgb_array_rendering() -> None:
     assert frame.shape == (360, 480, 3) and frame.dtype == np.uint8 and frame.std() > 5
     env.close()
     assert ThrowEnv().render() is None
+
+
+def test_the_physical_basket_moves_with_each_episode(env: ThrowEnv) -> None:
+    # The basket's walls and floor must stand where the goal says, not where the cell was built.
+    m, d = env.cell.model, env.cell.data
+    for seed in (1, 2):
+        env.reset(seed=seed)
+        floor = d.geom_xpos[m.geom("basket_floor").id]
+        np.testing.assert_allclose(floor[:2], env.basket.pos, atol=1e-9)
+        wall = d.geom_xpos[m.geom("basket_wall0").id][:2] - env.basket.pos  # the far wall, along the yaw
+        assert wall @ [np.cos(env.basket.yaw), np.sin(env.basket.yaw)] == pytest.approx(0.155, abs=1e-6)
+        env.cell.reset()  # a plain reset keeps the last pose
+        np.testing.assert_allclose(d.geom_xpos[m.geom("basket_floor").id][:2], env.basket.pos, atol=1e-9)

@@ -67,7 +67,8 @@ def _add_object(body: mujoco.MjsBody, spec: ObjectSpec) -> None:
 
 def _add_basket(body: mujoco.MjsBody, spec: BasketSpec) -> None:
     q = [math.cos(spec.yaw / 2), 0.0, 0.0, math.sin(spec.yaw / 2)]
-    basket = body.add_body(name="basket", pos=[spec.pos[0], spec.pos[1], TABLE_Z], quat=q)
+    # mocap: MuJoCo fixes a static body's pose at compile time, so only a mocap basket can move
+    basket = body.add_body(name="basket", pos=[spec.pos[0], spec.pos[1], TABLE_Z], quat=q, mocap=True)
     s, h, t = spec.half_size, spec.height, 0.01
     rgba = [0.35, 0.25, 0.15, 1.0]
     kw = dict(type=mujoco.mjtGeom.mjGEOM_BOX, rgba=rgba, group=0, friction=[0.8, 0.005, 0.0001])
@@ -222,8 +223,10 @@ class WorkCell:
         if self.scenario is None or self.scenario.basket is None:
             raise ConfigError("this cell has no basket to move; build it from a scenario with a basket")
         b = self.model.body("basket")
-        b.pos[:] = [basket.pos[0], basket.pos[1], TABLE_Z]
-        b.quat[:] = [math.cos(basket.yaw / 2), 0.0, 0.0, math.sin(basket.yaw / 2)]
+        pos, quat = [basket.pos[0], basket.pos[1], TABLE_Z], [math.cos(basket.yaw / 2), 0.0, 0.0, math.sin(basket.yaw / 2)]
+        b.pos[:], b.quat[:] = pos, quat  # where reset() puts it
+        mocap = self.model.body_mocapid[b.id]
+        self.data.mocap_pos[mocap], self.data.mocap_quat[mocap] = pos, quat
         old = self.scenario.basket
         self.scenario.basket = BasketSpec(pos=basket.pos, yaw=basket.yaw, half_size=old.half_size, height=old.height)
         mujoco.mj_forward(self.model, self.data)
