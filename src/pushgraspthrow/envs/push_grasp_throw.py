@@ -28,14 +28,9 @@ import numpy as np
 from pushgraspthrow.envs.push_grasp import PushGraspEnv
 from pushgraspthrow.errors import ConfigError
 from pushgraspthrow.sim.primitives import PrimitiveConfig
-from pushgraspthrow.sim.scenario import Scenario, sample_basket, sample_cubic
+from pushgraspthrow.sim.scenario import sample_task3
 from pushgraspthrow.throwing.controller import ThrowController
 from pushgraspthrow.throwing.kernel import ThrowKernel
-
-
-def sample_task3(rng: np.random.Generator) -> Scenario:
-    """A Task 3 scene: the cubic training scene with a basket beyond the arm's reach."""
-    return sample_cubic(rng, basket=sample_basket(rng, "far"))
 
 
 def shipped_thrower() -> ThrowController:

@@ -13,19 +13,19 @@ import time
 from collections import Counter
 from functools import partial
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from pushgraspthrow.envs.push_grasp import PushGraspEnv
-from pushgraspthrow.envs.push_grasp_throw import PushGraspThrowEnv
 from pushgraspthrow.errors import ConfigError
 from pushgraspthrow.eval.parallel import map_chunks
-from pushgraspthrow.eval.push_baselines import HeuristicPush, RandomPush
 from pushgraspthrow.eval.suites import suite_episodes
 from pushgraspthrow.files import read_json
 from pushgraspthrow.policies import Policy, as_policy, load_sb3, shipped_path
 from pushgraspthrow.sim.scenario import Scenario
+
+if TYPE_CHECKING:  # the envs pull in the grasp network (torch); `pgt report` needs only summarize
+    from pushgraspthrow.envs.push_grasp import PushGraspEnv
 
 LEARNED = ("sac", "ddpg")
 POLICIES = (*LEARNED, "random", "heuristic")
@@ -54,6 +54,8 @@ def policy_env_config(algo: str, policy_file: str | Path | None = None) -> dict[
 
 def make_push_policy(name: str, env: PushGraspEnv, policy_file: str | Path | None = None) -> Policy:
     """The ``obs -> action`` callable for a push policy name (``random`` draws from the env's generator)."""
+    from pushgraspthrow.eval.push_baselines import HeuristicPush, RandomPush
+
     if name == "random":
         return RandomPush(env)
     if name == "heuristic":
@@ -65,6 +67,9 @@ def make_push_policy(name: str, env: PushGraspEnv, policy_file: str | Path | Non
 
 def make_env(suite: str, config: dict[str, Any]) -> PushGraspEnv:
     """PushGraspThrow-v0 for task3, PushGrasp-v0 for the other suites, in env configuration ``config``."""
+    from pushgraspthrow.envs.push_grasp import PushGraspEnv
+    from pushgraspthrow.envs.push_grasp_throw import PushGraspThrowEnv
+
     return PushGraspThrowEnv(**config) if suite == "task3" else PushGraspEnv(**config)
 
 

@@ -23,11 +23,11 @@ from pathlib import Path
 
 import numpy as np
 
-from pushgraspthrow.envs.push_grasp_throw import sample_task3
 from pushgraspthrow.errors import ConfigError
 from pushgraspthrow.sim.layout import in_workspace
 from pushgraspthrow.sim.scenario import (
     CUBE_HALF, DISTRACTOR_RGBAS, HOUSEHOLD, TARGET_RGBA, ObjectSpec, Scenario, _household, _yaw_quat, sample_cubic,
+    sample_task3,
 )
 
 VISIBILITY_CLASSES = ("full", "partial", "hidden")

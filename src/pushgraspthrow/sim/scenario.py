@@ -364,6 +364,11 @@ def sample_basket(rng: np.random.Generator, reach: str = "near") -> BasketSpec:
     return BasketSpec(pos=(float(r * math.cos(az)), float(r * math.sin(az))), yaw=float(az))
 
 
+def sample_task3(rng: np.random.Generator) -> Scenario:
+    """A Task 3 scene: the cubic training scene with a basket beyond the arm's reach."""
+    return sample_cubic(rng, basket=sample_basket(rng, "far"))
+
+
 def single_object(shape: str = "box", size: tuple[float, ...] = (CUBE_HALF,) * 3, xy: tuple[float, float] = (0.45, 0.0),
                   mass: float = 0.08, friction: float = 0.7, basket: BasketSpec | None = None) -> Scenario:
     """One upright object (the target) standing at ``xy`` on the table."""
