@@ -1,7 +1,7 @@
 """Task 2 results table: every trained seed's policy and the baselines, with and without latency.
 
 Usage:
-    python benchmarks/task2_results.py --runs runs --seeds 0 1 2 --episodes 500 --configs sac ddpg sac-lowent
+    python benchmarks/task2_results.py --runs runs --seeds 0 1 2 --episodes 500 --workers 2
 
 For each training configuration and seed it evaluates ``runs/throw_<config>_seed<k>/model.zip`` on the
 same ``--episodes`` test throws (episode seeds 0 .. episodes-1, never used in training), with the
@@ -62,23 +62,25 @@ def main() -> None:
     parser.add_argument("--episodes", type=int, default=500)
     parser.add_argument("--out", default="results/task2")
     parser.add_argument("--configs", nargs="+", default=["sac", "ddpg"],
-                        help="training configurations (runs/throw_<config>_seed<k>), e.g. sac ddpg sac-lowent")
+                        help="training configurations (runs/throw_<config>_seed<k>), default sac ddpg")
+    parser.add_argument("--workers", type=int, default=1, help="processes per evaluation (same records for any number)")
     args = parser.parse_args()
     rows: dict[tuple[str, bool], list[dict]] = {}
     training: dict[str, list[dict]] = {}
     for latency in (True, False):
-        base = evaluate_task2(["kernel", "ballistic"], args.episodes, 0, latency=latency, out_dir=args.out)
+        base = evaluate_task2(["kernel", "ballistic"], args.episodes, 0, latency=latency, out_dir=args.out,
+                             workers=args.workers)
         for r in base["results"]:
             rows[(r["algo"], latency)] = [r]
         for config in args.configs:
-            algo = config.split("-")[0]  # a named variant such as sac-lowent is an SAC policy
+            algo = config.split("-")[0]  # a named variant config (throw_sac-<name>.yaml) trains an SAC policy
             for seed in args.seeds:
                 run = Path(args.runs) / f"throw_{config}_seed{seed}"
                 if not (run / "model.zip").is_file():
                     continue
                 rep = evaluate_task2([algo], args.episodes, 0, latency=latency,
                                      policy_files={algo: str(run / "model.zip")},
-                                     out_dir=Path(args.out) / f"{config}_seed{seed}")
+                                     out_dir=Path(args.out) / f"{config}_seed{seed}", workers=args.workers)
                 rows.setdefault((config, latency), []).append({**rep["results"][0], "training_seed": seed})
                 if latency:
                     training.setdefault(config, []).append(json.loads((run / "meta.json").read_text()))

@@ -321,7 +321,7 @@ def build_parser() -> argparse.ArgumentParser:
                       help="push policy (default: the shipped SAC policy, else the heuristic baseline)")
     demo.add_argument("--basket", choices=["near", "far"], default="far",
                       help="far (default): beyond reach, thrown into; near: reachable, placed into")
-    demo.add_argument("--throw-policy", choices=["sac", "ddpg", "sac-lowent", "ballistic", "kernel"], default="sac",
+    demo.add_argument("--throw-policy", choices=["sac", "ddpg", "ballistic", "kernel"], default="sac",
                       help="throw policy for a far basket (default: the shipped SAC policy)")
     demo.add_argument("--seed", type=int, default=1, help="scenario seed (default 1: a scene that needs a push; "
                       "success rates over many scenes are in RESULTS.md)")
@@ -384,7 +384,7 @@ def build_parser() -> argparse.ArgumentParser:
                     "execute the top-ranked grasp on one / six household-like objects")
     ev.add_argument("--algo", help="cubic/task1/piles/task3: comma-separated push policies: sac, ddpg (shipped or "
                     "--policy), random, heuristic (default all four); "
-                    "task2: comma-separated policies: sac, ddpg, sac-lowent (shipped or --policy), "
+                    "task2: comma-separated policies: sac, ddpg (shipped or --policy), "
                     "kernel, ballistic (default sac,ddpg,kernel,ballistic); grasp suites: network (the grasp network, "
                     "shipped or --weights), analytic (the jaw-fit scorer) (default network,analytic)")
     ev.add_argument("--episodes", type=int, default=100, help="episodes per policy (default 100)")

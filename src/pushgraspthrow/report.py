@@ -32,7 +32,7 @@ from pushgraspthrow.eval.task2 import plot_task2
 from pushgraspthrow.files import read_json, read_jsonl
 from pushgraspthrow.paper import PAPER
 
-ORDER = ("sac", "ddpg", "sac-lowent", "heuristic", "random", "ballistic", "kernel")
+ORDER = ("sac", "ddpg", "heuristic", "random", "ballistic", "kernel")
 FAILURES = PUSH_FAILURES[:4]  #: the paper's four classes (unstable simulation is ours, and rare)
 BEGIN, END = "<!-- pgt report: {} -->", "<!-- pgt report end -->"
 

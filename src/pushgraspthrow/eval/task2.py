@@ -1,6 +1,6 @@
 """Task 2 evaluation: throw into randomly placed baskets, learned policies beside baselines.
 
-Policies: ``sac`` / ``ddpg`` / ``sac-lowent`` (shipped or given files), ``kernel`` (the taught kernel, no
+Policies: ``sac`` / ``ddpg`` (shipped or given files), ``kernel`` (the taught kernel, no
 residual) and ``ballistic`` (projectile-motion baseline). Every policy sees the same baskets and
 latencies (episode ``i`` uses seed ``seed + i``). Per-episode records are kept so tables and
 plots can be rebuilt without rerunning.
@@ -24,9 +24,8 @@ from pushgraspthrow.files import read_json, write_jsonl
 from pushgraspthrow.policies import Policy, as_policy, load_sb3, shipped_path
 from pushgraspthrow.sim.scenario import BasketSpec
 
-#: Policy names: learned (shipped as policies/throw_<name>.zip; "sac-lowent" is an SAC policy
-#: trained with the named config throw_sac-lowent.yaml) and the two baselines.
-LEARNED = ("sac", "ddpg", "sac-lowent")
+#: Policy names: learned (shipped as policies/throw_<name>.zip) and the two baselines.
+LEARNED = ("sac", "ddpg")
 POLICIES = (*LEARNED, "kernel", "ballistic")
 
 
@@ -54,7 +53,7 @@ def make_policy(name: str, env: ThrowEnv, policy_file: str | Path | None = None)
 
         return BallisticThrower(env)
     if name in LEARNED:
-        return as_policy(load_sb3(policy_file or shipped_path("throw", name), name.split("-")[0]))
+        return as_policy(load_sb3(policy_file or shipped_path("throw", name), name))
     raise ConfigError(f"policy: expected one of {POLICIES}, got {name!r}")
 
 
