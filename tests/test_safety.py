@@ -47,3 +47,15 @@ def test_snapshot_restore_reproduces_the_future(cell: WorkCell) -> None:
     cell.restore(snap)
     cell.step(200)
     np.testing.assert_array_equal(cell.data.qpos, first)
+
+
+def test_a_ball_rolled_off_the_table_stops_in_the_room() -> None:
+    # Pushed over the workspace wall, a ball used to roll off the table and across the floor out of
+    # the world, which ended the episode as an unstable simulation. The room keeps it.
+    cell = WorkCell(single_object("sphere", (0.03,), xy=(0.45, 1.2)))
+    dof = cell.model.jnt_dofadr[cell.model.body_jntadr[cell.object_bodies[0]]]
+    cell.data.qvel[dof + 1] = 2.0  # rolling towards the table's edge at y = 1.3
+    cell.run_for(6.0)  # no SimulationError
+    pos = cell.object_pos(0)
+    assert pos[2] < -0.6 and abs(pos[1]) < 3.4  # on the floor, inside the room
+    assert np.linalg.norm(cell.data.qvel[dof:dof + 3]) < 0.05  # and at rest

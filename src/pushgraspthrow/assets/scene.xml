@@ -32,7 +32,14 @@
   <worldbody>
     <light name="key" pos="0.4 0.3 2.0" dir="-0.1 -0.1 -1" diffuse="0.8 0.8 0.8" castshadow="false"/>
     <light name="fill" pos="-1 -1 2.5" dir="0.3 0.3 -1" diffuse="0.3 0.3 0.3" castshadow="false"/>
-    <geom name="floor" class="static" type="plane" size="4 4 0.1" pos="0.5 0 -0.75" rgba="0.3 0.3 0.32 1"/>
+    <!-- the room: what rolls off the table (balls, cans) stops on the floor's rolling friction or at
+         the walls, inside the world bounds (sim/layout.py) -->
+    <geom name="floor" class="static" type="plane" size="4 4 0.1" pos="0.5 0 -0.75" rgba="0.3 0.3 0.32 1"
+          condim="6" friction="0.8 0.02 0.005"/>
+    <geom name="room_wall_back" class="static" type="box" size="0.05 4 0.3" pos="-3.4 0 -0.45" rgba="0.6 0.6 0.62 1"/>
+    <geom name="room_wall_front" class="static" type="box" size="0.05 4 0.3" pos="4.4 0 -0.45" rgba="0.6 0.6 0.62 1"/>
+    <geom name="room_wall_left" class="static" type="box" size="4 0.05 0.3" pos="0.5 3.4 -0.45" rgba="0.6 0.6 0.62 1"/>
+    <geom name="room_wall_right" class="static" type="box" size="4 0.05 0.3" pos="0.5 -3.4 -0.45" rgba="0.6 0.6 0.62 1"/>
     <geom name="table" class="static" type="box" size="1.5 1.3 0.02" pos="1.0 0 -0.02" rgba="0.82 0.76 0.66 1"/>
     <body name="workspace">
       <geom name="wall_back" class="static" type="box" size="0.01 0.21 0.015" pos="0.24 0 0.015" rgba="0.5 0.5 0.55 1"/>
