@@ -9,8 +9,7 @@ chaotic enough that one rounding difference changes its outcome.
 
 from __future__ import annotations
 
-from collections.abc import Callable, Sequence
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator, Sequence
 from contextlib import contextmanager
 from multiprocessing import get_context
 from typing import Any, TypeVar

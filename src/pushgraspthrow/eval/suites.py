@@ -26,8 +26,8 @@ import numpy as np
 from pushgraspthrow.errors import ConfigError
 from pushgraspthrow.sim.layout import in_workspace
 from pushgraspthrow.sim.scenario import (
-    CUBE_HALF, DISTRACTOR_RGBAS, HOUSEHOLD, TARGET_RGBA, ObjectSpec, Scenario, _household, _yaw_quat, sample_cubic,
-    sample_task3,
+    CUBE_HALF, DISTRACTOR_RGBAS, HOUSEHOLD, TARGET_RGBA, ObjectSpec, Scenario, _household, sample_cubic,
+    sample_task3, yaw_quat,
 )
 
 VISIBILITY_CLASSES = ("full", "partial", "hidden")
@@ -44,7 +44,7 @@ def _cubes(cells: list[tuple[float, float]], origin: tuple[float, float], yaw: f
         x, y = origin[0] + step * (c * u - s * v), origin[1] + step * (s * u + c * v)
         rgba = TARGET_RGBA if i == target else DISTRACTOR_RGBAS[len(objects) % len(DISTRACTOR_RGBAS)]
         objects.append(ObjectSpec(name="target" if i == target else f"cube{i}", shape="box", size=(half,) * 3,
-                                  mass=0.08, friction=0.65, rgba=rgba, pos=(x, y, half), quat=_yaw_quat(yaw)))
+                                  mass=0.08, friction=0.65, rgba=rgba, pos=(x, y, half), quat=yaw_quat(yaw)))
     return Scenario(objects=objects, target="target", name=name)
 
 
@@ -80,7 +80,7 @@ def jitter(scenario: Scenario, rng: np.random.Generator, pos: float = 0.003, yaw
     objects = []
     for o in scenario.objects:
         dx, dy = rng.uniform(-pos, pos, 2)
-        dq = _yaw_quat(math.radians(rng.uniform(-yaw_deg, yaw_deg)))
+        dq = yaw_quat(math.radians(rng.uniform(-yaw_deg, yaw_deg)))
         w0, x0, y0, z0 = o.quat
         w1, _, _, z1 = dq  # a turn about z composed with the object's orientation
         quat = (w1 * w0 - z1 * z0, w1 * x0 - z1 * y0, w1 * y0 + z1 * x0, w1 * z0 + z1 * w0)

@@ -18,7 +18,7 @@ import numpy as np
 
 from pushgraspthrow.errors import ConfigError, SimulationError
 from pushgraspthrow.sim.layout import MAX_PENETRATION, TABLE, TABLE_THICKNESS, TABLE_Z, WORLD_BOUNDS
-from pushgraspthrow.sim.scenario import BasketSpec, ObjectSpec, Scenario
+from pushgraspthrow.sim.scenario import BasketSpec, ObjectSpec, Scenario, yaw_quat
 
 ASSETS = Path(__file__).resolve().parent.parent / "assets"
 ARM_JOINTS = ("shoulder_pan", "shoulder_lift", "elbow", "wrist_1", "wrist_2", "wrist_3")
@@ -65,10 +65,15 @@ def _add_object(body: mujoco.MjsBody, spec: ObjectSpec) -> None:
                  friction=[spec.friction, 0.005, 0.0001], condim=4, group=2)
 
 
+def _basket_pose(spec: BasketSpec) -> tuple[list[float], list[float]]:
+    """The basket body's position and orientation: standing on the table, turned by its yaw."""
+    return [spec.pos[0], spec.pos[1], TABLE_Z], list(yaw_quat(spec.yaw))
+
+
 def _add_basket(body: mujoco.MjsBody, spec: BasketSpec) -> None:
-    q = [math.cos(spec.yaw / 2), 0.0, 0.0, math.sin(spec.yaw / 2)]
+    pos, quat = _basket_pose(spec)
     # mocap: MuJoCo fixes a static body's pose at compile time, so only a mocap basket can move
-    basket = body.add_body(name="basket", pos=[spec.pos[0], spec.pos[1], TABLE_Z], quat=q, mocap=True)
+    basket = body.add_body(name="basket", pos=pos, quat=quat, mocap=True)
     s, h, t = spec.half_size, spec.height, 0.01
     rgba = [0.35, 0.25, 0.15, 1.0]
     kw = dict(type=mujoco.mjtGeom.mjGEOM_BOX, rgba=rgba, group=0, friction=[0.8, 0.005, 0.0001])
@@ -223,7 +228,7 @@ class WorkCell:
         if self.scenario is None or self.scenario.basket is None:
             raise ConfigError("this cell has no basket to move; build it from a scenario with a basket")
         b = self.model.body("basket")
-        pos, quat = [basket.pos[0], basket.pos[1], TABLE_Z], [math.cos(basket.yaw / 2), 0.0, 0.0, math.sin(basket.yaw / 2)]
+        pos, quat = _basket_pose(basket)
         b.pos[:], b.quat[:] = pos, quat  # where reset() puts it
         mocap = self.model.body_mocapid[b.id]
         self.data.mocap_pos[mocap], self.data.mocap_quat[mocap] = pos, quat

@@ -297,7 +297,8 @@ def _check_scenario(s: Scenario) -> None:
 # Samplers (seed them through a numpy Generator; same generator state, same scenario).
 
 
-def _yaw_quat(yaw: float) -> tuple[float, float, float, float]:
+def yaw_quat(yaw: float) -> tuple[float, float, float, float]:
+    """The (w, x, y, z) quaternion of a turn by ``yaw`` [rad] about the vertical."""
     return (math.cos(yaw / 2), 0.0, 0.0, math.sin(yaw / 2))
 
 
@@ -310,7 +311,7 @@ def _cube(name: str, xy: np.ndarray, yaw: float, rgba: tuple, rng: np.random.Gen
         friction=float(rng.uniform(0.5, 0.8)),
         rgba=rgba,
         pos=(float(xy[0]), float(xy[1]), CUBE_HALF),
-        quat=_yaw_quat(yaw),
+        quat=yaw_quat(yaw),
     )
 
 
@@ -393,7 +394,7 @@ def _household(name: str, kind: str, xy: np.ndarray, rgba: tuple, rng: np.random
     size = tuple(float(rng.uniform(lo, hi)) for lo, hi in ranges)
     spec = ObjectSpec(name=name, shape=shape, size=size, mass=float(rng.uniform(m0, m1)),
                       friction=float(rng.uniform(0.4, 1.0)), rgba=rgba, pos=(float(xy[0]), float(xy[1]), 0.1),
-                      quat=_yaw_quat(float(rng.uniform(-math.pi, math.pi))))
+                      quat=yaw_quat(float(rng.uniform(-math.pi, math.pi))))
     spec.pos = (float(xy[0]), float(xy[1]), spec.half_height)
     return spec
 
