@@ -30,6 +30,15 @@ def test_start_on_an_object_or_outside_the_walls_is_not_free() -> None:
     assert not _free(np.array([0.26, 0.0]), X, np.empty((0, 2)), np.empty((0, 2)))
 
 
+def test_start_whose_jaws_would_come_down_on_a_wall_is_not_free() -> None:
+    """The centre 2 cm inside the back wall (x = 0.25): the jaws reach 2.8 cm along the push and
+    1.25 cm across it, so they land on the wall either way round; 4 cm inside they clear it."""
+    none = np.empty((0, 2))
+    assert not _free(np.array([0.27, 0.0]), X, none, none)
+    assert not _free(np.array([0.255, 0.0]), np.array([0.0, 1.0]), none, none)
+    assert _free(np.array([0.29, 0.0]), X, none, none)
+
+
 def test_boxed_in_target_gets_a_push_from_free_table() -> None:
     """A target in a ring of cubes: the rule finds a start outside the ring (further back)."""
     grid = Grid()
@@ -126,3 +135,22 @@ def test_a_partly_covered_target_gets_a_sweep_above_its_top_toward_the_cover() -
     start, direction, length = heuristic_push(view)
     assert start[2] - FINGERTIP_BELOW_TCP > 0.05  # fingertips above the target's 5 cm top
     assert abs(direction) < math.radians(30) and start[0] < 0.45 and length > 0.04
+
+
+def test_a_pile_with_no_free_table_gets_a_push_over_its_lower_layer() -> None:
+    """A hidden target under a 5 cm tall heap on a 1.5 cm layer that covers the whole workspace:
+    no table is free to come down on, so the push comes down on the layer (fingertips above it)
+    and carries off what stands higher, instead of a push that would report ``blocked``."""
+    from dataclasses import replace
+
+    from pushgraspthrow.envs.singulation import FINGERTIP_BELOW_TCP
+
+    view, _ = _view([(0.45, 0.0), (0.45, 0.055), (0.50, 0.0)])
+    hm = view.heightmap
+    hm.height[hm.height == 0] = 0.015
+    view.target = replace(view.target, visible=False, mask=np.zeros_like(view.target.mask), visibility=0.0)
+    start, direction, length = heuristic_push(view)
+    u = np.array([math.cos(direction), math.sin(direction)])
+    assert start[2] > PUSH_Z and start[2] - FINGERTIP_BELOW_TCP > 0.015  # above the layer
+    heap = hm.grid.to_world(np.argwhere(hm.height > 0.03))
+    assert _free(start[:2], u, heap, np.empty((0, 2))) and _swept(start, direction, length, heap).any()

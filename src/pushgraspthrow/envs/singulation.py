@@ -8,7 +8,8 @@ path must pass the target by. With no such push it pushes the target itself alon
 direction, stopping before the target comes within a finger's room of a wall (a target
 against a wall can only be grasped with the jaws closing along the wall). A partly covered
 target first gets a sweep: a push just above its top, toward what covers it. A hidden target is
-uncovered by pushing through the pile. It is the ``heuristic`` baseline of Task 1 and the base
+uncovered by pushing through the pile; where a dense pile leaves no free table for the closed
+jaws, that push comes down on the pile's lower layer and carries off what stands higher. It is the ``heuristic`` baseline of Task 1 and the base
 push of the ``action="residual"`` configuration of PushGrasp-v0.
 """
 
@@ -39,6 +40,9 @@ PARTLY_HIDDEN = 0.8
 SWEEP_CLEARANCE = 0.008  #: a sweep's fingertips pass this far above the target's top [m]
 RING_CELLS = 5  #: what covers the target is looked for this many cells around its visible part
 MIN_COVER_CELLS = 8  #: fewer higher cells than this beside the target are noise
+#: TCP heights a push through a pile is tried at, lowest first [m]: where a dense pile leaves no
+#: free table to come down on, the jaws come down on what is lower and push what stands higher.
+THROUGH_HEIGHTS = (PUSH_Z, 0.045, 0.065, 0.085, 0.105)
 
 
 def heuristic_push(view: View) -> tuple[np.ndarray, float, float]:
@@ -46,10 +50,9 @@ def heuristic_push(view: View) -> tuple[np.ndarray, float, float]:
     hm = view.heightmap
     occ = hm.height > 0.01
     xy = hm.grid.to_world(np.argwhere(np.ones_like(occ)))  # world (x, y) of every cell, row-major
-    occupied = xy[occ.reshape(-1)]
-    tall = xy[(hm.height > PUSH_Z + PALM_ABOVE_TCP - 0.01).reshape(-1)]  # would touch the palm
+    occupied, tall = _obstacles(hm.height, xy, PUSH_Z)
     if not view.target.visible:
-        return _through(view.anchor[:2], occupied, tall)
+        return _through(view.anchor[:2], hm.height, xy)
     mask = ndimage.binary_dilation(view.target.mask, iterations=2)
     others = xy[(occ & ~mask).reshape(-1)]
     centre = view.anchor[:2]
@@ -64,7 +67,7 @@ def heuristic_push(view: View) -> tuple[np.ndarray, float, float]:
         if push is not None:
             return push
     # nothing blocks any axis (the net may still doubt), or no blocker can be pushed: push the target
-    return _through(centre, occupied, tall, target_cells)
+    return _through(centre, hm.height, xy, target_cells)
 
 
 def _sweep_off(view: View, xy: np.ndarray, centre: np.ndarray) -> tuple[np.ndarray, float, float] | None:
@@ -132,12 +135,39 @@ def _blocker_push(blocker: np.ndarray, perp: np.ndarray, occupied: np.ndarray, t
     return None
 
 
-def _through(centre: np.ndarray, occupied: np.ndarray, tall: np.ndarray,
+def _obstacles(height: np.ndarray, xy: np.ndarray, z: float) -> tuple[np.ndarray, np.ndarray]:
+    """The cells (world x, y) that closed jaws pushing with the TCP at height ``z`` meet, and
+    those that reach the palm above them."""
+    fingertips = z - FINGERTIP_BELOW_TCP
+    occupied = xy[(height > max(0.01, fingertips - 0.005)).reshape(-1)]  # 5 mm under the fingertips
+    return occupied, xy[(height > z + PALM_ABOVE_TCP - 0.01).reshape(-1)]
+
+
+def _through(centre: np.ndarray, height: np.ndarray, xy: np.ndarray,
              target_cells: np.ndarray | None = None) -> tuple[np.ndarray, float, float]:
     """Push along the freest of 16 directions through ``centre``, from a free start behind it.
 
     With the target's cells, the push stops before it brings the target within a finger's room
-    of a wall: a target against a wall can only be grasped with the jaws closing along it."""
+    of a wall: a target against a wall can only be grasped with the jaws closing along it (and
+    where no such push exists, the target is pushed anyway). Where the closed jaws find no free
+    table to come down on around ``centre`` (a dense pile), the push is made higher, over what
+    is lower, carrying off the tops of the pile."""
+    occupied, tall = _obstacles(height, xy, PUSH_Z)
+    if target_cells is not None:
+        push = _through_at(centre, occupied, tall, PUSH_Z, target_cells)
+        if push is not None:
+            return push
+    for z in THROUGH_HEIGHTS:
+        push = _through_at(centre, *_obstacles(height, xy, z), z)
+        if push is not None:
+            return push
+    # nowhere to come down even over the pile: a push that will report "blocked"
+    return np.array([centre[0] - 0.08, centre[1], PUSH_Z]), 0.0, 0.1
+
+
+def _through_at(centre: np.ndarray, occupied: np.ndarray, tall: np.ndarray, z: float,
+                target_cells: np.ndarray | None = None) -> tuple[np.ndarray, float, float] | None:
+    """:func:`_through`'s push at TCP height ``z`` (``occupied``/``tall``: what it meets there), or None."""
     for back in np.arange(0.0, 0.1, 0.015):  # boxed in all round: push the neighbours behind too
         best, best_room = None, -1.0
         for k in range(16):
@@ -158,20 +188,19 @@ def _through(centre: np.ndarray, occupied: np.ndarray, tall: np.ndarray,
             if room > best_room:
                 best, best_room = (start, math.atan2(u[1], u[0]), length), room
         if best is not None:
-            return np.array([best[0][0], best[0][1], PUSH_Z]), best[1], best[2]
-    if target_cells is not None:  # no push keeps the target off the walls: push it anyway
-        return _through(centre, occupied, tall)
-    # nowhere to come down: a push that will report "blocked"
-    return np.array([centre[0] - 0.08, centre[1], PUSH_Z]), 0.0, 0.1
-
+            return np.array([best[0][0], best[0][1], z]), best[1], best[2]
+    return None
 
 
 def _free(start: np.ndarray, direction: np.ndarray, occupied: np.ndarray, tall: np.ndarray,
           margin: float = 0.01) -> bool:
     """Whether the closed jaws (5.6 cm along the push, 2.5 cm across, plus ``margin``) can come
-    down at ``start`` without touching anything seen, and the palm above them clears the
+    down at ``start`` inside the walls without touching anything seen, and the palm above them clears the
     ``tall`` cells (as the jaws close along the push, the palm reaches 10 cm ahead and behind)."""
-    if not in_workspace(start, margin=0.02):
+    perp = np.array([-direction[1], direction[0]])
+    corners = [start + a * (PUSHER_REACH + margin) * direction + b * (FINGER_WIDTH / 2 + margin) * perp
+               for a in (1, -1) for b in (1, -1)]
+    if not all(in_workspace(c) for c in corners):  # the jaws would come down on a wall
         return False
     along, across = _along_across(occupied, start, direction)
     if ((np.abs(along) < PUSHER_REACH + margin) & (across < FINGER_WIDTH / 2 + margin)).any():
