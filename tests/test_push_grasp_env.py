@@ -60,6 +60,22 @@ def test_same_seed_same_episode() -> None:
         np.testing.assert_array_equal(a, b)
 
 
+def test_scenes_names_the_training_distribution() -> None:
+    """``scenes="piles"`` draws seeded piles of 10 household objects, ``"cubic"`` (the default)
+    boxed-in cubes; an unknown name is a ConfigError that lists the valid ones."""
+    env = _env(state="crop", action="residual", scenes="piles")
+    env.reset(seed=5)
+    pile = env.cell.scenario
+    assert len(pile.objects) == 10 and pile.name.startswith("pile-")
+    env.reset(seed=5)
+    assert env.cell.scenario == pile
+    env = _env(state="crop", action="residual")
+    env.reset(seed=5)
+    assert all(o.shape == "box" for o in env.cell.scenario.objects)
+    with pytest.raises(ConfigError, match="scenes: expected one of .*mixed"):
+        _env(scenes="heaps")
+
+
 def test_bad_actions_are_named() -> None:
     env = _env()
     with pytest.raises(ConfigError, match="reset"):

@@ -58,8 +58,10 @@ residual action it keeps a learned correction small unless it pays.
 
 ## Starting state
 ``reset(options={"scenario": s})`` starts from scenario ``s``; otherwise one from ``scenarios``
-(cycled) or sampled by ``sampler`` (default: the paper's cubic
-training scenes, a target cube boxed in by cubes), settled for 0.3 s, arm at home.
+(cycled) or sampled by ``sampler``, by default the distribution named by ``scenes``: ``"cubic"``
+(default; the paper's training scenes, a target cube boxed in by cubes), ``"piles"`` (a pile of
+10 household-like objects, target fully / partially visible or hidden with equal odds; ~1 s to
+drop and settle) or ``"mixed"`` (either, even odds). Then settled for 0.3 s, arm at home.
 
 ## Episode end
 ``terminated`` when a grasp was executed (``info["success"]`` says whether the target is held)
@@ -90,7 +92,7 @@ from pushgraspthrow.envs.singulation import PUSH_Z, heuristic_push
 from pushgraspthrow.sim.cell import WorkCell
 from pushgraspthrow.sim.layout import WORKSPACE, in_workspace
 from pushgraspthrow.sim.primitives import PrimitiveConfig, Primitives
-from pushgraspthrow.sim.scenario import Scenario, sample_cubic
+from pushgraspthrow.sim.scenario import Scenario, scene_sampler
 
 GRASP_THRESHOLD = 0.7
 STATES = ("paper", "crop")
@@ -125,7 +127,7 @@ class PushGraspEnv(gym.Env):
     metadata = {"render_modes": ["rgb_array"], "render_fps": 4}
 
     def __init__(self, *, state: str = "paper", action: str = "paper", scenarios: list[Scenario] | None = None,
-                 sampler: Sampler | None = None, grasp_net: Callable[..., GraspMaps] | None = None,
+                 scenes: str = "cubic", sampler: Sampler | None = None, grasp_net: Callable[..., GraspMaps] | None = None,
                  max_pushes: int = 5, grasp_threshold: float = GRASP_THRESHOLD, action_penalty: float = 0.0,
                  jaw_check: bool = False,
                  primitive_config: PrimitiveConfig | None = None, render_mode: str | None = None) -> None:
@@ -140,7 +142,7 @@ class PushGraspEnv(gym.Env):
         if render_mode not in (None, "rgb_array"):
             raise ConfigError(f"render_mode: expected None or 'rgb_array', got {render_mode!r}")
         self.state_kind, self.action_kind = state, action
-        self.scenarios, self.sampler = scenarios, sampler or sample_cubic
+        self.scenarios, self.sampler = scenarios, sampler or scene_sampler(scenes)
         self.grasp_net = grasp_net or GraspNet.shipped()
         self.max_pushes, self.grasp_threshold, self.action_penalty = max_pushes, grasp_threshold, action_penalty
         self.jaw_check = bool(jaw_check)

@@ -35,6 +35,7 @@ PUSHER_REACH = FINGER_THICKNESS  #: closed jaws reach ahead of the TCP (one fing
 WALL_GAP = 0.01  #: pushes end this far short of the walls [m]
 MIN_PUSH = 0.04  #: pushes shorter than this (cut by a wall) are not worth making [m]
 MIN_CARRY = 0.02  #: a push must carry what it meets at least this far [m]
+BLOCKER_PUSH = 0.15  #: length of a push that carries a blocker out of the jaws' corridor [m]
 #: A target seen less than this fraction of its top view is partly covered.
 PARTLY_HIDDEN = 0.8
 SWEEP_CLEARANCE = 0.008  #: a sweep's fingertips pass this far above the target's top [m]
@@ -125,7 +126,7 @@ def _blocker_push(blocker: np.ndarray, perp: np.ndarray, occupied: np.ndarray, t
         for sign in (1, -1):
             direction = sign * perp
             start = blocker - direction * (CORRIDOR + PUSHER_REACH + 0.02 + back)
-            length = _short_of_walls(start, direction, 0.11 + back)
+            length = _short_of_walls(start, direction, BLOCKER_PUSH + back)
             # the jaws must carry the blocker a little way (a solid hit, not a graze) and pass
             # the target by
             if (length >= MIN_PUSH and _free(start, direction, occupied, tall)

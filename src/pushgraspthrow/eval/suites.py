@@ -24,13 +24,11 @@ from pathlib import Path
 import numpy as np
 
 from pushgraspthrow.errors import ConfigError
-from pushgraspthrow.sim.layout import in_workspace
 from pushgraspthrow.sim.scenario import (
-    CUBE_HALF, DISTRACTOR_RGBAS, HOUSEHOLD, TARGET_RGBA, ObjectSpec, Scenario, _household, sample_cubic,
+    CUBE_HALF, DISTRACTOR_RGBAS, TARGET_RGBA, VISIBILITY_CLASSES, ObjectSpec, Scenario, sample_cubic, sample_pile,
     sample_task3, yaw_quat,
 )
 
-VISIBILITY_CLASSES = ("full", "partial", "hidden")
 PUSH_SUITES = ("cubic", "task1", "piles", "task3")
 
 
@@ -86,56 +84,6 @@ def jitter(scenario: Scenario, rng: np.random.Generator, pos: float = 0.003, yaw
         quat = (w1 * w0 - z1 * z0, w1 * x0 - z1 * y0, w1 * y0 + z1 * x0, w1 * z0 + z1 * w0)
         objects.append(replace(o, pos=(o.pos[0] + dx, o.pos[1] + dy, o.pos[2]), quat=quat))
     return replace(scenario, objects=objects)
-
-
-def sample_pile(rng: np.random.Generator, visibility: str, max_tries: int = 200) -> Scenario:
-    """A settled pile of 10 household-like objects whose target is ``visibility`` (see module doc)."""
-    from pushgraspthrow.perception.heightmap import topdown_heightmap
-    from pushgraspthrow.perception.target import TargetModel, detect_target
-    from pushgraspthrow.sim.cell import WorkCell
-
-    if visibility not in VISIBILITY_CLASSES:
-        raise ConfigError(f"visibility: expected one of {VISIBILITY_CLASSES}, got {visibility!r}")
-    for _ in range(max_tries):
-        scenario = _drop_pile(rng, visibility)
-        cell = WorkCell(scenario)
-        cell.run_for(1.5)
-        rest = cell.object_positions()
-        if not all(in_workspace(p[:2]) and p[2] > 0 for p in rest):  # something rolled out: draw again
-            continue
-        heightmap = topdown_heightmap(cell.model, cell.data)
-        target = scenario.objects[scenario.target_index]
-        seen = detect_target(heightmap, TargetModel.for_object(target))
-        got = "hidden" if not seen.visible or seen.visibility < 0.15 else "full" if seen.visibility >= 0.9 else "partial"
-        if got == visibility:
-            return _settled(scenario, cell, f"pile-{visibility}")
-    raise ConfigError(f"no {visibility} pile in {max_tries} draws")
-
-
-def _drop_pile(rng: np.random.Generator, visibility: str) -> Scenario:
-    """Target on the table, nine objects dropped around (or, for a hidden target, onto) it."""
-    centre = np.array([rng.uniform(0.38, 0.52), rng.uniform(-0.08, 0.08)])
-    # the target is a box (a sponge) whose top view the detector knows
-    target = _household("target", "sponge", centre, TARGET_RGBA, rng)
-    objects = [target]
-    spread = {"full": 0.09, "partial": 0.05, "hidden": 0.03}[visibility]
-    kinds = sorted(HOUSEHOLD)
-    for k in range(9):
-        angle = rng.uniform(0, 2 * math.pi)
-        r = rng.uniform(0.0, spread) if visibility == "hidden" and k < 2 else rng.uniform(spread, spread + 0.06)
-        xy = centre + r * np.array([math.cos(angle), math.sin(angle)])
-        xy = np.clip(xy, [0.29, -0.16], [0.61, 0.16])
-        o = _household(f"obj{k + 1}", str(rng.choice(kinds)), xy, DISTRACTOR_RGBAS[k % len(DISTRACTOR_RGBAS)], rng)
-        o.pos = (o.pos[0], o.pos[1], o.pos[2] + 0.06 + 0.07 * k)  # dropped one above the other
-        objects.append(o)
-    return Scenario(objects=objects, target="target", name=f"pile-{visibility}")
-
-
-def _settled(scenario: Scenario, cell, name: str) -> Scenario:
-    """The scenario with the objects at their simulated rest poses."""
-    objects = [replace(o, pos=tuple(float(v) for v in cell.object_pos(i)),
-                       quat=tuple(float(v) for v in cell.object_quat(i))) for i, o in enumerate(scenario.objects)]
-    return replace(scenario, objects=objects, name=name)
 
 
 def suite_episodes(suite: str, episodes: int, seed: int) -> list[tuple[str, int, Scenario]]:

@@ -35,15 +35,16 @@ from __future__ import annotations
 
 import json
 import math
-from dataclasses import dataclass
+from collections.abc import Callable
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from pushgraspthrow.errors import ScenarioError
+from pushgraspthrow.errors import ConfigError, ScenarioError
 from pushgraspthrow.files import read_json
-from pushgraspthrow.sim.layout import UR5E_REACH, WORKSPACE
+from pushgraspthrow.sim.layout import UR5E_REACH, WORKSPACE, in_workspace
 
 FORMAT = "pushgraspthrow-scenario"
 VERSION = 1
@@ -415,3 +416,77 @@ def sample_household(rng: np.random.Generator, n_objects: int = 1, basket: Baske
             kind = str(rng.choice(sorted(HOUSEHOLD)))
             objects.append(_household("target" if not objects else f"obj{len(objects)}", kind, xy, rgba, rng))
     return Scenario(objects=objects, target="target", basket=basket, name=f"household-{n_objects}")
+
+
+#: What the camera sees of a pile's target: visibility >= 0.9, 0.15-0.9, below (or not detected).
+VISIBILITY_CLASSES = ("full", "partial", "hidden")
+
+
+def sample_pile(rng: np.random.Generator, visibility: str, max_tries: int = 200) -> Scenario:
+    """A settled pile of 10 household-like objects whose target is ``visibility`` (see module doc)."""
+    from pushgraspthrow.perception.heightmap import topdown_heightmap
+    from pushgraspthrow.perception.target import TargetModel, detect_target
+    from pushgraspthrow.sim.cell import WorkCell
+
+    if visibility not in VISIBILITY_CLASSES:
+        raise ConfigError(f"visibility: expected one of {VISIBILITY_CLASSES}, got {visibility!r}")
+    for _ in range(max_tries):
+        scenario = _drop_pile(rng, visibility)
+        cell = WorkCell(scenario)
+        cell.run_for(1.5)
+        rest = cell.object_positions()
+        if not all(in_workspace(p[:2]) and p[2] > 0 for p in rest):  # something rolled out: draw again
+            continue
+        heightmap = topdown_heightmap(cell.model, cell.data)
+        target = scenario.objects[scenario.target_index]
+        seen = detect_target(heightmap, TargetModel.for_object(target))
+        got = "hidden" if not seen.visible or seen.visibility < 0.15 else "full" if seen.visibility >= 0.9 else "partial"
+        if got == visibility:
+            return _settled(scenario, cell, f"pile-{visibility}")
+    raise ConfigError(f"no {visibility} pile in {max_tries} draws")
+
+
+def _drop_pile(rng: np.random.Generator, visibility: str) -> Scenario:
+    """Target on the table, nine objects dropped around (or, for a hidden target, onto) it."""
+    centre = np.array([rng.uniform(0.38, 0.52), rng.uniform(-0.08, 0.08)])
+    # the target is a box (a sponge) whose top view the detector knows
+    target = _household("target", "sponge", centre, TARGET_RGBA, rng)
+    objects = [target]
+    spread = {"full": 0.09, "partial": 0.05, "hidden": 0.03}[visibility]
+    kinds = sorted(HOUSEHOLD)
+    for k in range(9):
+        angle = rng.uniform(0, 2 * math.pi)
+        r = rng.uniform(0.0, spread) if visibility == "hidden" and k < 2 else rng.uniform(spread, spread + 0.06)
+        xy = centre + r * np.array([math.cos(angle), math.sin(angle)])
+        xy = np.clip(xy, [0.29, -0.16], [0.61, 0.16])
+        o = _household(f"obj{k + 1}", str(rng.choice(kinds)), xy, DISTRACTOR_RGBAS[k % len(DISTRACTOR_RGBAS)], rng)
+        o.pos = (o.pos[0], o.pos[1], o.pos[2] + 0.06 + 0.07 * k)  # dropped one above the other
+        objects.append(o)
+    return Scenario(objects=objects, target="target", name=f"pile-{visibility}")
+
+
+def _settled(scenario: Scenario, cell, name: str) -> Scenario:
+    """The scenario with the objects at their simulated rest poses."""
+    objects = [replace(o, pos=tuple(float(v) for v in cell.object_pos(i)),
+                       quat=tuple(float(v) for v in cell.object_quat(i))) for i, o in enumerate(scenario.objects)]
+    return replace(scenario, objects=objects, name=name)
+
+
+#: Scene distributions a PushGrasp-v0 episode can be drawn from (``scene_sampler``).
+SCENE_KINDS = ("cubic", "piles", "mixed")
+
+
+def scene_sampler(kind: str) -> Callable[[np.random.Generator], Scenario]:
+    """A sampler of scenes of ``kind``: ``cubic`` (the paper's training scenes), ``piles`` (a
+    pile with its target's visibility class drawn uniformly) or ``mixed`` (either, even odds)."""
+    if kind not in SCENE_KINDS:
+        raise ConfigError(f"scenes: expected one of {SCENE_KINDS}, got {kind!r}")
+
+    def pile(rng: np.random.Generator) -> Scenario:
+        return sample_pile(rng, VISIBILITY_CLASSES[int(rng.integers(len(VISIBILITY_CLASSES)))])
+
+    if kind == "cubic":
+        return sample_cubic
+    if kind == "piles":
+        return pile
+    return lambda rng: sample_cubic(rng) if rng.random() < 0.5 else pile(rng)
