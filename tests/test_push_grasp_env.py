@@ -201,3 +201,20 @@ def test_paper_configuration_grasps_on_the_network_alone_and_evaluations_check_t
 
     assert PushGraspEnv.__init__.__kwdefaults__["jaw_check"] is False  # the paper's rule
     assert all(policy_env_config(a)["jaw_check"] for a in ("sac", "ddpg", *BASELINE_ENV))
+
+
+def test_a_training_runs_model_is_evaluated_in_the_env_it_was_trained_in(tmp_path) -> None:
+    """``--policy sac=runs/X/model.zip`` (or its checkpoint) reads the run's config.yaml: a residual
+    policy gets the residual action, not the default one."""
+    import shutil
+
+    from pushgraspthrow.eval.push import DEFAULT_ENV, policy_env_config
+
+    from pathlib import Path
+
+    configs = Path(pushgraspthrow.__file__).parent / "rl" / "configs"
+    shutil.copy(configs / "push_sac-residual-mixed.yaml", tmp_path / "config.yaml")
+    (tmp_path / "checkpoint").mkdir()
+    for model in (tmp_path / "model.zip", tmp_path / "checkpoint" / "model.zip"):
+        assert policy_env_config("sac", model) == {"state": "crop", "action": "residual", "jaw_check": True}
+    assert policy_env_config("sac", tmp_path / "elsewhere" / "x" / "model.zip") == DEFAULT_ENV

@@ -42,13 +42,21 @@ BASELINE_ENV = {"random": DEFAULT_ENV, "heuristic": {"state": "crop", "action": 
 
 def policy_env_config(algo: str, policy_file: str | Path | None = None) -> dict[str, Any]:
     """The env configuration a policy acts in: for a learned one, the one it was trained in (from
-    the JSON beside its file); for a baseline, ``BASELINE_ENV``."""
+    the provenance JSON beside a shipped file, or the ``config.yaml`` of the training run whose
+    folder, or checkpoint folder, holds the file); for a baseline, ``BASELINE_ENV``."""
+    from pushgraspthrow.rl.config import TrainConfig
+
     if algo in BASELINE_ENV:
         return dict(BASELINE_ENV[algo])
-    path = Path(policy_file or shipped_path("push", algo)).with_suffix(".json")
-    if not path.is_file():
+    path = Path(policy_file or shipped_path("push", algo))
+    run_configs = [folder / "config.yaml" for folder in (path.parent, path.parent.parent)]
+    if path.with_suffix(".json").is_file():
+        meta = read_json(path.with_suffix(".json"), "policy provenance", ConfigError)
+        env_kwargs = meta.get("config", {}).get("env_kwargs", {})
+    elif any(c.is_file() for c in run_configs):
+        env_kwargs = TrainConfig.load(next(c for c in run_configs if c.is_file())).env_kwargs
+    else:
         return dict(DEFAULT_ENV)
-    env_kwargs = read_json(path, "policy provenance", ConfigError).get("config", {}).get("env_kwargs", {})
     return {k: env_kwargs.get(k, v) for k, v in DEFAULT_ENV.items()}
 
 
