@@ -10,6 +10,7 @@ from pushgraspthrow.envs.singulation import FINGER_ROOM, PUSH_Z, PUSHER_REACH, _
 from pushgraspthrow.grasping.maps import FINGER_WIDTH, GraspMaps
 from pushgraspthrow.perception.heightmap import Grid, Heightmap
 from pushgraspthrow.perception.target import TargetDetection
+from pushgraspthrow.sim.primitives import PrimitiveConfig
 
 X = np.array([1.0, 0.0])
 
@@ -58,7 +59,7 @@ def test_boxed_in_target_gets_a_push_from_free_table() -> None:
     occupied = grid.to_world(np.argwhere(height > 0.01))
     u = np.array([math.cos(direction), math.sin(direction)])
     assert start[2] == PUSH_Z and _free(start[:2], u, occupied, np.empty((0, 2)))
-    assert 0.05 < length <= 0.2
+    assert 0.05 < length <= PrimitiveConfig.max_push_length
 
 
 def _view(cubes: list[tuple[float, float]], target: int = 0):
