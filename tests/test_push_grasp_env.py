@@ -207,10 +207,9 @@ def test_a_training_runs_model_is_evaluated_in_the_env_it_was_trained_in(tmp_pat
     """``--policy sac=runs/X/model.zip`` (or its checkpoint) reads the run's config.yaml: a residual
     policy gets the residual action, not the default one."""
     import shutil
+    from pathlib import Path
 
     from pushgraspthrow.eval.push import DEFAULT_ENV, policy_env_config
-
-    from pathlib import Path
 
     configs = Path(pushgraspthrow.__file__).parent / "rl" / "configs"
     shutil.copy(configs / "push_sac-residual-mixed.yaml", tmp_path / "config.yaml")

@@ -23,7 +23,7 @@ from scipy import ndimage
 
 from pushgraspthrow.grasping.maps import (FINGER_THICKNESS, FINGER_WIDTH, FINGERTIP_BELOW_TCP, PALM_ABOVE_TCP,
                                          PALM_HALF_LENGTH, PALM_HALF_WIDTH)
-from pushgraspthrow.sim.layout import WORKSPACE, in_workspace
+from pushgraspthrow.sim.layout import WORKSPACE, rectangle_in_workspace
 
 if TYPE_CHECKING:
     from pushgraspthrow.envs.push_grasp import View
@@ -198,10 +198,8 @@ def _free(start: np.ndarray, direction: np.ndarray, occupied: np.ndarray, tall: 
     """Whether the closed jaws (5.6 cm along the push, 2.5 cm across, plus ``margin``) can come
     down at ``start`` inside the walls without touching anything seen, and the palm above them clears the
     ``tall`` cells (as the jaws close along the push, the palm reaches 10 cm ahead and behind)."""
-    perp = np.array([-direction[1], direction[0]])
-    corners = [start + a * (PUSHER_REACH + margin) * direction + b * (FINGER_WIDTH / 2 + margin) * perp
-               for a in (1, -1) for b in (1, -1)]
-    if not all(in_workspace(c) for c in corners):  # the jaws would come down on a wall
+    if not rectangle_in_workspace(start[0], start[1], direction[0], direction[1], PUSHER_REACH + margin,
+                                  FINGER_WIDTH / 2 + margin):  # the jaws would come down on a wall
         return False
     along, across = _along_across(occupied, start, direction)
     if ((np.abs(along) < PUSHER_REACH + margin) & (across < FINGER_WIDTH / 2 + margin)).any():

@@ -49,12 +49,12 @@ def policy_env_config(algo: str, policy_file: str | Path | None = None) -> dict[
     if algo in BASELINE_ENV:
         return dict(BASELINE_ENV[algo])
     path = Path(policy_file or shipped_path("push", algo))
-    run_configs = [folder / "config.yaml" for folder in (path.parent, path.parent.parent)]
+    run_config = next((f / "config.yaml" for f in (path.parent, path.parent.parent) if (f / "config.yaml").is_file()), None)
     if path.with_suffix(".json").is_file():
         meta = read_json(path.with_suffix(".json"), "policy provenance", ConfigError)
         env_kwargs = meta.get("config", {}).get("env_kwargs", {})
-    elif any(c.is_file() for c in run_configs):
-        env_kwargs = TrainConfig.load(next(c for c in run_configs if c.is_file())).env_kwargs
+    elif run_config is not None:
+        env_kwargs = TrainConfig.load(run_config).env_kwargs
     else:
         return dict(DEFAULT_ENV)
     return {k: env_kwargs.get(k, v) for k, v in DEFAULT_ENV.items()}

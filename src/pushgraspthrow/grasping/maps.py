@@ -13,7 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from pushgraspthrow.perception.heightmap import Grid, Heightmap
-from pushgraspthrow.sim.layout import WORKSPACE
+from pushgraspthrow.sim.layout import rectangle_in_workspace
 from pushgraspthrow.sim.primitives import PrimitiveConfig, grasp_height
 
 #: The push policy's state is a 50 x 50 grasp-quality map (the paper's MDP).
@@ -124,18 +124,9 @@ def jaws_clear(heightmap: Heightmap, x: np.ndarray, y: np.ndarray, angle: np.nda
     palm = grasp_height(top, PrimitiveConfig.grasp_depth) + PALM_ABOVE_TCP  # the palm's underside at the grasp
     under |= ((along <= PALM_HALF_LENGTH + margin) & (across <= PALM_HALF_WIDTH + margin)
               & (height[None, :] > palm[:, None] - margin))
-    clear = ~under.any(axis=1)
     # the fingers' outer corners must stay inside the walls
-    reach = width / 2 + FINGER_THICKNESS + margin
-    half = FINGER_WIDTH / 2 + margin
-    x0, x1, y0, y1 = WORKSPACE
-    cos, sin = np.cos(angle), np.sin(angle)
-    for s_along in (1, -1):
-        for s_across in (1, -1):
-            cx = x + s_along * reach * cos - s_across * half * sin
-            cy = y + s_along * reach * sin + s_across * half * cos
-            clear &= (cx > x0) & (cx < x1) & (cy > y0) & (cy < y1)
-    return clear
+    return ~under.any(axis=1) & rectangle_in_workspace(x, y, np.cos(angle), np.sin(angle),
+                                                        width / 2 + FINGER_THICKNESS + margin, FINGER_WIDTH / 2 + margin)
 
 
 #: A snug grasp opens this much wider than the target's top view on either side [m].

@@ -30,3 +30,18 @@ def in_workspace(xy: np.ndarray, margin: float = 0.0) -> bool:
     """Whether a point's (x, y) lies inside the walled workspace, shrunk by ``margin``."""
     x0, x1, y0, y1 = WORKSPACE
     return bool(x0 + margin <= xy[0] <= x1 - margin and y0 + margin <= xy[1] <= y1 - margin)
+
+
+def rectangle_in_workspace(x: np.ndarray, y: np.ndarray, cos: np.ndarray, sin: np.ndarray,
+                           half_along: np.ndarray, half_across: np.ndarray) -> np.ndarray:
+    """Whether rectangles seen from above (centres ``x``, ``y``; long axis along (``cos``, ``sin``);
+    half extents along and across it) lie strictly inside the walls: all four corners (arrays
+    broadcast). A gripper footprint outside them would come down on a wall."""
+    x0, x1, y0, y1 = WORKSPACE
+    inside = np.ones(np.broadcast(x, y, cos, sin, half_along, half_across).shape, dtype=bool)
+    for s_along in (1, -1):
+        for s_across in (1, -1):
+            cx = x + s_along * half_along * cos - s_across * half_across * sin
+            cy = y + s_along * half_along * sin + s_across * half_across * cos
+            inside &= (cx > x0) & (cx < x1) & (cy > y0) & (cy < y1)
+    return inside
