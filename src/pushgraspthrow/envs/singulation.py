@@ -36,8 +36,9 @@ WALL_GAP = 0.01  #: pushes end this far short of the walls [m]
 MIN_PUSH = 0.04  #: pushes shorter than this (cut by a wall) are not worth making [m]
 MIN_CARRY = 0.02  #: a push must carry what it meets at least this far [m]
 BLOCKER_PUSH = 0.15  #: length of a push that carries a blocker out of the jaws' corridor [m]
-#: A target seen less than this fraction of its top view is partly covered.
-PARTLY_HIDDEN = 0.8
+#: A target seen less than this fraction of its top view is partly covered (and gets a sweep if
+#: something stands higher beside it): a block lying on a corner hides only 10-20% of a sponge.
+PARTLY_HIDDEN = 0.95
 SWEEP_CLEARANCE = 0.008  #: a sweep's fingertips pass this far above the target's top [m]
 RING_CELLS = 5  #: what covers the target is looked for this many cells around its visible part
 MIN_COVER_CELLS = 8  #: fewer higher cells than this beside the target are noise
