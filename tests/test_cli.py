@@ -55,7 +55,7 @@ def test_demo_places_into_a_near_basket(tmp_path, capsys) -> None:
 
 def test_demo_throws_with_the_shipped_policy_and_writes_video_and_picture(tmp_path, capsys) -> None:
     out = tmp_path / "demo"
-    code = main(["demo", "--seed", "1", "--out", str(out), "--gif", "--render", "raycast"])
+    code = main(["demo", "--seed", "3", "--out", str(out), "--gif", "--render", "raycast"])
     text = capsys.readouterr().out
     assert code == 0, text
     assert (out / "topdown.png").stat().st_size > 10_000

@@ -323,7 +323,7 @@ def build_parser() -> argparse.ArgumentParser:
                       help="far (default): beyond reach, thrown into; near: reachable, placed into")
     demo.add_argument("--throw-policy", choices=["sac", "ddpg", "ballistic", "kernel"], default="sac",
                       help="throw policy for a far basket (default: the shipped SAC policy)")
-    demo.add_argument("--seed", type=int, default=1, help="scenario seed (default 1: a scene that needs a push; "
+    demo.add_argument("--seed", type=int, default=3, help="scenario seed (default 3: a scene that needs a push; "
                       "success rates over many scenes are in RESULTS.md)")
     demo.add_argument("--scenario", metavar="FILE", help="scenario JSON file instead of a sampled one")
     demo.add_argument("--out", default="out/demo", help="output folder (default out/demo)")
