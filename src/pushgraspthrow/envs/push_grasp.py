@@ -7,7 +7,8 @@ and looks again. Simulator state is used only for the reward's success check and
 workspace check, never for the policy's observation.
 
 The target's grasp quality is the network's best quality over the cells near the middle of
-the target's mask (``grasping.maps.grasp_region``): the paper's rule (default). With
+the target's mask (``grasping.maps.grasp_region``, within ``grasp_core`` of its equivalent radius
+of the centroid, default ``grasping.maps.CORE_FRACTION``): the paper's rule (default). With
 ``jaw_check=True`` (the shipped residual configurations and every ``pgt eval``) only cells whose
 grasp (the network's angle and opening there) puts both open fingers down on free table in the
 heightmap count (``grasping.maps.jaws_clear``): the check a force-guarded descent makes
@@ -83,7 +84,7 @@ import gymnasium as gym
 import numpy as np
 
 from pushgraspthrow.errors import ActionError, ConfigError, SimulationError
-from pushgraspthrow.grasping.maps import Grasp, GraspMaps, max_pool, target_grasp
+from pushgraspthrow.grasping.maps import CORE_FRACTION, Grasp, GraspMaps, max_pool, target_grasp
 from pushgraspthrow.grasping.network import GraspNet
 from pushgraspthrow.perception.camera import RayCastCamera
 from pushgraspthrow.perception.heightmap import Heightmap, HeightmapBuilder
@@ -129,7 +130,7 @@ class PushGraspEnv(gym.Env):
     def __init__(self, *, state: str = "paper", action: str = "paper", scenarios: list[Scenario] | None = None,
                  scenes: str = "cubic", sampler: Sampler | None = None, grasp_net: Callable[..., GraspMaps] | None = None,
                  max_pushes: int = 5, grasp_threshold: float = GRASP_THRESHOLD, action_penalty: float = 0.0,
-                 jaw_check: bool = False,
+                 jaw_check: bool = False, grasp_core: float = CORE_FRACTION,
                  primitive_config: PrimitiveConfig | None = None, render_mode: str | None = None) -> None:
         if state not in STATES:
             raise ConfigError(f"state: expected one of {STATES}, got {state!r}")
@@ -139,6 +140,8 @@ class PushGraspEnv(gym.Env):
             raise ConfigError(f"max_pushes >= 1 and 0 < grasp_threshold < 1 expected, got {max_pushes}, {grasp_threshold}")
         if not 0.0 <= action_penalty <= 1.0:
             raise ConfigError(f"action_penalty: expected a number in [0, 1], got {action_penalty}")
+        if not 0.0 < grasp_core <= 1.0:
+            raise ConfigError(f"grasp_core: expected a fraction in (0, 1], got {grasp_core}")
         if render_mode not in (None, "rgb_array"):
             raise ConfigError(f"render_mode: expected None or 'rgb_array', got {render_mode!r}")
         self.state_kind, self.action_kind = state, action
@@ -146,6 +149,7 @@ class PushGraspEnv(gym.Env):
         self.grasp_net = grasp_net or GraspNet.shipped()
         self.max_pushes, self.grasp_threshold, self.action_penalty = max_pushes, grasp_threshold, action_penalty
         self.jaw_check = bool(jaw_check)
+        self.grasp_core = float(grasp_core)
         self.primitive_config = primitive_config
         self.render_mode = render_mode
         self.action_space = gym.spaces.Box(-1.0, 1.0, (4,), np.float32)
@@ -249,7 +253,8 @@ class PushGraspEnv(gym.Env):
             xy = heightmap.grid.to_world(seen.mean(axis=0)) if len(seen) else np.array(
                 [(WORKSPACE[0] + WORKSPACE[1]) / 2, (WORKSPACE[2] + WORKSPACE[3]) / 2])
             anchor = np.array([xy[0], xy[1], 0.0])
-        grasp = target_grasp(maps, target.mask, heightmap if self.jaw_check else None) if target.visible else None
+        grasp = (target_grasp(maps, target.mask, heightmap if self.jaw_check else None, self.grasp_core)
+                 if target.visible else None)
         quality = 0.0 if grasp is None else grasp.quality
         view = View(heightmap, target, maps, quality, np.asarray(anchor, float), grasp)
         if self.action_kind == "residual":

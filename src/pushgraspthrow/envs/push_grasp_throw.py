@@ -14,6 +14,11 @@ a given scenario without a basket is a :class:`~pushgraspthrow.errors.ConfigErro
 gripper-release latency of each throw is drawn uniformly from ``latency`` (default 0-50 ms, as
 in Throw-v0).
 
+Grasp: as PushGrasp-v0, but centred within ``THROW_GRASP_CORE`` (0.35) of the target's equivalent
+radius of its middle by default, not PushGrasp-v0's 0.6: the throw policy learned to throw a cube
+held at its middle, and a cube held off it flies off course (with 0.6, 5 of 200 task3 throws to
+far baskets missed by 19-37 cm, each a cube grasped off its middle; none missed with 0.35).
+
 Reward and episode end: as PushGrasp-v0, except that the final reward is 1.0 only when the
 object comes to rest in the basket; a grasp whose throw (or place) misses gives -0.1 and
 ``info["failure"] = "throw_miss"``. ``info["delivery"]`` holds the throw or place result.
@@ -33,6 +38,10 @@ from pushgraspthrow.throwing.controller import ThrowController
 from pushgraspthrow.throwing.kernel import ThrowKernel
 
 
+#: Grasps for a throw are centred closer to the target's middle than PushGrasp-v0's (docstring).
+THROW_GRASP_CORE = 0.35
+
+
 def shipped_thrower() -> ThrowController:
     """The shipped SAC throw policy on the shipped kernel."""
     from pushgraspthrow.policies import as_policy, load_sb3, shipped_path
@@ -49,6 +58,7 @@ class PushGraspThrowEnv(PushGraspEnv):
             raise ConfigError(f"latency: expected 0 <= low <= high <= 0.5 s, got {latency}")
         self.thrower = thrower or shipped_thrower()
         kwargs.setdefault("sampler", sample_task3)
+        kwargs.setdefault("grasp_core", THROW_GRASP_CORE)
         kwargs.setdefault("primitive_config", PrimitiveConfig(throw_pose=self.thrower.kernel.pose))
         super().__init__(**kwargs)
         self.latency_range = latency

@@ -69,15 +69,16 @@ def max_pool(image: np.ndarray, size: int = POLICY_MAP_SIZE) -> np.ndarray:
 CORE_FRACTION = 0.6
 
 
-def grasp_region(mask: np.ndarray) -> np.ndarray:
-    """The cells of an object's mask where a grasp on it may be centred: near the centre of its
-    top view (the paper grasps near the centre of mass; a grasp on an object's edge is how a
-    boxed-in object gets picked in simulation, and is not what the push-or-grasp rule means)."""
+def grasp_region(mask: np.ndarray, fraction: float = CORE_FRACTION) -> np.ndarray:
+    """The cells of an object's mask where a grasp on it may be centred: within ``fraction`` of
+    its equivalent radius of the centre of its top view (the paper grasps near the centre of
+    mass; a grasp on an object's edge is how a boxed-in object gets picked in simulation, and is
+    not what the push-or-grasp rule means)."""
     cells = np.argwhere(mask)
     if not len(cells):
         return mask.copy()
     centre = cells.mean(axis=0)
-    radius = max(1.0, CORE_FRACTION * np.sqrt(len(cells) / np.pi))
+    radius = max(1.0, fraction * np.sqrt(len(cells) / np.pi))
     rows, cols = np.indices(mask.shape)
     return mask & ((rows - centre[0]) ** 2 + (cols - centre[1]) ** 2 <= radius**2)
 
@@ -144,8 +145,10 @@ def snug_opening(target_xy: np.ndarray, x: np.ndarray, y: np.ndarray, angle: np.
     return 2 * (along.max(axis=1) + SNUG_CLEARANCE)
 
 
-def target_grasp(maps: GraspMaps, target_mask: np.ndarray, heightmap: Heightmap | None = None) -> Grasp | None:
-    """The best grasp centred in the target's grasp region, or None (target not visible).
+def target_grasp(maps: GraspMaps, target_mask: np.ndarray, heightmap: Heightmap | None = None,
+                 core_fraction: float = CORE_FRACTION) -> Grasp | None:
+    """The best grasp centred in the target's grasp region (:func:`grasp_region` with
+    ``core_fraction``), or None (target not visible).
 
     With ``heightmap``, only grasps whose jaws come down on free table count
     (:func:`jaws_clear`), so the grasp-or-push decision does not send the fingers onto a
@@ -153,7 +156,7 @@ def target_grasp(maps: GraspMaps, target_mask: np.ndarray, heightmap: Heightmap 
     would land a finger on a neighbour or a wall, the grasp opens just wide enough for the
     target (:func:`snug_opening`) if that comes down clear: the network opens generously,
     and a target beside a wall is graspable with the jaws closing along the wall."""
-    region = grasp_region(target_mask)
+    region = grasp_region(target_mask, core_fraction)
     if not region.any():
         return None
     if heightmap is None:
