@@ -42,6 +42,23 @@ def test_a_scenario_without_basket_is_refused() -> None:
         PushGraspThrowEnv(latency=(0.1, 0.0))
 
 
+def test_a_throw_is_grasped_closer_to_the_middle_than_a_grasp_alone() -> None:
+    """PushGraspThrow-v0 centres its grasps within 0.35 of the target's equivalent radius, PushGrasp-v0
+    within 0.6: the smaller region lies inside the larger; a fraction outside (0, 1] is refused."""
+    from pushgraspthrow.envs.push_grasp import PushGraspEnv
+    from pushgraspthrow.envs.push_grasp_throw import THROW_GRASP_CORE
+    from pushgraspthrow.grasping.maps import CORE_FRACTION, grasp_region
+
+    assert PushGraspThrowEnv(grasp_net=JawFitScorer()).grasp_core == THROW_GRASP_CORE == 0.35
+    assert PushGraspEnv(grasp_net=JawFitScorer()).grasp_core == CORE_FRACTION == 0.6
+    mask = np.zeros((40, 40), bool)
+    mask[10:30, 5:35] = True
+    near, wide = grasp_region(mask, THROW_GRASP_CORE), grasp_region(mask, CORE_FRACTION)
+    assert near.any() and (near <= wide).all() and wide.sum() > 2 * near.sum()
+    with pytest.raises(ConfigError, match="grasp_core"):
+        PushGraspEnv(grasp_net=JawFitScorer(), grasp_core=0.0)
+
+
 def test_records_do_not_depend_on_the_number_of_workers() -> None:
     one = evaluate_push("cubic", ["random"], 3, 7, progress=False)[1]["random"]
     two = evaluate_push("cubic", ["random"], 3, 7, progress=False, workers=2)[1]["random"]
