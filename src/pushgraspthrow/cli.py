@@ -227,7 +227,8 @@ def _eval_push(args: argparse.Namespace) -> int:
     algos = _algo_list(args.algo, POLICIES)
     scenarios = [Scenario.load(args.scenarios)] if args.scenarios else None
     report, records = evaluate_push(args.suite, algos, args.episodes, args.seed, scenarios,
-                                    policy_files=_policy_files(args.policy, LEARNED), workers=args.workers)
+                                    policy_files=_policy_files(args.policy, LEARNED), workers=args.workers,
+                                    residual_scope=args.residual_scope)
     out = Path(args.out or f"results/{args.suite}")
     for algo, recs in records.items():
         write_jsonl(out / f"{args.suite}_{algo}_seed{args.seed}.jsonl", recs)
@@ -398,6 +399,10 @@ def build_parser() -> argparse.ArgumentParser:
     ev.add_argument("--workers", type=int, default=1, help="processes (default 1; 2 uses both cores of a 2-core "
                     "machine; the records do not depend on it)")
     ev.add_argument("--no-latency", action="store_true", help="no gripper-release latency")
+    ev.add_argument("--residual-scope", choices=["visible", "all"], default="visible",
+                    help="push suites: where a learned residual policy corrects the rule's push: only while the "
+                         "target is fully visible (default; the shipped residuals were trained on fully visible "
+                         "targets), or everywhere")
     ev.add_argument("--out", help="folder for records and plots (default results/<suite>)")
     ev.set_defaults(func=_eval)
 

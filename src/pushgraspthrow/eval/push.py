@@ -38,6 +38,27 @@ DEFAULT_ENV = {"state": "crop", "action": "target", "jaw_check": True}
 #: Where the baselines act: random pushes start 3-12 cm from the target; the rule acts through the
 #: residual action, whose zero action is exactly its push (the target action would clip it).
 BASELINE_ENV = {"random": DEFAULT_ENV, "heuristic": {"state": "crop", "action": "residual", "jaw_check": True}}
+#: Where a learned residual policy's correction is used: ``visible``, only while the target is
+#: fully visible (elsewhere the zero correction, i.e. the rule's own push: the shipped residuals
+#: were trained on fully visible cubic targets only), or ``all``, everywhere.
+RESIDUAL_SCOPES = ("visible", "all")
+
+
+class VisibleTargetResidual:
+    """A residual push policy whose correction applies only while the target is fully visible
+    (seen >= ``singulation.PARTLY_HIDDEN`` of its top); on a covered or hidden target it returns
+    the zero correction, so the rule's push is made as it stands."""
+
+    def __init__(self, policy: Policy, env: PushGraspEnv) -> None:
+        self.policy, self.env = policy, env
+
+    def __call__(self, obs: np.ndarray) -> np.ndarray:
+        from pushgraspthrow.envs.singulation import PARTLY_HIDDEN
+
+        target = self.env.view.target
+        if target.visible and target.visibility >= PARTLY_HIDDEN:
+            return self.policy(obs)
+        return np.zeros(self.env.action_space.shape, np.float32)
 
 
 def policy_env_config(algo: str, policy_file: str | Path | None = None) -> dict[str, Any]:
@@ -60,16 +81,23 @@ def policy_env_config(algo: str, policy_file: str | Path | None = None) -> dict[
     return {k: env_kwargs.get(k, v) for k, v in DEFAULT_ENV.items()}
 
 
-def make_push_policy(name: str, env: PushGraspEnv, policy_file: str | Path | None = None) -> Policy:
-    """The ``obs -> action`` callable for a push policy name (``random`` draws from the env's generator)."""
+def make_push_policy(name: str, env: PushGraspEnv, policy_file: str | Path | None = None,
+                     residual_scope: str = "visible") -> Policy:
+    """The ``obs -> action`` callable for a push policy name (``random`` draws from the env's
+    generator); a learned policy in the residual action corrects the rule within ``residual_scope``."""
     from pushgraspthrow.eval.push_baselines import HeuristicPush, RandomPush
 
     if name == "random":
         return RandomPush(env)
     if name == "heuristic":
         return HeuristicPush(env)
+    if residual_scope not in RESIDUAL_SCOPES:
+        raise ConfigError(f"residual scope: expected one of {RESIDUAL_SCOPES}, got {residual_scope!r}")
     if name in LEARNED:
-        return as_policy(load_sb3(policy_file or shipped_path("push", name), name))
+        policy = as_policy(load_sb3(policy_file or shipped_path("push", name), name))
+        if env.action_kind == "residual" and residual_scope == "visible":
+            return VisibleTargetResidual(policy, env)
+        return policy
     raise ConfigError(f"push policy: expected one of {POLICIES}, got {name!r}")
 
 
@@ -101,24 +129,28 @@ def run_episode(env: PushGraspEnv, policy: Policy, scenario: Scenario, seed: int
     return record
 
 
-def _run_chunk(suite: str, algo: str, config: dict[str, Any], policy_file: str | None,
+def _run_chunk(suite: str, algo: str, config: dict[str, Any], policy_file: str | None, residual_scope: str,
                episodes: list[tuple[int, str, int, Scenario]]) -> list[dict[str, Any]]:
     """Episodes of one policy in a fresh env (in a worker process or in this one)."""
     env = make_env(suite, config)
-    policy = make_push_policy(algo, env, policy_file=policy_file)
+    policy = make_push_policy(algo, env, policy_file=policy_file, residual_scope=residual_scope)
     return [{"episode": i, "row": row, "seed": seed, **run_episode(env, policy, scenario, seed)}
             for i, row, seed, scenario in episodes]
 
 
 def evaluate_push(suite: str, algos: list[str], episodes: int, seed: int, scenarios: list[Scenario] | None = None,
                   policy_files: dict[str, str] | None = None, env_config: dict[str, Any] | None = None,
-                  progress: bool = True, workers: int = 1) -> tuple[dict[str, Any], dict[str, list[dict[str, Any]]]]:
+                  progress: bool = True, workers: int = 1,
+                  residual_scope: str = "visible") -> tuple[dict[str, Any], dict[str, list[dict[str, Any]]]]:
     """Evaluate push policies on a suite (``episodes`` per row: per scenario for task1, per
     visibility class for piles). Returns the report and the per-episode records per algo.
+    ``residual_scope``: where a learned residual's correction is used (``RESIDUAL_SCOPES``).
 
     Episode records are the same for any number of ``workers`` (each episode resets with its seed)."""
     if episodes < 1:
         raise ConfigError(f"--episodes: expected a positive number, got {episodes}")
+    if residual_scope not in RESIDUAL_SCOPES:
+        raise ConfigError(f"--residual-scope: expected one of {RESIDUAL_SCOPES}, got {residual_scope!r}")
     plan = ([(s.name or f"scenario-{i}", seed + k, s) for i, s in enumerate(scenarios) for k in range(episodes)]
             if scenarios else suite_episodes(suite, episodes, seed))
     numbered = [(i, row, s, scenario) for i, (row, s, scenario) in enumerate(plan)]
@@ -129,10 +161,11 @@ def evaluate_push(suite: str, algos: list[str], episodes: int, seed: int, scenar
         if algo in LEARNED:  # a missing or corrupt policy file fails here, before any work starts
             load_sb3(files.get(algo) or shipped_path("push", algo), algo)
         t0 = time.perf_counter()
-        records = map_chunks(partial(_run_chunk, suite, algo, config, files.get(algo)), numbered, workers,
+        records = map_chunks(partial(_run_chunk, suite, algo, config, files.get(algo), residual_scope), numbered, workers,
                              f"{suite} {algo}", progress)
         rows = {row: summarize([r for r in records if r["row"] == row]) for row in dict.fromkeys(r["row"] for r in records)}
-        results.append({"suite": suite, "algo": algo, **summarize(records), "rows": rows, "env": config,
+        scope = {"residual_scope": residual_scope} if algo in LEARNED and config.get("action") == "residual" else {}
+        results.append({"suite": suite, "algo": algo, **summarize(records), "rows": rows, "env": config, **scope,
                         "wall_s": round(time.perf_counter() - t0, 2), "workers": workers})
         all_records[algo] = records
     return {"suite": suite, "seed": seed, "episodes": episodes, "results": results}, all_records
