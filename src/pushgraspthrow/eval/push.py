@@ -50,15 +50,21 @@ class VisibleTargetResidual:
     the zero correction, so the rule's push is made as it stands."""
 
     def __init__(self, policy: Policy, env: PushGraspEnv) -> None:
-        self.policy, self.env = policy, env
-
-    def __call__(self, obs: np.ndarray) -> np.ndarray:
         from pushgraspthrow.envs.singulation import PARTLY_HIDDEN
 
+        self.policy, self.env, self.fully_visible = policy, env, PARTLY_HIDDEN
+
+    def __call__(self, obs: np.ndarray) -> np.ndarray:
         target = self.env.view.target
-        if target.visible and target.visibility >= PARTLY_HIDDEN:
+        if target.visible and target.visibility >= self.fully_visible:
             return self.policy(obs)
         return np.zeros(self.env.action_space.shape, np.float32)
+
+
+def check_residual_scope(residual_scope: str) -> None:
+    """Raise a ConfigError unless ``residual_scope`` is one of ``RESIDUAL_SCOPES``."""
+    if residual_scope not in RESIDUAL_SCOPES:
+        raise ConfigError(f"residual scope: expected one of {RESIDUAL_SCOPES}, got {residual_scope!r}")
 
 
 def policy_env_config(algo: str, policy_file: str | Path | None = None) -> dict[str, Any]:
@@ -70,14 +76,15 @@ def policy_env_config(algo: str, policy_file: str | Path | None = None) -> dict[
     if algo in BASELINE_ENV:
         return dict(BASELINE_ENV[algo])
     path = Path(policy_file or shipped_path("push", algo))
-    run_config = next((f / "config.yaml" for f in (path.parent, path.parent.parent) if (f / "config.yaml").is_file()), None)
     if path.with_suffix(".json").is_file():
         meta = read_json(path.with_suffix(".json"), "policy provenance", ConfigError)
         env_kwargs = meta.get("config", {}).get("env_kwargs", {})
-    elif run_config is not None:
-        env_kwargs = TrainConfig.load(run_config).env_kwargs
     else:
-        return dict(DEFAULT_ENV)
+        run_config = next((f / "config.yaml" for f in (path.parent, path.parent.parent) if (f / "config.yaml").is_file()),
+                          None)
+        if run_config is None:
+            return dict(DEFAULT_ENV)
+        env_kwargs = TrainConfig.load(run_config).env_kwargs
     return {k: env_kwargs.get(k, v) for k, v in DEFAULT_ENV.items()}
 
 
@@ -91,8 +98,7 @@ def make_push_policy(name: str, env: PushGraspEnv, policy_file: str | Path | Non
         return RandomPush(env)
     if name == "heuristic":
         return HeuristicPush(env)
-    if residual_scope not in RESIDUAL_SCOPES:
-        raise ConfigError(f"residual scope: expected one of {RESIDUAL_SCOPES}, got {residual_scope!r}")
+    check_residual_scope(residual_scope)
     if name in LEARNED:
         policy = as_policy(load_sb3(policy_file or shipped_path("push", name), name))
         if env.action_kind == "residual" and residual_scope == "visible":
@@ -149,8 +155,7 @@ def evaluate_push(suite: str, algos: list[str], episodes: int, seed: int, scenar
     Episode records are the same for any number of ``workers`` (each episode resets with its seed)."""
     if episodes < 1:
         raise ConfigError(f"--episodes: expected a positive number, got {episodes}")
-    if residual_scope not in RESIDUAL_SCOPES:
-        raise ConfigError(f"--residual-scope: expected one of {RESIDUAL_SCOPES}, got {residual_scope!r}")
+    check_residual_scope(residual_scope)  # before any worker starts
     plan = ([(s.name or f"scenario-{i}", seed + k, s) for i, s in enumerate(scenarios) for k in range(episodes)]
             if scenarios else suite_episodes(suite, episodes, seed))
     numbered = [(i, row, s, scenario) for i, (row, s, scenario) in enumerate(plan)]
