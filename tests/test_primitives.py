@@ -152,3 +152,14 @@ def test_release_at_the_start_of_the_swing(throw_ready) -> None:
     result = _throw(throw_ready, 1.3, 0.0)  # t_r = 0 and no latency: the jaws open at once
     assert result.info["release_time"] < 0.1
     assert throw_ready[0].cell.held_object() is None
+
+
+def test_a_push_stopped_at_a_wall_lifts_clear_before_going_home(cube_skills: Primitives, monkeypatch) -> None:
+    """The stopped jaws still touch the wall; the lift must not stop on that contact, or the way
+    home starts at table height and sweeps through the scene."""
+    heights = []
+    go_home = cube_skills.go_home
+    monkeypatch.setattr(cube_skills, "go_home", lambda: (heights.append(cube_skills.cell.tcp_pose()[0][2]), go_home())[1])
+    result = cube_skills.push([0.56, 0.1, 0.025], 0.0, 0.15)  # into the far wall (x = 0.65)
+    assert result.reason is Failure.COLLISION
+    assert heights and heights[0] > cube_skills.cfg.min_travel_height - 0.01

@@ -180,7 +180,8 @@ class Primitives:
         c.set_gripper_opening(0.0)
         self._wait_gripper(0.0, timeout=1.2)
         grabbed = c.held_object()
-        failure = self._line(np.array([x, y, self.cfg.lift_height]), yaw, self.cfg.approach_speed)
+        # unguarded, as in _retreat: a lift moves away from the table the jaws may rest on
+        failure = self._line(np.array([x, y, self.cfg.lift_height]), yaw, self.cfg.approach_speed, guarded=False)
         if failure is None:
             self._shake()
         held = c.held_object()
@@ -348,8 +349,9 @@ class Primitives:
         return None
 
     def _line(self, goal: np.ndarray, yaw: float, speed: float, stop: Callable[[], bool] | None = None,
-              stop_reason: Failure = Failure.COLLISION) -> Failure | None:
-        """Straight tool line from the current TCP position to ``goal`` at ``speed`` [m/s]."""
+              stop_reason: Failure = Failure.COLLISION, guarded: bool = True) -> Failure | None:
+        """Straight tool line from the current TCP position to ``goal`` at ``speed`` [m/s]; it stops
+        where the robot touches the environment (``guarded``) or ``stop()`` says so."""
         c = self.cell
         start, _ = c.tcp_pose()
         dist = float(np.linalg.norm(goal - start))
@@ -366,7 +368,7 @@ class Primitives:
         path = plan(waypoints, self._speed, c.arm_range, min_duration=MIN_JERK_PEAK * dist / speed)
 
         def stop_any() -> bool:
-            if c.robot_hits_environment():
+            if guarded and c.robot_hits_environment():
                 self._stopped = Failure.COLLISION
                 return True
             if stop is not None and stop():
@@ -377,10 +379,11 @@ class Primitives:
         return None if self._follow(path, stop=stop_any) else self._stopped
 
     def _retreat(self, height: float, yaw: float) -> None:
-        """Lift the tool straight up to ``height`` (best effort)."""
+        """Lift the tool straight up to ``height`` (best effort). Unguarded: a push that pressed
+        the jaws onto the table must still lift off it, or the way home sweeps through the scene."""
         pos, _ = self.cell.tcp_pose()
         if pos[2] < height - 0.005:
-            self._line(np.array([pos[0], pos[1], height]), yaw, self.cfg.approach_speed)
+            self._line(np.array([pos[0], pos[1], height]), yaw, self.cfg.approach_speed, guarded=False)
 
     def _wait_gripper(self, width: float, timeout: float = 1.0) -> None:
         """Step until the jaws reach ``width`` or stop moving (blocked by an object)."""
