@@ -55,3 +55,19 @@ def test_training_table_reads_steps_to_threshold_from_the_curve(tmp_path) -> Non
     table = training_table(_runs(tmp_path))
     assert "| throw_sac_seed0 | 0 | 95.0% | 2,000 | 2.0 min | 3,000 | 3.0 min |" in table
     assert "| throw_ddpg_seed0 | 0 | 95.0% | not reached | - | 3,000 | 3.0 min |" in table
+
+
+def test_seeds_table_gives_each_training_seed_and_their_mean_and_std(tmp_path) -> None:
+    from pushgraspthrow.report import build_tables
+
+    results = tmp_path / "results"
+    for seed, wins in ((0, 1), (1, 2)):  # task1: 1 of 2, then 2 of 2; piles: one fully visible pile each
+        folder = f"sac-residual_seed{seed}"
+        write_jsonl(results / "task1" / "seeds" / folder / "task1_sac_seed0.jsonl",
+                    [_episode("task1-01", True, 1), _episode("task1-01", wins == 2, 2 if wins == 2 else 5)])
+        write_jsonl(results / "piles" / "seeds" / folder / "piles_sac_seed0.jsonl", [_episode("full", True, seed)])
+    table = build_tables(results)["push_seeds"]
+    assert "| sac-residual | 0 | 50.0%, 4.00 | 100.0%, 1.00 | - | - |" in table
+    assert "| sac-residual | 1 | 100.0%, 2.50 | 100.0%, 2.00 | - | - |" in table
+    assert "| **sac-residual: mean +- std** | 2 seeds | 75.0% +- 25.0, 3.25 +- 0.75 | 100.0% +- 0.0, 1.50 +- 0.50 | - | - |" in table
+    assert "task1" not in build_tables(results)  # per-seed records stay out of the shipped policies' tables

@@ -10,6 +10,9 @@ Record files read (``S`` the evaluation's first seed, ``T`` a training seed):
 
 - Task 1 / piles / Task 3: ``results/<suite>/<suite>_<algo>_seed<S>.jsonl`` (``pgt eval``,
   ``benchmarks/push_results.py``);
+- Task 1 / piles per training seed of a push configuration:
+  ``results/<suite>/seeds/<config>_seed<T>/<suite>_<algo>_seed<S>.jsonl`` (``pgt eval <suite> --algo <algo>
+  --policy <algo>=<run>/model.zip --out results/<suite>/seeds/<config>_seed<T>``);
 - Task 2: ``results/task2/<algo>_seed<T>/task2[-no-latency]_<algo>_seed<S>.jsonl`` for the
   learned policies (one folder per configuration and training seed) and ``results/task2/task2[-no-latency]_<algo>_seed<S>.jsonl``
   for the baselines (``benchmarks/task2_results.py``);
@@ -48,6 +51,17 @@ def push_records(results: Path, suite: str) -> dict[str, list[dict[str, Any]]]:
         algo = re.fullmatch(rf"{suite}_(.+)_seed\d+", path.stem).group(1)
         out.setdefault(algo, []).extend(read_jsonl(path, "records", ConfigError))
     return {a: out[a] for a in _algos(out)}
+
+
+def seed_records(results: Path) -> dict[str, dict[int, dict[str, list[dict[str, Any]]]]]:
+    """Task 1 and piles records of each training seed: {config: {seed: {suite: records}}}."""
+    out: dict[str, dict[int, dict[str, list[dict[str, Any]]]]] = {}
+    for suite in ("task1", "piles"):
+        for path in sorted((results / suite / "seeds").glob(f"*_seed*/{suite}_*_seed*.jsonl")):
+            config, seed = re.fullmatch(r"(.+)_seed(\d+)", path.parent.name).groups()
+            runs = out.setdefault(config, {}).setdefault(int(seed), {})
+            runs.setdefault(suite, []).extend(read_jsonl(path, "records", ConfigError))
+    return {c: dict(sorted(out[c].items())) for c in sorted(out)}
 
 
 def _pct(x: float) -> str:
@@ -93,6 +107,31 @@ def piles_table(records: dict[str, list[dict[str, Any]]]) -> str:
         ref = " / ".join(_pct(paper[v][0]) + (f", {paper[v][1]}" if paper[v][1] else "")
                          for v in ("full", "partial", "hidden")) if paper else "-"
         lines.append(f"| {a} | " + " | ".join(cells) + f" | {ref} |")
+    return "\n".join(lines)
+
+
+def seeds_table(records: dict[str, dict[int, dict[str, list[dict[str, Any]]]]]) -> str:
+    """Task 1 and piles per training seed of each push configuration, then mean +- std over its seeds."""
+    columns = [("task1", None), ("piles", "full"), ("piles", "partial"), ("piles", "hidden")]
+    lines = ["| configuration | training seed | task1 success, actions | piles fully visible | piles partially visible "
+             "| piles hidden |", "|---|---|---|---|---|---|"]
+
+    def rate(recs: list[dict[str, Any]], row: str | None) -> tuple[float, float] | None:
+        sub = [r for r in recs if row is None or r["row"] == row]
+        return _rate(sub) if sub else None
+
+    for config, seeds in records.items():
+        rates = {seed: [rate(runs.get(suite, []), row) for suite, row in columns] for seed, runs in seeds.items()}
+        for seed, cells in rates.items():
+            lines.append(f"| {config} | {seed} | " + " | ".join(
+                "-" if c is None else f"{_pct(c[0])}, {c[1]:.2f}" for c in cells) + " |")
+        summary = []
+        for k in range(len(columns)):
+            got = [cells[k] for cells in rates.values() if cells[k] is not None]
+            ok, actions = np.array([g[0] for g in got]), np.array([g[1] for g in got])
+            summary.append("-" if not got else f"{_pct(ok.mean())} +- {100 * ok.std():.1f}, "
+                                               f"{actions.mean():.2f} +- {actions.std():.2f}")
+        lines.append(f"| **{config}: mean +- std** | {len(rates)} seeds | " + " | ".join(summary) + " |")
     return "\n".join(lines)
 
 
@@ -287,6 +326,8 @@ def build_tables(results: Path) -> dict[str, str]:
         tables["task1"] = task1_table(task1)
     if (piles := push_records(results, "piles")):
         tables["piles"] = piles_table(piles)
+    if (seeds := seed_records(results)):
+        tables["push_seeds"] = seeds_table(seeds)
     if (cubic := push_records(results, "cubic")):
         tables["cubic"] = suite_table(cubic, {})
     if (task2 := task2_records(results)):
