@@ -71,3 +71,14 @@ def test_seeds_table_gives_each_training_seed_and_their_mean_and_std(tmp_path) -
     assert "| sac-residual | 1 | 100.0%, 2.50 | 100.0%, 2.00 | - | - |" in table
     assert "| **sac-residual: mean +- std** | 2 seeds | 75.0% +- 25.0, 3.25 +- 0.75 | 100.0% +- 0.0, 1.50 +- 0.50 | - | - |" in table
     assert "task1" not in build_tables(results)  # per-seed records stay out of the shipped policies' tables
+
+    from pushgraspthrow.files import write_json
+    from pushgraspthrow.report import plot_training
+
+    run = results / "task1" / "training_seeds" / "push_sac-residual_seed1"
+    run.mkdir(parents=True)
+    write_json(run / "meta.json", {"seed": 1, "threshold": 0.9, "env_steps": 2000, "wall_s": 600.0})
+    (run / "curve.csv").write_text("env_steps,wall_s,success_rate,mean_return\n1000,300.0,0.93,0.9\n2000,600.0,1.0,1.0\n")
+    assert "| push_sac-residual_seed1 | 1 | 90.0% | 1,000 | 5.0 min | 2,000 | 10.0 min |" in build_tables(results)[
+        "push_training_seeds"]
+    assert plot_training(results, tmp_path).is_file()  # run folders are drawn too

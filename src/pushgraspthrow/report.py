@@ -295,7 +295,9 @@ def plot_training(results: Path, out: Path) -> Path | None:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    curves = sorted((results / "task1").glob("training*/*curve.csv"))
+    # flat files of earlier attempts (<run>_curve.csv) and run folders (training_seeds/<run>/curve.csv)
+    curves = sorted((results / "task1").glob("training*/*curve.csv")) + sorted(
+        (results / "task1").glob("training*/*/curve.csv"))
     if not curves:
         return None
     fig, ax = plt.subplots(figsize=(8, 4), constrained_layout=True)
@@ -303,7 +305,9 @@ def plot_training(results: Path, out: Path) -> Path | None:
     for path in curves:
         with open(path) as f:
             rows = list(csv.DictReader(f))
-        label = f"{path.parent.name}: {path.stem.removesuffix('_curve')}"
+        folder, run = ((path.parent.parent.name, path.parent.name) if path.stem == "curve"
+                       else (path.parent.name, path.stem.removesuffix("_curve")))
+        label = f"{folder}: {run}"
         ax.plot([float(r["env_steps"]) for r in rows], [100 * float(r["success_rate"]) for r in rows], marker="o",
                 ms=3, label=label.replace("training_", "").replace("training: ", "shipped: "))
     ax.set_xlabel("env steps")
@@ -328,6 +332,8 @@ def build_tables(results: Path) -> dict[str, str]:
         tables["piles"] = piles_table(piles)
     if (seeds := seed_records(results)):
         tables["push_seeds"] = seeds_table(seeds)
+    if (runs := _runs(results / "task1" / "training_seeds")):
+        tables["push_training_seeds"] = training_table(runs)
     if (cubic := push_records(results, "cubic")):
         tables["cubic"] = suite_table(cubic, {})
     if (task2 := task2_records(results)):
