@@ -163,3 +163,23 @@ def test_a_push_stopped_at_a_wall_lifts_clear_before_going_home(cube_skills: Pri
     result = cube_skills.push([0.56, 0.1, 0.025], 0.0, 0.15)  # into the far wall (x = 0.65)
     assert result.reason is Failure.COLLISION
     assert heights and heights[0] > cube_skills.cfg.min_travel_height - 0.01
+
+
+def test_a_drag_pulls_a_cube_off_the_wall_by_its_top() -> None:
+    """A cube 3 mm from the far wall (x = 0.65): no finger fits behind it, but the closed jaws
+    pressed on its top (behind its centre) pull it straight back, upright."""
+    skills = make_skills(single_object(xy=(0.622, 0.0)))
+    before = skills.cell.object_pos(0)
+    result = skills.drag(0.637, 0.0, math.pi, 0.08)
+    assert result.ok, result
+    moved = skills.cell.object_pos(0) - before
+    assert -0.08 < moved[0] < -0.05 and abs(moved[1]) < 0.01  # 2-3 cm of slip at most
+    assert abs(skills.cell.object_pos(0)[2] - before[2]) < 0.003  # not tipped over
+    assert np.abs(skills.cell.arm_q() - HOME_Q).max() < 0.02
+
+
+def test_a_drag_over_bare_table_reports_nothing_touched_and_rejects_nan(cube_skills: Primitives) -> None:
+    result = cube_skills.drag(0.55, -0.12, 0.0, 0.05)
+    assert not result.ok and result.reason is Failure.NOTHING_TOUCHED
+    with pytest.raises(ActionError, match="drag direction"):
+        cube_skills.drag(0.45, 0.0, float("nan"), 0.05)

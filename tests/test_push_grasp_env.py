@@ -11,6 +11,7 @@ import pytest
 
 import pushgraspthrow  # noqa: F401  (registers the envs)
 from pushgraspthrow.envs.push_grasp import PushGraspEnv, improvement_reward
+from pushgraspthrow.envs.singulation import Push
 from pushgraspthrow.errors import ActionError, ConfigError
 from pushgraspthrow.eval.push import run_episode, summarize
 from pushgraspthrow.eval.push_baselines import HeuristicPush, RandomPush
@@ -101,14 +102,13 @@ def test_push_parametrisation_round_trip(action: str) -> None:
     env.reset(seed=1)
     centre, angle, size = env.view.anchor, 0.7, 0.1
     if action == "residual":  # within reach of the rule's proposal
-        start, base_angle, base_size = env.view.proposal
-        centre, angle, size = start - np.array([0.045, -0.035, 0.0]), base_angle + 0.2, base_size - 0.01
+        base = env.view.proposal
+        centre, angle, size = base.start - np.array([0.045, -0.035, 0.0]), base.direction + 0.2, base.length - 0.01
     point = np.array([centre[0] + 0.05, centre[1] - 0.04, 0.025])
-    a = env.action_from_push(point, angle, size)
-    p, direction, length = env.push_from_action(a)
-    np.testing.assert_allclose(p, point, atol=1e-6)
-    assert math.remainder(direction - angle, 2 * math.pi) == pytest.approx(0.0, abs=1e-6)
-    assert length == pytest.approx(size, abs=1e-6)
+    push = env.push_from_action(env.action_from_push(Push(point, angle, size)))
+    np.testing.assert_allclose(push.start, point, atol=1e-6)
+    assert math.remainder(push.direction - angle, 2 * math.pi) == pytest.approx(0.0, abs=1e-6)
+    assert push.length == pytest.approx(size, abs=1e-6)
 
 
 def test_residual_zero_action_is_the_rules_push() -> None:
@@ -116,17 +116,18 @@ def test_residual_zero_action_is_the_rules_push() -> None:
 
     env = _env(state="crop", action="residual")
     obs, _ = env.reset(seed=2)
-    point, direction, length = heuristic_push(env.view)
-    p, d, n = env.push_from_action(np.zeros(4))
-    np.testing.assert_array_equal(p, point)
-    assert (d, n) == pytest.approx((direction, length))
+    rule = heuristic_push(env.view)
+    point, direction, length = rule.start, rule.direction, rule.length
+    push = env.push_from_action(np.zeros(4))
+    np.testing.assert_array_equal(push.start, point)
+    assert (push.direction, push.length, push.drag) == pytest.approx((direction, length, rule.drag))
     np.testing.assert_allclose(obs[-5:], [*(point[:2] - env.view.anchor[:2]), math.cos(direction),
                                           math.sin(direction), length], atol=1e-6)
     np.testing.assert_array_equal(HeuristicPush(env)(obs), np.zeros(4, np.float32))
-    p, d, n = env.push_from_action(np.ones(4))  # full-scale corrections: 1.5 cm, 22.5 deg, 2 cm
-    np.testing.assert_allclose(p[:2] - point[:2], [0.015, 0.015], atol=1e-9)
-    assert math.remainder(d - direction, 2 * math.pi) == pytest.approx(math.pi / 8)
-    assert n == pytest.approx(min(length + 0.02, 0.2))
+    push = env.push_from_action(np.ones(4))  # full-scale corrections: 1.5 cm, 22.5 deg, 2 cm
+    np.testing.assert_allclose(push.start[:2] - point[:2], [0.015, 0.015], atol=1e-9)
+    assert math.remainder(push.direction - direction, 2 * math.pi) == pytest.approx(math.pi / 8)
+    assert push.length == pytest.approx(min(length + 0.02, 0.2))
 
 
 def test_action_penalty_costs_mean_squared_action() -> None:

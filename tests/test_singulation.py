@@ -5,6 +5,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+import pytest
 
 from pushgraspthrow.envs.singulation import FINGER_ROOM, PUSH_Z, PUSHER_REACH, _free, _room_to_wall, heuristic_push
 from pushgraspthrow.grasping.maps import FINGER_WIDTH, GraspMaps
@@ -55,7 +56,8 @@ def test_boxed_in_target_gets_a_push_from_free_table() -> None:
     from pushgraspthrow.envs.push_grasp import View
 
     view = View(hm, detection, GraspMaps(zeros, zeros, zeros, grid), 0.0, np.array([0.45, 0.0, 0.05]))
-    start, direction, length = heuristic_push(view)
+    push = heuristic_push(view)
+    start, direction, length = push.start, push.direction, push.length
     occupied = grid.to_world(np.argwhere(height > 0.01))
     u = np.array([math.cos(direction), math.sin(direction)])
     assert start[2] == PUSH_Z and _free(start[:2], u, occupied, np.empty((0, 2)))
@@ -91,7 +93,8 @@ def test_a_blocker_push_hits_the_blocker_and_passes_the_target_by() -> None:
     """Target with one neighbour 5 mm off its +y face: the rule pushes the neighbour sideways
     (along x), its jaws sweep over the neighbour and never over the target."""
     view, target_xy = _view([(0.45, 0.0), (0.45, 0.055)])
-    start, direction, length = heuristic_push(view)
+    push = heuristic_push(view)
+    start, direction, length = push.start, push.direction, push.length
     blocker_xy = view.heightmap.grid.to_world(np.argwhere((view.heightmap.height > 0) & ~view.target.mask))
     assert abs(math.sin(direction)) < 0.4  # sideways to the target-neighbour line
     assert _swept(start, direction, length, blocker_xy).any()
@@ -102,7 +105,8 @@ def test_a_target_push_stops_a_finger_room_short_of_the_wall() -> None:
     """A target 2 cm from the far wall beside a neighbour that blocks the jaws along the wall: whatever
     the rule pushes, the target does not end up within a finger's room of a wall."""
     view, target_xy = _view([(0.60, 0.0), (0.60, 0.055)])
-    start, direction, length = heuristic_push(view)
+    push = heuristic_push(view)
+    start, direction, length = push.start, push.direction, push.length
     u = np.array([math.cos(direction), math.sin(direction)])
     if _swept(start, direction, length, target_xy).any():  # it pushes the target: predict where it ends
         half = np.abs((target_xy - view.anchor[:2]) @ u).max()
@@ -115,7 +119,8 @@ def test_no_push_goes_to_an_axis_that_a_wall_blocks() -> None:
     across the wall whatever happens to the neighbour, so the rule does not push it sideways;
     it pushes the target (along the wall, where the jaws can close)."""
     view, target_xy = _view([(0.622, 0.0), (0.567, 0.0)])
-    start, direction, length = heuristic_push(view)
+    push = heuristic_push(view)
+    start, direction, length = push.start, push.direction, push.length
     assert _swept(start, direction, length, target_xy).any()
     assert abs(math.cos(direction)) < 0.5  # along the wall, not into it
 
@@ -133,7 +138,8 @@ def test_a_partly_covered_target_gets_a_sweep_above_its_top_toward_the_cover() -
     cover = (xy[..., 0] > 0.45) & (xy[..., 0] < 0.50) & (np.abs(xy[..., 1]) < 0.03)
     hm.height[cover] = 0.09
     view.target = replace(view.target, mask=view.target.mask & ~cover, visibility=0.5)
-    start, direction, length = heuristic_push(view)
+    push = heuristic_push(view)
+    start, direction, length = push.start, push.direction, push.length
     assert start[2] - FINGERTIP_BELOW_TCP > 0.05  # fingertips above the target's 5 cm top
     assert abs(direction) < math.radians(30) and start[0] < 0.45 and length > 0.04
 
@@ -150,8 +156,50 @@ def test_a_pile_with_no_free_table_gets_a_push_over_its_lower_layer() -> None:
     hm = view.heightmap
     hm.height[hm.height == 0] = 0.015
     view.target = replace(view.target, visible=False, mask=np.zeros_like(view.target.mask), visibility=0.0)
-    start, direction, length = heuristic_push(view)
+    push = heuristic_push(view)
+    start, direction, length = push.start, push.direction, push.length
     u = np.array([math.cos(direction), math.sin(direction)])
     assert start[2] > PUSH_Z and start[2] - FINGERTIP_BELOW_TCP > 0.015  # above the layer
     heap = hm.grid.to_world(np.argwhere(hm.height > 0.03))
     assert _free(start[:2], u, heap, np.empty((0, 2))) and _swept(start, direction, length, heap).any()
+
+
+def test_a_target_against_a_wall_is_cleared_in_front_and_then_dragged_off_the_wall() -> None:
+    """Task 1 #3 as the camera sees it: a target 3 mm from the far wall, cubes flush beside it
+    along the wall and one in front. No finger fits behind it or between it and the cubes beside
+    it, so the rule first pushes the front cube aside (sideways, passing the target by), then
+    drags the target straight off the wall, pressing behind its centre."""
+    target, front, beside = (0.622, 0.0), (0.568, 0.0), [(0.622, 0.054), (0.622, -0.054)]
+    view, target_xy = _view([target, front, *beside])
+    push = heuristic_push(view)
+    front_xy = view.heightmap.grid.to_world(np.argwhere(_view([front])[0].target.mask))
+    assert not push.drag and abs(math.sin(push.direction)) > 0.9  # sideways, along the wall
+    assert _swept(push.start, push.direction, push.length, front_xy).any()
+    assert not _swept(push.start, push.direction, push.length, target_xy).any()
+
+    view, _ = _view([target, *beside])  # the front cube pushed away
+    drag = heuristic_push(view)
+    assert drag.drag and math.cos(drag.direction) < -0.99  # straight off the far wall
+    assert target[0] < drag.start[0] < target[0] + 0.025 and abs(drag.start[1]) < 0.005  # on its top, behind its centre
+    assert drag.start[2] == pytest.approx(0.05) and FINGER_ROOM <= drag.length <= 0.1
+
+
+def test_in_a_corner_the_neighbour_no_push_reaches_is_dragged_ahead_first() -> None:
+    """Task 1 #4: a target in the far corner, its two neighbours flush against a wall each. The
+    neighbour in the way of a drag off a wall has no face a push could use, so it is dragged
+    ahead, further than the target will go."""
+    target, front, side = (0.622, 0.172), (0.568, 0.172), (0.622, 0.118)
+    view, _ = _view([target, front, side])
+    drag = heuristic_push(view)
+    u = np.array([math.cos(drag.direction), math.sin(drag.direction)])
+    on = front if u[0] < -0.99 else side
+    assert drag.drag and (u[0] < -0.99 or u[1] < -0.99)
+    assert np.linalg.norm(drag.start[:2] - np.array(on)) < 0.025  # pressing on that neighbour's top
+    assert drag.length >= 2 * FINGER_ROOM
+
+
+def test_no_drag_where_a_jaw_axis_is_free_of_walls_and_neighbours() -> None:
+    """A target 3 mm from the far wall with free table along the wall: the jaws can close along
+    the wall, so the rule does not drag (the grasp network's doubt is not about room)."""
+    view, _ = _view([(0.622, 0.0), (0.567, 0.0)])
+    assert not heuristic_push(view).drag

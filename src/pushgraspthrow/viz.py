@@ -90,11 +90,12 @@ class VideoRecorder:
         return path
 
 
-def perception_panel(view, push: tuple[np.ndarray, float, float] | None = None, grasp=None, height: int = 360,
+def perception_panel(view, push=None, grasp=None, height: int = 360,
                      threshold: float = 0.7) -> np.ndarray:
     """What the robot saw and decided, as an (height, 2 height, 3) image like the paper's perception
     figure: the top-down colour heightmap with the target's outline, and the grasp-quality map with
-    the push arrow (red) or the chosen grasp's jaws (green). ``view`` is a PushGrasp-v0 view."""
+    the push arrow (red; a drag's is orange) or the chosen grasp's jaws (green). ``view`` is a
+    PushGrasp-v0 view, ``push`` an :class:`~pushgraspthrow.envs.singulation.Push`."""
     hm, size = view.heightmap, view.heightmap.grid.size
     fig, axes = plt.subplots(1, 2, figsize=(2 * height / 100, height / 100), dpi=100)
     fig.subplots_adjust(left=0.01, right=0.99, bottom=0.01, top=0.9, wspace=0.04)
@@ -109,11 +110,11 @@ def perception_panel(view, push: tuple[np.ndarray, float, float] | None = None, 
     axes[1].set_title(f"grasp quality: target {view.quality:.2f} "
                       f"{'>' if view.quality > threshold else '<='} {threshold}", fontsize=9)
     if push is not None:
-        point, direction, length = push
+        point, direction, length = push.start, push.direction, push.length
         r, c = (np.asarray(point[:2]) - (hm.grid.bounds[0], hm.grid.bounds[2])) / size - 0.5  # pixel centres
         dr, dc = np.cos(direction) * length / size, np.sin(direction) * length / size
         for ax in axes:
-            ax.annotate("", xy=(c + dc, r + dr), xytext=(c, r), arrowprops={"arrowstyle": "-|>", "color": "red", "lw": 2})
+            ax.annotate("", xy=(c + dc, r + dr), xytext=(c, r), arrowprops={"arrowstyle": "-|>", "color": "orange" if push.drag else "red", "lw": 2})
     if grasp is not None:
         r, c = (np.array([grasp.x, grasp.y]) - (hm.grid.bounds[0], hm.grid.bounds[2])) / size - 0.5
         half = grasp.width / 2 / size

@@ -25,6 +25,10 @@ start placed relative to the target (polar offset), which most pushes worth maki
 ``action="residual"``: the policy corrects the push that the hand-written singulation rule
 (:mod:`pushgraspthrow.envs.singulation`) proposes for the current view (residual policy
 learning: the zero action is the rule's push); the observation then ends with that proposal.
+The rule's proposal may be a drag (a target against a wall that no push frees is pressed on its
+top and pulled off the wall, :meth:`~pushgraspthrow.sim.primitives.Primitives.drag`); the
+correction then shifts, turns and stretches the drag the same way. The other action
+configurations make straight pushes only, as in the paper.
 
 ## Action space
 ``Box(-1, 1, (4,), float32)``. ``paper``: push start x, y (mapped onto the workspace), push
@@ -89,7 +93,7 @@ from pushgraspthrow.grasping.network import GraspNet
 from pushgraspthrow.perception.camera import RayCastCamera
 from pushgraspthrow.perception.heightmap import Heightmap, HeightmapBuilder
 from pushgraspthrow.perception.target import TargetDetection, TargetModel, detect_target
-from pushgraspthrow.envs.singulation import PUSH_Z, heuristic_push
+from pushgraspthrow.envs.singulation import PUSH_Z, Push, heuristic_push
 from pushgraspthrow.sim.cell import WorkCell
 from pushgraspthrow.sim.layout import WORKSPACE, in_workspace
 from pushgraspthrow.sim.primitives import PrimitiveConfig, Primitives
@@ -113,7 +117,7 @@ class View:
     quality: float  #: the target's best grasp quality (0 when not visible)
     anchor: np.ndarray  #: target position, or the centroid of what is seen when it is hidden
     grasp: Grasp | None = None  #: the grasp on the target that ``quality`` rates (None when not visible)
-    proposal: tuple[np.ndarray, float, float] | None = None  #: the rule's push (residual action only)
+    proposal: Push | None = None  #: the rule's push (residual action only)
 
 
 def improvement_reward(beta: float) -> float:
@@ -207,10 +211,13 @@ class PushGraspEnv(gym.Env):
         if self.view.quality > self.grasp_threshold:  # graspable from the start: grasp, the action is not needed
             return self._grasp_step(pushed=False)
         self._penalty = self.action_penalty * float(np.mean(a * a))
-        point, direction, length = self.push_from_action(a)
-        result = self.skills.push(point, direction, length)
+        push = self.push_from_action(a)
+        if push.drag:
+            result = self.skills.drag(push.start[0], push.start[1], push.direction, push.length)
+        else:
+            result = self.skills.push(push.start, push.direction, push.length)
         self.pushes += 1
-        self.last_push = np.array([point[0], point[1], point[2], direction, length])
+        self.last_push = np.array([*push.start, push.direction, push.length])
         self.q_before = self.view.quality
         self.view = self.look()
         self.q_after = self.view.quality
@@ -263,33 +270,35 @@ class PushGraspEnv(gym.Env):
             self.on_look(view)
         return view
 
-    def push_from_action(self, a: np.ndarray) -> tuple[np.ndarray, float, float]:
-        """Push start point, direction [rad] and length [m] for a clipped action (module docstring)."""
+    def push_from_action(self, a: np.ndarray) -> Push:
+        """The push (start point, direction [rad], length [m]) for a clipped action (module docstring)."""
         if self.action_kind == "paper":
             x0, x1, y0, y1 = WORKSPACE
             point = np.array([x0 + (a[0] + 1) / 2 * (x1 - x0), y0 + (a[1] + 1) / 2 * (y1 - y0), PUSH_Z])
-            return point, float(a[2] * math.pi), float((a[3] + 1) / 2 * 0.2)
+            return Push(point, float(a[2] * math.pi), float((a[3] + 1) / 2 * 0.2))
         if self.action_kind == "residual":
-            base, direction, length = self.view.proposal
-            point = np.array([base[0] + a[0] * RESIDUAL[0], base[1] + a[1] * RESIDUAL[1], base[2]])
-            direction = math.remainder(direction + a[2] * RESIDUAL[2], 2 * math.pi)
-            return point, direction, float(np.clip(length + a[3] * RESIDUAL[3], 0.02, 0.2))
+            base = self.view.proposal
+            point = np.array([base.start[0] + a[0] * RESIDUAL[0], base.start[1] + a[1] * RESIDUAL[1], base.start[2]])
+            direction = math.remainder(base.direction + a[2] * RESIDUAL[2], 2 * math.pi)
+            return Push(point, direction, float(np.clip(base.length + a[3] * RESIDUAL[3], 0.02, 0.2)), base.drag)
         phi, r = float(a[0] * math.pi), 0.03 + (a[1] + 1) / 2 * 0.09
         centre = self.view.anchor
         point = np.array([centre[0] + r * math.cos(phi), centre[1] + r * math.sin(phi), PUSH_Z])
         direction = math.remainder(phi + math.pi + a[2] * math.pi, 2 * math.pi)
-        return point, direction, float(0.02 + (a[3] + 1) / 2 * 0.13)
+        return Push(point, direction, float(0.02 + (a[3] + 1) / 2 * 0.13))
 
-    def action_from_push(self, point: np.ndarray, direction: float, length: float) -> np.ndarray:
-        """The action that asks for a push (the inverse of :meth:`push_from_action`, clipped to [-1, 1])."""
+    def action_from_push(self, push: Push) -> np.ndarray:
+        """The action that asks for ``push`` (the inverse of :meth:`push_from_action`, clipped to
+        [-1, 1]; with the residual action, whether it drags is the proposal's to say)."""
+        point, direction, length = push.start, push.direction, push.length
         if self.action_kind == "paper":
             x0, x1, y0, y1 = WORKSPACE
             a = [2 * (point[0] - x0) / (x1 - x0) - 1, 2 * (point[1] - y0) / (y1 - y0) - 1, direction / math.pi,
                  length / 0.1 - 1]
         elif self.action_kind == "residual":
-            base, base_direction, base_length = self.view.proposal
-            a = [*((np.asarray(point[:2]) - base[:2]) / RESIDUAL[:2]),
-                 math.remainder(direction - base_direction, 2 * math.pi) / RESIDUAL[2], (length - base_length) / RESIDUAL[3]]
+            base = self.view.proposal
+            a = [*((np.asarray(point[:2]) - base.start[:2]) / RESIDUAL[:2]),
+                 math.remainder(direction - base.direction, 2 * math.pi) / RESIDUAL[2], (length - base.length) / RESIDUAL[3]]
         else:
             rel = np.asarray(point[:2]) - self.view.anchor[:2]
             phi = math.atan2(rel[1], rel[0])
@@ -334,8 +343,8 @@ class PushGraspEnv(gym.Env):
                                     _crop(max_pool(v.heightmap.height), v.anchor, v.heightmap).reshape(-1) * 10])
         numbers = np.concatenate([self.last_push, v.anchor, [self.q_before, self.q_after, self.q_after - self.q_before]])
         if v.proposal is not None:
-            start, direction, length = v.proposal
-            numbers = np.concatenate([numbers, start[:2] - v.anchor[:2], [math.cos(direction), math.sin(direction), length]])
+            p = v.proposal
+            numbers = np.concatenate([numbers, p.start[:2] - v.anchor[:2], [math.cos(p.direction), math.sin(p.direction), p.length]])
         obs = np.concatenate([image, numbers]).astype(np.float32)
         return np.clip(obs, self.observation_space.low, self.observation_space.high)
 

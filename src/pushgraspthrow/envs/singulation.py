@@ -9,13 +9,18 @@ direction, stopping before the target comes within a finger's room of a wall (a 
 against a wall can only be grasped with the jaws closing along the wall). A partly covered
 target first gets a sweep: a push just above its top, toward what covers it. A hidden target is
 uncovered by pushing through the pile; where a dense pile leaves no free table for the closed
-jaws, that push comes down on the pile's lower layer and carries off what stands higher. It is the ``heuristic`` baseline of Task 1 and the base
-push of the ``action="residual"`` configuration of PushGrasp-v0.
+jaws, that push comes down on the pile's lower layer and carries off what stands higher. A target
+that no push can free and that stands within a finger's room of a wall is dragged away from it
+(the closed jaws press on its top and pull it along by friction; the one move that is not a
+straight push): what stands in its way is pushed aside first, or, where no push reaches that
+either, dragged ahead. It is the ``heuristic`` baseline of Task 1 and the base push of the
+``action="residual"`` configuration of PushGrasp-v0.
 """
 
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -24,6 +29,7 @@ from scipy import ndimage
 from pushgraspthrow.grasping.maps import (FINGER_THICKNESS, FINGER_WIDTH, FINGERTIP_BELOW_TCP, PALM_ABOVE_TCP,
                                          PALM_HALF_LENGTH, PALM_HALF_WIDTH)
 from pushgraspthrow.sim.layout import WORKSPACE, rectangle_in_workspace
+from pushgraspthrow.sim.scenario import CUBE_HALF
 
 if TYPE_CHECKING:
     from pushgraspthrow.envs.push_grasp import View
@@ -45,10 +51,27 @@ MIN_COVER_CELLS = 8  #: fewer higher cells than this beside the target are noise
 #: TCP heights a push through a pile is tried at, lowest first [m]: where a dense pile leaves no
 #: free table to come down on, the jaws come down on what is lower and push what stands higher.
 THROUGH_HEIGHTS = (PUSH_Z, 0.045, 0.065, 0.085, 0.105)
+#: A drag presses this far behind the dragged object's centre, seen along the drag: pulled by its
+#: top at its centre, a cube tips over its leading edge (table friction 0.65 > 0.5) and slips out.
+DRAG_BEHIND = 0.015
+DRAG_SLIP = 0.02  #: the jaws slip this much on a dragged object before it follows (measured: 1.5-2 cm) [m]
 
 
-def heuristic_push(view: View) -> tuple[np.ndarray, float, float]:
-    """The rule's push for ``view``: start point, direction [rad] and length [m]."""
+@dataclass(frozen=True)
+class Push:
+    """A push: the closed jaws come down at ``start`` (TCP, world [m]) and move ``length`` [m]
+    along ``direction`` [rad]. With ``drag``, they come down on the top of what lies under
+    ``start`` instead (``start[2]``: its seen top) and drag it along by friction
+    (:meth:`~pushgraspthrow.sim.primitives.Primitives.drag`)."""
+
+    start: np.ndarray
+    direction: float
+    length: float
+    drag: bool = False
+
+
+def heuristic_push(view: View) -> Push:
+    """The rule's push (or drag) for ``view``."""
     hm = view.heightmap
     occ = hm.height > 0.01
     xy = hm.grid.to_world(np.argwhere(np.ones_like(occ)))  # world (x, y) of every cell, row-major
@@ -64,15 +87,21 @@ def heuristic_push(view: View) -> tuple[np.ndarray, float, float]:
         push = _sweep_off(view, xy, centre)
         if push is not None:
             return push
-    for _, blocker, perp in _blocked_axes(centre, target_cells, others):
+    axes = _jaw_axes(centre, target_cells)
+    blocked = _blocked_axes(centre, axes, others)
+    for _, blocker, perp in blocked:
         push = _blocker_push(blocker, perp, occupied, tall, target_near)
+        if push is not None:
+            return push
+    if blocked or not axes:  # what the walls leave of the jaw axes is blocked, and no push frees it
+        push = _drag_from_walls(view, centre, target_cells, others, occupied, tall, target_near)
         if push is not None:
             return push
     # nothing blocks any axis (the net may still doubt), or no blocker can be pushed: push the target
     return _through(centre, hm.height, xy, target_cells)
 
 
-def _sweep_off(view: View, xy: np.ndarray, centre: np.ndarray) -> tuple[np.ndarray, float, float] | None:
+def _sweep_off(view: View, xy: np.ndarray, centre: np.ndarray) -> Push | None:
     """A push just above the target's top, from over its visible part toward what stands higher
     beside it (what covers the rest of it), to carry that off; or None."""
     hm = view.heightmap
@@ -93,34 +122,40 @@ def _sweep_off(view: View, xy: np.ndarray, centre: np.ndarray) -> tuple[np.ndarr
         start = centre - u * back
         length = _short_of_walls(start, u, reach + back + 0.05)
         if length >= MIN_PUSH and _free(start, u, below, palm, margin=0.005):
-            return np.array([start[0], start[1], z]), math.atan2(u[1], u[0]), length
+            return Push(np.array([start[0], start[1], z]), math.atan2(u[1], u[0]), length)
     return None
 
 
-def _blocked_axes(centre: np.ndarray, target_cells: np.ndarray,
-                  others: np.ndarray) -> list[tuple[int, np.ndarray, np.ndarray]]:
-    """Jaw axes through the target that a push could free, least blocked first: (cost, where the
-    worse side's blocker is, the axis' normal). Both sides' finger room counts towards the cost;
-    axes a wall blocks are left out (no push frees them)."""
+def _jaw_axes(centre: np.ndarray, target_cells: np.ndarray) -> list[tuple[np.ndarray, float]]:
+    """The jaw axes through the target (every 22.5 deg) that no wall blocks, with the target's
+    half extent along each: a finger's room on both sides lies inside the walls."""
     axes = []
     for k in range(8):
         axis = np.array([math.cos(k * math.pi / 8), math.sin(k * math.pi / 8)])
-        perp = np.array([-axis[1], axis[0]])
         half = np.abs((target_cells - centre) @ axis).max()
-        if _room_to_wall(centre, axis) < half + FINGER_ROOM or _room_to_wall(centre, -axis) < half + FINGER_ROOM:
-            continue
+        if min(_room_to_wall(centre, axis), _room_to_wall(centre, -axis)) >= half + FINGER_ROOM:
+            axes.append((axis, half))
+    return axes
+
+
+def _blocked_axes(centre: np.ndarray, axes: list[tuple[np.ndarray, float]],
+                  others: np.ndarray) -> list[tuple[int, np.ndarray, np.ndarray]]:
+    """The ``axes`` that something blocks, least blocked first: (cost, where the worse side's
+    blocker is, the axis' normal). Both sides' finger room counts towards the cost."""
+    blocked = []
+    for axis, half in axes:
         along, across = _along_across(others, centre, axis)
         across = across < CORRIDOR
         zones = [(side * along > half) & (side * along < half + FINGER_ROOM) & across for side in (1, -1)]
         cost = int(zones[0].sum() + zones[1].sum())
         for zone in zones:
             if zone.any():
-                axes.append((cost, others[zone].mean(axis=0), perp))
-    return sorted(axes, key=lambda a: a[0])
+                blocked.append((cost, others[zone].mean(axis=0), np.array([-axis[1], axis[0]])))
+    return sorted(blocked, key=lambda a: a[0])
 
 
 def _blocker_push(blocker: np.ndarray, perp: np.ndarray, occupied: np.ndarray, tall: np.ndarray,
-                  target_near: np.ndarray) -> tuple[np.ndarray, float, float] | None:
+                  target_near: np.ndarray) -> Push | None:
     """A push that carries ``blocker`` sideways out of the jaws' corridor (along ``perp``, from
     where the closed jaws come down on free table), or None."""
     for back in (0.0, 0.03, 0.06):  # from further off when something stands beside the blocker
@@ -128,12 +163,50 @@ def _blocker_push(blocker: np.ndarray, perp: np.ndarray, occupied: np.ndarray, t
             direction = sign * perp
             start = blocker - direction * (CORRIDOR + PUSHER_REACH + 0.02 + back)
             length = _short_of_walls(start, direction, BLOCKER_PUSH + back)
-            # the jaws must carry the blocker a little way (a solid hit, not a graze) and pass
-            # the target by
+            # the jaws must carry the blocker a little way (a solid hit, not a graze, and not into
+            # a wall) and pass the target by
+            contact = _first_contact(start, direction, occupied, -0.004)
             if (length >= MIN_PUSH and _free(start, direction, occupied, tall)
-                    and _first_contact(start, direction, occupied, -0.004) <= length + PUSHER_REACH - MIN_CARRY
+                    and contact <= length + PUSHER_REACH - MIN_CARRY
+                    and _room_ahead(start, direction, occupied, contact) >= MIN_CARRY
                     and _first_contact(start, direction, target_near, 0.005) > length + PUSHER_REACH):
-                return np.array([start[0], start[1], PUSH_Z]), math.atan2(direction[1], direction[0]), length
+                return Push(np.array([start[0], start[1], PUSH_Z]), math.atan2(direction[1], direction[0]), length)
+    return None
+
+
+def _drag_from_walls(view: View, centre: np.ndarray, target_cells: np.ndarray, others: np.ndarray,
+                     occupied: np.ndarray, tall: np.ndarray, target_near: np.ndarray) -> Push | None:
+    """For a target within a finger's room of a wall: a drag that pulls it straight away from the
+    wall, or first a push (or drag) that clears what stands in its way; None if it has room."""
+    hm = view.heightmap
+    x0, x1, y0, y1, m = *WORKSPACE, hm.grid.size  # the outermost ring of cells sees the walls' tops
+    others = others[(others[:, 0] > x0 + m) & (others[:, 0] < x1 - m) & (others[:, 1] > y0 + m) & (others[:, 1] < y1 - m)]
+    moves = []
+    for u in (np.array([1.0, 0.0]), np.array([-1.0, 0.0]), np.array([0.0, 1.0]), np.array([0.0, -1.0])):
+        half = np.abs((target_cells - centre) @ u).max()
+        need = FINGER_ROOM + 0.005 - (_room_to_wall(centre, -u) - half)  # the wall lies behind, along -u
+        if need > 0:
+            moves.append((need, u, half, np.abs((target_cells - centre) @ np.array([-u[1], u[0]])).max()))
+    for need, u, half, half_across in sorted(moves, key=lambda m: m[0]):
+        perp, direction = np.array([-u[1], u[0]]), math.atan2(u[1], u[0])
+        along, across = _along_across(others, centre, u)
+        in_way = (along > half) & (along < half + need + FINGER_THICKNESS + 0.01) & (across < half_across + 0.005)
+        if not in_way.any():
+            start = centre - u * DRAG_BEHIND
+            length = _short_of_walls(start, u, need + DRAG_SLIP)
+            if length >= MIN_PUSH:
+                return Push(np.array([*start, hm.height[view.target.mask].max()]), direction, length, drag=True)
+            continue
+        near = in_way & (along < along[in_way].min() + 2 * CUBE_HALF)  # the first object in the way
+        blocker = others[near].mean(axis=0)
+        push = _blocker_push(blocker, perp, occupied, tall, target_near)
+        if push is not None:
+            return push
+        start = blocker - u * DRAG_BEHIND  # no push reaches it: drag it ahead, past where the target goes
+        length = _short_of_walls(start, u, need + 2 * FINGER_ROOM + DRAG_SLIP)
+        if length >= MIN_PUSH:
+            top = hm.height[tuple(hm.grid.to_cell(others[near]).T)].max()
+            return Push(np.array([*start, top]), direction, length, drag=True)
     return None
 
 
@@ -146,7 +219,7 @@ def _obstacles(height: np.ndarray, xy: np.ndarray, z: float) -> tuple[np.ndarray
 
 
 def _through(centre: np.ndarray, height: np.ndarray, xy: np.ndarray,
-             target_cells: np.ndarray | None = None) -> tuple[np.ndarray, float, float]:
+             target_cells: np.ndarray | None = None) -> Push:
     """Push along the freest of 16 directions through ``centre``, from a free start behind it.
 
     With the target's cells, the push stops before it brings the target within a finger's room
@@ -164,11 +237,11 @@ def _through(centre: np.ndarray, height: np.ndarray, xy: np.ndarray,
         if push is not None:
             return push
     # nowhere to come down even over the pile: a push that will report "blocked"
-    return np.array([centre[0] - 0.08, centre[1], PUSH_Z]), 0.0, 0.1
+    return Push(np.array([centre[0] - 0.08, centre[1], PUSH_Z]), 0.0, 0.1)
 
 
 def _through_at(centre: np.ndarray, occupied: np.ndarray, tall: np.ndarray, z: float,
-                target_cells: np.ndarray | None = None) -> tuple[np.ndarray, float, float] | None:
+                target_cells: np.ndarray | None = None) -> Push | None:
     """:func:`_through`'s push at TCP height ``z`` (``occupied``/``tall``: what it meets there), or None."""
     for back in np.arange(0.0, 0.1, 0.015):  # boxed in all round: push the neighbours behind too
         best, best_room = None, -1.0
@@ -190,7 +263,7 @@ def _through_at(centre: np.ndarray, occupied: np.ndarray, tall: np.ndarray, z: f
             if room > best_room:
                 best, best_room = (start, math.atan2(u[1], u[0]), length), room
         if best is not None:
-            return np.array([best[0][0], best[0][1], z]), best[1], best[2]
+            return Push(np.array([best[0][0], best[0][1], z]), best[1], best[2])
     return None
 
 
@@ -222,6 +295,14 @@ def _first_contact(start: np.ndarray, u: np.ndarray, cells: np.ndarray, margin: 
     along, across = _along_across(cells, start, u)
     hit = (along > 0) & (across < FINGER_WIDTH / 2 + margin)
     return float(along[hit].min()) if hit.any() else math.inf
+
+
+def _room_ahead(start: np.ndarray, u: np.ndarray, cells: np.ndarray, contact: float) -> float:
+    """How far what the closed jaws meet ``contact`` along ``u`` from ``start`` (an object up to
+    two cubes long) can be carried before it meets a wall."""
+    along, across = _along_across(cells, start, u)
+    met = (across < FINGER_WIDTH / 2) & (along >= contact) & (along < contact + 4 * CUBE_HALF)
+    return _room_to_wall(start, u) - float(along[met].max()) if met.any() else math.inf
 
 
 def _short_of_walls(start: np.ndarray, u: np.ndarray, length: float) -> float:

@@ -32,4 +32,4 @@ class HeuristicPush:
         self.env = env
 
     def __call__(self, obs: np.ndarray) -> np.ndarray:
-        return self.env.action_from_push(*heuristic_push(self.env.view))
+        return self.env.action_from_push(heuristic_push(self.env.view))

@@ -1,4 +1,5 @@
-"""Motion primitives of the paper: push, grasp, place and throw, on a :class:`WorkCell`.
+"""Motion primitives of the paper: push, grasp, place and throw, on a :class:`WorkCell`; and a
+drag (press on an object's top, pull it along by friction) for what no push reaches.
 
 Every primitive returns a :class:`PrimitiveResult` (ok, failure reason, message, details) instead
 of raising from inside MuJoCo. Bad input (NaN, wrong types) raises :class:`ActionError`; finite
@@ -45,6 +46,7 @@ class Failure(str, Enum):
     NOTHING_HELD = "nothing_held"  # place/throw called with an empty gripper
     INFEASIBLE = "infeasible"  # parameters violate joint speed or timing limits
     MISSED = "missed"  # the object did not come to rest in the basket
+    NOTHING_TOUCHED = "nothing_touched"  # a drag's jaws came down to the table without meeting anything
 
 
 @dataclass
@@ -74,7 +76,8 @@ class PrimitiveConfig:
     clearance: float = 0.08  #: travel height above the highest surface under the path
     min_travel_height: float = 0.15  #: lowest TCP height for travel moves
     tcp_min_z: float = 0.024  #: lowest TCP (pad centre) height: fingertips 2 mm above the table
-    max_push_length: float = 0.25  #: pushes are clipped to this length
+    max_push_length: float = 0.25  #: pushes and drags are clipped to this length
+    press_depth: float = 0.01  #: a drag presses the jaws this far below where they touched the object
     push_speed: float = 0.10  #: tool speed while pushing [m/s]
     approach_speed: float = 0.25  #: tool speed of descents and lifts [m/s]
     joint_speed_fraction: float = 1.0  #: fraction of the 180 deg/s joint limit for free moves
@@ -139,6 +142,47 @@ class Primitives:
             failure = self._line(end, yaw, self.cfg.push_speed)
         self._retreat(travel, yaw)
         self.go_home()  # also after a blocked push: the next look must not see the arm
+        info["displacement"] = np.linalg.norm(c.object_positions() - before, axis=1).tolist() if len(before) else []
+        return self._done(failure is None, failure, "" if failure is None else _MESSAGES[failure], t0, **info)
+
+    def drag(self, x: float, y: float, direction_rad: float, length_m: float) -> PrimitiveResult:
+        """Drag by friction: the closed jaws come down on the top of what lies under (x, y) (a
+        force-guarded descent that stops on contact), press ``press_depth`` further and move
+        ``length_m`` along ``direction_rad`` (world yaw), carrying the object; then lift and go
+        home. It moves what a push cannot reach, such as a cube against a wall whose free faces
+        all look away from where it must go. Press behind the object's centre (seen along the
+        drag): a cube pulled by its top with table friction above 0.5 otherwise tips over its
+        leading edge and slips out. Fails with NOTHING_TOUCHED where the jaws reach the table
+        without meeting anything.
+        """
+        c, t0 = self.cell, self.cell.time
+        x, y = _finite(x, "drag x"), _finite(y, "drag y")
+        theta, length = _finite(direction_rad, "drag direction_rad"), _finite(length_m, "drag length_m")
+        clipped = self._clip_info(length=(length, 0.0, self.cfg.max_push_length))
+        length = float(np.clip(length, 0.0, self.cfg.max_push_length))
+        d = np.array([math.cos(theta), math.sin(theta), 0.0])
+        floor = np.array([x, y, self.cfg.tcp_min_z])
+        if not self._reachable(floor) or not self._reachable(floor + d * length):
+            return self._done(False, Failure.UNREACHABLE, "drag path outside the arm's reach", t0, clipped=clipped)
+        yaw = self._nearest_yaw(theta)
+        c.set_gripper_opening(0.0)
+        travel = self._travel_height([floor[:2], floor[:2] + d[:2] * length])
+        before = c.object_positions()
+        info: dict[str, Any] = {"clipped": clipped}
+        failure = self._move_to(np.array([x, y, travel]), yaw)
+        if failure is None:
+            self._wait_gripper(0.0)
+            contact = self._line(floor, yaw, self.cfg.approach_speed / 2, stop=c.gripper_touches_objects,
+                                 stop_reason=Failure.BLOCKED)
+            failure = Failure.NOTHING_TOUCHED if contact is None else None if contact is Failure.BLOCKED else contact
+        if failure is None:
+            touch, _ = c.tcp_pose()
+            pressed = np.array([touch[0], touch[1], max(touch[2] - self.cfg.press_depth, self.cfg.tcp_min_z)])
+            self._line(pressed, yaw, self.cfg.approach_speed / 4, guarded=False)  # pressing on the object
+            info.update(start=pressed.tolist(), end=(pressed + d * length).tolist())
+            failure = self._line(pressed + d * length, yaw, self.cfg.push_speed)
+        self._retreat(travel, yaw)
+        self.go_home()
         info["displacement"] = np.linalg.norm(c.object_positions() - before, axis=1).tolist() if len(before) else []
         return self._done(failure is None, failure, "" if failure is None else _MESSAGES[failure], t0, **info)
 
@@ -466,6 +510,7 @@ _MESSAGES = {
     Failure.NOTHING_HELD: "the gripper holds no object",
     Failure.INFEASIBLE: "parameters violate the joint speed or timing limits",
     Failure.MISSED: "the object did not come to rest inside the basket",
+    Failure.NOTHING_TOUCHED: "the drag's jaws came down to the table without meeting an object",
 }
 
 
