@@ -166,6 +166,21 @@ def test_heuristic_singulates_a_tee() -> None:
     assert record["success"] and 1 <= record["pushes"] <= 3 and record["actions"] == record["pushes"] + 1
 
 
+def test_the_rule_drags_a_target_off_the_wall_and_grasps_it(monkeypatch) -> None:
+    """Task 1 #3 (target flush against the far wall, cubes flush beside it): the residual env
+    executes the rule's drag, and the target becomes graspable (evaluation settings: the grasp
+    network and the jaw check)."""
+    from pushgraspthrow.sim.primitives import Primitives
+
+    drags = []
+    drag = Primitives.drag
+    monkeypatch.setattr(Primitives, "drag", lambda self, *a: (drags.append(a), drag(self, *a))[1])
+    env = PushGraspEnv(state="crop", action="residual", jaw_check=True)
+    record = run_episode(env, HeuristicPush(env), task1_scenarios()[2], seed=0)
+    assert record["success"] and drags and record["pushes"] <= 3, (record, drags)
+    assert all(math.cos(direction) < -0.9 for _, _, direction, _ in drags)  # away from the far wall
+
+
 def test_hidden_target_is_reported_and_the_pile_is_pushed() -> None:
     pile = sample_pile(np.random.default_rng([0, 2]), "hidden")
     env = _env(state="crop", action="target")

@@ -179,16 +179,12 @@ def _drag_from_walls(view: View, centre: np.ndarray, target_cells: np.ndarray, o
     """For a target within a finger's room of a wall: a drag that pulls it straight away from the
     wall, or first a push (or drag) that clears what stands in its way; None if it has room."""
     hm = view.heightmap
-    x0, x1, y0, y1, m = *WORKSPACE, hm.grid.size  # the outermost ring of cells sees the walls' tops
-    others = others[(others[:, 0] > x0 + m) & (others[:, 0] < x1 - m) & (others[:, 1] > y0 + m) & (others[:, 1] < y1 - m)]
-    moves = []
-    for u in (np.array([1.0, 0.0]), np.array([-1.0, 0.0]), np.array([0.0, 1.0]), np.array([0.0, -1.0])):
-        half = np.abs((target_cells - centre) @ u).max()
-        need = FINGER_ROOM + 0.005 - (_room_to_wall(centre, -u) - half)  # the wall lies behind, along -u
-        if need > 0:
-            moves.append((need, u, half, np.abs((target_cells - centre) @ np.array([-u[1], u[0]])).max()))
-    for need, u, half, half_across in sorted(moves, key=lambda m: m[0]):
+    x0, x1, y0, y1, cell = *WORKSPACE, hm.grid.size  # the outermost ring of cells sees the walls' tops
+    inside = (others[:, 0] > x0 + cell) & (others[:, 0] < x1 - cell) & (others[:, 1] > y0 + cell) & (others[:, 1] < y1 - cell)
+    others = others[inside]
+    for need, u in _off_wall_moves(centre, target_cells):
         perp, direction = np.array([-u[1], u[0]]), math.atan2(u[1], u[0])
+        half, half_across = (np.abs((target_cells - centre) @ v).max() for v in (u, perp))
         along, across = _along_across(others, centre, u)
         in_way = (along > half) & (along < half + need + FINGER_THICKNESS + 0.01) & (across < half_across + 0.005)
         if not in_way.any():
@@ -208,6 +204,18 @@ def _drag_from_walls(view: View, centre: np.ndarray, target_cells: np.ndarray, o
             top = hm.height[tuple(hm.grid.to_cell(others[near]).T)].max()
             return Push(np.array([*start, top]), direction, length, drag=True)
     return None
+
+
+def _off_wall_moves(centre: np.ndarray, target_cells: np.ndarray) -> list[tuple[float, np.ndarray]]:
+    """(how far, which way) the target must move to stand a finger's room off each wall it is
+    closer to than that, shortest first."""
+    moves = []
+    for u in (np.array([1.0, 0.0]), np.array([-1.0, 0.0]), np.array([0.0, 1.0]), np.array([0.0, -1.0])):
+        half = np.abs((target_cells - centre) @ u).max()
+        need = FINGER_ROOM + 0.005 - (_room_to_wall(centre, -u) - half)  # the wall lies behind, along -u
+        if need > 0:
+            moves.append((need, u))
+    return sorted(moves, key=lambda move: move[0])
 
 
 def _obstacles(height: np.ndarray, xy: np.ndarray, z: float) -> tuple[np.ndarray, np.ndarray]:
