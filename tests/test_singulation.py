@@ -90,9 +90,13 @@ def _swept(start: np.ndarray, direction: float, length: float, cells: np.ndarray
 
 
 def test_a_blocker_push_hits_the_blocker_and_passes_the_target_by() -> None:
-    """Target with one neighbour 5 mm off its +y face: the rule pushes the neighbour sideways
-    (along x), its jaws sweep over the neighbour and never over the target."""
+    """Target with one neighbour 5 mm off its +y face, its top partly seen (so it is not dragged
+    out): the rule pushes the neighbour sideways (along x), its jaws sweep over the neighbour and
+    never over the target."""
+    from dataclasses import replace
+
     view, target_xy = _view([(0.45, 0.0), (0.45, 0.055)])
+    view.target = replace(view.target, visibility=0.9)
     push = heuristic_push(view)
     start, direction, length = push.start, push.direction, push.length
     blocker_xy = view.heightmap.grid.to_world(np.argwhere((view.heightmap.height > 0) & ~view.target.mask))
@@ -202,4 +206,22 @@ def test_no_drag_where_a_jaw_axis_is_free_of_walls_and_neighbours() -> None:
     """A target 3 mm from the far wall with free table along the wall: the jaws can close along
     the wall, so the rule does not drag (the grasp network's doubt is not about room)."""
     view, _ = _view([(0.622, 0.0), (0.567, 0.0)])
+    assert not heuristic_push(view).drag
+
+
+def test_a_blocked_target_with_a_free_top_is_dragged_out_toward_free_table() -> None:
+    """Neighbours on three sides, free table toward the robot (-x): the rule presses on the
+    target's top, behind its centre, and pulls it out that way, far enough for a finger behind it."""
+    from pushgraspthrow.envs.singulation import DRAG_OUT
+
+    view, _ = _view([(0.45, 0.0), (0.45, 0.055), (0.45, -0.055), (0.505, 0.0)])
+    drag = heuristic_push(view)
+    assert drag.drag and math.cos(drag.direction) < -0.99
+    assert 0.45 < drag.start[0] < 0.475 and abs(drag.start[1]) < 0.005
+    assert DRAG_OUT <= drag.length <= DRAG_OUT + 0.03
+
+
+def test_no_drag_out_without_a_free_run_of_table() -> None:
+    """Boxed in on all four sides: no direction leaves room to pull the target into."""
+    view, _ = _view([(0.45, 0.0), (0.45, 0.055), (0.45, -0.055), (0.505, 0.0), (0.395, 0.0)])
     assert not heuristic_push(view).drag

@@ -1,20 +1,21 @@
 """A hand-written singulation rule that works from perception only (heightmap + target mask).
 
-For each jaw axis through the target it measures what blocks the finger room on either side
-(axes that a wall blocks are left out: no push frees them). Along the least blocked axis whose
-blocker can be moved, it pushes the blocking neighbour sideways, out of the jaws' corridor, from
-where the closed jaws come down on free table; the push must hit the blocker solidly and its
-path must pass the target by. With no such push it pushes the target itself along the freest
-direction, stopping before the target comes within a finger's room of a wall (a target
-against a wall can only be grasped with the jaws closing along the wall). A partly covered
+A blocked target whose top is free (fully seen) is first dragged out toward free table, where
+some direction leaves enough of it: the closed jaws press on its top and pull it along by
+friction, the one move besides the straight push. Otherwise, for each jaw axis through the
+target the rule measures what blocks the finger room on either side (axes that a wall blocks are
+left out: no push frees them). Along the least blocked axis whose blocker can be moved, it
+pushes the blocking neighbour sideways, out of the jaws' corridor, from where the closed jaws
+come down on free table; the push must hit the blocker solidly, leave it room to move and pass
+the target by. A target that no push can free and that stands within a finger's room of a wall
+is dragged off the wall: what stands in its way is pushed aside first, or, where no push reaches
+that either, dragged ahead. With none of these it pushes the target itself along the freest
+direction, stopping before the target comes within a finger's room of a wall. A partly covered
 target first gets a sweep: a push just above its top, toward what covers it. A hidden target is
 uncovered by pushing through the pile; where a dense pile leaves no free table for the closed
-jaws, that push comes down on the pile's lower layer and carries off what stands higher. A target
-that no push can free and that stands within a finger's room of a wall is dragged away from it
-(the closed jaws press on its top and pull it along by friction; the one move that is not a
-straight push): what stands in its way is pushed aside first, or, where no push reaches that
-either, dragged ahead. It is the ``heuristic`` baseline of Task 1 and the base push of the
-``action="residual"`` configuration of PushGrasp-v0.
+jaws, that push comes down on the pile's lower layer and carries off what stands higher. It is
+the ``heuristic`` baseline of Task 1 and the base push of the ``action="residual"``
+configuration of PushGrasp-v0.
 """
 
 from __future__ import annotations
@@ -55,6 +56,7 @@ THROUGH_HEIGHTS = (PUSH_Z, 0.045, 0.065, 0.085, 0.105)
 #: top at its centre, a cube tips over its leading edge (table friction 0.65 > 0.5) and slips out.
 DRAG_BEHIND = 0.015
 DRAG_SLIP = 0.02  #: the jaws slip this much on a dragged object before it follows (measured: 1.5-2 cm) [m]
+DRAG_OUT = 0.06  #: how far a drag pulls a blocked target with a free top out toward free table [m]
 
 
 @dataclass(frozen=True)
@@ -89,6 +91,10 @@ def heuristic_push(view: View) -> Push:
             return push
     axes = _jaw_axes(centre, target_cells)
     blocked = _blocked_axes(centre, axes, others)
+    if blocked and view.target.visibility >= PARTLY_HIDDEN:  # a free top: pull the target out of the way
+        push = _drag_out(view, centre, target_cells, others)
+        if push is not None:
+            return push
     for _, blocker, perp in blocked:
         push = _blocker_push(blocker, perp, occupied, tall, target_near)
         if push is not None:
@@ -204,6 +210,30 @@ def _drag_from_walls(view: View, centre: np.ndarray, target_cells: np.ndarray, o
             top = hm.height[tuple(hm.grid.to_cell(others[near]).T)].max()
             return Push(np.array([*start, top]), direction, length, drag=True)
     return None
+
+
+def _drag_out(view: View, centre: np.ndarray, target_cells: np.ndarray, others: np.ndarray) -> Push | None:
+    """A drag that pulls the target ``DRAG_OUT`` out of what blocks its jaws, along the direction
+    (of 16) with the longest free run of table ahead of it, if that run leaves a finger's room
+    beyond where it ends: the jaws can then close along the drag, with the gap it opened behind
+    the target. None where no direction is that free."""
+    best_run, best = DRAG_OUT + FINGER_ROOM, None
+    for k in range(16):
+        u = np.array([math.cos(k * math.pi / 8), math.sin(k * math.pi / 8)])
+        half, half_across = (np.abs((target_cells - centre) @ v).max() for v in (u, np.array([-u[1], u[0]])))
+        along, across = _along_across(others, centre, u)
+        ahead = (along > half) & (across < half_across + 0.01)
+        run = min(float(along[ahead].min()) if ahead.any() else math.inf, _room_to_wall(centre, u)) - half
+        if run >= best_run and (best is None or run > best_run):
+            best_run, best = run, u
+    if best is None:
+        return None
+    start = centre - best * DRAG_BEHIND
+    length = _short_of_walls(start, best, DRAG_OUT + DRAG_SLIP)
+    if length < MIN_PUSH:
+        return None
+    return Push(np.array([*start, view.heightmap.height[view.target.mask].max()]), math.atan2(best[1], best[0]),
+                length, drag=True)
 
 
 def _off_wall_moves(centre: np.ndarray, target_cells: np.ndarray) -> list[tuple[float, np.ndarray]]:
