@@ -14,7 +14,7 @@ from pushgraspthrow.sim.scenario import sample_basket, sample_cubic
 def _episode(seed: int) -> tuple[np.ndarray, list]:
     rng = np.random.default_rng(seed)
     scenario = sample_cubic(rng, basket=sample_basket(rng, "near"))
-    env = PushGraspThrowEnv(state="crop", action="target", grasp_net=JawFitScorer(), max_pushes=2)
+    env = PushGraspThrowEnv(state="crop", action="residual", grasp_net=JawFitScorer(), max_pushes=2)
     trace: list[np.ndarray] = []
 
     def record(cell) -> None:

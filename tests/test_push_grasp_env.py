@@ -161,7 +161,9 @@ def test_jitter_is_small_and_seeded() -> None:
 
 
 def test_heuristic_singulates_a_tee() -> None:
-    env = _env(state="crop", action="target")
+    env = _env(state="crop", action="residual")
+    with pytest.raises(ConfigError, match="residual"):
+        HeuristicPush(_env(state="crop", action="target"))  # it could not ask for a drag there
     record = run_episode(env, HeuristicPush(env), task1_scenarios()[1])
     assert record["success"] and 1 <= record["pushes"] <= 3 and record["actions"] == record["pushes"] + 1
 

@@ -24,7 +24,7 @@ def test_task3_suite_puts_the_basket_beyond_reach() -> None:
 
 
 def test_a_grasped_target_is_thrown_and_the_outcome_recorded() -> None:
-    env = gym.make("pushgraspthrow/PushGraspThrow-v0", state="crop", action="target", grasp_net=JawFitScorer()).unwrapped
+    env = gym.make("pushgraspthrow/PushGraspThrow-v0", state="crop", action="residual", grasp_net=JawFitScorer()).unwrapped
     scenario = single_object(basket=sample_basket(np.random.default_rng(1), "far"))
     record = run_episode(env, HeuristicPush(env), scenario, seed=4)
     assert record["pushes"] == 0 and record["grasps"] == 1  # a lone cube is grasped at once

@@ -11,6 +11,7 @@ import numpy as np
 
 from pushgraspthrow.envs.push_grasp import PushGraspEnv
 from pushgraspthrow.envs.singulation import heuristic_push
+from pushgraspthrow.errors import ConfigError
 
 
 class RandomPush:
@@ -26,9 +27,12 @@ class RandomPush:
 
 class HeuristicPush:
     """The singulation rule as an ``obs -> action`` policy that reads the env's current view (so it
-    works with every state and action configuration)."""
+    works with every state configuration). It needs ``action="residual"``, whose zero action is
+    exactly the rule's push: the other action configurations cannot ask for its drags."""
 
     def __init__(self, env: PushGraspEnv) -> None:
+        if env.action_kind != "residual":
+            raise ConfigError(f"the heuristic push policy acts through action='residual', got action={env.action_kind!r}")
         self.env = env
 
     def __call__(self, obs: np.ndarray) -> np.ndarray:
