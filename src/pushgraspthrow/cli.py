@@ -82,7 +82,8 @@ def _demo(args: argparse.Namespace) -> int:
           f"the target's grasp quality > {env.grasp_threshold}, {how}")
     log = run_pipeline(env, scenario, decide, seed=args.seed, on_start=attach)
     for i, p in enumerate(log.pushes, 1):
-        print(f"  target grasp quality {p.quality_before:.2f} -> push {i}: from ({p.point[0]:.3f}, {p.point[1]:.3f}) m, "
+        print(f"  target grasp quality {p.quality_before:.2f} -> {'drag' if p.drag else 'push'} {i}: "
+              f"from ({p.point[0]:.3f}, {p.point[1]:.3f}) m, "
               f"direction {np.degrees(p.direction):.0f} deg, length {p.length:.2f} m -> {p.result}; "
               f"quality now {p.quality_after:.2f}")
     if log.grasp is not None:

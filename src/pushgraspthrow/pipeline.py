@@ -33,6 +33,7 @@ class PushRecord:
     length: float
     result: PrimitiveResult
     quality_after: float
+    drag: bool = False  #: a drag (pressed on an object's top) rather than a push
 
 
 @dataclass
@@ -67,9 +68,9 @@ def run_pipeline(env: PushGraspThrowEnv, scenario: Scenario, push_policy: Policy
         obs, _, terminated, truncated, info = env.step(push_policy(obs))
         done = terminated or truncated
         if info.get("push") is not None:
-            x, y, z, direction, length = env.last_push  # what the env executed (clipped action)
-            log.pushes.append(PushRecord(before, np.array([x, y, z]), float(direction), float(length), info["push"],
-                                         env.q_after))
+            push = env.executed  # what the env executed (clipped action)
+            log.pushes.append(PushRecord(before, np.asarray(push.start, float), float(push.direction), float(push.length),
+                                         info["push"], env.q_after, push.drag))
         if info.get("grasp") is not None:
             log.grasp_quality = env.q_after if info.get("push") is not None else before
             log.grasp = info["grasp"]

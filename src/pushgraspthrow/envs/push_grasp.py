@@ -189,6 +189,7 @@ class PushGraspEnv(gym.Env):
         self.builder = HeightmapBuilder(self.camera.intrinsics)
         self.target_model = TargetModel.for_object(scenario.objects[scenario.target_index])
         self.pushes = 0
+        self.executed: Push | None = None  #: the last push (or drag) made, after clipping
         self.last_push = np.zeros(5)
         self.view = self.look()
         self.q_before = self.q_after = self.view.quality
@@ -217,6 +218,7 @@ class PushGraspEnv(gym.Env):
         else:
             result = self.skills.push(push.start, push.direction, push.length)
         self.pushes += 1
+        self.executed = push
         self.last_push = np.array([*push.start, push.direction, push.length])
         self.q_before = self.view.quality
         self.view = self.look()
