@@ -113,8 +113,9 @@ def perception_panel(view, push=None, grasp=None, height: int = 360,
         point, direction, length = push.start, push.direction, push.length
         r, c = (np.asarray(point[:2]) - (hm.grid.bounds[0], hm.grid.bounds[2])) / size - 0.5  # pixel centres
         dr, dc = np.cos(direction) * length / size, np.sin(direction) * length / size
+        color = "orange" if push.drag else "red"
         for ax in axes:
-            ax.annotate("", xy=(c + dc, r + dr), xytext=(c, r), arrowprops={"arrowstyle": "-|>", "color": "orange" if push.drag else "red", "lw": 2})
+            ax.annotate("", xy=(c + dc, r + dr), xytext=(c, r), arrowprops={"arrowstyle": "-|>", "color": color, "lw": 2})
     if grasp is not None:
         r, c = (np.array([grasp.x, grasp.y]) - (hm.grid.bounds[0], hm.grid.bounds[2])) / size - 0.5
         half = grasp.width / 2 / size

@@ -190,7 +190,6 @@ class PushGraspEnv(gym.Env):
         self.target_model = TargetModel.for_object(scenario.objects[scenario.target_index])
         self.pushes = 0
         self.executed: Push | None = None  #: the last push (or drag) made, after clipping
-        self.last_push = np.zeros(5)
         self.view = self.look()
         self.q_before = self.q_after = self.view.quality
         return self._observation(), self._info()
@@ -219,7 +218,6 @@ class PushGraspEnv(gym.Env):
             result = self.skills.push(push.start, push.direction, push.length)
         self.pushes += 1
         self.executed = push
-        self.last_push = np.array([*push.start, push.direction, push.length])
         self.q_before = self.view.quality
         self.view = self.look()
         self.q_after = self.view.quality
@@ -307,6 +305,12 @@ class PushGraspEnv(gym.Env):
             a = [phi / math.pi, (np.linalg.norm(rel) - 0.03) / 0.09 * 2 - 1,
                  math.remainder(direction - phi - math.pi, 2 * math.pi) / math.pi, (length - 0.02) / 0.13 * 2 - 1]
         return np.clip(np.array(a, dtype=np.float32), -1.0, 1.0)
+
+    @property
+    def last_push(self) -> np.ndarray:
+        """The last push's start x, y, z, direction and length (zeros before the first push)."""
+        p = self.executed
+        return np.zeros(5) if p is None else np.array([*p.start, p.direction, p.length])
 
     def target_grasp(self) -> Grasp | None:
         """The grasp on the target that the current view rates (see the module docstring)."""

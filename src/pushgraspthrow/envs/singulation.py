@@ -138,7 +138,7 @@ def _jaw_axes(centre: np.ndarray, target_cells: np.ndarray) -> list[tuple[np.nda
     axes = []
     for k in range(8):
         axis = np.array([math.cos(k * math.pi / 8), math.sin(k * math.pi / 8)])
-        half = np.abs((target_cells - centre) @ axis).max()
+        half = _half_extent(target_cells, centre, axis)
         if min(_room_to_wall(centre, axis), _room_to_wall(centre, -axis)) >= half + FINGER_ROOM:
             axes.append((axis, half))
     return axes
@@ -186,29 +186,28 @@ def _drag_from_walls(view: View, centre: np.ndarray, target_cells: np.ndarray, o
     wall, or first a push (or drag) that clears what stands in its way; None if it has room."""
     hm = view.heightmap
     x0, x1, y0, y1, cell = *WORKSPACE, hm.grid.size  # the outermost ring of cells sees the walls' tops
-    inside = (others[:, 0] > x0 + cell) & (others[:, 0] < x1 - cell) & (others[:, 1] > y0 + cell) & (others[:, 1] < y1 - cell)
-    others = others[inside]
+    others = others[(others[:, 0] > x0 + cell) & (others[:, 0] < x1 - cell)
+                    & (others[:, 1] > y0 + cell) & (others[:, 1] < y1 - cell)]
     for need, u in _off_wall_moves(centre, target_cells):
-        perp, direction = np.array([-u[1], u[0]]), math.atan2(u[1], u[0])
-        half, half_across = (np.abs((target_cells - centre) @ v).max() for v in (u, perp))
+        perp = np.array([-u[1], u[0]])
+        half, half_across = _half_extent(target_cells, centre, u), _half_extent(target_cells, centre, perp)
         along, across = _along_across(others, centre, u)
         in_way = (along > half) & (along < half + need + FINGER_THICKNESS + 0.01) & (across < half_across + 0.005)
         if not in_way.any():
-            start = centre - u * DRAG_BEHIND
-            length = _short_of_walls(start, u, need + DRAG_SLIP)
-            if length >= MIN_PUSH:
-                return Push(np.array([*start, hm.height[view.target.mask].max()]), direction, length, drag=True)
+            drag = _drag(centre, u, need + DRAG_SLIP, hm.height[view.target.mask].max())
+            if drag is not None:
+                return drag
             continue
         near = in_way & (along < along[in_way].min() + 2 * CUBE_HALF)  # the first object in the way
         blocker = others[near].mean(axis=0)
         push = _blocker_push(blocker, perp, occupied, tall, target_near)
         if push is not None:
             return push
-        start = blocker - u * DRAG_BEHIND  # no push reaches it: drag it ahead, past where the target goes
-        length = _short_of_walls(start, u, need + 2 * FINGER_ROOM + DRAG_SLIP)
-        if length >= MIN_PUSH:
-            top = hm.height[tuple(hm.grid.to_cell(others[near]).T)].max()
-            return Push(np.array([*start, top]), direction, length, drag=True)
+        # no push reaches it: drag it ahead, past where the target goes
+        top = hm.height[tuple(hm.grid.to_cell(others[near]).T)].max()
+        drag = _drag(blocker, u, need + 2 * FINGER_ROOM + DRAG_SLIP, top)
+        if drag is not None:
+            return drag
     return None
 
 
@@ -220,7 +219,8 @@ def _drag_out(view: View, centre: np.ndarray, target_cells: np.ndarray, others: 
     best_run, best = DRAG_OUT + FINGER_ROOM, None
     for k in range(16):
         u = np.array([math.cos(k * math.pi / 8), math.sin(k * math.pi / 8)])
-        half, half_across = (np.abs((target_cells - centre) @ v).max() for v in (u, np.array([-u[1], u[0]])))
+        half = _half_extent(target_cells, centre, u)
+        half_across = _half_extent(target_cells, centre, np.array([-u[1], u[0]]))
         along, across = _along_across(others, centre, u)
         ahead = (along > half) & (across < half_across + 0.01)
         run = min(float(along[ahead].min()) if ahead.any() else math.inf, _room_to_wall(centre, u)) - half
@@ -228,12 +228,17 @@ def _drag_out(view: View, centre: np.ndarray, target_cells: np.ndarray, others: 
             best_run, best = run, u
     if best is None:
         return None
-    start = centre - best * DRAG_BEHIND
-    length = _short_of_walls(start, best, DRAG_OUT + DRAG_SLIP)
+    return _drag(centre, best, DRAG_OUT + DRAG_SLIP, view.heightmap.height[view.target.mask].max())
+
+
+def _drag(centre: np.ndarray, u: np.ndarray, length: float, top: float) -> Push | None:
+    """A drag of what stands at ``centre`` (its seen top at ``top``) along ``u``, pressed
+    ``DRAG_BEHIND`` behind it and cut short of the walls; None if that leaves too short a drag."""
+    start = centre - u * DRAG_BEHIND
+    length = _short_of_walls(start, u, length)
     if length < MIN_PUSH:
         return None
-    return Push(np.array([*start, view.heightmap.height[view.target.mask].max()]), math.atan2(best[1], best[0]),
-                length, drag=True)
+    return Push(np.array([*start, top]), math.atan2(u[1], u[0]), length, drag=True)
 
 
 def _off_wall_moves(centre: np.ndarray, target_cells: np.ndarray) -> list[tuple[float, np.ndarray]]:
@@ -241,7 +246,7 @@ def _off_wall_moves(centre: np.ndarray, target_cells: np.ndarray) -> list[tuple[
     closer to than that, shortest first."""
     moves = []
     for u in (np.array([1.0, 0.0]), np.array([-1.0, 0.0]), np.array([0.0, 1.0]), np.array([0.0, -1.0])):
-        half = np.abs((target_cells - centre) @ u).max()
+        half = _half_extent(target_cells, centre, u)
         need = FINGER_ROOM + 0.005 - (_room_to_wall(centre, -u) - half)  # the wall lies behind, along -u
         if need > 0:
             moves.append((need, u))
@@ -288,7 +293,7 @@ def _through_at(centre: np.ndarray, occupied: np.ndarray, tall: np.ndarray, z: f
             start = centre - u * (CORRIDOR + PUSHER_REACH + 0.015 + back)
             length = _short_of_walls(start, u, 0.1 + back)
             if target_cells is not None:
-                half = np.abs((target_cells - centre) @ u).max()
+                half = _half_extent(target_cells, centre, u)
                 # the pusher's front carries the target's near edge: its centre ends
                 # length + PUSHER_REACH + half ahead of the start
                 length = min(length, _room_to_wall(start, u) - PUSHER_REACH - 2 * half - FINGER_ROOM)
@@ -333,6 +338,11 @@ def _first_contact(start: np.ndarray, u: np.ndarray, cells: np.ndarray, margin: 
     along, across = _along_across(cells, start, u)
     hit = (along > 0) & (across < FINGER_WIDTH / 2 + margin)
     return float(along[hit].min()) if hit.any() else math.inf
+
+
+def _half_extent(cells: np.ndarray, centre: np.ndarray, u: np.ndarray) -> float:
+    """How far ``cells`` reach from ``centre`` along the unit vector ``u``, either way."""
+    return float(np.abs((cells - centre) @ u).max())
 
 
 def _room_ahead(start: np.ndarray, u: np.ndarray, cells: np.ndarray, contact: float) -> float:

@@ -129,21 +129,15 @@ class Primitives:
         if not self._reachable(p) or not self._reachable(end):
             return self._done(False, Failure.UNREACHABLE, "push path outside the arm's reach", t0, clipped=clipped)
         yaw = self._nearest_yaw(theta)
-        c.set_gripper_opening(0.0)
-        travel = self._travel_height([p[:2], end[:2]])
         before = c.object_positions()
         info: dict[str, Any] = {"clipped": clipped, "start": p.tolist(), "end": end.tolist()}
-        failure = self._move_to(np.array([p[0], p[1], travel]), yaw)
+        travel, failure = self._closed_jaws_above(p[:2], end[:2], yaw)
         if failure is None:
-            self._wait_gripper(0.0)
             failure = self._line(np.array([p[0], p[1], p[2]]), yaw, self.cfg.approach_speed,
                                  stop=c.gripper_touches_objects, stop_reason=Failure.BLOCKED)
         if failure is None:
             failure = self._line(end, yaw, self.cfg.push_speed)
-        self._retreat(travel, yaw)
-        self.go_home()  # also after a blocked push: the next look must not see the arm
-        info["displacement"] = np.linalg.norm(c.object_positions() - before, axis=1).tolist() if len(before) else []
-        return self._done(failure is None, failure, "" if failure is None else _MESSAGES[failure], t0, **info)
+        return self._stroke_done(travel, yaw, failure, before, t0, info)
 
     def drag(self, x: float, y: float, direction_rad: float, length_m: float) -> PrimitiveResult:
         """Drag by friction: the closed jaws come down on the top of what lies under (x, y) (a
@@ -165,13 +159,10 @@ class Primitives:
         if not self._reachable(floor) or not self._reachable(floor + d * length):
             return self._done(False, Failure.UNREACHABLE, "drag path outside the arm's reach", t0, clipped=clipped)
         yaw = self._nearest_yaw(theta)
-        c.set_gripper_opening(0.0)
-        travel = self._travel_height([floor[:2], floor[:2] + d[:2] * length])
         before = c.object_positions()
         info: dict[str, Any] = {"clipped": clipped}
-        failure = self._move_to(np.array([x, y, travel]), yaw)
+        travel, failure = self._closed_jaws_above(floor[:2], floor[:2] + d[:2] * length, yaw)
         if failure is None:
-            self._wait_gripper(0.0)
             contact = self._line(floor, yaw, self.cfg.approach_speed / 2, stop=c.gripper_touches_objects,
                                  stop_reason=Failure.BLOCKED)
             failure = Failure.NOTHING_TOUCHED if contact is None else None if contact is Failure.BLOCKED else contact
@@ -181,10 +172,7 @@ class Primitives:
             self._line(pressed, yaw, self.cfg.approach_speed / 4, guarded=False)  # pressing on the object
             info.update(start=pressed.tolist(), end=(pressed + d * length).tolist())
             failure = self._line(pressed + d * length, yaw, self.cfg.push_speed)
-        self._retreat(travel, yaw)
-        self.go_home()
-        info["displacement"] = np.linalg.norm(c.object_positions() - before, axis=1).tolist() if len(before) else []
-        return self._done(failure is None, failure, "" if failure is None else _MESSAGES[failure], t0, **info)
+        return self._stroke_done(travel, yaw, failure, before, t0, info)
 
     def grasp(self, x: float, y: float, angle_rad: float, width_m: float, z: float | None = None) -> PrimitiveResult:
         """Top-down grasp at (x, y) with jaws closing along world yaw ``angle_rad``.
@@ -421,6 +409,26 @@ class Primitives:
             return False
 
         return None if self._follow(path, stop=stop_any) else self._stopped
+
+    def _closed_jaws_above(self, start: np.ndarray, end: np.ndarray, yaw: float) -> tuple[float, Failure | None]:
+        """Close the jaws and bring them above ``start`` (x, y) at a travel height that clears
+        what lies under the stroke to ``end``; returns that height and any failure."""
+        self.cell.set_gripper_opening(0.0)
+        travel = self._travel_height([start, end])
+        failure = self._move_to(np.array([start[0], start[1], travel]), yaw)
+        if failure is None:
+            self._wait_gripper(0.0)
+        return travel, failure
+
+    def _stroke_done(self, travel: float, yaw: float, failure: Failure | None, before: np.ndarray, t0: float,
+                     info: dict[str, Any]) -> PrimitiveResult:
+        """End a push or drag: lift to ``travel``, go home (also after a failure: the next look
+        must not see the arm) and report, with how far each object moved."""
+        self._retreat(travel, yaw)
+        self.go_home()
+        moved = self.cell.object_positions() - before
+        info["displacement"] = np.linalg.norm(moved, axis=1).tolist() if len(before) else []
+        return self._done(failure is None, failure, "" if failure is None else _MESSAGES[failure], t0, **info)
 
     def _retreat(self, height: float, yaw: float) -> None:
         """Lift the tool straight up to ``height`` (best effort). Unguarded: a push that pressed
