@@ -67,7 +67,7 @@ def test_demo_throws_with_the_shipped_policy_and_writes_video_and_picture(tmp_pa
     assert frame[:, 480:].std() > 10  # the panel shows something, not a blank
     assert text.strip().splitlines()[-1].startswith("success:")
     assert "throw (sac" in text and "throw ok" in text
-    assert "push 1:" in text and "grasp: ok" in text
+    assert ("push 1:" in text or "drag 1:" in text) and "grasp: ok" in text
 
 
 def test_push_eval_writes_the_design_json_fields(tmp_path) -> None:

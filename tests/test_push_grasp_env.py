@@ -104,7 +104,8 @@ def test_push_parametrisation_round_trip(action: str) -> None:
     if action == "residual":  # within reach of the rule's proposal
         base = env.view.proposal
         centre, angle, size = base.start - np.array([0.045, -0.035, 0.0]), base.direction + 0.2, base.length - 0.01
-    point = np.array([centre[0] + 0.05, centre[1] - 0.04, 0.025])
+    z = env.view.proposal.start[2] if action == "residual" else 0.025  # the residual keeps the proposal's height
+    point = np.array([centre[0] + 0.05, centre[1] - 0.04, z])
     push = env.push_from_action(env.action_from_push(Push(point, angle, size)))
     np.testing.assert_allclose(push.start, point, atol=1e-6)
     assert math.remainder(push.direction - angle, 2 * math.pi) == pytest.approx(0.0, abs=1e-6)
@@ -168,19 +169,22 @@ def test_heuristic_singulates_a_tee() -> None:
     assert record["success"] and 1 <= record["pushes"] <= 3 and record["actions"] == record["pushes"] + 1
 
 
-def test_the_rule_drags_a_target_off_the_wall_and_grasps_it(monkeypatch) -> None:
-    """Task 1 #3 (target flush against the far wall, cubes flush beside it): the residual env
-    executes the rule's drag, and the target becomes graspable (evaluation settings: the grasp
-    network and the jaw check)."""
+@pytest.mark.parametrize("scene, away", [(2, (-1.0, 0.0)), (3, (-math.sqrt(0.5), -math.sqrt(0.5)))])
+def test_the_rule_drags_a_target_off_the_wall_and_grasps_it(monkeypatch, scene: int, away: tuple) -> None:
+    """Task 1 #3 (target flush against the far wall, cubes flush beside it) and #4 (in the far
+    corner): the residual env executes the rule's drag, which pulls the target away from the
+    walls (carrying the neighbours in its way), and the target becomes graspable (evaluation
+    settings: the grasp network and the jaw check)."""
     from pushgraspthrow.sim.primitives import Primitives
 
     drags = []
     drag = Primitives.drag
     monkeypatch.setattr(Primitives, "drag", lambda self, *a: (drags.append(a), drag(self, *a))[1])
     env = PushGraspEnv(state="crop", action="residual", jaw_check=True)
-    record = run_episode(env, HeuristicPush(env), task1_scenarios()[2], seed=0)
-    assert record["success"] and drags and record["pushes"] <= 3, (record, drags)
-    assert all(math.cos(direction) < -0.9 for _, _, direction, _ in drags)  # away from the far wall
+    record = run_episode(env, HeuristicPush(env), task1_scenarios()[scene], seed=0)
+    assert record["success"] and drags and record["pushes"] <= 2, (record, drags)
+    direction = drags[0][2]
+    assert math.cos(direction) * away[0] + math.sin(direction) * away[1] > 0.9  # away from the walls
 
 
 def test_hidden_target_is_reported_and_the_pile_is_pushed() -> None:

@@ -42,7 +42,8 @@ def test_start_whose_jaws_would_come_down_on_a_wall_is_not_free() -> None:
 
 
 def test_boxed_in_target_gets_a_push_from_free_table() -> None:
-    """A target in a ring of cubes: the rule finds a start outside the ring (further back)."""
+    """A target in a ring of cubes, its top partly seen (so it is not dragged out): the rule
+    finds a start outside the ring (further back)."""
     grid = Grid()
     height = np.zeros(grid.shape)
     xy = grid.to_world(np.indices(grid.shape).transpose(1, 2, 0))
@@ -51,7 +52,7 @@ def test_boxed_in_target_gets_a_push_from_free_table() -> None:
         height[(np.abs(xy[..., 0] - cx) < 0.025) & (np.abs(xy[..., 1] - cy) < 0.025)] = 0.05
     target = (np.abs(xy[..., 0] - 0.45) < 0.025) & (np.abs(xy[..., 1]) < 0.025)
     hm = Heightmap(height, np.zeros((*grid.shape, 3), np.uint8), np.zeros(grid.shape, bool), grid)
-    detection = TargetDetection(visible=True, mask=target, position=np.array([0.45, 0.0, 0.05]), visibility=1.0)
+    detection = TargetDetection(visible=True, mask=target, position=np.array([0.45, 0.0, 0.05]), visibility=0.9)
     zeros = np.zeros(grid.shape, np.float32)
     from pushgraspthrow.envs.push_grasp import View
 
@@ -168,13 +169,29 @@ def test_a_pile_with_no_free_table_gets_a_push_over_its_lower_layer() -> None:
     assert _free(start[:2], u, heap, np.empty((0, 2))) and _swept(start, direction, length, heap).any()
 
 
-def test_a_target_against_a_wall_is_cleared_in_front_and_then_dragged_off_the_wall() -> None:
+def test_a_target_against_a_wall_is_dragged_off_it_carrying_the_cube_in_front() -> None:
     """Task 1 #3 as the camera sees it: a target 3 mm from the far wall, cubes flush beside it
-    along the wall and one in front. No finger fits behind it or between it and the cubes beside
-    it, so the rule first pushes the front cube aside (sideways, passing the target by), then
-    drags the target straight off the wall, pressing behind its centre."""
+    along the wall and one in front. Its top is free, so the rule presses on it behind its centre
+    and drags it straight off the wall, pushing the front cube ahead, far enough to leave the cubes
+    beside it behind (the jaws then close along the wall)."""
+    target, front, beside = (0.622, 0.0), (0.568, 0.0), [(0.622, 0.054), (0.622, -0.054)]
+    view, _ = _view([target, front, *beside])
+    drag = heuristic_push(view)
+    assert drag.drag and math.cos(drag.direction) < -0.99  # straight off the far wall
+    assert target[0] < drag.start[0] < target[0] + 0.025 and abs(drag.start[1]) < 0.005  # on its top, behind its centre
+    assert drag.start[2] == pytest.approx(0.05) and 0.05 + 0.025 <= drag.length <= 0.15  # past the side cubes
+
+
+def test_a_partly_seen_target_against_a_wall_is_cleared_in_front_and_then_dragged_off_the_wall() -> None:
+    """Task 1 #3 with the target's top partly seen (no drag out, which needs a free top): no
+    finger fits behind it or between it and the cubes beside it, so the rule first pushes the
+    front cube aside (sideways, passing the target by), then drags the target straight off the
+    wall, pressing behind its centre."""
+    from dataclasses import replace
+
     target, front, beside = (0.622, 0.0), (0.568, 0.0), [(0.622, 0.054), (0.622, -0.054)]
     view, target_xy = _view([target, front, *beside])
+    view.target = replace(view.target, visibility=0.9)
     push = heuristic_push(view)
     front_xy = view.heightmap.grid.to_world(np.argwhere(_view([front])[0].target.mask))
     assert not push.drag and abs(math.sin(push.direction)) > 0.9  # sideways, along the wall
@@ -182,18 +199,33 @@ def test_a_target_against_a_wall_is_cleared_in_front_and_then_dragged_off_the_wa
     assert not _swept(push.start, push.direction, push.length, target_xy).any()
 
     view, _ = _view([target, *beside])  # the front cube pushed away
+    view.target = replace(view.target, visibility=0.9)
     drag = heuristic_push(view)
     assert drag.drag and math.cos(drag.direction) < -0.99  # straight off the far wall
     assert target[0] < drag.start[0] < target[0] + 0.025 and abs(drag.start[1]) < 0.005  # on its top, behind its centre
     assert drag.start[2] == pytest.approx(0.05) and FINGER_ROOM <= drag.length <= 0.1
 
 
-def test_in_a_corner_the_neighbour_no_push_reaches_is_dragged_ahead_first() -> None:
-    """Task 1 #4: a target in the far corner, its two neighbours flush against a wall each. The
-    neighbour in the way of a drag off a wall has no face a push could use, so it is dragged
-    ahead, further than the target will go."""
+def test_in_a_corner_a_target_is_dragged_out_diagonally_carrying_both_neighbours() -> None:
+    """Task 1 #4: a target in the far corner with a neighbour on each inward face. Pulled out of
+    the corner diagonally, it pushes both neighbours ahead and leaves each behind the other's
+    line, so the jaws can close along either wall's direction."""
+    view, _ = _view([(0.622, 0.172), (0.568, 0.172), (0.622, 0.118)])
+    drag = heuristic_push(view)
+    assert drag.drag
+    assert math.cos(drag.direction) == pytest.approx(-math.sqrt(0.5), abs=1e-6)
+    assert math.sin(drag.direction) == pytest.approx(-math.sqrt(0.5), abs=1e-6)
+    assert drag.length >= 0.1  # each neighbour's 5 cm and a finger's half width, both ways
+
+
+def test_in_a_corner_a_partly_seen_target_has_its_unreachable_neighbour_dragged_ahead_first() -> None:
+    """Task 1 #4 with the target's top partly seen: the neighbour in the way of a drag off a wall
+    has no face a push could use, so it is dragged ahead, further than the target will go."""
+    from dataclasses import replace
+
     target, front, side = (0.622, 0.172), (0.568, 0.172), (0.622, 0.118)
     view, _ = _view([target, front, side])
+    view.target = replace(view.target, visibility=0.9)
     drag = heuristic_push(view)
     u = np.array([math.cos(drag.direction), math.sin(drag.direction)])
     on = front if u[0] < -0.99 else side
@@ -212,16 +244,45 @@ def test_no_drag_where_a_jaw_axis_is_free_of_walls_and_neighbours() -> None:
 def test_a_blocked_target_with_a_free_top_is_dragged_out_toward_free_table() -> None:
     """Neighbours on three sides, free table toward the robot (-x): the rule presses on the
     target's top, behind its centre, and pulls it out that way, far enough for a finger behind it."""
-    from pushgraspthrow.envs.singulation import DRAG_OUT
+    from pushgraspthrow.envs.singulation import DRAG_MARGIN, DRAG_OUTS, DRAG_SLIP
 
     view, _ = _view([(0.45, 0.0), (0.45, 0.055), (0.45, -0.055), (0.505, 0.0)])
     drag = heuristic_push(view)
     assert drag.drag and math.cos(drag.direction) < -0.99
     assert 0.45 < drag.start[0] < 0.475 and abs(drag.start[1]) < 0.005
-    assert DRAG_OUT <= drag.length <= DRAG_OUT + 0.03
+    assert drag.length == pytest.approx(DRAG_OUTS[0] + DRAG_SLIP + DRAG_MARGIN)  # the shortest that frees it
 
 
-def test_no_drag_out_without_a_free_run_of_table() -> None:
-    """Boxed in on all four sides: no direction leaves room to pull the target into."""
+def test_a_boxed_in_target_is_dragged_through_a_neighbour_that_it_carries_ahead() -> None:
+    """Boxed in on all four sides: no free table to pull the target into, but pulled through one
+    neighbour (pushing it ahead) it leaves the two beside it behind."""
     view, _ = _view([(0.45, 0.0), (0.45, 0.055), (0.45, -0.055), (0.505, 0.0), (0.395, 0.0)])
+    drag = heuristic_push(view)
+    assert drag.drag and max(abs(math.cos(drag.direction)), abs(math.sin(drag.direction))) > 0.99  # through a face
+
+
+def test_no_drag_out_where_it_would_carry_more_than_two_cubes() -> None:
+    """A cross of three cubes in each arm: every drag through an arm would push a block of three
+    cubes, so the rule pushes instead."""
+    arms = [(0.45 + k * 0.055 * a, k * 0.055 * b) for k in (1, 2, 3) for a, b in ((1, 0), (-1, 0), (0, 1), (0, -1))]
+    view, _ = _view([(0.45, 0.0), *arms])
     assert not heuristic_push(view).drag
+
+
+def test_what_a_drag_carries_moves_on_ahead_of_the_target_and_not_into_a_wall() -> None:
+    """The rigid prediction: a cube 5 mm ahead moves on by what the target travels past the gap;
+    cubes off to the side stay; a block that the drag would push into the wall is refused."""
+    from pushgraspthrow.envs.singulation import _carried
+
+    view, target_xy = _view([(0.45, 0.0)])
+    ahead = _view([(0.505, 0.0)])[0]
+    beside = _view([(0.45, 0.055)])[0]
+    cells = lambda v: v.heightmap.grid.to_world(np.argwhere(v.target.mask))  # noqa: E731
+    others = np.concatenate([cells(ahead), cells(beside)])
+    after, n = _carried(np.array([0.45, 0.0]), X, 0.06, target_xy, others)
+    moved = np.linalg.norm(after - others, axis=1)
+    # 6 cm less the 5 mm gap, less up to a cell (4 mm) of the gap as cell centres see it
+    assert n == len(cells(ahead)) and np.allclose(moved[:n], moved[0]) and 0.055 - 0.008 < moved[0] < 0.055
+    assert np.all(moved[n:] == 0)
+    near_wall = _view([(0.60, 0.0)])[0]
+    assert _carried(np.array([0.545, 0.0]), X, 0.06, target_xy + [0.095, 0.0], cells(near_wall)) is None

@@ -56,7 +56,8 @@ THROUGH_HEIGHTS = (PUSH_Z, 0.045, 0.065, 0.085, 0.105)
 #: top at its centre, a cube tips over its leading edge (table friction 0.65 > 0.5) and slips out.
 DRAG_BEHIND = 0.015
 DRAG_SLIP = 0.02  #: the jaws slip this much on a dragged object before it follows (measured: 1.5-2 cm) [m]
-DRAG_OUT = 0.06  #: how far a drag pulls a blocked target with a free top out toward free table [m]
+DRAG_MARGIN = 0.015  #: a drag out goes this much further than the prediction needs (the slip varies) [m]
+DRAG_OUTS = (0.06, 0.08, 0.10, 0.12)  #: how far a drag may pull a blocked target with a free top out [m]
 
 
 @dataclass(frozen=True)
@@ -91,8 +92,8 @@ def heuristic_push(view: View) -> Push:
             return push
     axes = _jaw_axes(centre, target_cells)
     blocked = _blocked_axes(centre, axes, others)
-    if blocked and view.target.visibility >= PARTLY_HIDDEN:  # a free top: pull the target out of the way
-        push = _drag_out(view, centre, target_cells, others)
+    if (blocked or not axes) and view.target.visibility >= PARTLY_HIDDEN:  # a free top: pull it out of the way
+        push = _drag_out(view, centre, target_cells, _inside_walls(others, hm.grid.size))
         if push is not None:
             return push
     for _, blocker, perp in blocked:
@@ -185,9 +186,7 @@ def _drag_from_walls(view: View, centre: np.ndarray, target_cells: np.ndarray, o
     """For a target within a finger's room of a wall: a drag that pulls it straight away from the
     wall, or first a push (or drag) that clears what stands in its way; None if it has room."""
     hm = view.heightmap
-    x0, x1, y0, y1, cell = *WORKSPACE, hm.grid.size  # the outermost ring of cells sees the walls' tops
-    others = others[(others[:, 0] > x0 + cell) & (others[:, 0] < x1 - cell)
-                    & (others[:, 1] > y0 + cell) & (others[:, 1] < y1 - cell)]
+    others = _inside_walls(others, hm.grid.size)
     for need, u in _off_wall_moves(centre, target_cells):
         perp = np.array([-u[1], u[0]])
         half, half_across = _half_extent(target_cells, centre, u), _half_extent(target_cells, centre, perp)
@@ -212,23 +211,57 @@ def _drag_from_walls(view: View, centre: np.ndarray, target_cells: np.ndarray, o
 
 
 def _drag_out(view: View, centre: np.ndarray, target_cells: np.ndarray, others: np.ndarray) -> Push | None:
-    """A drag that pulls the target ``DRAG_OUT`` out of what blocks its jaws, along the direction
-    (of 16) with the longest free run of table ahead of it, if that run leaves a finger's room
-    beyond where it ends: the jaws can then close along the drag, with the gap it opened behind
-    the target. None where no direction is that free."""
-    best_run, best = DRAG_OUT + FINGER_ROOM, None
-    for k in range(16):
-        u = np.array([math.cos(k * math.pi / 8), math.sin(k * math.pi / 8)])
-        half = _half_extent(target_cells, centre, u)
-        half_across = _half_extent(target_cells, centre, np.array([-u[1], u[0]]))
-        along, across = _along_across(others, centre, u)
-        ahead = (along > half) & (across < half_across + 0.01)
-        run = min(float(along[ahead].min()) if ahead.any() else math.inf, _room_to_wall(centre, u)) - half
-        if run >= best_run and (best is None or run > best_run):
-            best_run, best = run, u
-    if best is None:
+    """The shortest drag (of ``DRAG_OUTS``, along 16 directions) after which some jaw axis through
+    the target is free, by a rigid prediction: the target moves along, what lies straight ahead of
+    it is carried ahead (:func:`_carried`), the rest stays. Among drags that long, the one that
+    carries least. The jaws then close along the drag, in the gap it opened behind the target, or
+    across it, where the target has left its side neighbours behind. None where no drag frees one."""
+    top = float(view.heightmap.height[view.target.mask].max())
+    best, best_key = None, (True, math.inf, math.inf)
+    for d in DRAG_OUTS:
+        for k in range(16):
+            u = np.array([math.cos(k * math.pi / 8), math.sin(k * math.pi / 8)])
+            carried = _carried(centre, u, d, target_cells, others, DRAG_MARGIN)
+            if carried is None or (carried[1] > 0, d, carried[1]) >= best_key:
+                continue
+            after, load = carried
+            drag = _drag(centre, u, d + DRAG_SLIP + DRAG_MARGIN, top)
+            if (drag is not None and drag.length >= d + DRAG_SLIP + DRAG_MARGIN - 1e-9
+                    and _free_axis(centre + u * d, target_cells + u * d, after)):
+                best, best_key = drag, (load > 0, d, load)
+    return best
+
+
+def _carried(centre: np.ndarray, u: np.ndarray, d: float, target_cells: np.ndarray,
+             others: np.ndarray, overshoot: float = 0.0) -> tuple[np.ndarray, int] | None:
+    """``others`` after the target moves ``d`` along ``u``, and how many cells it carried: the cells
+    straight ahead of it (within its width) that it reaches, and those in line behind them, move
+    on as one block. None if that block would meet a wall or is longer than two cubes."""
+    half, half_across = _half_extent(target_cells, centre, u), _half_extent(target_cells, centre, np.array([-u[1], u[0]]))
+    if half + d + overshoot > _room_to_wall(centre, u) - WALL_GAP:
         return None
-    return _drag(centre, best, DRAG_OUT + DRAG_SLIP, view.heightmap.height[view.target.mask].max())
+    along, across = _along_across(others, centre, u)
+    ahead = np.flatnonzero((along > 0) & (across < half_across + 0.01))  # others leave out 8 mm round the target
+    ahead = ahead[np.argsort(along[ahead])]
+    shift = half + d - (along[ahead[0]] if len(ahead) else math.inf)
+    if shift <= 0:
+        return others, 0
+    n = 1
+    while n < len(ahead) and along[ahead[n]] < along[ahead[n - 1]] + 0.01 + shift:  # touching, or reached
+        n += 1
+    block = ahead[:n]
+    if along[block[-1]] - along[block[0]] > 4 * CUBE_HALF + 0.01 or \
+            along[block[-1]] + shift + overshoot > _room_to_wall(centre, u) - WALL_GAP:
+        return None
+    after = others.copy()
+    after[block] += u * shift
+    return after, n
+
+
+def _free_axis(centre: np.ndarray, target_cells: np.ndarray, others: np.ndarray) -> bool:
+    """Whether some jaw axis through the target has a finger's room on both sides (walls and ``others``)."""
+    axes = _jaw_axes(centre, target_cells)
+    return any(not _blocked_axes(centre, [(axis, half)], others) for axis, half in axes)
 
 
 def _drag(centre: np.ndarray, u: np.ndarray, length: float, top: float) -> Push | None:
@@ -251,6 +284,12 @@ def _off_wall_moves(centre: np.ndarray, target_cells: np.ndarray) -> list[tuple[
         if need > 0:
             moves.append((need, u))
     return sorted(moves, key=lambda move: move[0])
+
+
+def _inside_walls(cells: np.ndarray, cell: float) -> np.ndarray:
+    """``cells`` without the outermost ring of heightmap cells (``cell`` wide), which sees the walls' tops."""
+    x0, x1, y0, y1 = WORKSPACE
+    return cells[(cells[:, 0] > x0 + cell) & (cells[:, 0] < x1 - cell) & (cells[:, 1] > y0 + cell) & (cells[:, 1] < y1 - cell)]
 
 
 def _obstacles(height: np.ndarray, xy: np.ndarray, z: float) -> tuple[np.ndarray, np.ndarray]:
