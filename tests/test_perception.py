@@ -100,3 +100,12 @@ def test_bad_frames_get_clear_errors(change, match: str) -> None:
 def test_bad_target_model() -> None:
     with pytest.raises(ConfigError, match="rgb"):
         TargetModel(rgb=(2.0, 0.0, 0.0))
+    with pytest.raises(ConfigError, match="height"):
+        TargetModel(height=float("nan"))
+
+
+def test_target_model_of_an_object_knows_its_height() -> None:
+    """The model a user gives (colour, top area, height), here read off a scenario's target."""
+    target = single_object().objects[0]
+    model = TargetModel.for_object(target)
+    assert model.height == pytest.approx(2 * target.half_height)

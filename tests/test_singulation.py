@@ -169,6 +169,30 @@ def test_a_pile_with_no_free_table_gets_a_push_over_its_lower_layer() -> None:
     assert _free(start[:2], u, heap, np.empty((0, 2))) and _swept(start, direction, length, heap).any()
 
 
+def test_a_hidden_target_gets_a_push_that_passes_over_it_and_carries_off_what_lies_on_it() -> None:
+    """A hidden 3 cm tall target (its model's height) under a 5 cm cube on it, in a ring of low
+    2 cm boxes: the push comes with its fingertips above 3 cm, so it carries off the cube on top
+    and neither the target nor the low boxes around."""
+    from dataclasses import replace
+
+    from pushgraspthrow.envs.singulation import FINGERTIP_BELOW_TCP
+
+    ring = [(0.45 + 0.08 * math.cos(a), 0.08 * math.sin(a)) for a in np.linspace(0, 2 * math.pi, 6, endpoint=False)]
+    view, _ = _view([(0.45, 0.0), *ring])
+    hm = view.heightmap
+    hm.height[(hm.height > 0) & ~view.target.mask] = 0.02
+    hm.height[view.target.mask] = 0.08  # the cube's top, 3 cm target under 5 cm cube
+    view.target = replace(view.target, visible=False, mask=np.zeros_like(view.target.mask), visibility=0.0, height=0.03)
+    view.anchor = np.array([0.45, 0.0, 0.0])
+    push = heuristic_push(view)
+    u = np.array([math.cos(push.direction), math.sin(push.direction)])
+    assert 0.03 < push.start[2] - FINGERTIP_BELOW_TCP < 0.05
+    on_top = hm.grid.to_world(np.argwhere(hm.height > 0.05))
+    assert _swept(push.start, push.direction, push.length, on_top).any()
+    assert _free(push.start[:2], u, hm.grid.to_world(np.argwhere(hm.height > push.start[2] - FINGERTIP_BELOW_TCP)),
+                 np.empty((0, 2)))
+
+
 def test_a_target_against_a_wall_is_dragged_off_it_carrying_the_cube_in_front() -> None:
     """Task 1 #3 as the camera sees it: a target 3 mm from the far wall, cubes flush beside it
     along the wall and one in front. Its top is free, so the rule presses on it behind its centre

@@ -1,8 +1,11 @@
 """A hand-written singulation rule that works from perception only (heightmap + target mask).
 
-A blocked target whose top is free (fully seen) is first dragged out toward free table, where
-some direction leaves enough of it: the closed jaws press on its top and pull it along by
-friction, the one move besides the straight push. Otherwise, for each jaw axis through the
+A target whose top is free (fully seen) and whose every jaw axis is blocked is first dragged out:
+the closed jaws press on its top and pull it along by friction, the one move besides the straight
+push. The rule picks the shortest drag after which, by a rigid prediction on the heightmap, some
+jaw axis is free: into free table (the jaws then close along the drag, in the gap it opened), or
+through a neighbour that the target carries ahead (they close across it: the target has left its
+side neighbours behind). Free drags come before carrying ones. Otherwise, for each jaw axis through the
 target the rule measures what blocks the finger room on either side (axes that a wall blocks are
 left out: no push frees them). Along the least blocked axis whose blocker can be moved, it
 pushes the blocking neighbour sideways, out of the jaws' corridor, from where the closed jaws
@@ -11,9 +14,10 @@ the target by. A target that no push can free and that stands within a finger's 
 is dragged off the wall: what stands in its way is pushed aside first, or, where no push reaches
 that either, dragged ahead. With none of these it pushes the target itself along the freest
 direction, stopping before the target comes within a finger's room of a wall. A partly covered
-target first gets a sweep: a push just above its top, toward what covers it. A hidden target is
-uncovered by pushing through the pile; where a dense pile leaves no free table for the closed
-jaws, that push comes down on the pile's lower layer and carries off what stands higher. It is
+target first gets a sweep: a push just above its top, toward what covers it. A hidden target lies under
+something: it is uncovered by a push through the pile with the fingertips just above the target's
+height (known from its model), which carries off what lies on it and passes over what is lower;
+where the pile leaves no free table for the closed jaws, the push comes down higher. It is
 the ``heuristic`` baseline of Task 1 and the base push of the ``action="residual"``
 configuration of PushGrasp-v0.
 """
@@ -34,6 +38,7 @@ from pushgraspthrow.sim.scenario import CUBE_HALF
 
 if TYPE_CHECKING:
     from pushgraspthrow.envs.push_grasp import View
+    from pushgraspthrow.perception.heightmap import Heightmap
 
 PUSH_Z = 0.025  #: push height above the table [m]
 FINGER_ROOM = 0.05  #: free space a finger needs beside the target [m]
@@ -79,8 +84,8 @@ def heuristic_push(view: View) -> Push:
     occ = hm.height > 0.01
     xy = hm.grid.to_world(np.argwhere(np.ones_like(occ)))  # world (x, y) of every cell, row-major
     occupied, tall = _obstacles(hm.height, xy, PUSH_Z)
-    if not view.target.visible:
-        return _through(view.anchor[:2], hm.height, xy)
+    if not view.target.visible:  # it lies under what stands higher than it: push that off, over it
+        return _through(view.anchor[:2], hm.height, xy, lowest=view.target.height + FINGERTIP_BELOW_TCP + SWEEP_CLEARANCE)
     mask = ndimage.binary_dilation(view.target.mask, iterations=2)
     others = xy[(occ & ~mask).reshape(-1)]
     centre = view.anchor[:2]
@@ -92,8 +97,9 @@ def heuristic_push(view: View) -> Push:
             return push
     axes = _jaw_axes(centre, target_cells)
     blocked = _blocked_axes(centre, axes, others)
-    if (blocked or not axes) and view.target.visibility >= PARTLY_HIDDEN:  # a free top: pull it out of the way
-        push = _drag_out(view, centre, target_cells, _inside_walls(others, hm.grid.size))
+    inside = _inside_walls(others, hm.grid.size)
+    if view.target.visibility >= PARTLY_HIDDEN and not _free_axis(centre, target_cells, inside):
+        push = _drag_out(view, centre, target_cells, inside)  # a free top: pull the target out of the way
         if push is not None:
             return push
     for _, blocker, perp in blocked:
@@ -125,7 +131,7 @@ def _sweep_off(view: View, xy: np.ndarray, centre: np.ndarray) -> Push | None:
     z = top + FINGERTIP_BELOW_TCP + SWEEP_CLEARANCE
     below = xy[(hm.height > z - FINGERTIP_BELOW_TCP - 0.005).reshape(-1)]  # would meet the fingertips
     palm = xy[(hm.height > z + PALM_ABOVE_TCP - 0.01).reshape(-1)]
-    for back in (0.0, 0.015, 0.03, 0.045):
+    for back in np.arange(0.0, 0.12, 0.015):  # from further back where the palm would come down on the cover
         start = centre - u * back
         length = _short_of_walls(start, u, reach + back + 0.05)
         if length >= MIN_PUSH and _free(start, u, below, palm, margin=0.005):
@@ -193,7 +199,8 @@ def _drag_from_walls(view: View, centre: np.ndarray, target_cells: np.ndarray, o
         along, across = _along_across(others, centre, u)
         in_way = (along > half) & (along < half + need + FINGER_THICKNESS + 0.01) & (across < half_across + 0.005)
         if not in_way.any():
-            drag = _drag(centre, u, need + DRAG_SLIP, hm.height[view.target.mask].max())
+            top = float(hm.height[view.target.mask].max())
+            drag = _drag(centre, u, need + DRAG_SLIP, top, _higher_than(hm, top))
             if drag is not None:
                 return drag
             continue
@@ -204,7 +211,7 @@ def _drag_from_walls(view: View, centre: np.ndarray, target_cells: np.ndarray, o
             return push
         # no push reaches it: drag it ahead, past where the target goes
         top = hm.height[tuple(hm.grid.to_cell(others[near]).T)].max()
-        drag = _drag(blocker, u, need + 2 * FINGER_ROOM + DRAG_SLIP, top)
+        drag = _drag(blocker, u, need + 2 * FINGER_ROOM + DRAG_SLIP, top, _higher_than(hm, top))
         if drag is not None:
             return drag
     return None
@@ -217,6 +224,7 @@ def _drag_out(view: View, centre: np.ndarray, target_cells: np.ndarray, others: 
     carries least. The jaws then close along the drag, in the gap it opened behind the target, or
     across it, where the target has left its side neighbours behind. None where no drag frees one."""
     top = float(view.heightmap.height[view.target.mask].max())
+    higher = _higher_than(view.heightmap, top)
     best, best_key = None, (True, math.inf, math.inf)
     for d in DRAG_OUTS:
         for k in range(16):
@@ -225,7 +233,7 @@ def _drag_out(view: View, centre: np.ndarray, target_cells: np.ndarray, others: 
             if carried is None or (carried[1] > 0, d, carried[1]) >= best_key:
                 continue
             after, load = carried
-            drag = _drag(centre, u, d + DRAG_SLIP + DRAG_MARGIN, top)
+            drag = _drag(centre, u, d + DRAG_SLIP + DRAG_MARGIN, top, higher)
             if (drag is not None and drag.length >= d + DRAG_SLIP + DRAG_MARGIN - 1e-9
                     and _free_axis(centre + u * d, target_cells + u * d, after)):
                 best, best_key = drag, (load > 0, d, load)
@@ -264,14 +272,21 @@ def _free_axis(centre: np.ndarray, target_cells: np.ndarray, others: np.ndarray)
     return any(not _blocked_axes(centre, [(axis, half)], others) for axis, half in axes)
 
 
-def _drag(centre: np.ndarray, u: np.ndarray, length: float, top: float) -> Push | None:
+def _drag(centre: np.ndarray, u: np.ndarray, length: float, top: float, higher: np.ndarray) -> Push | None:
     """A drag of what stands at ``centre`` (its seen top at ``top``) along ``u``, pressed
-    ``DRAG_BEHIND`` behind it and cut short of the walls; None if that leaves too short a drag."""
+    ``DRAG_BEHIND`` behind it and cut short of the walls; None if that leaves too short a drag, or
+    if the closed jaws would come down on something standing ``higher`` (cells) instead."""
     start = centre - u * DRAG_BEHIND
     length = _short_of_walls(start, u, length)
-    if length < MIN_PUSH:
+    along, across = _along_across(higher, start, u)
+    if length < MIN_PUSH or ((np.abs(along) < PUSHER_REACH) & (across < FINGER_WIDTH / 2)).any():
         return None
     return Push(np.array([*start, top]), math.atan2(u[1], u[0]), length, drag=True)
+
+
+def _higher_than(hm: Heightmap, top: float) -> np.ndarray:
+    """The cells (world x, y) that stand more than 5 mm above ``top``."""
+    return hm.grid.to_world(np.argwhere(hm.height > top + 0.005))
 
 
 def _off_wall_moves(centre: np.ndarray, target_cells: np.ndarray) -> list[tuple[float, np.ndarray]]:
@@ -301,20 +316,22 @@ def _obstacles(height: np.ndarray, xy: np.ndarray, z: float) -> tuple[np.ndarray
 
 
 def _through(centre: np.ndarray, height: np.ndarray, xy: np.ndarray,
-             target_cells: np.ndarray | None = None) -> Push:
+             target_cells: np.ndarray | None = None, lowest: float = 0.0) -> Push:
     """Push along the freest of 16 directions through ``centre``, from a free start behind it.
 
     With the target's cells, the push stops before it brings the target within a finger's room
     of a wall: a target against a wall can only be grasped with the jaws closing along it (and
     where no such push exists, the target is pushed anyway). Where the closed jaws find no free
     table to come down on around ``centre`` (a dense pile), the push is made higher, over what
-    is lower, carrying off the tops of the pile."""
+    is lower, carrying off the tops of the pile; it is made no lower than ``lowest`` (TCP height)
+    where such a push carries something."""
     occupied, tall = _obstacles(height, xy, PUSH_Z)
     if target_cells is not None:
         push = _through_at(centre, occupied, tall, PUSH_Z, target_cells)
         if push is not None:
             return push
-    for z in THROUGH_HEIGHTS:
+    above = [lowest] * (lowest > PUSH_Z) + [z for z in THROUGH_HEIGHTS if z >= lowest]
+    for z in above + [z for z in THROUGH_HEIGHTS if z < lowest]:  # lower only where nothing higher carries anything
         push = _through_at(centre, *_obstacles(height, xy, z), z)
         if push is not None:
             return push

@@ -1,6 +1,6 @@
 """Finding the target object in a heightmap by colour and shape, as the paper's perception does.
 
-The target is described by its colour and its top-view area when fully visible (a
+The target is described by its colour, its top-view area when fully visible and its height (a
 :class:`TargetModel`); nothing is read from the simulator. Cells whose hue is close to the
 target's (and which are saturated and bright enough) form connected regions; the largest region
 of plausible size is the target. Its visibility is the visible area over the full top-view area,
@@ -22,7 +22,7 @@ from pushgraspthrow.sim.scenario import TARGET_RGBA, ObjectSpec
 
 @dataclass(frozen=True)
 class TargetModel:
-    """What the target looks like: colour (0..1 RGB), tolerances, and top-view area [m^2]."""
+    """What the target looks like: colour (0..1 RGB), tolerances, top-view area [m^2] and height [m]."""
 
     rgb: tuple[float, float, float] = TARGET_RGBA[:3]
     hue_tolerance: float = 0.05  #: fraction of the hue circle
@@ -30,22 +30,25 @@ class TargetModel:
     min_value: float = 0.12
     top_area: float = 0.05 * 0.05  #: a 5 cm cube seen from above
     min_fraction: float = 0.08  #: regions smaller than this fraction of top_area are noise
+    height: float = 0.05  #: how tall it stands on the table (a hidden one lies under what stands higher)
 
     def __post_init__(self) -> None:
         if not all(0.0 <= c <= 1.0 for c in self.rgb):
             raise ConfigError(f"target rgb: expected 3 numbers in [0, 1], got {self.rgb}")
         if self.top_area <= 0:
             raise ConfigError(f"target top_area: expected a positive area in m^2, got {self.top_area}")
+        if not self.height > 0:
+            raise ConfigError(f"target height: expected a positive height in m, got {self.height}")
 
     @classmethod
     def for_object(cls, spec: ObjectSpec) -> TargetModel:
-        """The description of a scenario's target object (its colour and top-view area): what a
-        user tells the robot to look for, not where it is."""
+        """The description of a scenario's target object (its colour, top-view area and height):
+        what a user tells the robot to look for, not where it is."""
         if spec.shape == "box":
             area = 4 * spec.size[0] * spec.size[1]
         else:  # cylinder or sphere: a disc from above
             area = math.pi * spec.size[0] ** 2
-        return cls(rgb=tuple(spec.rgba[:3]), top_area=area)
+        return cls(rgb=tuple(spec.rgba[:3]), top_area=area, height=2 * spec.half_height)
 
 
 @dataclass
@@ -56,6 +59,7 @@ class TargetDetection:
     visibility: float
     mask: np.ndarray
     position: np.ndarray | None  #: (x, y, z): mask centroid and the highest point on it [m]
+    height: float = TargetModel.height  #: how tall the target stands, from its model [m]
 
 
 def rgb_to_hsv(rgb: np.ndarray) -> np.ndarray:
@@ -83,7 +87,8 @@ def detect_target(heightmap: Heightmap, model: TargetModel = TargetModel()) -> T
     candidate &= ~heightmap.filled  # filled-in cells were not seen
     labels, n = ndimage.label(candidate)
     cell_area = heightmap.grid.size ** 2
-    empty = TargetDetection(visible=False, visibility=0.0, mask=np.zeros_like(candidate), position=None)
+    empty = TargetDetection(visible=False, visibility=0.0, mask=np.zeros_like(candidate), position=None,
+                            height=model.height)
     if n == 0:
         return empty
     areas = ndimage.sum_labels(candidate, labels, index=np.arange(1, n + 1)) * cell_area
@@ -96,4 +101,5 @@ def detect_target(heightmap: Heightmap, model: TargetModel = TargetModel()) -> T
     xy = heightmap.grid.to_world(cells.mean(axis=0))
     z = float(heightmap.height[mask].max())
     visibility = float(min(1.0, areas[best - 1] / model.top_area))
-    return TargetDetection(visible=True, visibility=visibility, mask=mask, position=np.array([xy[0], xy[1], z]))
+    return TargetDetection(visible=True, visibility=visibility, mask=mask, position=np.array([xy[0], xy[1], z]),
+                           height=model.height)
