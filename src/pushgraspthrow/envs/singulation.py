@@ -85,7 +85,8 @@ def heuristic_push(view: View) -> Push:
     xy = hm.grid.to_world(np.argwhere(np.ones_like(occ)))  # world (x, y) of every cell, row-major
     occupied, tall = _obstacles(hm.height, xy, PUSH_Z)
     if not view.target.visible:  # it lies under what stands higher than it: push that off, over it
-        return _through(view.anchor[:2], hm.height, xy, lowest=view.target.height + FINGERTIP_BELOW_TCP + SWEEP_CLEARANCE)
+        over_it = view.target.height + FINGERTIP_BELOW_TCP + SWEEP_CLEARANCE
+        return _through(view.anchor[:2], hm.height, xy, lowest=over_it)
     mask = ndimage.binary_dilation(view.target.mask, iterations=2)
     others = xy[(occ & ~mask).reshape(-1)]
     centre = view.anchor[:2]
@@ -218,25 +219,29 @@ def _drag_from_walls(view: View, centre: np.ndarray, target_cells: np.ndarray, o
 
 
 def _drag_out(view: View, centre: np.ndarray, target_cells: np.ndarray, others: np.ndarray) -> Push | None:
-    """The shortest drag (of ``DRAG_OUTS``, along 16 directions) after which some jaw axis through
-    the target is free, by a rigid prediction: the target moves along, what lies straight ahead of
-    it is carried ahead (:func:`_carried`), the rest stays. Among drags that long, the one that
-    carries least. The jaws then close along the drag, in the gap it opened behind the target, or
-    across it, where the target has left its side neighbours behind. None where no drag frees one."""
+    """A drag (of ``DRAG_OUTS``, along 16 directions) after which some jaw axis through the target
+    is free, by a rigid prediction: the target moves along, what lies straight ahead of it is
+    carried ahead (:func:`_carried`), the rest stays. Drags that carry nothing come first, then
+    the shortest, then the one that carries least. The jaws then close along the drag, in the gap
+    it opened behind the target, or across it, where the target has left its side neighbours
+    behind. None where no drag frees an axis."""
     top = float(view.heightmap.height[view.target.mask].max())
     higher = _higher_than(view.heightmap, top)
-    best, best_key = None, (True, math.inf, math.inf)
+    best, best_key = None, None
     for d in DRAG_OUTS:
         for k in range(16):
             u = np.array([math.cos(k * math.pi / 8), math.sin(k * math.pi / 8)])
             carried = _carried(centre, u, d, target_cells, others, DRAG_MARGIN)
-            if carried is None or (carried[1] > 0, d, carried[1]) >= best_key:
+            if carried is None:
                 continue
             after, load = carried
+            key = (load > 0, d, load)
+            if best_key is not None and key >= best_key:
+                continue
             drag = _drag(centre, u, d + DRAG_SLIP + DRAG_MARGIN, top, higher)
             if (drag is not None and drag.length >= d + DRAG_SLIP + DRAG_MARGIN - 1e-9
                     and _free_axis(centre + u * d, target_cells + u * d, after)):
-                best, best_key = drag, (load > 0, d, load)
+                best, best_key = drag, key
     return best
 
 
@@ -245,7 +250,8 @@ def _carried(centre: np.ndarray, u: np.ndarray, d: float, target_cells: np.ndarr
     """``others`` after the target moves ``d`` along ``u``, and how many cells it carried: the cells
     straight ahead of it (within its width) that it reaches, and those in line behind them, move
     on as one block. None if that block would meet a wall or is longer than two cubes."""
-    half, half_across = _half_extent(target_cells, centre, u), _half_extent(target_cells, centre, np.array([-u[1], u[0]]))
+    half = _half_extent(target_cells, centre, u)
+    half_across = _half_extent(target_cells, centre, np.array([-u[1], u[0]]))
     if half + d + overshoot > _room_to_wall(centre, u) - WALL_GAP:
         return None
     along, across = _along_across(others, centre, u)
@@ -304,7 +310,8 @@ def _off_wall_moves(centre: np.ndarray, target_cells: np.ndarray) -> list[tuple[
 def _inside_walls(cells: np.ndarray, cell: float) -> np.ndarray:
     """``cells`` without the outermost ring of heightmap cells (``cell`` wide), which sees the walls' tops."""
     x0, x1, y0, y1 = WORKSPACE
-    return cells[(cells[:, 0] > x0 + cell) & (cells[:, 0] < x1 - cell) & (cells[:, 1] > y0 + cell) & (cells[:, 1] < y1 - cell)]
+    x, y = cells[:, 0], cells[:, 1]
+    return cells[(x > x0 + cell) & (x < x1 - cell) & (y > y0 + cell) & (y < y1 - cell)]
 
 
 def _obstacles(height: np.ndarray, xy: np.ndarray, z: float) -> tuple[np.ndarray, np.ndarray]:
