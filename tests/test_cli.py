@@ -68,6 +68,9 @@ def test_demo_throws_with_the_shipped_policy_and_writes_video_and_picture(tmp_pa
     assert text.strip().splitlines()[-1].startswith("success:")
     assert "throw (sac" in text and "throw ok" in text
     assert ("push 1:" in text or "drag 1:" in text) and "grasp: ok" in text
+    moves = {kind: sum(f"-> {kind} " in line for line in text.splitlines()) for kind in ("push", "drag")}
+    summary = text.strip().splitlines()[-1]  # the summary counts pushes and drags apart
+    assert all(f"{n} {kind}" in summary for kind, n in moves.items() if n)
 
 
 def test_push_eval_writes_the_design_json_fields(tmp_path) -> None:

@@ -102,7 +102,10 @@ def _demo(args: argparse.Namespace) -> int:
         written.append(recorders[-1].save(out / ("demo.gif" if args.gif else "demo.mp4")))
     outcome = "success" if log.success else f"failure ({log.failure})"
     last = "throw" if throws else "place"
-    print(f"{outcome}: {len(log.pushes)} push(es), grasp {'ok' if log.grasp and log.grasp.ok else 'failed'}, "
+    drags = sum(record.drag for record in log.pushes)
+    pushes = len(log.pushes) - drags
+    moves = " and ".join([f"{pushes} push(es)"] * bool(pushes or not drags) + [f"{drags} drag(s)"] * bool(drags))
+    print(f"{outcome}: {moves}, grasp {'ok' if log.grasp and log.grasp.ok else 'failed'}, "
           f"{last} {'ok' if log.success else 'missed' if log.delivery else 'not done'}; {env.cell.time:.1f} s "
           f"simulated in {time.perf_counter() - wall0:.1f} s wall; wrote {', '.join(str(p) for p in written)}")
     return 0 if log.success else 1
