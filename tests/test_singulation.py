@@ -310,3 +310,22 @@ def test_what_a_drag_carries_moves_on_ahead_of_the_target_and_not_into_a_wall() 
     assert np.all(moved[n:] == 0)
     near_wall = _view([(0.60, 0.0)])[0]
     assert _carried(np.array([0.545, 0.0]), X, 0.06, target_xy + [0.095, 0.0], cells(near_wall)) is None
+
+
+def test_a_drag_never_presses_where_something_higher_stands_under_the_jaws() -> None:
+    """The closed jaws come down on the dragged object's top; a taller neighbour under their
+    footprint would stop them first (and the object would not move), so no such drag is made."""
+    from pushgraspthrow.envs.singulation import DRAG_BEHIND, _drag
+
+    centre, top = np.array([0.45, 0.0]), 0.05
+    beside = _view([(0.45 - DRAG_BEHIND - 0.02, 0.0)])[0]  # behind the press point, under the jaws
+    tall = beside.heightmap.grid.to_world(np.argwhere(beside.target.mask))
+    assert _drag(centre, X, 0.1, top, tall) is None
+    assert _drag(centre, X, 0.1, top, tall + [0.0, 0.1]).drag  # the same neighbour 10 cm aside
+
+
+def test_no_drag_out_while_a_jaw_axis_is_free() -> None:
+    """One neighbour on the +x face: the jaws can close along y, so the network's doubt is not
+    about room, and the rule does not drag."""
+    view, _ = _view([(0.45, 0.0), (0.505, 0.0)])
+    assert not heuristic_push(view).drag
