@@ -119,7 +119,7 @@ def _sweep_off(view: View, xy: np.ndarray, centre: np.ndarray) -> Push | None:
     """A push just above the target's top, from over its visible part toward what stands higher
     beside it (what covers the rest of it), to carry that off; or None."""
     hm = view.heightmap
-    top = float(hm.height[view.target.mask].max())
+    top = float(view.target.position[2])  # the highest point on its mask
     ring = ndimage.binary_dilation(view.target.mask, iterations=RING_CELLS) & ~view.target.mask
     over = ring & (hm.height > top + 0.01)
     if over.sum() < MIN_COVER_CELLS:
@@ -200,7 +200,7 @@ def _drag_from_walls(view: View, centre: np.ndarray, target_cells: np.ndarray, o
         along, across = _along_across(others, centre, u)
         in_way = (along > half) & (along < half + need + FINGER_THICKNESS + 0.01) & (across < half_across + 0.005)
         if not in_way.any():
-            top = float(hm.height[view.target.mask].max())
+            top = float(view.target.position[2])  # the highest point on its mask
             drag = _drag(centre, u, need + DRAG_SLIP, top, _higher_than(hm, top))
             if drag is not None:
                 return drag
@@ -225,7 +225,7 @@ def _drag_out(view: View, centre: np.ndarray, target_cells: np.ndarray, others: 
     the shortest, then the one that carries least. The jaws then close along the drag, in the gap
     it opened behind the target, or across it, where the target has left its side neighbours
     behind. None where no drag frees an axis."""
-    top = float(view.heightmap.height[view.target.mask].max())
+    top = float(view.target.position[2])
     higher = _higher_than(view.heightmap, top)
     best, best_key = None, None
     for d in DRAG_OUTS:
@@ -238,8 +238,9 @@ def _drag_out(view: View, centre: np.ndarray, target_cells: np.ndarray, others: 
             key = (load > 0, d, load)
             if best_key is not None and key >= best_key:
                 continue
-            drag = _drag(centre, u, d + DRAG_SLIP + DRAG_MARGIN, top, higher)
-            if (drag is not None and drag.length >= d + DRAG_SLIP + DRAG_MARGIN - 1e-9
+            length = d + DRAG_SLIP + DRAG_MARGIN
+            drag = _drag(centre, u, length, top, higher)
+            if (drag is not None and drag.length >= length - 1e-9
                     and _free_axis(centre + u * d, target_cells + u * d, after)):
                 best, best_key = drag, key
     return best
@@ -284,8 +285,7 @@ def _drag(centre: np.ndarray, u: np.ndarray, length: float, top: float, higher: 
     if the closed jaws would come down on something standing ``higher`` (cells) instead."""
     start = centre - u * DRAG_BEHIND
     length = _short_of_walls(start, u, length)
-    along, across = _along_across(higher, start, u)
-    if length < MIN_PUSH or ((np.abs(along) < PUSHER_REACH) & (across < FINGER_WIDTH / 2)).any():
+    if length < MIN_PUSH or _under_jaws(start, u, higher):
         return None
     return Push(np.array([*start, top]), math.atan2(u[1], u[0]), length, drag=True)
 
@@ -381,11 +381,17 @@ def _free(start: np.ndarray, direction: np.ndarray, occupied: np.ndarray, tall: 
     if not rectangle_in_workspace(start[0], start[1], direction[0], direction[1], PUSHER_REACH + margin,
                                   FINGER_WIDTH / 2 + margin):  # the jaws would come down on a wall
         return False
-    along, across = _along_across(occupied, start, direction)
-    if ((np.abs(along) < PUSHER_REACH + margin) & (across < FINGER_WIDTH / 2 + margin)).any():
+    if _under_jaws(start, direction, occupied, margin):
         return False
     along, across = _along_across(tall, start, direction)
     return bool(not ((np.abs(along) < PALM_HALF_LENGTH + margin) & (across < PALM_HALF_WIDTH + margin)).any())
+
+
+def _under_jaws(start: np.ndarray, u: np.ndarray, cells: np.ndarray, margin: float = 0.0) -> bool:
+    """Whether any of ``cells`` lies under the closed jaws at ``start`` (5.6 cm along ``u``, 2.5 cm
+    across, grown by ``margin``)."""
+    along, across = _along_across(cells, start, u)
+    return bool(((np.abs(along) < PUSHER_REACH + margin) & (across < FINGER_WIDTH / 2 + margin)).any())
 
 
 def _along_across(cells: np.ndarray, origin: np.ndarray, u: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
