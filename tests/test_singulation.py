@@ -329,3 +329,73 @@ def test_no_drag_out_while_a_jaw_axis_is_free() -> None:
     about room, and the rule does not drag."""
     view, _ = _view([(0.45, 0.0), (0.505, 0.0)])
     assert not heuristic_push(view).drag
+
+
+def test_a_tall_neighbour_under_the_palm_blocks_a_jaw_axis_that_the_fingers_clear() -> None:
+    """Closing along y, the fingers stand 2.5-7.5 cm either side of the target and within 2.5 cm
+    across; the palm reaches 10 cm along and 3.5 cm across. A tall neighbour 3 cm off the axis
+    misses the fingers but not the palm."""
+    from pushgraspthrow.envs.singulation import _blocked_axes
+
+    centre, axis, none = np.array([0.45, 0.0]), np.array([0.0, 1.0]), np.empty((0, 2))
+    assert not _blocked_axes(centre, [(axis, 0.025)], none, under_palm=none)
+    (_, blocker, perp), = _blocked_axes(centre, [(axis, 0.025)], none, under_palm=np.array([[0.48, 0.06]]))
+    assert blocker == pytest.approx([0.48, 0.06]) and abs(perp[0]) == pytest.approx(1.0)
+    assert not _blocked_axes(centre, [(axis, 0.025)], none, under_palm=np.array([[0.49, 0.06]]))  # 4 cm off
+
+
+def test_under_palm_is_what_stands_higher_than_the_palm_at_the_grasp() -> None:
+    """A 5 cm target is grasped with the TCP 2.5 cm up, the palm's underside 7.1 cm above that:
+    a 10 cm neighbour is under the palm, a 5 cm one is not, and the target itself never is."""
+    from pushgraspthrow.envs.singulation import _under_palm
+
+    view, _ = _view([(0.45, 0.0), (0.45, 0.06), (0.45, -0.06)])
+    hm = view.heightmap
+    xy = hm.grid.to_world(np.indices(hm.height.shape).transpose(1, 2, 0))
+    tall = (np.abs(xy[..., 0] - 0.45) < 0.025) & (np.abs(xy[..., 1] - 0.06) < 0.025)
+    hm.height[tall] = 0.10
+    near = view.target.mask
+    cells = _under_palm(view, xy.reshape(-1, 2), near)
+    assert len(cells) == tall.sum() and (cells[:, 1] > 0.03).all()
+
+
+def test_a_blocker_off_the_axis_line_is_pushed_further_off_it() -> None:
+    """A neighbour that blocks the y axis 1 cm to the +x side of it is pushed on toward +x, out of the
+    corridor the short way, not back across it."""
+    from pushgraspthrow.envs.singulation import _blocker_push
+
+    view, _ = _view([(0.45, 0.0), (0.46, 0.065)])
+    hm = view.heightmap
+    occupied = hm.grid.to_world(np.argwhere(hm.height > 0.01))
+    target_near = hm.grid.to_world(np.argwhere(view.target.mask))
+    push = _blocker_push(np.array([0.46, 0.065]), np.array([-1.0, 0.0]), occupied, np.empty((0, 2)),
+                         target_near, centre=np.array([0.45, 0.0]))
+    assert push is not None and math.cos(push.direction) == pytest.approx(1.0)
+
+
+def test_a_drag_out_is_the_first_whose_predicted_scene_perception_rates_graspable() -> None:
+    """Neighbours on three sides: the rule asks ``view.graspable`` about the scene each drag
+    would leave (target and mask moved, its old place free) and makes the first it accepts."""
+    view, target_cells = _view([(0.45, 0.0), (0.45, 0.055), (0.45, -0.055), (0.505, 0.0)])
+    asked = []
+
+    def graspable(heightmap: Heightmap, mask: np.ndarray) -> bool:
+        asked.append((heightmap.height.copy(), mask))
+        return len(asked) == 3
+
+    view.graspable = graspable
+    drag = heuristic_push(view)
+    assert drag.drag and len(asked) == 3
+    height, mask = asked[-1]
+    moved = view.heightmap.grid.to_world(np.argwhere(mask)).mean(axis=0) - target_cells.mean(axis=0)
+    u = np.array([math.cos(drag.direction), math.sin(drag.direction)])
+    assert moved @ u == pytest.approx(np.linalg.norm(moved), abs=1e-3) and 0.05 < np.linalg.norm(moved) < 0.13
+    assert height[mask] == pytest.approx(0.05) and mask.sum() == view.target.mask.sum()
+    row, col = view.heightmap.grid.to_cell(np.array([0.45, 0.0]))
+    assert height[row, col] == 0.0  # the target left its old place
+
+
+def test_no_drag_out_where_perception_rates_no_predicted_scene_graspable() -> None:
+    view, _ = _view([(0.45, 0.0), (0.45, 0.055), (0.45, -0.055), (0.505, 0.0)])
+    view.graspable = lambda heightmap, mask: False
+    assert not heuristic_push(view).drag

@@ -118,6 +118,9 @@ class View:
     anchor: np.ndarray  #: target position, or the centroid of what is seen when it is hidden
     grasp: Grasp | None = None  #: the grasp on the target that ``quality`` rates (None when not visible)
     proposal: Push | None = None  #: the rule's push (residual action only)
+    #: whether the target would be graspable on a (predicted) heightmap with this target mask, as
+    #: perception rates it (the rule's lookahead); None where no grasp rating is at hand
+    graspable: Callable[[Heightmap, np.ndarray], bool] | None = None
 
 
 def improvement_reward(beta: float) -> float:
@@ -248,6 +251,14 @@ class PushGraspEnv(gym.Env):
         self.close_renderer()
 
     # ------------------------------------------------------------------ perception and actions
+    def _target_grasp(self, maps: GraspMaps, heightmap: Heightmap, mask: np.ndarray) -> Grasp | None:
+        return target_grasp(maps, mask, heightmap if self.jaw_check else None, self.grasp_core)
+
+    def _graspable(self, heightmap: Heightmap, mask: np.ndarray) -> bool:
+        """Whether the target (``mask``) would be grasped on ``heightmap``: its grasp quality exceeds the threshold."""
+        grasp = self._target_grasp(self.grasp_net(heightmap, mask), heightmap, mask)
+        return grasp is not None and grasp.quality > self.grasp_threshold
+
     def look(self) -> View:
         """Perceive the scene: heightmap, target, grasp maps, the target's grasp quality."""
         heightmap = self.builder.build(self.camera.render(self.cell.data))
@@ -260,10 +271,9 @@ class PushGraspEnv(gym.Env):
             xy = heightmap.grid.to_world(seen.mean(axis=0)) if len(seen) else np.array(
                 [(WORKSPACE[0] + WORKSPACE[1]) / 2, (WORKSPACE[2] + WORKSPACE[3]) / 2])
             anchor = np.array([xy[0], xy[1], 0.0])
-        grasp = (target_grasp(maps, target.mask, heightmap if self.jaw_check else None, self.grasp_core)
-                 if target.visible else None)
+        grasp = self._target_grasp(maps, heightmap, target.mask) if target.visible else None
         quality = 0.0 if grasp is None else grasp.quality
-        view = View(heightmap, target, maps, quality, np.asarray(anchor, float), grasp)
+        view = View(heightmap, target, maps, quality, np.asarray(anchor, float), grasp, graspable=self._graspable)
         if self.action_kind == "residual":
             view.proposal = heuristic_push(view)
         if self.on_look is not None:

@@ -1,18 +1,21 @@
 """A hand-written singulation rule that works from perception only (heightmap + target mask).
 
+A jaw axis through the target is blocked by what stands in a finger's room on either side, or
+under the palm (what stands higher than the palm's underside at the grasp, a tall neighbour).
 A target whose top is free (fully seen) and whose every jaw axis is blocked is first dragged out:
 the closed jaws press on its top and pull it along by friction, the one move besides the straight
-push. The rule picks the shortest drag after which, by a rigid prediction on the heightmap, some
-jaw axis is free: into free table (the jaws then close along the drag, in the gap it opened), or
-through a neighbour that the target carries ahead (they close across it: the target has left its
-side neighbours behind). Free drags come before carrying ones. Otherwise, for each jaw axis through the
-target the rule measures what blocks the finger room on either side (axes that a wall blocks are
-left out: no push frees them). Along the least blocked axis whose blocker can be moved, it
-pushes the blocking neighbour sideways, out of the jaws' corridor, from where the closed jaws
-come down on free table; the push must hit the blocker solidly, leave it room to move and pass
-the target by. A target that no push can free and that stands within a finger's room of a wall
+push. The rule predicts, rigidly on the heightmap, the scene each drag leaves: the target moved,
+into free table or through a neighbour that it carries ahead (it leaves its side neighbours
+behind). It makes the first drag (free ones before carrying ones, then the shortest) whose
+predicted scene perception rates graspable (``View.graspable``: the grasp network and the jaws'
+check on the predicted heightmap), or, without that rating, after which some jaw axis is free.
+Otherwise, for each jaw axis through the target the rule measures what blocks it (axes that a
+wall blocks are left out: no push frees them). Along the least blocked axis whose blocker can be
+moved, it pushes the blocking neighbour sideways, out of the jaws' corridor (or the palm's way),
+further off the axis first, from where the closed jaws come down on free table; the push must
+hit the blocker solidly, leave it room to move and pass the target by. A target that no push can free and that stands within a finger's room of a wall
 is dragged off the wall: what stands in its way is pushed aside first, or, where no push reaches
-that either, dragged ahead. With none of these it pushes the target itself along the freest
+that either, dragged ahead (where the jaws come down on it). With none of these it pushes the target itself along the freest
 direction, stopping before the target comes within a finger's room of a wall. A partly covered
 target first gets a sweep: a push just above its top, toward what covers it. A hidden target lies under
 something: it is uncovered by a push through the pile with the fingertips just above the target's
@@ -25,7 +28,7 @@ configuration of PushGrasp-v0.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -34,6 +37,7 @@ from scipy import ndimage
 from pushgraspthrow.grasping.maps import (FINGER_THICKNESS, FINGER_WIDTH, FINGERTIP_BELOW_TCP, PALM_ABOVE_TCP,
                                          PALM_HALF_LENGTH, PALM_HALF_WIDTH)
 from pushgraspthrow.sim.layout import WORKSPACE, rectangle_in_workspace
+from pushgraspthrow.sim.primitives import PrimitiveConfig, grasp_height
 from pushgraspthrow.sim.scenario import CUBE_HALF
 
 if TYPE_CHECKING:
@@ -96,15 +100,16 @@ def heuristic_push(view: View) -> Push:
         push = _sweep_off(view, xy, centre)
         if push is not None:
             return push
+    under_palm = _under_palm(view, xy, mask)
     axes = _jaw_axes(centre, target_cells)
-    blocked = _blocked_axes(centre, axes, others)
+    blocked = _blocked_axes(centre, axes, others, under_palm)
     inside = _inside_walls(others, hm.grid.size)
-    if view.target.visibility >= PARTLY_HIDDEN and not _free_axis(centre, target_cells, inside):
-        push = _drag_out(view, centre, target_cells, inside)  # a free top: pull the target out of the way
+    if view.target.visibility >= PARTLY_HIDDEN and not _free_axis(centre, target_cells, inside, under_palm):
+        push = _drag_out(view, centre, target_cells, inside, under_palm)  # a free top: pull the target out of the way
         if push is not None:
             return push
     for _, blocker, perp in blocked:
-        push = _blocker_push(blocker, perp, occupied, tall, target_near)
+        push = _blocker_push(blocker, perp, occupied, tall, target_near, centre)
         if push is not None:
             return push
     if blocked or not axes:  # what the walls leave of the jaw axes is blocked, and no push frees it
@@ -152,28 +157,41 @@ def _jaw_axes(centre: np.ndarray, target_cells: np.ndarray) -> list[tuple[np.nda
     return axes
 
 
-def _blocked_axes(centre: np.ndarray, axes: list[tuple[np.ndarray, float]],
-                  others: np.ndarray) -> list[tuple[int, np.ndarray, np.ndarray]]:
-    """The ``axes`` that something blocks, least blocked first: (cost, where the worse side's
-    blocker is, the axis' normal). Both sides' finger room counts towards the cost."""
+def _blocked_axes(centre: np.ndarray, axes: list[tuple[np.ndarray, float]], others: np.ndarray,
+                  under_palm: np.ndarray) -> list[tuple[int, np.ndarray, np.ndarray]]:
+    """The ``axes`` that something blocks, least blocked first: (cost, where a blocker is, the
+    axis' normal). A blocker stands in a finger's room on either side (``others``) or under the
+    palm (``under_palm``: cells the palm would come down on); all of them count towards the cost."""
     blocked = []
     for axis, half in axes:
         along, across = _along_across(others, centre, axis)
         across = across < CORRIDOR
-        zones = [(side * along > half) & (side * along < half + FINGER_ROOM) & across for side in (1, -1)]
-        cost = int(zones[0].sum() + zones[1].sum())
+        zones = [others[(side * along > half) & (side * along < half + FINGER_ROOM) & across] for side in (1, -1)]
+        along, across = _along_across(under_palm, centre, axis)
+        zones.append(under_palm[(np.abs(along) < PALM_HALF_LENGTH) & (across < PALM_HALF_WIDTH)])
+        cost = sum(len(zone) for zone in zones)
         for zone in zones:
-            if zone.any():
-                blocked.append((cost, others[zone].mean(axis=0), np.array([-axis[1], axis[0]])))
+            if len(zone):
+                blocked.append((cost, zone.mean(axis=0), np.array([-axis[1], axis[0]])))
     return sorted(blocked, key=lambda a: a[0])
 
 
+def _under_palm(view: View, xy: np.ndarray, near_target: np.ndarray) -> np.ndarray:
+    """The cells (world x, y; not the target's) that stand higher than the palm's underside
+    when the jaws grasp the target: the palm would come down on them."""
+    top = float(view.target.position[2])
+    palm = grasp_height(top, PrimitiveConfig.grasp_depth) + PALM_ABOVE_TCP
+    return xy[((view.heightmap.height > palm - 0.002) & ~near_target).reshape(-1)]
+
+
 def _blocker_push(blocker: np.ndarray, perp: np.ndarray, occupied: np.ndarray, tall: np.ndarray,
-                  target_near: np.ndarray) -> Push | None:
+                  target_near: np.ndarray, centre: np.ndarray) -> Push | None:
     """A push that carries ``blocker`` sideways out of the jaws' corridor (along ``perp``, from
-    where the closed jaws come down on free table), or None."""
+    where the closed jaws come down on free table; away from the axis through ``centre`` first),
+    or None."""
+    away = 1 if (blocker - centre) @ perp >= 0 else -1
     for back in (0.0, 0.03, 0.06):  # from further off when something stands beside the blocker
-        for sign in (1, -1):
+        for sign in (away, -away):
             direction = sign * perp
             start = blocker - direction * (CORRIDOR + PUSHER_REACH + 0.02 + back)
             length = _short_of_walls(start, direction, BLOCKER_PUSH + back)
@@ -207,27 +225,28 @@ def _drag_from_walls(view: View, centre: np.ndarray, target_cells: np.ndarray, o
             continue
         near = in_way & (along < along[in_way].min() + 2 * CUBE_HALF)  # the first object in the way
         blocker = others[near].mean(axis=0)
-        push = _blocker_push(blocker, perp, occupied, tall, target_near)
+        push = _blocker_push(blocker, perp, occupied, tall, target_near, centre)
         if push is not None:
             return push
-        # no push reaches it: drag it ahead, past where the target goes
-        top = hm.height[tuple(hm.grid.to_cell(others[near]).T)].max()
+        # no push reaches it: drag it ahead, past where the target goes, if the jaws come down on it
+        top = float(hm.height[tuple(np.clip(hm.grid.to_cell(blocker - u * DRAG_BEHIND), 0, np.array(hm.height.shape) - 1))])
         drag = _drag(blocker, u, need + 2 * FINGER_ROOM + DRAG_SLIP, top, _higher_than(hm, top))
-        if drag is not None:
+        if drag is not None and top > 0.01:
             return drag
     return None
 
 
-def _drag_out(view: View, centre: np.ndarray, target_cells: np.ndarray, others: np.ndarray) -> Push | None:
-    """A drag (of ``DRAG_OUTS``, along 16 directions) after which some jaw axis through the target
-    is free, by a rigid prediction: the target moves along, what lies straight ahead of it is
-    carried ahead (:func:`_carried`), the rest stays. Drags that carry nothing come first, then
-    the shortest, then the one that carries least. The jaws then close along the drag, in the gap
-    it opened behind the target, or across it, where the target has left its side neighbours
-    behind. None where no drag frees an axis."""
+def _drag_out(view: View, centre: np.ndarray, target_cells: np.ndarray, others: np.ndarray,
+              under_palm: np.ndarray) -> Push | None:
+    """A drag (of ``DRAG_OUTS``, along 16 directions) after which the target is graspable, by a
+    rigid prediction: the target moves along, what lies straight ahead of it is carried ahead
+    (:func:`_carried`), the rest stays. Drags that carry nothing come first, then the shortest,
+    then the one that carries least. With ``view.graspable``, the predicted scene is rated as
+    perception would rate it (the grasp network and the jaws' check on the predicted heightmap);
+    without it, some jaw axis through the target must be free. None where no drag does it."""
     top = float(view.target.position[2])
     higher = _higher_than(view.heightmap, top)
-    best, best_key = None, None
+    candidates = []
     for d in DRAG_OUTS:
         for k in range(16):
             u = np.array([math.cos(k * math.pi / 8), math.sin(k * math.pi / 8)])
@@ -235,15 +254,42 @@ def _drag_out(view: View, centre: np.ndarray, target_cells: np.ndarray, others: 
             if carried is None:
                 continue
             after, load = carried
-            key = (load > 0, d, load)
-            if best_key is not None and key >= best_key:
-                continue
             length = d + DRAG_SLIP + DRAG_MARGIN
             drag = _drag(centre, u, length, top, higher)
-            if (drag is not None and drag.length >= length - 1e-9
-                    and _free_axis(centre + u * d, target_cells + u * d, after)):
-                best, best_key = drag, key
-    return best
+            if drag is not None and drag.length >= length - 1e-9:
+                candidates.append(((load > 0, d, load, k), u * d, after, drag))
+    for _, move, after, drag in sorted(candidates, key=lambda c: c[0]):
+        if view.graspable is None:
+            ok = _free_axis(centre + move, target_cells + move, after, under_palm)
+        else:
+            ok = view.graspable(*_predicted(view, move, others, after))
+        if ok:
+            return drag
+    return None
+
+
+def _predicted(view: View, move: np.ndarray, others: np.ndarray, after: np.ndarray) -> tuple[Heightmap, np.ndarray]:
+    """The heightmap and target mask after the target (with the cells round it that ``others``
+    leaves out) moves by ``move`` (world x, y) and the cells of ``others`` that differ in
+    ``after`` move to there."""
+    hm = view.heightmap
+    grid = hm.grid
+    near = ndimage.binary_dilation(view.target.mask, iterations=2) & (hm.height > 0.01)
+    carried = np.zeros_like(near)
+    moved = np.flatnonzero(np.any(after != others, axis=1))
+    if len(moved):
+        carried[tuple(np.clip(grid.to_cell(others[moved]), 0, np.array(near.shape) - 1).T)] = True
+    height = np.where(near | carried, 0.0, hm.height)
+    mask = view.target.mask
+    for cells, offset in ((near, move), (carried, after[moved[0]] - others[moved[0]] if len(moved) else None)):
+        if offset is None:
+            continue
+        shift = offset / grid.size  # rows run along x, columns along y
+        layer = ndimage.shift(np.where(cells, hm.height, 0.0), shift, order=0)
+        height = np.maximum(height, layer)
+        if cells is near:
+            mask = ndimage.shift(mask.astype(np.uint8), shift, order=0).astype(bool)
+    return replace(hm, height=height.astype(hm.height.dtype)), mask
 
 
 def _carried(centre: np.ndarray, u: np.ndarray, d: float, target_cells: np.ndarray,
@@ -273,10 +319,11 @@ def _carried(centre: np.ndarray, u: np.ndarray, d: float, target_cells: np.ndarr
     return after, n
 
 
-def _free_axis(centre: np.ndarray, target_cells: np.ndarray, others: np.ndarray) -> bool:
-    """Whether some jaw axis through the target has a finger's room on both sides (walls and ``others``)."""
+def _free_axis(centre: np.ndarray, target_cells: np.ndarray, others: np.ndarray, under_palm: np.ndarray) -> bool:
+    """Whether some jaw axis through the target has a finger's room on both sides (walls and
+    ``others``) and nothing ``under_palm``."""
     axes = _jaw_axes(centre, target_cells)
-    return any(not _blocked_axes(centre, [(axis, half)], others) for axis, half in axes)
+    return any(not _blocked_axes(centre, [(axis, half)], others, under_palm) for axis, half in axes)
 
 
 def _drag(centre: np.ndarray, u: np.ndarray, length: float, top: float, higher: np.ndarray) -> Push | None:
