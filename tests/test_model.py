@@ -91,3 +91,23 @@ def test_gripper_stroke_and_force_limits() -> None:
         cell.grip_force = 200.0
     with pytest.raises(ConfigError, match="grip_force"):
         CellConfig(grip_force=5.0)
+
+
+def test_settle_waits_until_a_sliding_cube_is_at_rest_and_not_at_all_when_all_is_still() -> None:
+    from pushgraspthrow.sim.scenario import single_object
+
+    cell = WorkCell(single_object(xy=(0.40, 0.0)))
+    cell.run_for(0.3)
+    assert cell.settle() == 0.0
+    cell.data.qvel[cell.object_dof_adr[0]] = 0.3  # sliding toward +x at 30 cm/s
+    assert cell.object_speeds()[0] == pytest.approx(0.3)
+    waited = cell.settle()
+    assert 0.0 < waited < 1.0 and cell.object_speeds().max() <= 0.01
+
+
+def test_settle_gives_up_after_max_seconds_on_a_ball_that_rolls_on() -> None:
+    from pushgraspthrow.sim.scenario import single_object
+
+    cell = WorkCell(single_object("sphere", (0.03,), xy=(0.40, 0.0)))
+    cell.data.qvel[cell.object_dof_adr[0]] = 0.3
+    assert cell.settle(max_seconds=0.5) == pytest.approx(0.5)

@@ -222,6 +222,7 @@ class PushGraspEnv(gym.Env):
         self.pushes += 1
         self.executed = push
         self.q_before = self.view.quality
+        self.cell.settle()  # what the push set rolling comes to rest before the camera looks
         self.view = self.look()
         self.q_after = self.view.quality
         if not self._target_in_workspace():

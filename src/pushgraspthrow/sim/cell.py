@@ -143,6 +143,7 @@ class WorkCell:
         self.object_bodies = np.array([m.body(f"obj/{n}").id for n in names], dtype=int)
         self.object_geoms = np.array([m.geom(f"obj/{n}").id for n in names], dtype=int)
         self.object_qpos_adr = np.array([m.jnt_qposadr[m.joint(f"obj/{n}").id] for n in names], dtype=int)
+        self.object_dof_adr = np.array([m.jnt_dofadr[m.joint(f"obj/{n}").id] for n in names], dtype=int)
         self._robot_mask = np.isin(np.arange(m.ngeom), list(self.robot_geoms))
         self._environment_mask = (m.geom_bodyid == 0) | np.isin(m.geom_bodyid, [m.body("workspace").id] + (
             [m.body("basket").id] if scenario is not None and scenario.basket is not None else []))
@@ -306,6 +307,19 @@ class WorkCell:
     def run_for(self, seconds: float) -> None:
         """Step for ``seconds`` of simulated time with the current commands."""
         self.step(max(1, int(round(seconds / self.dt))))
+
+    def object_speeds(self) -> np.ndarray:
+        """Linear speed [m/s] of each object's centre (its free joint's world-frame velocity)."""
+        return np.linalg.norm(self.data.qvel[self.object_dof_adr[:, None] + np.arange(3)], axis=-1)
+
+    def settle(self, speed: float = 0.002, max_seconds: float = 2.0, every: float = 0.05) -> float:
+        """Step until no object moves faster than ``speed`` [m/s] (what rolls after a push comes to
+        rest before the camera looks), at most ``max_seconds``; returns the simulated time waited."""
+        waited = 0.0
+        while len(self.object_bodies) and waited < max_seconds - 1e-9 and self.object_speeds().max() > speed:
+            self.run_for(every)
+            waited += every
+        return waited
 
     def _warning_count(self) -> int:
         return int(self.data.warning.number[_INSTABILITY_WARNINGS].sum())
