@@ -105,9 +105,25 @@ def test_settle_waits_until_a_sliding_cube_is_at_rest_and_not_at_all_when_all_is
     assert 0.0 < waited < 1.0 and cell.object_speeds().max() <= 0.01
 
 
-def test_settle_gives_up_after_max_seconds_on_a_ball_that_rolls_on() -> None:
+def test_settle_gives_up_after_max_seconds_while_a_ball_still_rolls() -> None:
     from pushgraspthrow.sim.scenario import single_object
 
     cell = WorkCell(single_object("sphere", (0.03,), xy=(0.40, 0.0)))
     cell.data.qvel[cell.object_dof_adr[0]] = 0.3
-    assert cell.settle(max_seconds=0.5) == pytest.approx(0.5)
+    assert cell.settle(max_seconds=0.2) == pytest.approx(0.2)
+
+
+@pytest.mark.parametrize("shape, size", [("sphere", (0.03,)), ("cylinder", (0.03, 0.04))])
+def test_a_rolling_ball_or_can_comes_to_rest_on_the_table(shape: str, size: tuple[float, ...]) -> None:
+    """Rolling friction (``ROLLING_FRICTION``): without it MuJoCo's ball rolls on at constant speed."""
+    from pushgraspthrow.sim.scenario import single_object
+
+    cell = WorkCell(single_object(shape, size, xy=(0.40, 0.0)))
+    if shape == "cylinder":  # lying on its side, its axis along y, so that it rolls along x
+        q = cell.object_qpos_adr[0]
+        cell.data.qpos[q + 2], cell.data.qpos[q + 3:q + 7] = 0.03, [np.sqrt(0.5), np.sqrt(0.5), 0.0, 0.0]
+    cell.data.qvel[cell.object_dof_adr[0]] = 0.1
+    start = cell.object_pos(0)
+    cell.run_for(2.0)
+    assert cell.object_speeds()[0] < 0.002
+    assert 0.01 < cell.object_pos(0)[0] - start[0] < 0.1  # it rolled, and stopped within 10 cm

@@ -13,9 +13,10 @@ Otherwise, for each jaw axis through the target the rule measures what blocks it
 wall blocks are left out: no push frees them). Along the least blocked axis whose blocker can be
 moved, it pushes the blocking neighbour sideways, out of the jaws' corridor (or the palm's way),
 further off the axis first, from where the closed jaws come down on free table; the push must
-hit the blocker solidly, leave it room to move and pass the target by. A target that no push can free and that stands within a finger's room of a wall
-is dragged off the wall: what stands in its way is pushed aside first, or, where no push reaches
-that either, dragged ahead (where the jaws come down on it). With none of these it pushes the target itself along the freest
+hit the blocker solidly, leave it room to move and pass the target by. A target that no push
+can free and that stands within a finger's room of a wall is dragged off the wall: what stands
+in its way is pushed aside first, or, where no push reaches that either, dragged ahead (where
+the jaws come down on it). With none of these it pushes the target itself along the freest
 direction, stopping before the target comes within a finger's room of a wall. A partly covered
 target first gets a sweep: a push just above its top, toward what covers it. A hidden target lies under
 something: it is uncovered by a push through the pile with the fingertips just above the target's
@@ -228,10 +229,10 @@ def _drag_from_walls(view: View, centre: np.ndarray, target_cells: np.ndarray, o
         push = _blocker_push(blocker, perp, occupied, tall, target_near, centre)
         if push is not None:
             return push
-        # no push reaches it: drag it ahead, past where the target goes, if the jaws come down on it
-        top = float(hm.height[tuple(np.clip(hm.grid.to_cell(blocker - u * DRAG_BEHIND), 0, np.array(hm.height.shape) - 1))])
-        drag = _drag(blocker, u, need + 2 * FINGER_ROOM + DRAG_SLIP, top, _higher_than(hm, top))
-        if drag is not None and top > 0.01:
+        # no push reaches it: drag it ahead, past where the target goes, where the jaws come down on it
+        top = float(hm.height[tuple(_cell_at(hm, blocker - u * DRAG_BEHIND))])
+        drag = _drag(blocker, u, need + 2 * FINGER_ROOM + DRAG_SLIP, top, _higher_than(hm, top)) if top > 0.01 else None
+        if drag is not None:
             return drag
     return None
 
@@ -271,25 +272,27 @@ def _drag_out(view: View, centre: np.ndarray, target_cells: np.ndarray, others: 
 def _predicted(view: View, move: np.ndarray, others: np.ndarray, after: np.ndarray) -> tuple[Heightmap, np.ndarray]:
     """The heightmap and target mask after the target (with the cells round it that ``others``
     leaves out) moves by ``move`` (world x, y) and the cells of ``others`` that differ in
-    ``after`` move to there."""
+    ``after`` move there (one carried block, one shift)."""
     hm = view.heightmap
-    grid = hm.grid
     near = ndimage.binary_dilation(view.target.mask, iterations=2) & (hm.height > 0.01)
-    carried = np.zeros_like(near)
     moved = np.flatnonzero(np.any(after != others, axis=1))
+    carried = np.zeros_like(near)
+    carried[tuple(_cell_at(hm, others[moved]).T)] = True
+    height = np.maximum(np.where(near | carried, 0.0, hm.height), _shifted(np.where(near, hm.height, 0.0), move, hm))
     if len(moved):
-        carried[tuple(np.clip(grid.to_cell(others[moved]), 0, np.array(near.shape) - 1).T)] = True
-    height = np.where(near | carried, 0.0, hm.height)
-    mask = view.target.mask
-    for cells, offset in ((near, move), (carried, after[moved[0]] - others[moved[0]] if len(moved) else None)):
-        if offset is None:
-            continue
-        shift = offset / grid.size  # rows run along x, columns along y
-        layer = ndimage.shift(np.where(cells, hm.height, 0.0), shift, order=0)
-        height = np.maximum(height, layer)
-        if cells is near:
-            mask = ndimage.shift(mask.astype(np.uint8), shift, order=0).astype(bool)
+        height = np.maximum(height, _shifted(np.where(carried, hm.height, 0.0), after[moved[0]] - others[moved[0]], hm))
+    mask = _shifted(view.target.mask.astype(np.uint8), move, hm).astype(bool)
     return replace(hm, height=height.astype(hm.height.dtype)), mask
+
+
+def _shifted(image: np.ndarray, move: np.ndarray, hm: Heightmap) -> np.ndarray:
+    """A heightmap-shaped ``image`` moved by ``move`` (world x, y [m]) to the nearest cell (rows run along x)."""
+    return ndimage.shift(image, move / hm.grid.size, order=0)
+
+
+def _cell_at(hm: Heightmap, xy: np.ndarray) -> np.ndarray:
+    """The (row, col) of the heightmap cells under world points ``xy``, clipped to the map."""
+    return np.clip(hm.grid.to_cell(xy), 0, np.array(hm.height.shape) - 1)
 
 
 def _carried(centre: np.ndarray, u: np.ndarray, d: float, target_cells: np.ndarray,

@@ -55,14 +55,21 @@ class CellConfig:
             raise ConfigError(f"check_every: expected a positive number of steps, got {self.check_every}")
 
 
+#: Rolling friction of balls and cans [m]: the lever arm of the rolling resistance, about 1% of a
+#: ball's radius (rubber or plastic on a table); a 3 cm ball rolling at 10 cm/s stops within ~2 s.
+ROLLING_FRICTION = 3e-4
+
+
 def _add_object(body: mujoco.MjsBody, spec: ObjectSpec) -> None:
     obj = body.add_body(name=f"obj/{spec.name}", pos=list(spec.pos), quat=list(spec.quat))
     obj.add_freejoint(name=f"obj/{spec.name}")
     shape = {"box": mujoco.mjtGeom.mjGEOM_BOX, "cylinder": mujoco.mjtGeom.mjGEOM_CYLINDER,
              "sphere": mujoco.mjtGeom.mjGEOM_SPHERE}[spec.shape]
     size = list(spec.size) + [0.0] * (3 - len(spec.size))
+    rolls = spec.shape in ("sphere", "cylinder")  # a ball or a can lying down would roll on forever without it
     obj.add_geom(name=f"obj/{spec.name}", type=shape, size=size, mass=spec.mass, rgba=list(spec.rgba),
-                 friction=[spec.friction, 0.005, 0.0001], condim=4, group=2)
+                 friction=[spec.friction, 0.005, ROLLING_FRICTION if rolls else 0.0001], condim=6 if rolls else 4,
+                 group=2)
 
 
 def _basket_pose(spec: BasketSpec) -> tuple[list[float], list[float]]:
