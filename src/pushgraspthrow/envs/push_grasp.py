@@ -4,8 +4,8 @@
 -> grasp-quality map from the grasp network); if the target's best grasp quality exceeds
 ``grasp_threshold`` (0.7, the paper's rule) it grasps, otherwise it executes the policy's push
 and looks again, once nothing in the scene moves any more (``WorkCell.settle``: a ball set
-rolling by the push would otherwise be seen where it no longer is). Simulator state is used only for the reward's success check and the
-workspace check, never for the policy's observation.
+rolling by the push would otherwise be seen where it no longer is). Simulator state is used
+only for the reward's success check and the workspace check, never for the policy's observation.
 
 The target's grasp quality is the network's best quality over the cells near the middle of
 the target's mask (``grasping.maps.grasp_region``, within ``grasp_core`` of its equivalent radius

@@ -36,9 +36,8 @@ import numpy as np
 from scipy import ndimage
 
 from pushgraspthrow.grasping.maps import (FINGER_THICKNESS, FINGER_WIDTH, FINGERTIP_BELOW_TCP, PALM_ABOVE_TCP,
-                                         PALM_HALF_LENGTH, PALM_HALF_WIDTH)
+                                         PALM_HALF_LENGTH, PALM_HALF_WIDTH, palm_underside)
 from pushgraspthrow.sim.layout import WORKSPACE, rectangle_in_workspace
-from pushgraspthrow.sim.primitives import PrimitiveConfig, grasp_height
 from pushgraspthrow.sim.scenario import CUBE_HALF
 
 if TYPE_CHECKING:
@@ -106,7 +105,7 @@ def heuristic_push(view: View) -> Push:
     blocked = _blocked_axes(centre, axes, others, under_palm)
     inside = _inside_walls(others, hm.grid.size)
     if view.target.visibility >= PARTLY_HIDDEN and not _free_axis(centre, target_cells, inside, under_palm):
-        push = _drag_out(view, centre, target_cells, inside, under_palm)  # a free top: pull the target out of the way
+        push = _drag_out(view, centre, target_cells, inside, under_palm, mask)  # a free top: pull the target out of the way
         if push is not None:
             return push
     for _, blocker, perp in blocked:
@@ -180,8 +179,7 @@ def _blocked_axes(centre: np.ndarray, axes: list[tuple[np.ndarray, float]], othe
 def _under_palm(view: View, xy: np.ndarray, near_target: np.ndarray) -> np.ndarray:
     """The cells (world x, y; not the target's) that stand higher than the palm's underside
     when the jaws grasp the target: the palm would come down on them."""
-    top = float(view.target.position[2])
-    palm = grasp_height(top, PrimitiveConfig.grasp_depth) + PALM_ABOVE_TCP
+    palm = palm_underside(float(view.target.position[2]))
     return xy[((view.heightmap.height > palm - 0.002) & ~near_target).reshape(-1)]
 
 
@@ -230,7 +228,7 @@ def _drag_from_walls(view: View, centre: np.ndarray, target_cells: np.ndarray, o
         if push is not None:
             return push
         # no push reaches it: drag it ahead, past where the target goes, where the jaws come down on it
-        top = float(hm.height[tuple(_cell_at(hm, blocker - u * DRAG_BEHIND))])
+        top = float(hm.height[tuple(hm.grid.clipped_cell(blocker - u * DRAG_BEHIND))])
         drag = _drag(blocker, u, need + 2 * FINGER_ROOM + DRAG_SLIP, top, _higher_than(hm, top)) if top > 0.01 else None
         if drag is not None:
             return drag
@@ -238,7 +236,7 @@ def _drag_from_walls(view: View, centre: np.ndarray, target_cells: np.ndarray, o
 
 
 def _drag_out(view: View, centre: np.ndarray, target_cells: np.ndarray, others: np.ndarray,
-              under_palm: np.ndarray) -> Push | None:
+              under_palm: np.ndarray, near_target: np.ndarray) -> Push | None:
     """A drag (of ``DRAG_OUTS``, along 16 directions) after which the target is graspable, by a
     rigid prediction: the target moves along, what lies straight ahead of it is carried ahead
     (:func:`_carried`), the rest stays. Drags that carry nothing come first, then the shortest,
@@ -263,21 +261,22 @@ def _drag_out(view: View, centre: np.ndarray, target_cells: np.ndarray, others: 
         if view.graspable is None:
             ok = _free_axis(centre + move, target_cells + move, after, under_palm)
         else:
-            ok = view.graspable(*_predicted(view, move, others, after))
+            ok = view.graspable(*_predicted(view, near_target, move, others, after))
         if ok:
             return drag
     return None
 
 
-def _predicted(view: View, move: np.ndarray, others: np.ndarray, after: np.ndarray) -> tuple[Heightmap, np.ndarray]:
-    """The heightmap and target mask after the target (with the cells round it that ``others``
-    leaves out) moves by ``move`` (world x, y) and the cells of ``others`` that differ in
-    ``after`` move there (one carried block, one shift)."""
+def _predicted(view: View, near_target: np.ndarray, move: np.ndarray, others: np.ndarray,
+               after: np.ndarray) -> tuple[Heightmap, np.ndarray]:
+    """The heightmap and target mask after the target (what is seen in ``near_target``, the mask
+    round it that ``others`` leaves out) moves by ``move`` (world x, y) and the cells of
+    ``others`` that differ in ``after`` move there (one carried block, one shift)."""
     hm = view.heightmap
-    near = ndimage.binary_dilation(view.target.mask, iterations=2) & (hm.height > 0.01)
+    near = near_target & (hm.height > 0.01)
     moved = np.flatnonzero(np.any(after != others, axis=1))
     carried = np.zeros_like(near)
-    carried[tuple(_cell_at(hm, others[moved]).T)] = True
+    carried[tuple(hm.grid.clipped_cell(others[moved]).T)] = True
     height = np.maximum(np.where(near | carried, 0.0, hm.height), _shifted(np.where(near, hm.height, 0.0), move, hm))
     if len(moved):
         height = np.maximum(height, _shifted(np.where(carried, hm.height, 0.0), after[moved[0]] - others[moved[0]], hm))
@@ -288,11 +287,6 @@ def _predicted(view: View, move: np.ndarray, others: np.ndarray, after: np.ndarr
 def _shifted(image: np.ndarray, move: np.ndarray, hm: Heightmap) -> np.ndarray:
     """A heightmap-shaped ``image`` moved by ``move`` (world x, y [m]) to the nearest cell (rows run along x)."""
     return ndimage.shift(image, move / hm.grid.size, order=0)
-
-
-def _cell_at(hm: Heightmap, xy: np.ndarray) -> np.ndarray:
-    """The (row, col) of the heightmap cells under world points ``xy``, clipped to the map."""
-    return np.clip(hm.grid.to_cell(xy), 0, np.array(hm.height.shape) - 1)
 
 
 def _carried(centre: np.ndarray, u: np.ndarray, d: float, target_cells: np.ndarray,

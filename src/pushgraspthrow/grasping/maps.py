@@ -107,6 +107,12 @@ def _jaw_frame(points: np.ndarray, x: np.ndarray, y: np.ndarray, angle: np.ndarr
     return along, across
 
 
+def palm_underside(top: float | np.ndarray) -> float | np.ndarray:
+    """The height of the palm's underside [m] when the jaws grasp over a surface at height ``top``
+    (scalars or arrays): ``PALM_ABOVE_TCP`` above the grasp's TCP height."""
+    return grasp_height(top, PrimitiveConfig.grasp_depth) + PALM_ABOVE_TCP
+
+
 def jaws_clear(heightmap: Heightmap, x: np.ndarray, y: np.ndarray, angle: np.ndarray, width: np.ndarray,
                margin: float = 0.002) -> np.ndarray:
     """Whether the open jaws of each grasp (arrays of centres, closing angles and openings) come
@@ -123,9 +129,8 @@ def jaws_clear(heightmap: Heightmap, x: np.ndarray, y: np.ndarray, angle: np.nda
     along, across = _jaw_frame(occupied, x, y, angle)
     inner = width[:, None] / 2
     under = (along >= inner - margin) & (along <= inner + FINGER_THICKNESS + margin) & (across <= FINGER_WIDTH / 2 + margin)
-    rows, cols = np.clip(heightmap.grid.to_cell(np.stack([x, y], axis=-1)), 0, np.array(heightmap.height.shape) - 1).T
-    top = heightmap.height[rows, cols]  # the surface the TCP goes down into
-    palm = grasp_height(top, PrimitiveConfig.grasp_depth) + PALM_ABOVE_TCP  # the palm's underside at the grasp
+    rows, cols = heightmap.grid.clipped_cell(np.stack([x, y], axis=-1)).T
+    palm = palm_underside(heightmap.height[rows, cols])  # over the surface the TCP goes down into
     under |= ((along <= PALM_HALF_LENGTH + margin) & (across <= PALM_HALF_WIDTH + margin)
               & (height[None, :] > palm[:, None] - margin))
     # the fingers' outer corners must stay inside the walls

@@ -39,6 +39,10 @@ class Grid:
         x0, _, y0, _ = self.bounds
         return np.floor((np.asarray(xy)[..., :2] - (x0, y0)) / self.size).astype(int)
 
+    def clipped_cell(self, xy: np.ndarray) -> np.ndarray:
+        """:meth:`to_cell`, clipped to the grid (points off it get the nearest edge cell)."""
+        return np.clip(self.to_cell(xy), 0, np.array(self.shape) - 1)
+
     def to_world(self, cells: np.ndarray) -> np.ndarray:
         """World (x, y) of cell centres, shape (..., 2)."""
         x0, _, y0, _ = self.bounds

@@ -319,11 +319,14 @@ class WorkCell:
         """Linear speed [m/s] of each object's centre (its free joint's world-frame velocity)."""
         return np.linalg.norm(self.data.qvel[self.object_dof_adr[:, None] + np.arange(3)], axis=-1)
 
-    def settle(self, speed: float = 0.002, max_seconds: float = 2.0, every: float = 0.05) -> float:
-        """Step until no object moves faster than ``speed`` [m/s] (what rolls after a push comes to
-        rest before the camera looks), at most ``max_seconds``; returns the simulated time waited."""
+    def settle(self, speed: float = 0.002, max_seconds: float = 2.0, every: float = 0.05,
+               objects: list[int] | None = None) -> float:
+        """Step until no object (of ``objects``, indices; default all) moves faster than ``speed``
+        [m/s] (what rolls after a push comes to rest before the camera looks), at most
+        ``max_seconds``; returns the simulated time waited."""
+        watched = slice(None) if objects is None else list(objects)
         waited = 0.0
-        while len(self.object_bodies) and waited < max_seconds - 1e-9 and self.object_speeds().max() > speed:
+        while waited < max_seconds - 1e-9 and self.object_speeds()[watched].max(initial=0.0) > speed:
             self.run_for(every)
             waited += every
         return waited

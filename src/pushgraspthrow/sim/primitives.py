@@ -239,7 +239,8 @@ class Primitives:
         c.set_gripper_opening(MAX_OPENING)
         self._wait_gripper(MAX_OPENING)
         self.go_home()
-        rest = self._wait_at_rest(held, max_time=1.5)
+        c.settle(speed=0.01, max_seconds=1.5, objects=[held])
+        rest = c.object_pos(held)
         ok = basket.contains(rest)
         return self._done(ok, None if ok else Failure.MISSED, "" if ok else _MESSAGES[Failure.MISSED], t0,
                           rest_pos=rest.tolist(), object=c.object_names[held])
@@ -485,13 +486,6 @@ class Primitives:
                 if still >= 10:
                     break
         return landing, c.object_pos(obj)
-
-    def _wait_at_rest(self, obj: int, max_time: float) -> np.ndarray:
-        c = self.cell
-        t_end = c.time + max_time
-        while c.time < t_end and np.linalg.norm(_body_vel(c, c.object_bodies[obj])) > 0.01:
-            c.run_for(0.05)
-        return c.object_pos(obj)
 
     def _basket(self, basket: BasketSpec | None) -> BasketSpec:
         if basket is None:
