@@ -258,3 +258,52 @@ def test_a_learned_residual_corrects_the_rule_only_while_the_target_is_fully_vis
     assert not isinstance(make_push_policy("sac", residual_env, residual_scope="all"), VisibleTargetResidual)
     with pytest.raises(ConfigError, match="residual scope"):
         make_push_policy("sac", residual_env, residual_scope="sometimes")
+
+
+def test_a_push_that_changes_nothing_is_remembered_as_futile_for_the_episode() -> None:
+    """A push over empty table changes nothing the camera sees: the env lists it in
+    ``View.futile`` (the rule proposes none like it again); a push that moves the target does
+    not; the next episode starts with none."""
+    env = _env(state="crop", action="paper")
+    env.reset(seed=0)
+    hm = env.view.heightmap
+    corner = hm.grid.to_cell(np.array([[0.28, -0.17], [0.36, -0.13]]))
+    assert not (hm.height[corner[0, 0]:corner[1, 0], corner[0, 1]:corner[1, 1]] > 0.005).any()  # empty there
+    empty = env.action_from_push(Push(np.array([0.30, -0.15, 0.025]), 0.0, 0.04))
+    env.step(empty)
+    assert len(env.futile) == 1 and env.view.futile == (env.executed,)
+    target = env.view.anchor  # the cubes round it: a push from the back wall toward it moves the first it meets
+    _, _, _, _, info = env.step(env.action_from_push(Push(np.array([0.30, target[1], 0.025]), 0.0, 0.15)))
+    assert info["push"].ok and max(info["push"].info["displacement"]) > 0.01 and len(env.view.futile) == 1
+    env.reset(seed=0)
+    assert env.view.futile == ()
+
+
+def test_a_drag_that_leaves_the_target_where_it_was_is_futile() -> None:
+    """The jaws slipped on the target: the scene changed (a neighbour moved) but the target did
+    not, so the drag is futile; the same drag that moved the target 6 cm, or a push, is not; an
+    unfinished push is futile whatever it moved."""
+    from pushgraspthrow.envs.push_grasp import View, _futile
+    from pushgraspthrow.grasping.maps import GraspMaps
+    from pushgraspthrow.perception.heightmap import Grid, Heightmap
+    from pushgraspthrow.perception.target import TargetDetection
+
+    grid = Grid()
+    xy = grid.to_world(np.indices(grid.shape).transpose(1, 2, 0))
+
+    def view(target: tuple[float, float], neighbour: tuple[float, float]) -> View:
+        masks = [(np.abs(xy[..., 0] - x) < 0.025) & (np.abs(xy[..., 1] - y) < 0.025) for x, y in (target, neighbour)]
+        height = np.where(masks[0] | masks[1], 0.05, 0.0)
+        hm = Heightmap(height, np.zeros((*grid.shape, 3), np.uint8), np.zeros(grid.shape, bool), grid)
+        seen = TargetDetection(visible=True, mask=masks[0], position=np.array([*target, 0.05]), visibility=1.0)
+        zeros = np.zeros(grid.shape, np.float32)
+        return View(hm, seen, GraspMaps(zeros, zeros, zeros, grid), 0.0, np.array([*target, 0.05]))
+
+    before = view((0.45, 0.0), (0.45, 0.06))
+    drag = Push(np.array([0.435, 0.0, 0.05]), 0.0, 0.1, drag=True)
+    assert _futile(drag, True, before, view((0.455, 0.0), (0.45, 0.10)))
+    assert not _futile(drag, True, before, view((0.51, 0.0), (0.45, 0.06)))
+    push = Push(np.array([0.45, 0.12, 0.025]), -math.pi / 2, 0.05)
+    assert not _futile(push, True, before, view((0.45, 0.0), (0.45, 0.04)))
+    assert _futile(push, False, before, view((0.45, 0.0), (0.45, 0.04)))
+    assert _futile(push, True, before, before)

@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from pushgraspthrow.envs.singulation import FINGER_ROOM, PUSH_Z, PUSHER_REACH, _free, _room_to_wall, heuristic_push
+from pushgraspthrow.envs.singulation import FINGER_ROOM, PUSH_Z, PUSHER_REACH, Push, _free, _room_to_wall, heuristic_push
 from pushgraspthrow.grasping.maps import FINGER_WIDTH, GraspMaps
 from pushgraspthrow.perception.heightmap import Grid, Heightmap
 from pushgraspthrow.perception.target import TargetDetection
@@ -368,8 +368,8 @@ def test_a_blocker_off_the_axis_line_is_pushed_further_off_it() -> None:
     hm = view.heightmap
     occupied = hm.grid.to_world(np.argwhere(hm.height > 0.01))
     target_near = hm.grid.to_world(np.argwhere(view.target.mask))
-    push = _blocker_push(np.array([0.46, 0.065]), np.array([-1.0, 0.0]), occupied, np.empty((0, 2)),
-                         target_near, centre=np.array([0.45, 0.0]))
+    push = next(_blocker_push(np.array([0.46, 0.065]), np.array([-1.0, 0.0]), occupied, np.empty((0, 2)),
+                              target_near, centre=np.array([0.45, 0.0])), None)
     assert push is not None and math.cos(push.direction) == pytest.approx(1.0)
 
 
@@ -399,3 +399,38 @@ def test_no_drag_out_where_perception_rates_no_predicted_scene_graspable() -> No
     view, _ = _view([(0.45, 0.0), (0.45, 0.055), (0.45, -0.055), (0.505, 0.0)])
     view.graspable = lambda heightmap, mask: False
     assert not heuristic_push(view).drag
+
+
+def test_pushes_along_the_same_line_the_same_way_are_alike() -> None:
+    """A push that starts further back on a futile push's line covers the same ground first; one
+    on a line 3 cm aside, turned 30 deg, higher, or a drag is another push."""
+    from pushgraspthrow.envs.singulation import _alike
+
+    push = Push(np.array([0.45, 0.0, PUSH_Z]), 0.0, 0.1)
+    assert _alike(Push(np.array([0.42, 0.01, PUSH_Z]), math.radians(10), 0.15), push)
+    assert not _alike(Push(np.array([0.45, 0.03, PUSH_Z]), 0.0, 0.1), push)
+    assert not _alike(Push(np.array([0.45, 0.0, PUSH_Z]), math.radians(30), 0.1), push)
+    assert not _alike(Push(np.array([0.45, 0.0, PUSH_Z + 0.02]), 0.0, 0.1), push)
+    assert not _alike(Push(np.array([0.45, 0.0, PUSH_Z]), 0.0, 0.1, drag=True), push)
+
+
+def test_the_rule_does_not_repeat_a_push_like_one_that_changed_nothing() -> None:
+    """The same view again after its push changed nothing: the rule makes its next push unlike
+    that one; with every push it has futile, it makes its first again."""
+    from dataclasses import replace
+
+    from pushgraspthrow.envs.singulation import _alike, _candidates
+
+    view, _ = _view([(0.45, 0.0), (0.45, 0.055), (0.40, -0.06)])
+    view.target = replace(view.target, visibility=0.9)  # partly seen: no drag out
+    first = heuristic_push(view)
+    view.futile = (first,)
+    second = heuristic_push(view)
+    assert not _alike(second, first)
+    assert any(_same(second, push) for push in _candidates(view))  # one of the rule's own, not made up
+    view.futile = tuple(_candidates(view))
+    assert _same(heuristic_push(view), first)
+
+
+def _same(a: Push, b: Push) -> bool:
+    return np.array_equal(a.start, b.start) and (a.direction, a.length, a.drag) == (b.direction, b.length, b.drag)

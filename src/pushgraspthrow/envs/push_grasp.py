@@ -28,7 +28,10 @@ start placed relative to the target (polar offset), which most pushes worth maki
 learning: the zero action is the rule's push); the observation then ends with that proposal.
 The rule's proposal may be a drag (a target against a wall that no push frees is pressed on its
 top and pulled off the wall, :meth:`~pushgraspthrow.sim.primitives.Primitives.drag`); the
-correction then shifts, turns and stretches the drag the same way. The other action
+correction then shifts, turns and stretches the drag the same way. The rule proposes no push
+like one of this episode's that changed nothing seen (fewer than ``MIN_CHANGED_CELLS`` heightmap
+cells) or that the robot could not finish (``View.futile``): from an unchanged view it would
+propose it again. The other action
 configurations make straight pushes only, as in the paper.
 
 ## Action space
@@ -104,6 +107,8 @@ GRASP_THRESHOLD = 0.7
 STATES = ("paper", "crop")
 ACTIONS = ("paper", "target", "residual")
 CROP = 16  #: crop side in policy-map cells (8 mm)
+MIN_CHANGED_CELLS = 10  #: a push that changes fewer heightmap cells (4 mm) changed nothing (measured: 0 then)
+MIN_DRAG_MOVE = 0.02  #: a drag on the target that moves it less than this [m] slipped
 RESIDUAL = np.array([0.015, 0.015, math.pi / 8, 0.02])  #: full-scale corrections of the residual action
 Sampler = Callable[[np.random.Generator], Scenario]
 
@@ -122,6 +127,9 @@ class View:
     #: whether the target would be graspable on a (predicted) heightmap with this target mask, as
     #: perception rates it (the rule's lookahead); None where no grasp rating is at hand
     graspable: Callable[[Heightmap, np.ndarray], bool] | None = None
+    #: this episode's pushes that changed nothing seen or that the robot could not finish (the
+    #: rule does not propose one like them again)
+    futile: tuple[Push, ...] = ()
 
 
 def improvement_reward(beta: float) -> float:
@@ -194,6 +202,7 @@ class PushGraspEnv(gym.Env):
         self.target_model = TargetModel.for_object(scenario.objects[scenario.target_index])
         self.pushes = 0
         self.executed: Push | None = None  #: the last push (or drag) made, after clipping
+        self.futile: list[Push] = []  #: pushes made that changed nothing seen or that the robot could not finish
         self.view = self.look()
         self.q_before = self.q_after = self.view.quality
         return self._observation(), self._info()
@@ -224,7 +233,10 @@ class PushGraspEnv(gym.Env):
         self.executed = push
         self.q_before = self.view.quality
         self.cell.settle()  # what the push set rolling comes to rest before the camera looks
-        self.view = self.look()
+        view = self._perceive()
+        if _futile(push, result.ok, self.view, view):
+            self.futile.append(push)
+        self.view = self._propose(view)
         self.q_after = self.view.quality
         if not self._target_in_workspace():
             return self._end(-0.1, terminated=True, failure="target_out_of_workspace", push=result)
@@ -262,7 +274,11 @@ class PushGraspEnv(gym.Env):
         return grasp is not None and grasp.quality > self.grasp_threshold
 
     def look(self) -> View:
-        """Perceive the scene: heightmap, target, grasp maps, the target's grasp quality."""
+        """Perceive the scene: heightmap, target, grasp maps, the target's grasp quality (and
+        with the residual action the rule's proposal)."""
+        return self._propose(self._perceive())
+
+    def _perceive(self) -> View:
         heightmap = self.builder.build(self.camera.render(self.cell.data))
         target = detect_target(heightmap, self.target_model)
         maps = self.grasp_net(heightmap, target.mask)
@@ -275,7 +291,11 @@ class PushGraspEnv(gym.Env):
             anchor = np.array([xy[0], xy[1], 0.0])
         grasp = self._target_grasp(maps, heightmap, target.mask) if target.visible else None
         quality = 0.0 if grasp is None else grasp.quality
-        view = View(heightmap, target, maps, quality, np.asarray(anchor, float), grasp, graspable=self._graspable)
+        return View(heightmap, target, maps, quality, np.asarray(anchor, float), grasp, graspable=self._graspable)
+
+    def _propose(self, view: View) -> View:
+        """``view`` with the rule's proposal (residual action), shown to ``on_look``."""
+        view.futile = tuple(self.futile)
         if self.action_kind == "residual":
             view.proposal = heuristic_push(view)
         if self.on_look is not None:
@@ -365,6 +385,19 @@ class PushGraspEnv(gym.Env):
             numbers = np.concatenate([numbers, p.start[:2] - v.anchor[:2], [math.cos(p.direction), math.sin(p.direction), p.length]])
         obs = np.concatenate([image, numbers]).astype(np.float32)
         return np.clip(obs, self.observation_space.low, self.observation_space.high)
+
+
+def _futile(push: Push, finished: bool, before: View, after: View) -> bool:
+    """Whether ``push`` was futile: the robot could not finish it, it changed fewer than
+    ``MIN_CHANGED_CELLS`` heightmap cells by more than 5 mm (a jammed push, or one that slid over
+    everything), or, a drag pressed on the target, it moved the target less than ``MIN_DRAG_MOVE``
+    (the jaws slipped on it)."""
+    if not finished or int((np.abs(after.heightmap.height - before.heightmap.height) > 0.005).sum()) < MIN_CHANGED_CELLS:
+        return True
+    if not (push.drag and before.target.visible and after.target.visible):
+        return False
+    pressed = before.target.mask[tuple(before.heightmap.grid.clipped_cell(push.start[:2]))]
+    return bool(pressed and np.linalg.norm(after.target.position[:2] - before.target.position[:2]) < MIN_DRAG_MOVE)
 
 
 def _crop(image: np.ndarray, centre: np.ndarray, heightmap: Heightmap) -> np.ndarray:

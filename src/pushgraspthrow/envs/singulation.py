@@ -21,7 +21,10 @@ direction, stopping before the target comes within a finger's room of a wall. A 
 target first gets a sweep: a push just above its top, toward what covers it. A hidden target lies under
 something: it is uncovered by a push through the pile with the fingertips just above the target's
 height (known from its model), which carries off what lies on it and passes over what is lower;
-where the pile leaves no free table for the closed jaws, the push comes down higher. It is
+where the pile leaves no free table for the closed jaws, the push comes down higher. Each branch
+offers its pushes in order; the rule makes the first unlike every push of this episode that
+changed nothing or that the robot could not finish (``View.futile``): a jammed push repeated
+from the same view would change nothing again. It is
 the ``heuristic`` baseline of Task 1 and the base push of the ``action="residual"``
 configuration of PushGrasp-v0.
 """
@@ -30,6 +33,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, replace
+from collections.abc import Iterator
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -67,6 +71,10 @@ DRAG_BEHIND = 0.015
 DRAG_SLIP = 0.02  #: the jaws slip this much on a dragged object before it follows (measured: 1.5-2 cm) [m]
 DRAG_MARGIN = 0.015  #: a drag out goes this much further than the prediction needs (the slip varies) [m]
 DRAG_OUTS = (0.06, 0.08, 0.10, 0.12)  #: how far a drag may pull a blocked target with a free top out [m]
+#: Pushes along lines this close [m] that go this close to the same way [rad] are alike: the rule
+#: does not repeat a push like one that changed nothing (a residual correction moves a push up to
+#: 2.1 cm and turns it up to 22.5 deg).
+ALIKE_LINE, ALIKE_TURN = 0.025, math.radians(25)
 
 
 @dataclass(frozen=True)
@@ -83,56 +91,74 @@ class Push:
 
 
 def heuristic_push(view: View) -> Push:
-    """The rule's push (or drag) for ``view``."""
+    """The rule's push (or drag) for ``view``: the first it would make that is unlike the pushes
+    of ``view.futile`` (they changed nothing, or the robot could not finish them), or its first
+    if every one is like one of them."""
+    first = None
+    for push in _candidates(view):
+        if not any(_alike(push, done) for done in view.futile):
+            return push
+        first = first or push
+    return first
+
+
+def _alike(a: Push, b: Push) -> bool:
+    """Whether two pushes go within ``ALIKE_TURN`` of the same way along lines within
+    ``ALIKE_LINE`` of each other (and 1 cm in height), both pushes or both drags: one that starts
+    further back on the line covers the same ground first."""
+    turn = abs(math.remainder(a.direction - b.direction, 2 * math.pi))
+    u = np.array([math.cos(b.direction), math.sin(b.direction)])
+    _, across = _along_across(a.start[None, :2], b.start[:2], u)
+    return bool(a.drag == b.drag and turn < ALIKE_TURN and abs(a.start[2] - b.start[2]) < 0.01 and across[0] < ALIKE_LINE)
+
+
+def _candidates(view: View) -> Iterator[Push]:
+    """The rule's pushes (and drags) for ``view``, the one it prefers first (module docstring)."""
     hm = view.heightmap
     occ = hm.height > 0.01
     xy = hm.grid.to_world(np.argwhere(np.ones_like(occ)))  # world (x, y) of every cell, row-major
     occupied, tall = _obstacles(hm.height, xy, PUSH_Z)
     if not view.target.visible:  # it lies under what stands higher than it: push that off, over it
         over_it = view.target.height + FINGERTIP_BELOW_TCP + SWEEP_CLEARANCE
-        return _through(view.anchor[:2], hm.height, xy, lowest=over_it)
+        yield from _through(view.anchor[:2], hm.height, xy, lowest=over_it)
+        return
     mask = ndimage.binary_dilation(view.target.mask, iterations=2)
     others = xy[(occ & ~mask).reshape(-1)]
     centre = view.anchor[:2]
     target_cells = xy[view.target.mask.reshape(-1)]
     target_near = xy[mask.reshape(-1)]
     if view.target.visibility < PARTLY_HIDDEN:  # something lies on the target: sweep it off first
-        push = _sweep_off(view, xy, centre)
-        if push is not None:
-            return push
+        yield from _sweep_off(view, xy, centre)
     under_palm = _under_palm(view, xy, mask)
     axes = _jaw_axes(centre, target_cells)
     blocked = _blocked_axes(centre, axes, others, under_palm)
     inside = _inside_walls(others, hm.grid.size)
-    if view.target.visibility >= PARTLY_HIDDEN and not _free_axis(centre, target_cells, inside, under_palm):
-        push = _drag_out(view, centre, target_cells, inside, under_palm, mask)  # a free top: pull the target out of the way
-        if push is not None:
-            return push
+    # a free top: pull the target out of the way, where perception rates the scene after it
+    # graspable (without that rating, only where no jaw axis is free)
+    if view.target.visibility >= PARTLY_HIDDEN and (view.graspable is not None or
+                                                    not _free_axis(centre, target_cells, inside, under_palm)):
+        yield from _drag_out(view, centre, target_cells, inside, under_palm, mask)
     for _, blocker, perp in blocked:
-        push = _blocker_push(blocker, perp, occupied, tall, target_near, centre)
-        if push is not None:
-            return push
+        yield from _blocker_push(blocker, perp, occupied, tall, target_near, centre)
     if blocked or not axes:  # what the walls leave of the jaw axes is blocked, and no push frees it
-        push = _drag_from_walls(view, centre, target_cells, others, occupied, tall, target_near)
-        if push is not None:
-            return push
+        yield from _drag_from_walls(view, centre, target_cells, others, occupied, tall, target_near)
     # nothing blocks any axis (the net may still doubt), or no blocker can be pushed: push the target
-    return _through(centre, hm.height, xy, target_cells)
+    yield from _through(centre, hm.height, xy, target_cells)
 
 
-def _sweep_off(view: View, xy: np.ndarray, centre: np.ndarray) -> Push | None:
-    """A push just above the target's top, from over its visible part toward what stands higher
-    beside it (what covers the rest of it), to carry that off; or None."""
+def _sweep_off(view: View, xy: np.ndarray, centre: np.ndarray) -> Iterator[Push]:
+    """Pushes just above the target's top, from over its visible part toward what stands higher
+    beside it (what covers the rest of it), to carry that off; none where nothing covers it."""
     hm = view.heightmap
     top = float(view.target.position[2])  # the highest point on its mask
     ring = ndimage.binary_dilation(view.target.mask, iterations=RING_CELLS) & ~view.target.mask
     over = ring & (hm.height > top + 0.01)
     if over.sum() < MIN_COVER_CELLS:
-        return None
+        return
     u = xy[over.reshape(-1)].mean(axis=0) - centre
     reach = float(np.linalg.norm(u))
     if reach < 1e-6:
-        return None
+        return
     u /= reach
     z = top + FINGERTIP_BELOW_TCP + SWEEP_CLEARANCE
     below = xy[(hm.height > z - FINGERTIP_BELOW_TCP - 0.005).reshape(-1)]  # would meet the fingertips
@@ -141,8 +167,7 @@ def _sweep_off(view: View, xy: np.ndarray, centre: np.ndarray) -> Push | None:
         start = centre - u * back
         length = _short_of_walls(start, u, reach + back + 0.05)
         if length >= MIN_PUSH and _free(start, u, below, palm, margin=0.005):
-            return Push(np.array([start[0], start[1], z]), math.atan2(u[1], u[0]), length)
-    return None
+            yield Push(np.array([start[0], start[1], z]), math.atan2(u[1], u[0]), length)
 
 
 def _jaw_axes(centre: np.ndarray, target_cells: np.ndarray) -> list[tuple[np.ndarray, float]]:
@@ -184,10 +209,9 @@ def _under_palm(view: View, xy: np.ndarray, near_target: np.ndarray) -> np.ndarr
 
 
 def _blocker_push(blocker: np.ndarray, perp: np.ndarray, occupied: np.ndarray, tall: np.ndarray,
-                  target_near: np.ndarray, centre: np.ndarray) -> Push | None:
-    """A push that carries ``blocker`` sideways out of the jaws' corridor (along ``perp``, from
-    where the closed jaws come down on free table; away from the axis through ``centre`` first),
-    or None."""
+                  target_near: np.ndarray, centre: np.ndarray) -> Iterator[Push]:
+    """Pushes that carry ``blocker`` sideways out of the jaws' corridor (along ``perp``, from
+    where the closed jaws come down on free table; away from the axis through ``centre`` first)."""
     away = 1 if (blocker - centre) @ perp >= 0 else -1
     for back in (0.0, 0.03, 0.06):  # from further off when something stands beside the blocker
         for sign in (away, -away):
@@ -201,14 +225,13 @@ def _blocker_push(blocker: np.ndarray, perp: np.ndarray, occupied: np.ndarray, t
                     and contact <= length + PUSHER_REACH - MIN_CARRY
                     and _room_ahead(start, direction, occupied, contact) >= MIN_CARRY
                     and _first_contact(start, direction, target_near, 0.005) > length + PUSHER_REACH):
-                return Push(np.array([start[0], start[1], PUSH_Z]), math.atan2(direction[1], direction[0]), length)
-    return None
+                yield Push(np.array([start[0], start[1], PUSH_Z]), math.atan2(direction[1], direction[0]), length)
 
 
 def _drag_from_walls(view: View, centre: np.ndarray, target_cells: np.ndarray, others: np.ndarray,
-                     occupied: np.ndarray, tall: np.ndarray, target_near: np.ndarray) -> Push | None:
-    """For a target within a finger's room of a wall: a drag that pulls it straight away from the
-    wall, or first a push (or drag) that clears what stands in its way; None if it has room."""
+                     occupied: np.ndarray, tall: np.ndarray, target_near: np.ndarray) -> Iterator[Push]:
+    """For a target within a finger's room of a wall: drags that pull it straight away from the
+    wall, or first pushes (or drags) that clear what stands in its way; none if it has room."""
     hm = view.heightmap
     others = _inside_walls(others, hm.grid.size)
     for need, u in _off_wall_moves(centre, target_cells):
@@ -220,29 +243,26 @@ def _drag_from_walls(view: View, centre: np.ndarray, target_cells: np.ndarray, o
             top = float(view.target.position[2])  # the highest point on its mask
             drag = _drag(centre, u, need + DRAG_SLIP, top, _higher_than(hm, top))
             if drag is not None:
-                return drag
+                yield drag
             continue
         near = in_way & (along < along[in_way].min() + 2 * CUBE_HALF)  # the first object in the way
         blocker = others[near].mean(axis=0)
-        push = _blocker_push(blocker, perp, occupied, tall, target_near, centre)
-        if push is not None:
-            return push
-        # no push reaches it: drag it ahead, past where the target goes, where the jaws come down on it
+        yield from _blocker_push(blocker, perp, occupied, tall, target_near, centre)
+        # or, where no push reaches it: drag it ahead, past where the target goes, where the jaws come down on it
         top = float(hm.height[tuple(hm.grid.clipped_cell(blocker - u * DRAG_BEHIND))])
         drag = _drag(blocker, u, need + 2 * FINGER_ROOM + DRAG_SLIP, top, _higher_than(hm, top)) if top > 0.01 else None
         if drag is not None:
-            return drag
-    return None
+            yield drag
 
 
 def _drag_out(view: View, centre: np.ndarray, target_cells: np.ndarray, others: np.ndarray,
-              under_palm: np.ndarray, near_target: np.ndarray) -> Push | None:
-    """A drag (of ``DRAG_OUTS``, along 16 directions) after which the target is graspable, by a
+              under_palm: np.ndarray, near_target: np.ndarray) -> Iterator[Push]:
+    """The drags (of ``DRAG_OUTS``, along 16 directions) after which the target is graspable, by a
     rigid prediction: the target moves along, what lies straight ahead of it is carried ahead
     (:func:`_carried`), the rest stays. Drags that carry nothing come first, then the shortest,
     then the one that carries least. With ``view.graspable``, the predicted scene is rated as
     perception would rate it (the grasp network and the jaws' check on the predicted heightmap);
-    without it, some jaw axis through the target must be free. None where no drag does it."""
+    without it, some jaw axis through the target must be free."""
     top = float(view.target.position[2])
     higher = _higher_than(view.heightmap, top)
     candidates = []
@@ -263,8 +283,7 @@ def _drag_out(view: View, centre: np.ndarray, target_cells: np.ndarray, others: 
         else:
             ok = view.graspable(*_predicted(view, near_target, move, others, after))
         if ok:
-            return drag
-    return None
+            yield drag
 
 
 def _predicted(view: View, near_target: np.ndarray, move: np.ndarray, others: np.ndarray,
@@ -367,8 +386,8 @@ def _obstacles(height: np.ndarray, xy: np.ndarray, z: float) -> tuple[np.ndarray
 
 
 def _through(centre: np.ndarray, height: np.ndarray, xy: np.ndarray,
-             target_cells: np.ndarray | None = None, lowest: float = 0.0) -> Push:
-    """Push along the freest of 16 directions through ``centre``, from a free start behind it.
+             target_cells: np.ndarray | None = None, lowest: float = 0.0) -> Iterator[Push]:
+    """Pushes through ``centre`` from a free start behind it, along the freest of 16 directions first.
 
     With the target's cells, the push stops before it brings the target within a finger's room
     of a wall: a target against a wall can only be grasped with the jaws closing along it (and
@@ -378,23 +397,19 @@ def _through(centre: np.ndarray, height: np.ndarray, xy: np.ndarray,
     where such a push carries something."""
     occupied, tall = _obstacles(height, xy, PUSH_Z)
     if target_cells is not None:
-        push = _through_at(centre, occupied, tall, PUSH_Z, target_cells)
-        if push is not None:
-            return push
+        yield from _through_at(centre, occupied, tall, PUSH_Z, target_cells)
     above = [lowest] * (lowest > PUSH_Z) + [z for z in THROUGH_HEIGHTS if z >= lowest]
     for z in above + [z for z in THROUGH_HEIGHTS if z < lowest]:  # lower only where nothing higher carries anything
-        push = _through_at(centre, *_obstacles(height, xy, z), z)
-        if push is not None:
-            return push
+        yield from _through_at(centre, *_obstacles(height, xy, z), z)
     # nowhere to come down even over the pile: a push that will report "blocked"
-    return Push(np.array([centre[0] - 0.08, centre[1], PUSH_Z]), 0.0, 0.1)
+    yield Push(np.array([centre[0] - 0.08, centre[1], PUSH_Z]), 0.0, 0.1)
 
 
 def _through_at(centre: np.ndarray, occupied: np.ndarray, tall: np.ndarray, z: float,
-                target_cells: np.ndarray | None = None) -> Push | None:
-    """:func:`_through`'s push at TCP height ``z`` (``occupied``/``tall``: what it meets there), or None."""
+                target_cells: np.ndarray | None = None) -> Iterator[Push]:
+    """:func:`_through`'s pushes at TCP height ``z`` (``occupied``/``tall``: what it meets there)."""
     for back in np.arange(0.0, 0.1, 0.015):  # boxed in all round: push the neighbours behind too
-        best, best_room = None, -1.0
+        pushes = []
         for k in range(16):
             u = np.array([math.cos(k * math.pi / 8), math.sin(k * math.pi / 8)])
             start = centre - u * (CORRIDOR + PUSHER_REACH + 0.015 + back)
@@ -410,11 +425,8 @@ def _through_at(centre: np.ndarray, occupied: np.ndarray, tall: np.ndarray, z: f
             along, across = _along_across(occupied, centre, u)
             ahead = (along > 0.03) & (across < CORRIDOR)
             room = float(np.min(along[ahead])) if ahead.any() else _room_to_wall(centre, u)
-            if room > best_room:
-                best, best_room = (start, math.atan2(u[1], u[0]), length), room
-        if best is not None:
-            return Push(np.array([best[0][0], best[0][1], z]), best[1], best[2])
-    return None
+            pushes.append((-room, k, Push(np.array([start[0], start[1], z]), math.atan2(u[1], u[0]), length)))
+        yield from (push for *_, push in sorted(pushes, key=lambda p: p[:2]))
 
 
 def _free(start: np.ndarray, direction: np.ndarray, occupied: np.ndarray, tall: np.ndarray,
