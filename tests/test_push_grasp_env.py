@@ -241,17 +241,20 @@ def test_a_training_runs_model_is_evaluated_in_the_env_it_was_trained_in(tmp_pat
     assert policy_env_config("sac", tmp_path / "elsewhere" / "x" / "model.zip") == DEFAULT_ENV
 
 
-def test_a_learned_residual_corrects_the_rule_only_while_the_target_is_fully_visible() -> None:
-    """``residual_scope="visible"`` (the evaluations' default): the policy's correction on a fully
-    visible target, the zero correction (the rule's own push) on a covered or hidden one."""
+def test_a_learned_residual_corrects_the_rules_pushes_only_while_the_target_is_fully_visible() -> None:
+    """``residual_scope="visible"`` (the evaluations' default): the policy's correction of a push
+    on a fully visible target; the zero correction (the rule's own move) on a covered or hidden
+    one, and of a drag."""
     from types import SimpleNamespace
 
     from pushgraspthrow.eval.push import VisibleTargetResidual, make_push_policy
 
     env = SimpleNamespace(view=None, action_space=SimpleNamespace(shape=(4,)))
     policy = VisibleTargetResidual(lambda obs: np.full(4, 0.5, np.float32), env)
-    for visible, visibility, expected in ((True, 1.0, 0.5), (True, 0.6, 0.0), (False, 0.0, 0.0)):
-        env.view = SimpleNamespace(target=SimpleNamespace(visible=visible, visibility=visibility))
+    for visible, visibility, drag, expected in ((True, 1.0, False, 0.5), (True, 0.6, False, 0.0),
+                                                (False, 0.0, False, 0.0), (True, 1.0, True, 0.0)):
+        env.view = SimpleNamespace(target=SimpleNamespace(visible=visible, visibility=visibility),
+                                   proposal=SimpleNamespace(drag=drag))
         assert (policy(np.zeros(3)) == expected).all()
     residual_env = _env(state="crop", action="residual")
     assert isinstance(make_push_policy("sac", residual_env), VisibleTargetResidual)

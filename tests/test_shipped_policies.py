@@ -34,6 +34,6 @@ def test_shipped_push_policy_loads_with_its_env_and_acts(algo: str) -> None:
     assert config == {"state": "crop", "action": "residual", "jaw_check": True}  # from the provenance
     env = PushGraspEnv(**config)
     obs, _ = env.reset(seed=1)
-    action = make_push_policy(algo, env)(obs)
+    action = make_push_policy(algo, env, residual_scope="all")(obs)  # the correction even of a drag
     assert action.shape == (4,) and np.all(np.abs(action) <= 1) and np.isfinite(action).all()
     assert np.abs(action).max() > 0  # trained: not the rule's zero correction everywhere

@@ -39,15 +39,18 @@ DEFAULT_ENV = {"state": "crop", "action": "target", "jaw_check": True}
 #: residual action, whose zero action is exactly its push (the target action would clip it).
 BASELINE_ENV = {"random": DEFAULT_ENV, "heuristic": {"state": "crop", "action": "residual", "jaw_check": True}}
 #: Where a learned residual policy's correction is used: ``visible``, only while the target is
-#: fully visible (elsewhere the zero correction, i.e. the rule's own push: the shipped residuals
-#: were trained on fully visible cubic targets only), or ``all``, everywhere.
+#: fully visible and the rule proposes a straight push (elsewhere the zero correction, i.e. the
+#: rule's own push or drag: the shipped residuals were trained on fully visible cubic targets, with
+#: a rule that did not drag yet, and a drag out is the one the rule checked on its prediction), or
+#: ``all``, everywhere.
 RESIDUAL_SCOPES = ("visible", "all")
 
 
 class VisibleTargetResidual:
-    """A residual push policy whose correction applies only while the target is fully visible
-    (seen >= ``singulation.PARTLY_HIDDEN`` of its top); on a covered or hidden target it returns
-    the zero correction, so the rule's push is made as it stands."""
+    """A residual push policy whose correction applies only to the rule's straight pushes while the
+    target is fully visible (seen >= ``singulation.PARTLY_HIDDEN`` of its top); on a covered or
+    hidden target, and to a drag, it returns the zero correction, so the rule's move is made as it
+    stands."""
 
     def __init__(self, policy: Policy, env: PushGraspEnv) -> None:
         from pushgraspthrow.envs.singulation import PARTLY_HIDDEN
@@ -55,8 +58,8 @@ class VisibleTargetResidual:
         self.policy, self.env, self.fully_visible = policy, env, PARTLY_HIDDEN
 
     def __call__(self, obs: np.ndarray) -> np.ndarray:
-        target = self.env.view.target
-        if target.visible and target.visibility >= self.fully_visible:
+        target, proposal = self.env.view.target, self.env.view.proposal
+        if target.visible and target.visibility >= self.fully_visible and not proposal.drag:
             return self.policy(obs)
         return np.zeros(self.env.action_space.shape, np.float32)
 
