@@ -30,8 +30,8 @@ The rule's proposal may be a drag (a target against a wall that no push frees is
 top and pulled off the wall, :meth:`~pushgraspthrow.sim.primitives.Primitives.drag`); the
 correction then shifts, turns and stretches the drag the same way. The rule proposes no push
 like one of this episode's that changed nothing seen (fewer than ``MIN_CHANGED_CELLS`` heightmap
-cells) or that the robot could not finish (``View.futile``): from an unchanged view it would
-propose it again. The other action
+cells), that the robot could not finish, or a drag that left the target where it was
+(``View.futile``): from an unchanged view it would propose it again. The other action
 configurations make straight pushes only, as in the paper.
 
 ## Action space
@@ -127,8 +127,8 @@ class View:
     #: whether the target would be graspable on a (predicted) heightmap with this target mask, as
     #: perception rates it (the rule's lookahead); None where no grasp rating is at hand
     graspable: Callable[[Heightmap, np.ndarray], bool] | None = None
-    #: this episode's pushes that changed nothing seen or that the robot could not finish (the
-    #: rule does not propose one like them again)
+    #: this episode's futile pushes: they changed nothing seen, the robot could not finish them,
+    #: or (drags) they left the target where it was; the rule proposes none like them again
     futile: tuple[Push, ...] = ()
 
 
@@ -202,7 +202,7 @@ class PushGraspEnv(gym.Env):
         self.target_model = TargetModel.for_object(scenario.objects[scenario.target_index])
         self.pushes = 0
         self.executed: Push | None = None  #: the last push (or drag) made, after clipping
-        self.futile: list[Push] = []  #: pushes made that changed nothing seen or that the robot could not finish
+        self.futile: list[Push] = []  #: this episode's futile pushes (``View.futile``)
         self.view = self.look()
         self.q_before = self.q_after = self.view.quality
         return self._observation(), self._info()

@@ -2,13 +2,13 @@
 
 A jaw axis through the target is blocked by what stands in a finger's room on either side, or
 under the palm (what stands higher than the palm's underside at the grasp, a tall neighbour).
-A target whose top is free (fully seen) and whose every jaw axis is blocked is first dragged out:
-the closed jaws press on its top and pull it along by friction, the one move besides the straight
-push. The rule predicts, rigidly on the heightmap, the scene each drag leaves: the target moved,
-into free table or through a neighbour that it carries ahead (it leaves its side neighbours
-behind). It makes the first drag (free ones before carrying ones, then the shortest) whose
-predicted scene perception rates graspable (``View.graspable``: the grasp network and the jaws'
-check on the predicted heightmap), or, without that rating, after which some jaw axis is free.
+A target whose top is free (fully seen) is first dragged out: the closed jaws press on its top and
+pull it along by friction, the one move besides the straight push. The rule predicts, rigidly on
+the heightmap, the scene each drag leaves: the target moved, into free table or through a
+neighbour that it carries ahead (it leaves its side neighbours behind). It makes the first drag
+(free ones before carrying ones, then the shortest) whose predicted scene perception rates
+graspable (``View.graspable``: the grasp network and the jaws' check on the predicted heightmap),
+or, without that rating, only where every jaw axis is blocked, one after which some jaw axis is free.
 Otherwise, for each jaw axis through the target the rule measures what blocks it (axes that a
 wall blocks are left out: no push frees them). Along the least blocked axis whose blocker can be
 moved, it pushes the blocking neighbour sideways, out of the jaws' corridor (or the palm's way),
@@ -22,9 +22,9 @@ target first gets a sweep: a push just above its top, toward what covers it. A h
 something: it is uncovered by a push through the pile with the fingertips just above the target's
 height (known from its model), which carries off what lies on it and passes over what is lower;
 where the pile leaves no free table for the closed jaws, the push comes down higher. Each branch
-offers its pushes in order; the rule makes the first unlike every push of this episode that
-changed nothing or that the robot could not finish (``View.futile``): a jammed push repeated
-from the same view would change nothing again. It is
+offers its pushes in order; the rule makes the first unlike every futile push of this episode
+(``View.futile``: it changed nothing, the robot could not finish it, or a drag left the target
+where it was): a jammed push repeated from the same view would change nothing again. It is
 the ``heuristic`` baseline of Task 1 and the base push of the ``action="residual"``
 configuration of PushGrasp-v0.
 """
@@ -32,8 +32,8 @@ configuration of PushGrasp-v0.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, replace
 from collections.abc import Iterator
+from dataclasses import dataclass, replace
 from typing import TYPE_CHECKING
 
 import numpy as np
