@@ -10,7 +10,6 @@ from __future__ import annotations
 import numpy as np
 
 from pushgraspthrow.envs.push_grasp import PushGraspEnv
-from pushgraspthrow.envs.singulation import heuristic_push
 from pushgraspthrow.errors import ConfigError
 
 
@@ -26,9 +25,10 @@ class RandomPush:
 
 
 class HeuristicPush:
-    """The singulation rule as an ``obs -> action`` policy that reads the env's current view (so it
-    works with every state configuration). It needs ``action="residual"``, whose zero action is
-    exactly the rule's push: the other action configurations cannot ask for its drags."""
+    """The singulation rule as an ``obs -> action`` policy: the action for the push the env's rule
+    proposed at its last look (``View.proposal``, so it works with every state configuration). It
+    needs ``action="residual"``, where the env makes that proposal and whose zero action is exactly
+    it: the other action configurations cannot ask for its drags."""
 
     def __init__(self, env: PushGraspEnv) -> None:
         if env.action_kind != "residual":
@@ -36,4 +36,4 @@ class HeuristicPush:
         self.env = env
 
     def __call__(self, obs: np.ndarray) -> np.ndarray:
-        return self.env.action_from_push(heuristic_push(self.env.view))
+        return self.env.action_from_push(self.env.view.proposal)  # the rule's push, made when the env looked
