@@ -10,10 +10,10 @@ import numpy as np
 import pytest
 
 import pushgraspthrow  # noqa: F401  (registers the envs)
-from pushgraspthrow.envs.push_grasp import PushGraspEnv, improvement_reward
+from pushgraspthrow.envs.push_grasp import GRASP_THRESHOLD, PushGraspEnv, improvement_reward
 from pushgraspthrow.envs.singulation import Push
 from pushgraspthrow.errors import ActionError, ConfigError
-from pushgraspthrow.eval.push import run_episode, summarize
+from pushgraspthrow.eval.push import CLEAR_GRASP_THRESHOLD, DEFAULT_ENV, policy_env_config, run_episode, summarize
 from pushgraspthrow.eval.push_baselines import HeuristicPush, RandomPush
 from pushgraspthrow.eval.suites import jitter, sample_pile, shipped_task1_dir, task1_scenarios
 from pushgraspthrow.grasping.analytic import JawFitScorer
@@ -219,7 +219,7 @@ def test_unstable_physics_ends_the_episode_with_a_named_failure(monkeypatch) -> 
 
 
 def test_paper_configuration_grasps_on_the_network_alone_and_evaluations_check_the_jaws() -> None:
-    from pushgraspthrow.eval.push import BASELINE_ENV, policy_env_config
+    from pushgraspthrow.eval.push import BASELINE_ENV
 
     assert PushGraspEnv.__init__.__kwdefaults__["jaw_check"] is False  # the paper's rule
     assert all(policy_env_config(a)["jaw_check"] for a in ("sac", "ddpg", *BASELINE_ENV))
@@ -231,14 +231,36 @@ def test_a_training_runs_model_is_evaluated_in_the_env_it_was_trained_in(tmp_pat
     import shutil
     from pathlib import Path
 
-    from pushgraspthrow.eval.push import DEFAULT_ENV, policy_env_config
-
     configs = Path(pushgraspthrow.__file__).parent / "rl" / "configs"
     shutil.copy(configs / "push_sac-residual-mixed.yaml", tmp_path / "config.yaml")
     (tmp_path / "checkpoint").mkdir()
     for model in (tmp_path / "model.zip", tmp_path / "checkpoint" / "model.zip"):
-        assert policy_env_config("sac", model) == {"state": "crop", "action": "residual", "jaw_check": True}
-    assert policy_env_config("sac", tmp_path / "elsewhere" / "x" / "model.zip") == DEFAULT_ENV
+        assert policy_env_config("sac", model) == {"state": "crop", "action": "residual", "jaw_check": True,
+                                                   "grasp_threshold": CLEAR_GRASP_THRESHOLD}
+    assert policy_env_config("sac", tmp_path / "elsewhere" / "x" / "model.zip") == {
+        **DEFAULT_ENV, "grasp_threshold": CLEAR_GRASP_THRESHOLD}
+
+
+def test_jaw_checked_evaluations_grasp_at_the_calibrated_threshold_unless_the_policy_names_one(tmp_path) -> None:
+    """A run whose config names its grasp threshold keeps it; without the jaw check the env's own
+    (the paper's 0.7) stands; ``grasp_threshold=`` overrides both, and a bad one is refused."""
+    import yaml
+
+    from pushgraspthrow.eval.push import evaluate_push
+    from pushgraspthrow.rl.config import TrainConfig
+
+    assert 0.0 < CLEAR_GRASP_THRESHOLD < GRASP_THRESHOLD
+    assert all(policy_env_config(a)["grasp_threshold"] == CLEAR_GRASP_THRESHOLD for a in ("sac", "heuristic"))
+    base = TrainConfig.default("push", "sac").to_dict()
+    for kwargs, expected in (({"jaw_check": True, "grasp_threshold": 0.5}, 0.5), ({"jaw_check": False}, None)):
+        (tmp_path / "config.yaml").write_text(yaml.safe_dump({**base, "env_kwargs": kwargs}))
+        assert policy_env_config("sac", tmp_path / "model.zip").get("grasp_threshold") == expected
+    assert PushGraspEnv(**policy_env_config("heuristic")).grasp_threshold == CLEAR_GRASP_THRESHOLD
+    report, _ = evaluate_push("cubic", ["heuristic"], 1, 0, progress=False, grasp_threshold=0.7)
+    assert report["results"][0]["env"]["grasp_threshold"] == 0.7
+    for bad in (0.0, 1.0, float("nan")):
+        with pytest.raises(ConfigError, match="--grasp-threshold"):
+            evaluate_push("cubic", ["heuristic"], 1, 0, progress=False, grasp_threshold=bad)
 
 
 def test_a_learned_residual_corrects_the_rules_pushes_only_while_the_target_is_fully_visible() -> None:

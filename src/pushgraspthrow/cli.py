@@ -232,7 +232,7 @@ def _eval_push(args: argparse.Namespace) -> int:
     scenarios = [Scenario.load(args.scenarios)] if args.scenarios else None
     report, records = evaluate_push(args.suite, algos, args.episodes, args.seed, scenarios,
                                     policy_files=_policy_files(args.policy, LEARNED), workers=args.workers,
-                                    residual_scope=args.residual_scope)
+                                    residual_scope=args.residual_scope, grasp_threshold=args.grasp_threshold)
     out = Path(args.out or f"results/{args.suite}")
     for algo, recs in records.items():
         write_jsonl(out / f"{args.suite}_{algo}_seed{args.seed}.jsonl", recs)
@@ -407,6 +407,9 @@ def build_parser() -> argparse.ArgumentParser:
                     help="push suites: where a learned residual policy corrects the rule's push: only while the "
                          "target is fully visible (default; the shipped residuals were trained on fully visible "
                          "targets), or everywhere")
+    ev.add_argument("--grasp-threshold", type=float, metavar="Q",
+                    help="push suites: grasp once the target's clear grasp is rated above Q (default: the policy "
+                         "configuration's; with the jaw check 0.2, calibrated in RESULTS.md; 0.7 is the paper's)")
     ev.add_argument("--out", help="folder for records and plots (default results/<suite>)")
     ev.set_defaults(func=_eval)
 

@@ -149,8 +149,9 @@ def reliability(records: list[dict[str, Any]], bins: int = 10) -> list[dict[str,
     return rows
 
 
-def plot_reliability(rows: list[dict[str, Any]], path: Path, title: str) -> None:
-    """Reliability diagram: observed success vs predicted quality, with trial counts."""
+def plot_reliability(rows: list[dict[str, Any]], path: Path, title: str, thresholds: tuple[float, ...] = (0.7,)) -> None:
+    """Reliability diagram: observed success vs predicted quality, with trial counts and the
+    grasp ``thresholds`` marked."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -163,9 +164,10 @@ def plot_reliability(rows: list[dict[str, Any]], path: Path, title: str) -> None
     for m, r in zip(mids, filled):
         ax.text(m, r["success"] + 0.02, str(r["n"]), ha="center", fontsize=7)
     ax.plot([0, 1], [0, 1], "k--", lw=1, label="perfect calibration")
-    ax.axvline(0.7, color="tab:red", lw=1, ls=":", label="grasp threshold 0.7")
+    for t, colour in zip(thresholds, ("tab:red", "tab:green")):
+        ax.axvline(t, color=colour, lw=1, ls=":", label=f"grasp threshold {t:g}")
     ax.set(xlim=(0, 1), ylim=(0, 1.1), xlabel="predicted grasp quality", ylabel="observed success rate", title=title)
-    ax.legend(loc="upper left", fontsize=8)
+    ax.legend(loc="lower right", fontsize=8)  # over the bars, below their counts
     fig.tight_layout()
     path.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(path, dpi=120)

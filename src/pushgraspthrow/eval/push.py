@@ -38,6 +38,12 @@ DEFAULT_ENV = {"state": "crop", "action": "target", "jaw_check": True}
 #: Where the baselines act: random pushes start 3-12 cm from the target; the rule acts through the
 #: residual action, whose zero action is exactly its push (the target action would clip it).
 BASELINE_ENV = {"random": DEFAULT_ENV, "heuristic": {"state": "crop", "action": "residual", "jaw_check": True}}
+#: The grasp threshold of a jaw-checked evaluation, unless the policy's configuration names one:
+#: the clear grasp on the target succeeds about as often at quality 0.2 as above the paper's 0.7
+#: (``benchmarks/target_grasp_calibration.py``, RESULTS.md), so pushing on below 0.7 only spends
+#: the push budget. Without the jaw check the paper's 0.7 (PushGrasp-v0's default) stands: there
+#: the network's quality is all there is, and it is calibrated.
+CLEAR_GRASP_THRESHOLD = 0.2
 #: Where a learned residual policy's correction is used: ``visible``, only while the target is
 #: fully visible and the rule proposes a straight push (elsewhere the zero correction, i.e. the
 #: rule's own push or drag: the shipped residuals were trained on fully visible cubic targets, with
@@ -73,11 +79,12 @@ def check_residual_scope(residual_scope: str) -> None:
 def policy_env_config(algo: str, policy_file: str | Path | None = None) -> dict[str, Any]:
     """The env configuration a policy acts in: for a learned one, the one it was trained in (from
     the provenance JSON beside a shipped file, or the ``config.yaml`` of the training run whose
-    folder, or checkpoint folder, holds the file); for a baseline, ``BASELINE_ENV``."""
+    folder, or checkpoint folder, holds the file); for a baseline, ``BASELINE_ENV``. With the
+    jaw check, and no threshold of its own, it grasps at ``CLEAR_GRASP_THRESHOLD``."""
     from pushgraspthrow.rl.config import TrainConfig
 
     if algo in BASELINE_ENV:
-        return dict(BASELINE_ENV[algo])
+        return _with_threshold(BASELINE_ENV[algo])
     path = Path(policy_file or shipped_path("push", algo))
     if path.with_suffix(".json").is_file():
         meta = read_json(path.with_suffix(".json"), "policy provenance", ConfigError)
@@ -86,9 +93,19 @@ def policy_env_config(algo: str, policy_file: str | Path | None = None) -> dict[
         run_config = next((f / "config.yaml" for f in (path.parent, path.parent.parent) if (f / "config.yaml").is_file()),
                           None)
         if run_config is None:
-            return dict(DEFAULT_ENV)
+            return _with_threshold(DEFAULT_ENV)
         env_kwargs = TrainConfig.load(run_config).env_kwargs
-    return {k: env_kwargs.get(k, v) for k, v in DEFAULT_ENV.items()}
+    config = {k: env_kwargs.get(k, v) for k, v in DEFAULT_ENV.items()}
+    if "grasp_threshold" in env_kwargs:
+        config["grasp_threshold"] = env_kwargs["grasp_threshold"]
+    return _with_threshold(config)
+
+
+def _with_threshold(config: dict[str, Any]) -> dict[str, Any]:
+    """``config`` with ``CLEAR_GRASP_THRESHOLD`` where it checks the jaws and names no threshold."""
+    if config.get("jaw_check") and "grasp_threshold" not in config:
+        return {**config, "grasp_threshold": CLEAR_GRASP_THRESHOLD}
+    return dict(config)
 
 
 def make_push_policy(name: str, env: PushGraspEnv, policy_file: str | Path | None = None,
@@ -149,23 +166,27 @@ def _run_chunk(suite: str, algo: str, config: dict[str, Any], policy_file: str |
 
 def evaluate_push(suite: str, algos: list[str], episodes: int, seed: int, scenarios: list[Scenario] | None = None,
                   policy_files: dict[str, str] | None = None, env_config: dict[str, Any] | None = None,
-                  progress: bool = True, workers: int = 1,
-                  residual_scope: str = "visible") -> tuple[dict[str, Any], dict[str, list[dict[str, Any]]]]:
+                  progress: bool = True, workers: int = 1, residual_scope: str = "visible",
+                  grasp_threshold: float | None = None) -> tuple[dict[str, Any], dict[str, list[dict[str, Any]]]]:
     """Evaluate push policies on a suite (``episodes`` per row: per scenario for task1, per
     visibility class for piles). Returns the report and the per-episode records per algo.
-    ``residual_scope``: where a learned residual's correction is used (``RESIDUAL_SCOPES``).
+    ``residual_scope``: where a learned residual's correction is used (``RESIDUAL_SCOPES``);
+    ``grasp_threshold``: grasp above this target quality instead of the policy configuration's.
 
     Episode records are the same for any number of ``workers`` (each episode resets with its seed)."""
     if episodes < 1:
         raise ConfigError(f"--episodes: expected a positive number, got {episodes}")
     check_residual_scope(residual_scope)  # before any worker starts
+    if grasp_threshold is not None and not 0.0 < grasp_threshold < 1.0:
+        raise ConfigError(f"--grasp-threshold: expected a number between 0 and 1, got {grasp_threshold}")
+    threshold = {} if grasp_threshold is None else {"grasp_threshold": float(grasp_threshold)}
     plan = ([(s.name or f"scenario-{i}", seed + k, s) for i, s in enumerate(scenarios) for k in range(episodes)]
             if scenarios else suite_episodes(suite, episodes, seed))
     numbered = [(i, row, s, scenario) for i, (row, s, scenario) in enumerate(plan)]
     files = policy_files or {}
     results, all_records = [], {}
     for algo in algos:
-        config = env_config or policy_env_config(algo, files.get(algo))
+        config = {**(env_config or policy_env_config(algo, files.get(algo))), **threshold}
         if algo in LEARNED:  # a missing or corrupt policy file fails here, before any work starts
             load_sb3(files.get(algo) or shipped_path("push", algo), algo)
         t0 = time.perf_counter()
