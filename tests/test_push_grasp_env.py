@@ -263,6 +263,22 @@ def test_jaw_checked_evaluations_grasp_at_the_calibrated_threshold_unless_the_po
             evaluate_push("cubic", ["heuristic"], 1, 0, progress=False, grasp_threshold=bad)
 
 
+def test_the_rules_lookahead_keeps_the_papers_margin_below_a_lower_grasp_threshold() -> None:
+    """At ``grasp_threshold=0.2`` a look rated 0.5 is grasped, but a drag whose *predicted* view
+    rates 0.5 is not taken for one that makes the target graspable: predictions keep 0.7."""
+    import dataclasses
+
+    env = PushGraspEnv(grasp_threshold=0.2)
+    env.reset(seed=0)
+    net, rated = env.grasp_net, {"q": 0.5}
+    env.grasp_net = lambda h, m: dataclasses.replace(net(h, m), quality=np.where(m, rated["q"], 0.0).astype(np.float32))
+    view = env.look()
+    assert view.quality == pytest.approx(0.5) and view.quality > env.grasp_threshold  # a look: grasp
+    assert not view.graspable(view.heightmap, view.target.mask)  # a prediction: not yet
+    rated["q"] = 0.8
+    assert view.graspable(view.heightmap, view.target.mask)
+
+
 def test_a_learned_residual_corrects_the_rules_pushes_only_while_the_target_is_fully_visible() -> None:
     """``residual_scope="visible"`` (the evaluations' default): the policy's correction of a push
     on a fully visible target; the zero correction (the rule's own move) on a covered or hidden

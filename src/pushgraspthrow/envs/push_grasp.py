@@ -269,9 +269,11 @@ class PushGraspEnv(gym.Env):
         return target_grasp(maps, mask, heightmap if self.jaw_check else None, self.grasp_core)
 
     def _graspable(self, heightmap: Heightmap, mask: np.ndarray) -> bool:
-        """Whether the target (``mask``) would be grasped on ``heightmap``: its grasp quality exceeds the threshold."""
+        """Whether the target (``mask``) would be grasped on a predicted ``heightmap``: its grasp
+        quality exceeds the threshold, and at least the paper's 0.7 (a prediction is rougher than
+        a look, so what the rule plans on it keeps that margin)."""
         grasp = self._target_grasp(self.grasp_net(heightmap, mask), heightmap, mask)
-        return grasp is not None and grasp.quality > self.grasp_threshold
+        return grasp is not None and grasp.quality > max(self.grasp_threshold, GRASP_THRESHOLD)
 
     def look(self) -> View:
         """Perceive the scene: heightmap, target, grasp maps, the target's grasp quality (and
