@@ -16,6 +16,9 @@ heightmap count (``grasping.maps.jaws_clear``): the check a force-guarded descen
 physically, done on the image first, so that a neighbour under a finger means "push" rather
 than a blocked grasp. Where the network's (generous) opening would land a finger on something,
 a snug opening just wider than the target's top view is tried there (``grasping.maps.snug_opening``).
+Such a clear grasp on the target is more reliable than the network rates it, so every ``pgt eval``
+grasps at ``grasp_threshold=0.2`` (``eval.push.CLEAR_GRASP_THRESHOLD``, calibrated in RESULTS.md);
+what the rule plans on a predicted heightmap (``View.graspable``) still needs the paper's 0.7.
 
 ## Configurations
 ``state="paper"`` (default): the paper's 2511-dim state. ``state="crop"``: a compact state for
