@@ -21,16 +21,17 @@ from __future__ import annotations
 import argparse
 import time
 from datetime import date
-from functools import partial
 from pathlib import Path
 
 import numpy as np
 
+from pushgraspthrow.envs.push_grasp import View
 from pushgraspthrow.eval.grasping import plot_reliability, reliability
 from pushgraspthrow.eval.parallel import map_chunks
 from pushgraspthrow.eval.push import make_env, make_push_policy, policy_env_config
 from pushgraspthrow.files import write_json, write_jsonl
 from pushgraspthrow.rl.train import git_revision
+from pushgraspthrow.sim.primitives import PrimitiveResult
 from pushgraspthrow.sim.scenario import VISIBILITY_CLASSES, sample_cubic, sample_pile
 
 KINDS = ("cubic", *VISIBILITY_CLASSES)
@@ -44,7 +45,7 @@ def _scenario(kind: str, seed: int):
     return sample_pile(np.random.default_rng([seed, VISIBILITY_CLASSES.index(kind)]), kind)
 
 
-def _record(kind: str, seed: int, look: int, view, result, success: bool, executed: bool) -> dict:
+def _record(kind: str, seed: int, look: int, view: View, result: PrimitiveResult, success: bool, executed: bool) -> dict:
     return {"kind": kind, "seed": seed, "look": look, "visibility": round(view.target.visibility, 3),
             "quality": round(view.grasp.quality, 4), "success": success, "executed": executed,
             "reason": None if result.reason is None else result.reason.value}
@@ -66,9 +67,7 @@ def _episodes(items: list[tuple[str, int]]) -> list[list[dict]]:
             view = env.view
             if view.grasp is not None and view.quality <= env.grasp_threshold:  # over it, the env grasps
                 snapshot = env.cell.snapshot()
-                g = view.grasp
-                result = env.skills.grasp(g.x, g.y, g.angle, g.width)
-                held = bool(result.ok and env.cell.held_object() == env.cell.scenario.target_index)
+                result, held = env.execute_grasp(view.grasp)
                 env.cell.restore(snapshot)
                 records.append(_record(kind, seed, look, view, result, held, executed=False))
             obs, _, terminated, truncated, info = env.step(policy(obs))

@@ -103,7 +103,7 @@ from pushgraspthrow.perception.target import TargetDetection, TargetModel, detec
 from pushgraspthrow.envs.singulation import PUSH_Z, Push, heuristic_push
 from pushgraspthrow.sim.cell import WorkCell
 from pushgraspthrow.sim.layout import WORKSPACE, in_workspace
-from pushgraspthrow.sim.primitives import PrimitiveConfig, Primitives
+from pushgraspthrow.sim.primitives import PrimitiveConfig, PrimitiveResult, Primitives
 from pushgraspthrow.sim.scenario import Scenario, scene_sampler
 
 GRASP_THRESHOLD = 0.7
@@ -353,12 +353,14 @@ class PushGraspEnv(gym.Env):
         """The grasp on the target that the current view rates (see the module docstring)."""
         return self.view.grasp
 
+    def execute_grasp(self, grasp: Grasp) -> tuple[PrimitiveResult, bool]:
+        """Execute ``grasp`` with the grasp primitive: its result, and whether the target is held."""
+        result = self.skills.grasp(grasp.x, grasp.y, grasp.angle, grasp.width)
+        return result, bool(result.ok and self.cell.held_object() == self.cell.scenario.target_index)
+
     # ------------------------------------------------------------------ internals
     def _grasp_step(self, pushed: bool, push: Any = None) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
-        grasp = self.target_grasp()
-        result = self.skills.grasp(grasp.x, grasp.y, grasp.angle, grasp.width)
-        target = self.cell.scenario.target_index
-        ok = bool(result.ok and self.cell.held_object() == target)
+        result, ok = self.execute_grasp(self.target_grasp())
         return self._end(1.0 if ok else -0.1, terminated=True, failure=None if ok else "inaccurate_grasp",
                          push=push, grasp=result, success=ok)
 
