@@ -9,7 +9,8 @@ nothing else; evaluation uses 0-199, development 10,100-10,339). The episodes ru
 threshold 0.7, so their looks span the qualities below it. At every look where the target has a
 grasp whose jaws come down clear (``View.grasp``: the one PushGrasp-v0 executes once its quality is
 over the threshold), that grasp is executed from a snapshot of the state, the outcome recorded, and
-the state restored; the episode then goes on as the rule plays it.
+the state restored; the episode then goes on as the rule plays it. Each record keeps how far the
+jaws turned from the network's angle (``Grasp.turn``), and the summary rates turned grasps apart.
 
 Writes ``results/target-grasp-calibration/records.jsonl`` and the summary ``summary.json`` beside
 it, and ``docs/target_grasp_reliability.png``; prints the reliability table and the lowest
@@ -29,25 +30,21 @@ from pushgraspthrow.envs.push_grasp import View
 from pushgraspthrow.eval.grasping import plot_reliability, reliability
 from pushgraspthrow.eval.parallel import map_chunks
 from pushgraspthrow.eval.push import make_env, make_push_policy, policy_env_config
+from pushgraspthrow.eval.suites import suite_scenario
 from pushgraspthrow.files import write_json, write_jsonl
 from pushgraspthrow.rl.train import git_revision
 from pushgraspthrow.sim.primitives import PrimitiveResult
-from pushgraspthrow.sim.scenario import VISIBILITY_CLASSES, sample_cubic, sample_pile
+from pushgraspthrow.sim.scenario import VISIBILITY_CLASSES
 
 KINDS = ("cubic", *VISIBILITY_CLASSES)
 OUT = Path("results/target-grasp-calibration")
 BIN_BAR = 0.9  #: every bin above the reported threshold succeeded at least this often
 
 
-def _scenario(kind: str, seed: int):
-    if kind == "cubic":
-        return sample_cubic(np.random.default_rng(seed))
-    return sample_pile(np.random.default_rng([seed, VISIBILITY_CLASSES.index(kind)]), kind)
-
-
 def _record(kind: str, seed: int, look: int, view: View, result: PrimitiveResult, success: bool, executed: bool) -> dict:
     return {"kind": kind, "seed": seed, "look": look, "visibility": round(view.target.visibility, 3),
-            "quality": round(view.grasp.quality, 4), "success": success, "executed": executed,
+            "quality": round(view.grasp.quality, 4), "turn": round(view.grasp.turn, 4), "success": success,
+            "executed": executed,
             "reason": None if result.reason is None else result.reason.value}
 
 
@@ -56,12 +53,12 @@ def _episodes(items: list[tuple[str, int]]) -> list[list[dict]]:
     The records of each episode, in order."""
     episodes, envs = [], {}
     for kind, seed in items:
-        suite = "cubic" if kind == "cubic" else "piles"
+        suite = "cubic" if kind == "cubic" else "piles"  # a kind is a row of its suite
         if suite not in envs:
             env = make_env(suite, {**policy_env_config("heuristic"), "grasp_threshold": 0.7})
             envs[suite] = env, make_push_policy("heuristic", env)
         env, policy = envs[suite]
-        obs, _ = env.reset(seed=seed, options={"scenario": _scenario(kind, seed)})
+        obs, _ = env.reset(seed=seed, options={"scenario": suite_scenario(suite, kind, seed)})
         done, look, records = False, 0, []
         while not done:
             view = env.view
@@ -99,6 +96,7 @@ def main() -> None:
     write_jsonl(OUT / "records.jsonl", records)
     table = reliability(records)
     seen = reliability([r for r in records if r["visibility"] >= 0.95])
+    turned = [r for r in records if r["turn"]]
     threshold = lowest_threshold(table)
     plot_reliability(table, Path("docs/target_grasp_reliability.png"),
                      f"clear target grasps along the rule's episodes ({len(records)})",
@@ -108,7 +106,9 @@ def main() -> None:
                 for k in KINDS}
     write_json(OUT / "summary.json", {
         "episodes_per_kind": args.episodes, "seed": args.seed, "grasps": len(records), "bins": table,
-        "bins_fully_seen": seen, "per_kind": per_kind, "lowest_threshold": threshold, "bin_bar": BIN_BAR,
+        "bins_fully_seen": seen, "per_kind": per_kind,
+        "turned": {"n": len(turned), "success": float(np.mean([r["success"] for r in turned] or [np.nan])),
+                   "bins": reliability(turned)}, "lowest_threshold": threshold, "bin_bar": BIN_BAR,
         "wall_s": round(time.perf_counter() - t0, 1), "date": date.today().isoformat(), "git": git_revision()})
     print("| predicted quality | grasps | observed success | target seen >= 95%: grasps | success |\n|---|---|---|---|---|")
     for b, s in zip(table, seen):
@@ -116,6 +116,8 @@ def main() -> None:
         print(f"| {b['lo']:.1f}-{b['hi']:.1f} | {b['n']} | {pct(b)} | {s['n']} | {pct(s)} |")
     for k, v in per_kind.items():
         print(f"{k}: {v['n']} grasps, {v['success'] * 100:.1f}% succeeded")
+    print(f"jaws turned from the network's angle: {len(turned)} grasps, "
+          f"{np.mean([r['success'] for r in turned] or [np.nan]) * 100:.1f}% succeeded")
     print(f"lowest threshold with every bin above it >= {BIN_BAR:.0%}: {threshold}")
     print(f"wall {time.perf_counter() - t0:.0f} s; records in {OUT}")
 

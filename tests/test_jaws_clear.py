@@ -48,18 +48,51 @@ def test_fingers_outside_the_walls_are_not_clear() -> None:
     assert not across_wall and along_wall
 
 
+def _rated_along_y(hm: Heightmap, mask: np.ndarray, width: float = 0.09) -> GraspMaps:
+    """Grasp maps that rate the target's cells 0.5, its middle 0.9, with the jaws closing along y."""
+    quality = np.where(mask, 0.5, 0.0).astype(np.float32)
+    quality[tuple(np.argwhere(mask).mean(axis=0).round().astype(int))] = 0.9
+    return GraspMaps(quality, np.full(hm.grid.shape, math.pi / 2, np.float32),
+                     np.full(hm.grid.shape, width, np.float32), hm.grid)
+
+
 def test_target_grasp_skips_blocked_cells() -> None:
-    """The network rates a blocked axis best; the gated target grasp takes the clear one."""
-    hm = _boxes((0.45, 0.0, 0.05), (0.45, 0.055, 0.05))
-    grid = hm.grid
-    mask = _boxes((0.45, 0.0, 0.05)).height > 0
-    quality = np.where(mask, 0.9, 0.0).astype(np.float32)
-    angle = np.full(grid.shape, math.pi / 2, np.float32)  # closing along y: onto the neighbour
-    maps = GraspMaps(quality, angle, np.full(grid.shape, 0.09, np.float32), grid)
+    """The network rates a blocked axis best; boxed in on all four sides, no jaw angle is clear."""
+    target = (0.45, 0.0, 0.05)
+    hm = _boxes(target, (0.45, 0.055, 0.05), (0.45, -0.055, 0.05), (0.505, 0.0, 0.05), (0.395, 0.0, 0.05))
+    mask = _boxes(target).height > 0
+    maps = _rated_along_y(hm, mask)
     assert target_grasp(maps, mask).quality == np.float32(0.9)  # the network alone would grasp
     assert target_grasp(maps, mask, hm) is None  # no clear cell: push first
+
+
+def test_blocked_jaws_turn_to_close_across_the_free_faces() -> None:
+    """A neighbour 5 mm off the cube's +y face: the network's y-closing grasp lands a finger on
+    it, so the jaws turn a quarter to close along x (across the other pair of faces), snug,
+    keeping the network's rating; with the network closing along x, nothing turns."""
+    target = (0.45, 0.0, 0.05)
+    hm = _boxes(target, (0.45, 0.055, 0.05))
+    mask = _boxes(target).height > 0
+    maps = _rated_along_y(hm, mask)
+    assert not jaws_clear(hm, 0.45, 0.0, math.pi / 2, 0.09).any()
+    grasp = target_grasp(maps, mask, hm)
+    assert grasp is not None and grasp.quality == np.float32(0.9)
+    assert abs(abs(grasp.turn) - math.pi / 2) < 1e-6 and min(grasp.angle, math.pi - grasp.angle) < 1e-6
+    assert grasp.width < 0.09 and jaws_clear(hm, grasp.x, grasp.y, grasp.angle, grasp.width).all()
     maps.angle[:] = 0.0
-    assert target_grasp(maps, mask, hm) is not None
+    grasp = target_grasp(maps, mask, hm)
+    assert grasp is not None and grasp.turn == 0.0 and grasp.width == np.float32(0.09)
+
+
+def test_jaws_never_turn_onto_a_cubes_diagonal() -> None:
+    """Neighbours off the cube's +y and +x faces: the diagonal is free, but a squeeze across
+    corners turns the cube in the jaws; no grasp, push first."""
+    target = (0.45, 0.0, 0.05)
+    hm = _boxes(target, (0.45, 0.055, 0.05), (0.505, 0.0, 0.05))
+    mask = _boxes(target).height > 0
+    maps = _rated_along_y(hm, mask)
+    assert jaws_clear(hm, 0.45, 0.0, 3 * math.pi / 4, 0.1).all()
+    assert target_grasp(maps, mask, hm) is None
 
 
 def test_targets_against_a_wall_have_no_clear_grasp_until_the_cubes_beside_them_move() -> None:

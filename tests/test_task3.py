@@ -97,3 +97,19 @@ def test_in_process_evaluation_runs_single_threaded_torch_like_the_workers() -> 
         assert torch.get_num_threads() == 2  # the caller's setting is restored
     finally:
         torch.set_num_threads(before)
+
+
+def test_a_suite_episodes_scene_is_drawn_from_its_row_and_seed_alone() -> None:
+    from pushgraspthrow.eval.suites import suite_plan, suite_rows, suite_scenario
+    from pushgraspthrow.sim.scenario import VISIBILITY_CLASSES, sample_cubic
+
+    assert suite_rows("piles") == list(VISIBILITY_CLASSES) and len(suite_rows("task1")) == 10
+    assert suite_plan("cubic", 2, 5) == [("cubic", 5), ("cubic", 6)]
+    assert [row for row, _ in suite_plan("task1", 2, 0)][:3] == [suite_rows("task1")[0]] * 2 + [suite_rows("task1")[1]]
+    assert suite_scenario("cubic", "cubic", 5).to_dict() == sample_cubic(np.random.default_rng(5)).to_dict()
+    row, seed = suite_plan("task3", 3, 0)[2]
+    assert suite_scenario("task3", row, seed).to_dict() == suite_episodes("task3", 3, 0)[2][2].to_dict()
+    with pytest.raises(ConfigError, match="row"):
+        suite_scenario("piles", "cubic", 0)
+    with pytest.raises(ConfigError, match="suite"):
+        suite_plan("tetris", 1, 0)

@@ -19,7 +19,7 @@ import numpy as np
 
 from pushgraspthrow.errors import ConfigError
 from pushgraspthrow.eval.parallel import map_chunks
-from pushgraspthrow.eval.suites import suite_episodes
+from pushgraspthrow.eval.suites import suite_plan, suite_scenario
 from pushgraspthrow.files import read_json
 from pushgraspthrow.policies import Policy, as_policy, load_sb3, shipped_path
 from pushgraspthrow.sim.scenario import Scenario
@@ -39,11 +39,11 @@ DEFAULT_ENV = {"state": "crop", "action": "target", "jaw_check": True}
 #: residual action, whose zero action is exactly its push (the target action would clip it).
 BASELINE_ENV = {"random": DEFAULT_ENV, "heuristic": {"state": "crop", "action": "residual", "jaw_check": True}}
 #: The grasp threshold of a jaw-checked evaluation, unless the policy's configuration names one:
-#: the clear grasp on the target succeeds about as often at quality 0.2 as above the paper's 0.7
+#: the clear grasp on the target succeeds about as often at quality 0.3 as above the paper's 0.7
 #: (``benchmarks/target_grasp_calibration.py``, RESULTS.md), so pushing on below 0.7 only spends
 #: the push budget. Without the jaw check the paper's 0.7 (PushGrasp-v0's default) stands: there
 #: the network's quality is all there is, and it is calibrated.
-CLEAR_GRASP_THRESHOLD = 0.2
+CLEAR_GRASP_THRESHOLD = 0.3
 #: Where a learned residual policy's correction is used: ``visible``, only while the target is
 #: fully visible and the rule proposes a straight push (elsewhere the zero correction, i.e. the
 #: rule's own push or drag: the shipped residuals were trained on fully visible cubic targets, with
@@ -164,6 +164,11 @@ def _run_chunk(suite: str, algo: str, config: dict[str, Any], policy_file: str |
             for i, row, seed, scenario in episodes]
 
 
+def _draw_scenes(suite: str, episodes: list[tuple[str, int]]) -> list[tuple[str, int, Scenario]]:
+    """The scene of each ``(row, seed)`` of a suite (in a worker process or in this one)."""
+    return [(row, seed, suite_scenario(suite, row, seed)) for row, seed in episodes]
+
+
 def evaluate_push(suite: str, algos: list[str], episodes: int, seed: int, scenarios: list[Scenario] | None = None,
                   policy_files: dict[str, str] | None = None, env_config: dict[str, Any] | None = None,
                   progress: bool = True, workers: int = 1, residual_scope: str = "visible",
@@ -181,7 +186,8 @@ def evaluate_push(suite: str, algos: list[str], episodes: int, seed: int, scenar
         raise ConfigError(f"--grasp-threshold: expected a number between 0 and 1, got {grasp_threshold}")
     threshold = {} if grasp_threshold is None else {"grasp_threshold": float(grasp_threshold)}
     plan = ([(s.name or f"scenario-{i}", seed + k, s) for i, s in enumerate(scenarios) for k in range(episodes)]
-            if scenarios else suite_episodes(suite, episodes, seed))
+            if scenarios else map_chunks(partial(_draw_scenes, suite), suite_plan(suite, episodes, seed), workers,
+                                         f"{suite} scenes", progress, unit="scene"))
     numbered = [(i, row, s, scenario) for i, (row, s, scenario) in enumerate(plan)]
     files = policy_files or {}
     results, all_records = [], {}

@@ -86,20 +86,39 @@ def jitter(scenario: Scenario, rng: np.random.Generator, pos: float = 0.003, yaw
     return replace(scenario, objects=objects)
 
 
-def suite_episodes(suite: str, episodes: int, seed: int) -> list[tuple[str, int, Scenario]]:
-    """``(row, episode seed, scenario)`` for each episode of a suite; episode i of a row draws
-    its scenario from seed + i (and the env is reset with that seed).
-
-    cubic: one row; task1: ten rows (episodes per scenario); piles: three rows (per visibility);
-    task3: one row of cubic scenes with a basket beyond reach."""
-    seeds = range(seed, seed + episodes)
-    if suite == "cubic":
-        return [("cubic", s, sample_cubic(np.random.default_rng(s))) for s in seeds]
+def suite_rows(suite: str) -> list[str]:
+    """The rows of a suite's report: cubic and task3 one each, task1 its ten scenarios, piles
+    its three visibility classes."""
+    if suite in ("cubic", "task3"):
+        return [suite]
     if suite == "task1":
-        return [(t.name, s, jitter(t, np.random.default_rng(s))) for t in task1_scenarios() for s in seeds]
+        return [t.name for t in task1_scenarios()]
     if suite == "piles":
-        return [(v, s, sample_pile(np.random.default_rng([s, k]), v)) for k, v in enumerate(VISIBILITY_CLASSES)
-                for s in seeds]
-    if suite == "task3":
-        return [("task3", s, sample_task3(np.random.default_rng(s))) for s in seeds]
+        return list(VISIBILITY_CLASSES)
     raise ConfigError(f"suite: expected one of {PUSH_SUITES}, got {suite!r}")
+
+
+def suite_plan(suite: str, episodes: int, seed: int) -> list[tuple[str, int]]:
+    """``(row, episode seed)`` for each episode of a suite: ``episodes`` per row, seeds from
+    ``seed``. :func:`suite_scenario` draws each one's scene (in the process that runs it: a pile
+    takes a second to drop and settle)."""
+    return [(row, s) for row in suite_rows(suite) for s in range(seed, seed + episodes)]
+
+
+def suite_scenario(suite: str, row: str, seed: int) -> Scenario:
+    """The scene of one episode of a suite (a row of :func:`suite_rows`), drawn from its seed."""
+    if row not in suite_rows(suite):
+        raise ConfigError(f"row: expected one of {suite_rows(suite)} for suite {suite!r}, got {row!r}")
+    if suite == "cubic":
+        return sample_cubic(np.random.default_rng(seed))
+    if suite == "task1":
+        return jitter({t.name: t for t in task1_scenarios()}[row], np.random.default_rng(seed))
+    if suite == "piles":
+        return sample_pile(np.random.default_rng([seed, VISIBILITY_CLASSES.index(row)]), row)
+    return sample_task3(np.random.default_rng(seed))
+
+
+def suite_episodes(suite: str, episodes: int, seed: int) -> list[tuple[str, int, Scenario]]:
+    """``(row, episode seed, scenario)`` for each episode of :func:`suite_plan`; episode i of a
+    row draws its scenario from seed + i (and the env is reset with that seed)."""
+    return [(row, s, suite_scenario(suite, row, s)) for row, s in suite_plan(suite, episodes, seed)]

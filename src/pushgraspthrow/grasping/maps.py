@@ -8,11 +8,13 @@ network) all return this type, so the push policy and the pipeline can use eithe
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
 
 from pushgraspthrow.perception.heightmap import Grid, Heightmap
+from pushgraspthrow.sim.cell import MAX_OPENING
 from pushgraspthrow.sim.layout import rectangle_in_workspace
 from pushgraspthrow.sim.primitives import PrimitiveConfig, grasp_height
 
@@ -29,6 +31,7 @@ class Grasp:
     angle: float  #: world yaw of the jaws' closing axis [rad]
     width: float  #: opening to approach with [m]
     quality: float
+    turn: float = 0.0  #: how far the jaws turned from the grasp map's angle at this cell [rad]
 
 
 @dataclass
@@ -150,6 +153,12 @@ def snug_opening(target_xy: np.ndarray, x: np.ndarray, y: np.ndarray, angle: np.
     return 2 * (along.max(axis=1) + SNUG_CLEARANCE)
 
 
+#: Where a cell's own jaw angle lands a finger on a neighbour even with the snug opening, the
+#: jaws may turn to one of the target's squeeze angles, searched in steps of this (development
+#: piles that ran out of pushes: a clear turned grasp at 8 of 16 looks that had none, 7 held).
+TURN_STEP = math.pi / 16
+
+
 def target_grasp(maps: GraspMaps, target_mask: np.ndarray, heightmap: Heightmap | None = None,
                  core_fraction: float = CORE_FRACTION) -> Grasp | None:
     """The best grasp centred in the target's grasp region (:func:`grasp_region` with
@@ -160,7 +169,12 @@ def target_grasp(maps: GraspMaps, target_mask: np.ndarray, heightmap: Heightmap 
     neighbour that the network's receptive field under-weighs. Where the network's opening
     would land a finger on a neighbour or a wall, the grasp opens just wide enough for the
     target (:func:`snug_opening`) if that comes down clear: the network opens generously,
-    and a target beside a wall is graspable with the jaws closing along the wall."""
+    and a target beside a wall is graspable with the jaws closing along the wall. Where the
+    network's angle is blocked even so, the snug jaws turn to the narrowest of the target's
+    squeeze angles (:func:`_squeeze_angles`; on a box, across a pair of faces) that comes down
+    clear: in a pile the free sides of a target are often not the ones the network closes on.
+    A cell keeps the network's quality however its jaws turn (``Grasp.turn`` says how far),
+    and the best-rated cell with clear jaws is the grasp."""
     region = grasp_region(target_mask, core_fraction)
     if not region.any():
         return None
@@ -169,22 +183,53 @@ def target_grasp(maps: GraspMaps, target_mask: np.ndarray, heightmap: Heightmap 
     cells = np.argwhere(region)
     x, y = maps.grid.to_world(cells).T
     rows, cols = cells.T
-    angle, width = maps.angle[rows, cols], maps.width[rows, cols].astype(float)
+    quality = maps.quality[rows, cols]
+    angle, width = maps.angle[rows, cols].astype(float), maps.width[rows, cols].astype(float)
+    target_xy = maps.grid.to_world(np.argwhere(target_mask))
     ok = jaws_clear(heightmap, x, y, angle, width)
-    # cells are centres: the target reaches half a cell further on either side
-    snug = snug_opening(maps.grid.to_world(np.argwhere(target_mask)), x, y, angle) + maps.grid.size
-    retry = ~ok & (snug < width)
-    if retry.any():
-        snug_ok = jaws_clear(heightmap, x[retry], y[retry], angle[retry], snug[retry])
-        idx = np.flatnonzero(retry)[snug_ok]
-        width[idx], ok[idx] = snug[idx], True
+    todo = _rated_above_clear(ok, quality)  # the network's angle, opened snug
+    snug, clear = _snug_and_clear(heightmap, target_xy, x[todo], y[todo], angle[todo], width[todo])
+    width[todo[clear]], ok[todo[clear]] = snug[clear], True
+    turn = np.zeros(len(cells))
+    for squeeze in _squeeze_angles(target_xy):  # the jaws turned to a squeeze angle, narrowest first
+        todo = _rated_above_clear(ok, quality)
+        snug, clear = _snug_and_clear(heightmap, target_xy, x[todo], y[todo], np.full(len(todo), squeeze), MAX_OPENING)
+        idx = todo[clear]
+        turn[idx] = (squeeze - angle[idx] + math.pi / 2) % math.pi - math.pi / 2
+        angle[idx], width[idx], ok[idx] = squeeze, snug[clear], True
     if not ok.any():
         return None
-    quality = maps.quality[rows, cols]
     k = int(np.argmax(np.where(ok, quality, -1.0)))
     if quality[k] <= 0:
         return None
-    return Grasp(float(x[k]), float(y[k]), float(angle[k]), float(width[k]), float(quality[k]))
+    return Grasp(float(x[k]), float(y[k]), float(angle[k]), float(width[k]), float(quality[k]), float(turn[k]))
+
+
+def _rated_above_clear(ok: np.ndarray, quality: np.ndarray) -> np.ndarray:
+    """Indices of the cells not yet clear that are rated above the best clear one: only they
+    can change which grasp is best."""
+    return np.flatnonzero(~ok & (quality > quality[ok].max(initial=0.0)))
+
+
+def _squeeze_angles(target_xy: np.ndarray) -> np.ndarray:
+    """The closing angles (multiples of :data:`TURN_STEP`) at which the target's top view
+    (its cells' world (x, y)) is narrowest locally, narrowest first: parallel jaws squeeze a
+    part into such an angle (Goldberg 1993), on a box across its faces, never its diagonal."""
+    angles = TURN_STEP * np.arange(round(math.pi / TURN_STEP))
+    along = np.cos(angles)[:, None] * target_xy[None, :, 0] + np.sin(angles)[:, None] * target_xy[None, :, 1]
+    width = along.max(axis=1) - along.min(axis=1)
+    local = (width <= np.roll(width, 1) + 1e-9) & (width <= np.roll(width, -1) + 1e-9)
+    return angles[local][np.argsort(width[local], kind="stable")]
+
+
+def _snug_and_clear(heightmap: Heightmap, target_xy: np.ndarray, x: np.ndarray, y: np.ndarray, angle: np.ndarray,
+                    limit: float | np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The snug opening of each grasp, and whether it is narrower than ``limit`` with jaws clear."""
+    # cells are centres: the target reaches half a cell further on either side
+    snug = snug_opening(target_xy, x, y, angle) + heightmap.grid.size
+    clear = snug < limit
+    clear[clear] = jaws_clear(heightmap, x[clear], y[clear], angle[clear], snug[clear])
+    return snug, clear
 
 
 def target_quality(maps: GraspMaps, target_mask: np.ndarray, heightmap: Heightmap | None = None) -> float:
