@@ -154,8 +154,8 @@ def snug_opening(target_xy: np.ndarray, x: np.ndarray, y: np.ndarray, angle: np.
 
 
 #: Where a cell's own jaw angle lands a finger on a neighbour even with the snug opening, the
-#: jaws may turn to one of the target's squeeze angles, searched in steps of this (development
-#: piles that ran out of pushes: a clear turned grasp at 8 of 16 looks that had none, 7 held).
+#: jaws may turn to one of the target's squeeze angles, searched in steps of this (along the
+#: rule's episodes on 400 fresh scenes, 102 of 103 turned grasps held the target; RESULTS.md).
 TURN_STEP = math.pi / 16
 
 
@@ -193,7 +193,8 @@ def target_grasp(maps: GraspMaps, target_mask: np.ndarray, heightmap: Heightmap 
     turn = np.zeros(len(cells))
     for squeeze in _squeeze_angles(target_xy):  # the jaws turned to a squeeze angle, narrowest first
         todo = _rated_above_clear(ok, quality)
-        snug, clear = _snug_and_clear(heightmap, target_xy, x[todo], y[todo], np.full(len(todo), squeeze), MAX_OPENING)
+        squeezed = np.full(len(todo), squeeze)
+        snug, clear = _snug_and_clear(heightmap, target_xy, x[todo], y[todo], squeezed, MAX_OPENING)
         idx = todo[clear]
         turn[idx] = (squeeze - angle[idx] + math.pi / 2) % math.pi - math.pi / 2
         angle[idx], width[idx], ok[idx] = squeeze, snug[clear], True
