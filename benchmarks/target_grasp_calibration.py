@@ -44,8 +44,7 @@ BIN_BAR = 0.9  #: every bin above the reported threshold succeeded at least this
 def _record(kind: str, seed: int, look: int, view: View, result: PrimitiveResult, success: bool, executed: bool) -> dict:
     return {"kind": kind, "seed": seed, "look": look, "visibility": round(view.target.visibility, 3),
             "quality": round(view.grasp.quality, 4), "turn": round(view.grasp.turn, 4), "success": success,
-            "executed": executed,
-            "reason": None if result.reason is None else result.reason.value}
+            "executed": executed, "reason": None if result.reason is None else result.reason.value}
 
 
 def _episodes(items: list[tuple[str, int]]) -> list[list[dict]]:
@@ -97,6 +96,7 @@ def main() -> None:
     table = reliability(records)
     seen = reliability([r for r in records if r["visibility"] >= 0.95])
     turned = [r for r in records if r["turn"]]
+    turned_success = float(np.mean([r["success"] for r in turned] or [np.nan]))
     threshold = lowest_threshold(table)
     plot_reliability(table, Path("docs/target_grasp_reliability.png"),
                      f"clear target grasps along the rule's episodes ({len(records)})",
@@ -107,8 +107,7 @@ def main() -> None:
     write_json(OUT / "summary.json", {
         "episodes_per_kind": args.episodes, "seed": args.seed, "grasps": len(records), "bins": table,
         "bins_fully_seen": seen, "per_kind": per_kind,
-        "turned": {"n": len(turned), "success": float(np.mean([r["success"] for r in turned] or [np.nan])),
-                   "bins": reliability(turned)}, "lowest_threshold": threshold, "bin_bar": BIN_BAR,
+        "turned": {"n": len(turned), "success": turned_success, "bins": reliability(turned)}, "lowest_threshold": threshold, "bin_bar": BIN_BAR,
         "wall_s": round(time.perf_counter() - t0, 1), "date": date.today().isoformat(), "git": git_revision()})
     print("| predicted quality | grasps | observed success | target seen >= 95%: grasps | success |\n|---|---|---|---|---|")
     for b, s in zip(table, seen):
@@ -116,8 +115,7 @@ def main() -> None:
         print(f"| {b['lo']:.1f}-{b['hi']:.1f} | {b['n']} | {pct(b)} | {s['n']} | {pct(s)} |")
     for k, v in per_kind.items():
         print(f"{k}: {v['n']} grasps, {v['success'] * 100:.1f}% succeeded")
-    print(f"jaws turned from the network's angle: {len(turned)} grasps, "
-          f"{np.mean([r['success'] for r in turned] or [np.nan]) * 100:.1f}% succeeded")
+    print(f"jaws turned from the network's angle: {len(turned)} grasps, {turned_success * 100:.1f}% succeeded")
     print(f"lowest threshold with every bin above it >= {BIN_BAR:.0%}: {threshold}")
     print(f"wall {time.perf_counter() - t0:.0f} s; records in {OUT}")
 

@@ -19,7 +19,7 @@ import numpy as np
 
 from pushgraspthrow.errors import ConfigError
 from pushgraspthrow.eval.parallel import map_chunks
-from pushgraspthrow.eval.suites import suite_plan, suite_scenario
+from pushgraspthrow.eval.suites import suite_plan, suite_scenes
 from pushgraspthrow.files import read_json
 from pushgraspthrow.policies import Policy, as_policy, load_sb3, shipped_path
 from pushgraspthrow.sim.scenario import Scenario
@@ -164,11 +164,6 @@ def _run_chunk(suite: str, algo: str, config: dict[str, Any], policy_file: str |
             for i, row, seed, scenario in episodes]
 
 
-def _draw_scenes(suite: str, episodes: list[tuple[str, int]]) -> list[tuple[str, int, Scenario]]:
-    """The scene of each ``(row, seed)`` of a suite (in a worker process or in this one)."""
-    return [(row, seed, suite_scenario(suite, row, seed)) for row, seed in episodes]
-
-
 def evaluate_push(suite: str, algos: list[str], episodes: int, seed: int, scenarios: list[Scenario] | None = None,
                   policy_files: dict[str, str] | None = None, env_config: dict[str, Any] | None = None,
                   progress: bool = True, workers: int = 1, residual_scope: str = "visible",
@@ -186,7 +181,7 @@ def evaluate_push(suite: str, algos: list[str], episodes: int, seed: int, scenar
         raise ConfigError(f"--grasp-threshold: expected a number between 0 and 1, got {grasp_threshold}")
     threshold = {} if grasp_threshold is None else {"grasp_threshold": float(grasp_threshold)}
     plan = ([(s.name or f"scenario-{i}", seed + k, s) for i, s in enumerate(scenarios) for k in range(episodes)]
-            if scenarios else map_chunks(partial(_draw_scenes, suite), suite_plan(suite, episodes, seed), workers,
+            if scenarios else map_chunks(partial(suite_scenes, suite), suite_plan(suite, episodes, seed), workers,
                                          f"{suite} scenes", progress, unit="scene"))
     numbered = [(i, row, s, scenario) for i, (row, s, scenario) in enumerate(plan)]
     files = policy_files or {}

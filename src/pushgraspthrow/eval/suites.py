@@ -118,7 +118,13 @@ def suite_scenario(suite: str, row: str, seed: int) -> Scenario:
     return sample_task3(np.random.default_rng(seed))
 
 
+def suite_scenes(suite: str, plan: list[tuple[str, int]]) -> list[tuple[str, int, Scenario]]:
+    """``(row, episode seed, scenario)`` for each ``(row, seed)`` of ``plan`` (a part of
+    :func:`suite_plan`; evaluations draw their parts in worker processes)."""
+    return [(row, seed, suite_scenario(suite, row, seed)) for row, seed in plan]
+
+
 def suite_episodes(suite: str, episodes: int, seed: int) -> list[tuple[str, int, Scenario]]:
     """``(row, episode seed, scenario)`` for each episode of :func:`suite_plan`; episode i of a
     row draws its scenario from seed + i (and the env is reset with that seed)."""
-    return [(row, s, suite_scenario(suite, row, s)) for row, s in suite_plan(suite, episodes, seed)]
+    return suite_scenes(suite, suite_plan(suite, episodes, seed))
