@@ -167,6 +167,22 @@ def test_heuristic_singulates_a_tee() -> None:
         HeuristicPush(_env(state="crop", action="target"))  # it could not ask for a drag there
     record = run_episode(env, HeuristicPush(env), task1_scenarios()[1])
     assert record["success"] and 1 <= record["pushes"] <= 3 and record["actions"] == record["pushes"] + 1
+    assert record["grasp_failure"] is None and record["grasp_quality"] > env.grasp_threshold
+    assert 0.0 < record["grasp_width"] and record["grasp_visibility"] > 0.9
+
+
+def test_an_episode_record_says_why_its_grasp_failed(monkeypatch) -> None:
+    """A grasp the primitive reports ``blocked``: the episode fails as an inaccurate grasp, and its
+    record keeps the grasp (rating, opening) and the primitive's reason; one that holds another
+    object than the target is ``other_object``."""
+    from pushgraspthrow.sim.primitives import Failure, PrimitiveResult
+
+    env = _env(state="crop", action="residual")
+    for result, why in ((PrimitiveResult(False, Failure.BLOCKED), "blocked"), (PrimitiveResult(True), "other_object")):
+        monkeypatch.setattr(env, "execute_grasp", lambda grasp, result=result: (result, False))
+        record = run_episode(env, HeuristicPush(env), task1_scenarios()[1], seed=0)
+        assert record["failure"] == "inaccurate_grasp" and record["grasp_failure"] == why
+        assert record["grasp_quality"] > env.grasp_threshold and record["grasp_width"] > 0.0
 
 
 @pytest.mark.parametrize("scene, away", [(2, (-1.0, 0.0)), (3, (-math.sqrt(0.5), -math.sqrt(0.5)))])

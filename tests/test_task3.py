@@ -32,6 +32,7 @@ def test_a_grasped_target_is_thrown_and_the_outcome_recorded() -> None:
     assert record["success"] == (record["failure"] is None)
     assert record["failure"] in (None, "throw_miss") and np.isfinite(record["throw_error"])
     assert record["success"] == (record["throw_error"] < 0.2)  # in the basket means close to its centre
+    assert record["grasp_failure"] is None  # held, whether or not the throw then missed
 
 
 def test_a_scenario_without_basket_is_refused() -> None:

@@ -78,8 +78,9 @@ residual action it keeps a learned correction small unless it pays.
 drop and settle) or ``"mixed"`` (either, even odds). Then settled for 0.3 s, arm at home.
 
 ## Episode end
-``terminated`` when a grasp was executed (``info["success"]`` says whether the target is held)
-or the target left the workspace; ``truncated`` after ``max_pushes`` (5) pushes without a grasp.
+``terminated`` when a grasp was executed (``info["success"]`` says whether the target is held;
+``info["target_grasp"]`` is the grasp, ``info["grasp"]`` the grasp primitive's result, and
+``info["grasped"]`` whether the target is in the jaws) or the target left the workspace; ``truncated`` after ``max_pushes`` (5) pushes without a grasp.
 ``info["failure"]`` names the paper's failure class: ``target_out_of_workspace``,
 ``inaccurate_grasp`` or ``push_budget_exhausted``. Should the physics become unstable during a
 step (a :class:`~pushgraspthrow.errors.SimulationError`), the episode terminates with reward
@@ -362,9 +363,10 @@ class PushGraspEnv(gym.Env):
 
     # ------------------------------------------------------------------ internals
     def _grasp_step(self, pushed: bool, push: Any = None) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
-        result, ok = self.execute_grasp(self.target_grasp())
+        grasp = self.target_grasp()
+        result, ok = self.execute_grasp(grasp)
         return self._end(1.0 if ok else -0.1, terminated=True, failure=None if ok else "inaccurate_grasp",
-                         push=push, grasp=result, success=ok)
+                         push=push, grasp=result, target_grasp=grasp, grasped=ok, success=ok)
 
     def _end(self, reward: float, *, terminated: bool = False, truncated: bool = False, failure: str | None,
              success: bool = False, **extra: Any) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:

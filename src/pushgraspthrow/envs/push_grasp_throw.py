@@ -80,7 +80,7 @@ class PushGraspThrowEnv(PushGraspEnv):
             delivery = self.skills.place(basket)
         else:
             delivery = self.thrower.throw(self.skills, basket, latency=self.latency)
-        info.update(delivery=delivery, latency=self.latency, grasped=True)
+        info.update(delivery=delivery, latency=self.latency)
         if not delivery.ok:
             info.update(success=False, failure="throw_miss")
             return obs, -0.1, terminated, truncated, info

@@ -136,7 +136,9 @@ def make_env(suite: str, config: dict[str, Any]) -> PushGraspEnv:
 
 
 def run_episode(env: PushGraspEnv, policy: Policy, scenario: Scenario, seed: int | None = None) -> dict[str, Any]:
-    """One episode on ``scenario``: pushes until the env grasps, truncates or loses the target."""
+    """One episode on ``scenario``: pushes until the env grasps, truncates or loses the target.
+    Its record: success, pushes, grasps, actions, failure class, how much of the target was seen
+    at the start, and, where it grasped, what the grasp was (:func:`_grasp_record`)."""
     obs, info = env.reset(seed=seed, options={"scenario": scenario})
     start_visibility = info["visibility"]
     done, steps = False, 0
@@ -148,11 +150,23 @@ def run_episode(env: PushGraspEnv, policy: Policy, scenario: Scenario, seed: int
     record = {"success": bool(info["success"]), "pushes": int(info["pushes"]), "grasps": grasps,
               "actions": int(info["pushes"]) + grasps, "failure": info.get("failure"),
               "start_visibility": round(float(start_visibility), 3)}
+    if grasps:
+        record.update(_grasp_record(info))
     delivery = info.get("delivery")
     if delivery is not None:
         record.update(basket_distance=round(scenario.basket.distance, 4), latency=round(info["latency"], 4),
                       throw_error=round(float(delivery.info.get("error", np.nan)), 4))
     return record
+
+
+def _grasp_record(info: dict[str, Any]) -> dict[str, Any]:
+    """What an episode's grasp was: the look it was made from (how much of the target was seen),
+    its rating, how far the jaws turned from the network's angle [rad], its opening [m], and why it
+    failed (the grasp primitive's reason, or ``other_object`` where it held something else)."""
+    grasp, result = info["target_grasp"], info["grasp"]
+    why = None if info["grasped"] else result.reason.value if result.reason is not None else "other_object"
+    return {"grasp_visibility": round(float(info["visibility"]), 3), "grasp_quality": round(grasp.quality, 4),
+            "grasp_turn": round(grasp.turn, 4), "grasp_width": round(grasp.width, 4), "grasp_failure": why}
 
 
 def _run_chunk(suite: str, algo: str, config: dict[str, Any], policy_file: str | None, residual_scope: str,
