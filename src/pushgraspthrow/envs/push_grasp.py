@@ -80,7 +80,8 @@ drop and settle) or ``"mixed"`` (either, even odds). Then settled for 0.3 s, arm
 ## Episode end
 ``terminated`` when a grasp was executed (``info["success"]`` says whether the target is held;
 ``info["target_grasp"]`` is the grasp, ``info["grasp"]`` the grasp primitive's result, and
-``info["grasped"]`` whether the target is in the jaws) or the target left the workspace; ``truncated`` after ``max_pushes`` (5) pushes without a grasp.
+``info["grasped"]`` whether the target is in the jaws) or the target left the workspace;
+``truncated`` after ``max_pushes`` (5) pushes without a grasp.
 ``info["failure"]`` names the paper's failure class: ``target_out_of_workspace``,
 ``inaccurate_grasp`` or ``push_budget_exhausted``. Should the physics become unstable during a
 step (a :class:`~pushgraspthrow.errors.SimulationError`), the episode terminates with reward
