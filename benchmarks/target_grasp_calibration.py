@@ -107,7 +107,8 @@ def main() -> None:
     write_json(OUT / "summary.json", {
         "episodes_per_kind": args.episodes, "seed": args.seed, "grasps": len(records), "bins": table,
         "bins_fully_seen": seen, "per_kind": per_kind,
-        "turned": {"n": len(turned), "success": turned_success, "bins": reliability(turned)}, "lowest_threshold": threshold, "bin_bar": BIN_BAR,
+        "turned": {"n": len(turned), "success": turned_success, "bins": reliability(turned)},
+        "lowest_threshold": threshold, "bin_bar": BIN_BAR,
         "wall_s": round(time.perf_counter() - t0, 1), "date": date.today().isoformat(), "git": git_revision()})
     print("| predicted quality | grasps | observed success | target seen >= 95%: grasps | success |\n|---|---|---|---|---|")
     for b, s in zip(table, seen):
