@@ -42,6 +42,29 @@ def test_too_small_opening_lands_on_the_object_itself() -> None:
     assert not jaws_clear(hm, 0.45, 0.0, 0.0, 0.04).any()
 
 
+def test_a_cell_counts_with_its_width() -> None:
+    """A heightmap cell is a square, not its centre: pads 3 mm past the target's outermost cell
+    centres come down 1 mm from its edge (inside the 2 mm margin), 6 mm past them clear."""
+    hm = _boxes((0.45, 0.0, 0.05))
+    reach = float(np.abs(hm.grid.to_world(np.argwhere(hm.height > 0))[:, 0] - 0.45).max())
+    near, clear = jaws_clear(hm, [0.45, 0.45], [0.0, 0.0], [0.0, 0.0], [2 * (reach + 0.003), 2 * (reach + 0.006)])
+    assert not near and clear
+
+
+def test_with_the_targets_mask_nothing_else_lies_between_target_and_pad() -> None:
+    """A 1.6 cm post 9 mm off the cube's +x face, inside a 12 cm opening along x: the fingers
+    come down on free table, but closing they would squeeze the post in with the target; closing
+    along y they pass it by."""
+    target = (0.45, 0.0, 0.05)
+    hm = _boxes(target)
+    xy = hm.grid.to_world(np.indices(hm.grid.shape).transpose(1, 2, 0))
+    hm.height[(np.abs(xy[..., 0] - 0.492) < 0.008) & (np.abs(xy[..., 1]) < 0.008)] = 0.04
+    mask = _boxes(target).height > 0
+    assert jaws_clear(hm, 0.45, 0.0, 0.0, 0.12).all()  # without the mask: only where the fingers land
+    along_x, along_y = jaws_clear(hm, [0.45, 0.45], [0.0, 0.0], [0.0, math.pi / 2], [0.12, 0.09], target_mask=mask)
+    assert not along_x and along_y
+
+
 def test_fingers_outside_the_walls_are_not_clear() -> None:
     hm = _boxes((0.62, 0.0, 0.05))  # 3 mm from the far wall (x = 0.65)
     across_wall, along_wall = jaws_clear(hm, [0.62, 0.62], [0.0, 0.0], [0.0, math.pi / 2], [0.09, 0.09])

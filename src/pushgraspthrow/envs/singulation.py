@@ -18,7 +18,9 @@ can free and that stands within a finger's room of a wall is dragged off the wal
 in its way is pushed aside first, or, where no push reaches that either, dragged ahead (where
 the jaws come down on it). With none of these it pushes the target itself along the freest
 direction, stopping before the target comes within a finger's room of a wall. A partly covered
-target first gets a sweep: a push just above its top, toward what covers it. A hidden target lies under
+target is first dragged out from under its cover where that leaves it graspable (the drag's jaws
+press only where nothing stands higher than its top), or else swept: a push just above its top,
+toward what covers it. A hidden target lies under
 something: it is uncovered by a push through the pile with the fingertips just above the target's
 height (known from its model), which carries off what lies on it and passes over what is lower;
 where the pile leaves no free table for the closed jaws, the push comes down higher. Each branch
@@ -127,12 +129,14 @@ def _candidates(view: View) -> Iterator[Push]:
     centre = view.anchor[:2]
     target_cells = xy[view.target.mask.reshape(-1)]
     target_near = xy[mask.reshape(-1)]
-    if view.target.visibility < PARTLY_HIDDEN:  # something lies on the target: sweep it off first
-        yield from _sweep_off(view, xy, centre)
     under_palm = _under_palm(view, xy, mask)
     axes = _jaw_axes(centre, target_cells)
     blocked = _blocked_axes(centre, axes, others, under_palm)
     inside = _inside_walls(others, hm.grid.size)
+    if view.target.visibility < PARTLY_HIDDEN:  # something lies on the target: pull it out from under
+        if view.graspable is not None:  # where the scene after it is rated graspable; else sweep it off
+            yield from _drag_out(view, centre, target_cells, inside, under_palm, mask)
+        yield from _sweep_off(view, xy, centre)
     # a free top: pull the target out of the way, where perception rates the scene after it
     # graspable (without that rating, only where no jaw axis is free)
     if view.target.visibility >= PARTLY_HIDDEN and (view.graspable is not None or

@@ -117,11 +117,13 @@ def palm_underside(top: float | np.ndarray) -> float | np.ndarray:
 
 
 def jaws_clear(heightmap: Heightmap, x: np.ndarray, y: np.ndarray, angle: np.ndarray, width: np.ndarray,
-               margin: float = 0.002) -> np.ndarray:
+               margin: float = 0.002, target_mask: np.ndarray | None = None) -> np.ndarray:
     """Whether the open jaws of each grasp (arrays of centres, closing angles and openings) come
     down on free table: no seen cell higher than ``FINGER_STOP_HEIGHT`` under either finger
     (grown by ``margin``), both fingers inside the walled workspace, and nothing under the palm
-    higher than the palm's underside at the grasp height.
+    higher than the palm's underside at the grasp height. A cell counts wherever any of it lies
+    (it is ``heightmap.grid.size`` wide, not a point at its centre). With the target's mask,
+    nothing else may lie between the target and a pad either (:func:`_squeezed_in`).
 
     This is the geometric check a force-guarded descent makes physically: a finger that lands on
     a neighbour (or on a wall) ends the grasp as ``blocked``, however good the network rates it.
@@ -131,14 +133,34 @@ def jaws_clear(heightmap: Heightmap, x: np.ndarray, y: np.ndarray, angle: np.nda
     occupied, height = heightmap.grid.to_world(cells), heightmap.height[tuple(cells.T)]
     along, across = _jaw_frame(occupied, x, y, angle)
     inner = width[:, None] / 2
-    under = (along >= inner - margin) & (along <= inner + FINGER_THICKNESS + margin) & (across <= FINGER_WIDTH / 2 + margin)
+    grow = margin + heightmap.grid.size / 2
+    under = (along >= inner - grow) & (along <= inner + FINGER_THICKNESS + grow) & (across <= FINGER_WIDTH / 2 + grow)
     rows, cols = heightmap.grid.clipped_cell(np.stack([x, y], axis=-1)).T
     palm = palm_underside(heightmap.height[rows, cols])  # over the surface the TCP goes down into
-    under |= ((along <= PALM_HALF_LENGTH + margin) & (across <= PALM_HALF_WIDTH + margin)
+    under |= ((along <= PALM_HALF_LENGTH + grow) & (across <= PALM_HALF_WIDTH + grow)
               & (height[None, :] > palm[:, None] - margin))
+    if target_mask is not None:
+        squeezed = _squeezed_in(occupied, target_mask[tuple(cells.T)], x, y, angle, inner - grow, heightmap.grid.size)
+        under |= squeezed & (across <= FINGER_WIDTH / 2 + grow)
     # the fingers' outer corners must stay inside the walls
     return ~under.any(axis=1) & rectangle_in_workspace(x, y, np.cos(angle), np.sin(angle),
                                                         width / 2 + FINGER_THICKNESS + margin, FINGER_WIDTH / 2 + margin)
+
+
+def _squeezed_in(occupied: np.ndarray, on_target: np.ndarray, x: np.ndarray, y: np.ndarray, angle: np.ndarray,
+                 pad: np.ndarray, cell: float) -> np.ndarray:
+    """(n grasps, m cells): which ``occupied`` cells (world (x, y); ``on_target``: the target's)
+    lie between the target and a pad (``pad`` from the grasp centre along its closing axis), a
+    cell or more past the target's furthest cell on that side: closing, the pad would squeeze
+    them in with the target, or close on them instead. Cells within the target's reach but off
+    its mask are left alone (its own edges, which the mask misses)."""
+    axis = np.stack([np.cos(angle), np.sin(angle)], axis=-1)  # (n, 2)
+    signed = np.einsum("nmk,nk->nm", occupied[None, :, :] - np.stack([x, y], axis=-1)[:, None, :], axis)
+    squeezed = np.zeros(signed.shape, bool)
+    for side in (signed, -signed):
+        reach = np.where(on_target[None, :], side, -np.inf).max(axis=1, keepdims=True, initial=-np.inf)
+        squeezed |= (side > reach + cell) & (side < pad)
+    return squeezed & ~on_target[None, :]
 
 
 #: A snug grasp opens this much wider than the target's top view on either side [m].
@@ -188,13 +210,13 @@ def target_grasp(maps: GraspMaps, target_mask: np.ndarray, heightmap: Heightmap 
     target_xy = maps.grid.to_world(np.argwhere(target_mask))
     ok = jaws_clear(heightmap, x, y, angle, width)
     todo = _rated_above_clear(ok, quality)  # the network's angle, opened snug
-    snug, clear = _snug_and_clear(heightmap, target_xy, x[todo], y[todo], angle[todo], width[todo])
+    snug, clear = _snug_and_clear(heightmap, target_mask, x[todo], y[todo], angle[todo], width[todo])
     width[todo[clear]], ok[todo[clear]] = snug[clear], True
     turn = np.zeros(len(cells))
     for squeeze in _squeeze_angles(target_xy):  # the jaws turned to a squeeze angle, narrowest first
         todo = _rated_above_clear(ok, quality)
         squeezed = np.full(len(todo), squeeze)
-        snug, clear = _snug_and_clear(heightmap, target_xy, x[todo], y[todo], squeezed, MAX_OPENING)
+        snug, clear = _snug_and_clear(heightmap, target_mask, x[todo], y[todo], squeezed, MAX_OPENING)
         idx = todo[clear]
         turn[idx] = (squeeze - angle[idx] + math.pi / 2) % math.pi - math.pi / 2
         angle[idx], width[idx], ok[idx] = squeeze, snug[clear], True
@@ -223,13 +245,15 @@ def _squeeze_angles(target_xy: np.ndarray) -> np.ndarray:
     return angles[local][np.argsort(width[local], kind="stable")]
 
 
-def _snug_and_clear(heightmap: Heightmap, target_xy: np.ndarray, x: np.ndarray, y: np.ndarray, angle: np.ndarray,
+def _snug_and_clear(heightmap: Heightmap, target_mask: np.ndarray, x: np.ndarray, y: np.ndarray, angle: np.ndarray,
                     limit: float | np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """The snug opening of each grasp, and whether it is narrower than ``limit`` with jaws clear."""
+    """The snug opening of each grasp, and whether it is narrower than ``limit`` with jaws clear
+    and nothing else between the target and a pad: an opening this rule chose (unlike the
+    network's) may take in what lies beside the target, on the near side of an off-middle cell."""
     # cells are centres: the target reaches half a cell further on either side
-    snug = snug_opening(target_xy, x, y, angle) + heightmap.grid.size
+    snug = snug_opening(heightmap.grid.to_world(np.argwhere(target_mask)), x, y, angle) + heightmap.grid.size
     clear = snug < limit
-    clear[clear] = jaws_clear(heightmap, x[clear], y[clear], angle[clear], snug[clear])
+    clear[clear] = jaws_clear(heightmap, x[clear], y[clear], angle[clear], snug[clear], target_mask=target_mask)
     return snug, clear
 
 
