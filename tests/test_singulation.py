@@ -149,6 +149,25 @@ def test_a_partly_covered_target_gets_a_sweep_above_its_top_toward_the_cover() -
     assert abs(direction) < math.radians(30) and start[0] < 0.45 and length > 0.04
 
 
+def test_a_partly_covered_target_is_dragged_out_from_under_its_cover_before_a_sweep() -> None:
+    """The target's +x 1.5 cm under a 9 cm tall box: where perception rates the scene after a
+    drag graspable, the rule presses on the seen part of the target's top and pulls it out
+    sideways, from under the box, instead of sweeping the box (without that rating it sweeps)."""
+    from dataclasses import replace
+
+    view, _ = _view([(0.45, 0.0)])
+    hm = view.heightmap
+    xy = hm.grid.to_world(np.indices(hm.grid.shape).transpose(1, 2, 0))
+    cover = (xy[..., 0] > 0.46) & (xy[..., 0] < 0.50) & (np.abs(xy[..., 1]) < 0.03)
+    hm.height[cover] = 0.09
+    view.target = replace(view.target, mask=view.target.mask & ~cover, visibility=0.5)
+    assert not heuristic_push(view).drag  # no rating of the scene after it: the sweep
+    view.graspable = lambda heightmap, mask: True
+    drag = heuristic_push(view)
+    assert drag.drag and abs(math.sin(drag.direction)) > 0.99  # out from under the box, sideways
+    assert drag.start[0] < 0.46 and drag.start[2] == pytest.approx(0.05)  # pressing on the seen top
+
+
 def test_a_pile_with_no_free_table_gets_a_push_over_its_lower_layer() -> None:
     """A hidden target under a 5 cm tall heap on a 1.5 cm layer that covers the whole workspace:
     no table is free to come down on, so the push comes down on the layer (fingertips above it)

@@ -409,7 +409,7 @@ def build_parser() -> argparse.ArgumentParser:
                          "targets), or everywhere")
     ev.add_argument("--grasp-threshold", type=float, metavar="Q",
                     help="push suites: grasp once the target's clear grasp is rated above Q (default: the policy "
-                         "configuration's; with the jaw check 0.3, calibrated in RESULTS.md; 0.7 is the paper's)")
+                         "configuration's; with the jaw check 0.1, calibrated in RESULTS.md; 0.7 is the paper's)")
     ev.add_argument("--out", help="folder for records and plots (default results/<suite>)")
     ev.set_defaults(func=_eval)
 

@@ -39,11 +39,11 @@ DEFAULT_ENV = {"state": "crop", "action": "target", "jaw_check": True}
 #: residual action, whose zero action is exactly its push (the target action would clip it).
 BASELINE_ENV = {"random": DEFAULT_ENV, "heuristic": {"state": "crop", "action": "residual", "jaw_check": True}}
 #: The grasp threshold of a jaw-checked evaluation, unless the policy's configuration names one:
-#: the clear grasp on the target succeeds about as often at quality 0.3 as above the paper's 0.7
+#: the clear grasp on the target succeeds about as often at quality 0.1 as above the paper's 0.7
 #: (``benchmarks/target_grasp_calibration.py``, RESULTS.md), so pushing on below 0.7 only spends
 #: the push budget. Without the jaw check the paper's 0.7 (PushGrasp-v0's default) stands: there
 #: the network's quality is all there is, and it is calibrated.
-CLEAR_GRASP_THRESHOLD = 0.3
+CLEAR_GRASP_THRESHOLD = 0.1
 #: Where a learned residual policy's correction is used: ``visible``, only while the target is
 #: fully visible and the rule proposes a straight push (elsewhere the zero correction, i.e. the
 #: rule's own push or drag: the shipped residuals were trained on fully visible cubic targets, with
