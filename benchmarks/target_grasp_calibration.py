@@ -29,7 +29,7 @@ import numpy as np
 from pushgraspthrow.envs.push_grasp import View
 from pushgraspthrow.eval.grasping import plot_reliability, reliability
 from pushgraspthrow.eval.parallel import map_chunks
-from pushgraspthrow.eval.push import make_env, make_push_policy, policy_env_config
+from pushgraspthrow.eval.push import grasp_failure, make_env, make_push_policy, policy_env_config
 from pushgraspthrow.eval.suites import suite_scenario
 from pushgraspthrow.files import write_json, write_jsonl
 from pushgraspthrow.rl.train import git_revision
@@ -44,7 +44,7 @@ BIN_BAR = 0.9  #: every bin above the reported threshold succeeded at least this
 def _record(kind: str, seed: int, look: int, view: View, result: PrimitiveResult, success: bool, executed: bool) -> dict:
     return {"kind": kind, "seed": seed, "look": look, "visibility": round(view.target.visibility, 3),
             "quality": round(view.grasp.quality, 4), "turn": round(view.grasp.turn, 4), "success": success,
-            "executed": executed, "reason": None if result.reason is None else result.reason.value}
+            "executed": executed, "reason": grasp_failure(result, success)}
 
 
 def _episodes(items: list[tuple[str, int]]) -> list[list[dict]]:

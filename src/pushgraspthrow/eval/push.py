@@ -26,6 +26,7 @@ from pushgraspthrow.sim.scenario import Scenario
 
 if TYPE_CHECKING:  # the envs pull in the grasp network (torch); `pgt report` needs only summarize
     from pushgraspthrow.envs.push_grasp import PushGraspEnv
+    from pushgraspthrow.sim.primitives import PrimitiveResult
 
 LEARNED = ("sac", "ddpg")
 POLICIES = (*LEARNED, "random", "heuristic")
@@ -159,12 +160,19 @@ def run_episode(env: PushGraspEnv, policy: Policy, scenario: Scenario, seed: int
     return record
 
 
+def grasp_failure(result: PrimitiveResult, held: bool) -> str | None:
+    """Why a grasp did not hold the target: the grasp primitive's reason (``blocked``,
+    ``nothing_grasped``, ``dropped``, ...), ``other_object`` where it held something else; None if held."""
+    if held:
+        return None
+    return "other_object" if result.reason is None else result.reason.value
+
+
 def _grasp_record(info: dict[str, Any]) -> dict[str, Any]:
     """What an episode's grasp was: the look it was made from (how much of the target was seen),
     its rating, how far the jaws turned from the network's angle [rad], its opening [m], and why it
     failed (the grasp primitive's reason, or ``other_object`` where it held something else)."""
-    grasp, result = info["target_grasp"], info["grasp"]
-    why = None if info["grasped"] else result.reason.value if result.reason is not None else "other_object"
+    grasp, why = info["target_grasp"], grasp_failure(info["grasp"], info["grasped"])
     return {"grasp_visibility": round(float(info["visibility"]), 3), "grasp_quality": round(grasp.quality, 4),
             "grasp_turn": round(grasp.turn, 4), "grasp_width": round(grasp.width, 4), "grasp_failure": why}
 
