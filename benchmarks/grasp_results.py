@@ -58,7 +58,7 @@ def main() -> None:
     parser.add_argument("--calibration-only", action="store_true",
                         help="rerun only the calibration; keep the suites' results in the summary")
     args = parser.parse_args()
-    t0 = time.perf_counter()
+    t0, revision = time.perf_counter(), git_revision()  # before this run writes into the tree
     jobs = [(suite, seed, args.episodes) for suite in ("grasp-isolated", "grasp-clutter") for seed in args.seeds]
     seeds = list(range(CALIBRATION_SEED, CALIBRATION_SEED + args.calibration_scenes))
     chunks = [seeds[i::args.workers * 2] for i in range(args.workers * 2)]
@@ -81,12 +81,12 @@ def main() -> None:
              "n_q_gt_0.7": int((q > 0.7).sum()), "success_if_q_gt_0.7_and_jaws_clear": float(ok[gated].mean()),
              "n_q_gt_0.7_and_jaws_clear": int(gated.sum()), "bins": table,
              "bins_jaws_clear": clear_table,
-             "date": date.today().isoformat(), "git": git_revision()}
+             "date": date.today().isoformat(), "git": revision}
     if args.calibration_only:
         summary = json.loads(Path("results/grasp_summary.json").read_text())
         summary["calibration"] = calib
     else:
-        summary = {"date": date.today().isoformat(), "git": git_revision(), "episodes": args.episodes,
+        summary = {"date": date.today().isoformat(), "git": revision, "episodes": args.episodes,
                    "seeds": args.seeds, "wall_s": round(time.perf_counter() - t0, 1), "suites": {},
                    "calibration": calib}
     print(f"| suite | grasper | success (mean +- std over {len(args.seeds)} seeds x {args.episodes}) | "
