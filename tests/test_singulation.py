@@ -130,20 +130,26 @@ def test_no_push_goes_to_an_axis_that_a_wall_blocks() -> None:
     assert abs(math.cos(direction)) < 0.5  # along the wall, not into it
 
 
-def test_a_partly_covered_target_gets_a_sweep_above_its_top_toward_the_cover() -> None:
-    """Half the target's top seen, a 9 cm tall box on its +x side: the rule's push starts over the
-    visible half, with the fingertips above the target's top, heading for the box."""
+def _covered_view(cover_from: float):
+    """The View of a 5 cm cube target at (0.45, 0) under a 9 cm tall box from x = ``cover_from`` to
+    0.50 (6 cm wide): the mask is what the box leaves seen, the visibility 0.5."""
     from dataclasses import replace
-
-    from pushgraspthrow.envs.singulation import FINGERTIP_BELOW_TCP
 
     view, _ = _view([(0.45, 0.0)])
     hm = view.heightmap
     xy = hm.grid.to_world(np.indices(hm.grid.shape).transpose(1, 2, 0))
-    cover = (xy[..., 0] > 0.45) & (xy[..., 0] < 0.50) & (np.abs(xy[..., 1]) < 0.03)
+    cover = (xy[..., 0] > cover_from) & (xy[..., 0] < 0.50) & (np.abs(xy[..., 1]) < 0.03)
     hm.height[cover] = 0.09
     view.target = replace(view.target, mask=view.target.mask & ~cover, visibility=0.5)
-    push = heuristic_push(view)
+    return view
+
+
+def test_a_partly_covered_target_gets_a_sweep_above_its_top_toward_the_cover() -> None:
+    """Half the target's top seen, a 9 cm tall box on its +x side: the rule's push starts over the
+    visible half, with the fingertips above the target's top, heading for the box."""
+    from pushgraspthrow.envs.singulation import FINGERTIP_BELOW_TCP
+
+    push = heuristic_push(_covered_view(0.45))
     start, direction, length = push.start, push.direction, push.length
     assert start[2] - FINGERTIP_BELOW_TCP > 0.05  # fingertips above the target's 5 cm top
     assert abs(direction) < math.radians(30) and start[0] < 0.45 and length > 0.04
@@ -153,14 +159,7 @@ def test_a_partly_covered_target_is_dragged_out_from_under_its_cover_before_a_sw
     """The target's +x 1.5 cm under a 9 cm tall box: where perception rates the scene after a
     drag graspable, the rule presses on the seen part of the target's top and pulls it out
     sideways, from under the box, instead of sweeping the box (without that rating it sweeps)."""
-    from dataclasses import replace
-
-    view, _ = _view([(0.45, 0.0)])
-    hm = view.heightmap
-    xy = hm.grid.to_world(np.indices(hm.grid.shape).transpose(1, 2, 0))
-    cover = (xy[..., 0] > 0.46) & (xy[..., 0] < 0.50) & (np.abs(xy[..., 1]) < 0.03)
-    hm.height[cover] = 0.09
-    view.target = replace(view.target, mask=view.target.mask & ~cover, visibility=0.5)
+    view = _covered_view(0.46)
     assert not heuristic_push(view).drag  # no rating of the scene after it: the sweep
     view.graspable = lambda heightmap, mask: True
     drag = heuristic_push(view)
