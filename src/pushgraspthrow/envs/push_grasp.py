@@ -17,7 +17,8 @@ physically, done on the image first, so that a neighbour under a finger means "p
 than a blocked grasp. Where the network's (generous) opening would land a finger on something,
 a snug opening just wider than the target's top view is tried there (``grasping.maps.snug_opening``),
 and where that is blocked too, the snug jaws turned to one of the target's squeeze angles (where its
-top view is narrowest locally: across a box's faces; the cell keeps the network's rating).
+top view is narrowest locally: across a box's faces; the cell keeps the network's rating); a snug
+or turned opening must also leave nothing else between the target and either pad.
 Such a clear grasp on the target is more reliable than the network rates it, so every ``pgt eval``
 grasps at ``grasp_threshold=0.1`` (``eval.push.CLEAR_GRASP_THRESHOLD``, calibrated in RESULTS.md);
 what the rule plans on a predicted heightmap (``View.graspable``) still needs the paper's 0.7.

@@ -195,7 +195,9 @@ def target_grasp(maps: GraspMaps, target_mask: np.ndarray, heightmap: Heightmap 
     network's angle is blocked even so, the snug jaws turn to the narrowest of the target's
     squeeze angles (:func:`_squeeze_angles`; on a box, across a pair of faces) that comes down
     clear: in a pile the free sides of a target are often not the ones the network closes on.
-    A cell keeps the network's quality however its jaws turn (``Grasp.turn`` says how far),
+    A snug or turned opening must also leave nothing else between the target and either pad
+    (``jaws_clear(..., target_mask=...)``): centred off the target's middle, it may take in a
+    neighbour on its near side. A cell keeps the network's quality however its jaws turn (``Grasp.turn`` says how far),
     and the best-rated cell with clear jaws is the grasp."""
     region = grasp_region(target_mask, core_fraction)
     if not region.any():
