@@ -101,11 +101,11 @@ FINGERTIP_BELOW_TCP = 0.022
 
 
 def _jaw_frame(points: np.ndarray, x: np.ndarray, y: np.ndarray, angle: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Distances (n grasps, m points) of world ``points`` from each grasp centre along its
-    closing axis and across it."""
+    """Where world ``points`` lie from each grasp centre (n grasps, m points): signed distance along
+    its closing axis, and unsigned distance across it."""
     axis = np.stack([np.cos(angle), np.sin(angle)], axis=-1)  # (n, 2)
     rel = points[None, :, :] - np.stack([x, y], axis=-1)[:, None, :]  # (n, m, 2)
-    along = np.abs(np.einsum("nmk,nk->nm", rel, axis))
+    along = np.einsum("nmk,nk->nm", rel, axis)
     across = np.abs(rel[..., 0] * -axis[:, None, 1] + rel[..., 1] * axis[:, None, 0])
     return along, across
 
@@ -131,7 +131,8 @@ def jaws_clear(heightmap: Heightmap, x: np.ndarray, y: np.ndarray, angle: np.nda
     x, y, angle, width = (np.atleast_1d(np.asarray(v, dtype=float)) for v in (x, y, angle, width))
     cells = np.argwhere(heightmap.height > FINGER_STOP_HEIGHT)
     occupied, height = heightmap.grid.to_world(cells), heightmap.height[tuple(cells.T)]
-    along, across = _jaw_frame(occupied, x, y, angle)
+    signed, across = _jaw_frame(occupied, x, y, angle)
+    along = np.abs(signed)
     inner = width[:, None] / 2
     grow = margin + heightmap.grid.size / 2
     under = (along >= inner - grow) & (along <= inner + FINGER_THICKNESS + grow) & (across <= FINGER_WIDTH / 2 + grow)
@@ -140,22 +141,19 @@ def jaws_clear(heightmap: Heightmap, x: np.ndarray, y: np.ndarray, angle: np.nda
     under |= ((along <= PALM_HALF_LENGTH + grow) & (across <= PALM_HALF_WIDTH + grow)
               & (height[None, :] > palm[:, None] - margin))
     if target_mask is not None:
-        squeezed = _squeezed_in(occupied, target_mask[tuple(cells.T)], x, y, angle, inner - grow, heightmap.grid.size)
+        squeezed = _squeezed_in(signed, target_mask[tuple(cells.T)], inner - grow, heightmap.grid.size)
         under |= squeezed & (across <= FINGER_WIDTH / 2 + grow)
     # the fingers' outer corners must stay inside the walls
     return ~under.any(axis=1) & rectangle_in_workspace(x, y, np.cos(angle), np.sin(angle),
                                                         width / 2 + FINGER_THICKNESS + margin, FINGER_WIDTH / 2 + margin)
 
 
-def _squeezed_in(occupied: np.ndarray, on_target: np.ndarray, x: np.ndarray, y: np.ndarray, angle: np.ndarray,
-                 pad: np.ndarray, cell: float) -> np.ndarray:
-    """(n grasps, m cells): which ``occupied`` cells (world (x, y); ``on_target``: the target's)
-    lie between the target and a pad (``pad`` from the grasp centre along its closing axis), a
-    cell or more past the target's furthest cell on that side: closing, the pad would squeeze
-    them in with the target, or close on them instead. Cells within the target's reach but off
-    its mask are left alone (its own edges, which the mask misses)."""
-    axis = np.stack([np.cos(angle), np.sin(angle)], axis=-1)  # (n, 2)
-    signed = np.einsum("nmk,nk->nm", occupied[None, :, :] - np.stack([x, y], axis=-1)[:, None, :], axis)
+def _squeezed_in(signed: np.ndarray, on_target: np.ndarray, pad: np.ndarray, cell: float) -> np.ndarray:
+    """(n grasps, m cells): which occupied cells (``signed``: their distance along each grasp's
+    closing axis, :func:`_jaw_frame`; ``on_target``: the target's) lie between the target and a
+    pad (``pad`` from the grasp centre), a cell or more past the target's furthest cell on that
+    side: closing, the pad would squeeze them in with the target, or close on them instead. Cells
+    within the target's reach but off its mask are left alone (its own edges, which the mask misses)."""
     squeezed = np.zeros(signed.shape, bool)
     for side in (signed, -signed):
         reach = np.where(on_target[None, :], side, -np.inf).max(axis=1, keepdims=True, initial=-np.inf)
@@ -172,7 +170,7 @@ def snug_opening(target_xy: np.ndarray, x: np.ndarray, y: np.ndarray, angle: np.
     still come down outside the target's top view (``target_xy``, its cells' world (x, y)),
     with ``SNUG_CLEARANCE`` to spare on either side."""
     along, _ = _jaw_frame(target_xy, x, y, np.asarray(angle, dtype=float))
-    return 2 * (along.max(axis=1) + SNUG_CLEARANCE)
+    return 2 * (np.abs(along).max(axis=1) + SNUG_CLEARANCE)
 
 
 #: Where a cell's own jaw angle lands a finger on a neighbour even with the snug opening, the
@@ -197,8 +195,8 @@ def target_grasp(maps: GraspMaps, target_mask: np.ndarray, heightmap: Heightmap 
     clear: in a pile the free sides of a target are often not the ones the network closes on.
     A snug or turned opening must also leave nothing else between the target and either pad
     (``jaws_clear(..., target_mask=...)``): centred off the target's middle, it may take in a
-    neighbour on its near side. A cell keeps the network's quality however its jaws turn (``Grasp.turn`` says how far),
-    and the best-rated cell with clear jaws is the grasp."""
+    neighbour on its near side. A cell keeps the network's quality however its jaws turn
+    (``Grasp.turn`` says how far), and the best-rated cell with clear jaws is the grasp."""
     region = grasp_region(target_mask, core_fraction)
     if not region.any():
         return None
@@ -212,13 +210,13 @@ def target_grasp(maps: GraspMaps, target_mask: np.ndarray, heightmap: Heightmap 
     target_xy = maps.grid.to_world(np.argwhere(target_mask))
     ok = jaws_clear(heightmap, x, y, angle, width)
     todo = _rated_above_clear(ok, quality)  # the network's angle, opened snug
-    snug, clear = _snug_and_clear(heightmap, target_mask, x[todo], y[todo], angle[todo], width[todo])
+    snug, clear = _snug_and_clear(heightmap, target_mask, target_xy, x[todo], y[todo], angle[todo], width[todo])
     width[todo[clear]], ok[todo[clear]] = snug[clear], True
     turn = np.zeros(len(cells))
     for squeeze in _squeeze_angles(target_xy):  # the jaws turned to a squeeze angle, narrowest first
         todo = _rated_above_clear(ok, quality)
         squeezed = np.full(len(todo), squeeze)
-        snug, clear = _snug_and_clear(heightmap, target_mask, x[todo], y[todo], squeezed, MAX_OPENING)
+        snug, clear = _snug_and_clear(heightmap, target_mask, target_xy, x[todo], y[todo], squeezed, MAX_OPENING)
         idx = todo[clear]
         turn[idx] = (squeeze - angle[idx] + math.pi / 2) % math.pi - math.pi / 2
         angle[idx], width[idx], ok[idx] = squeeze, snug[clear], True
@@ -247,13 +245,13 @@ def _squeeze_angles(target_xy: np.ndarray) -> np.ndarray:
     return angles[local][np.argsort(width[local], kind="stable")]
 
 
-def _snug_and_clear(heightmap: Heightmap, target_mask: np.ndarray, x: np.ndarray, y: np.ndarray, angle: np.ndarray,
-                    limit: float | np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def _snug_and_clear(heightmap: Heightmap, target_mask: np.ndarray, target_xy: np.ndarray, x: np.ndarray,
+                    y: np.ndarray, angle: np.ndarray, limit: float | np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """The snug opening of each grasp, and whether it is narrower than ``limit`` with jaws clear
     and nothing else between the target and a pad: an opening this rule chose (unlike the
     network's) may take in what lies beside the target, on the near side of an off-middle cell."""
     # cells are centres: the target reaches half a cell further on either side
-    snug = snug_opening(heightmap.grid.to_world(np.argwhere(target_mask)), x, y, angle) + heightmap.grid.size
+    snug = snug_opening(target_xy, x, y, angle) + heightmap.grid.size  # target_xy: the mask's cells, world (x, y)
     clear = snug < limit
     clear[clear] = jaws_clear(heightmap, x[clear], y[clear], angle[clear], snug[clear], target_mask=target_mask)
     return snug, clear
