@@ -336,10 +336,11 @@ def test_a_push_that_changes_nothing_is_remembered_as_futile_for_the_episode() -
     assert env.view.futile == ()
 
 
-def test_a_drag_that_leaves_the_target_where_it_was_is_futile() -> None:
+def test_a_drag_that_leaves_the_target_where_it_was_or_a_sweep_that_uncovers_nothing_is_futile() -> None:
     """The jaws slipped on the target: the scene changed (a neighbour moved) but the target did
     not, so the drag is futile; the same drag that moved the target 6 cm, or a push, is not; an
-    unfinished push is futile whatever it moved."""
+    unfinished push is futile whatever it moved. A sweep or drag of a partly covered target's
+    cover is futile where the target's seen share grew by less than ``MIN_UNCOVERED``."""
     from pushgraspthrow.envs.push_grasp import View, _futile
     from pushgraspthrow.grasping.maps import GraspMaps
     from pushgraspthrow.perception.heightmap import Grid, Heightmap
@@ -348,11 +349,11 @@ def test_a_drag_that_leaves_the_target_where_it_was_is_futile() -> None:
     grid = Grid()
     xy = grid.to_world(np.indices(grid.shape).transpose(1, 2, 0))
 
-    def view(target: tuple[float, float], neighbour: tuple[float, float]) -> View:
+    def view(target: tuple[float, float], neighbour: tuple[float, float], visibility: float = 1.0) -> View:
         masks = [(np.abs(xy[..., 0] - x) < 0.025) & (np.abs(xy[..., 1] - y) < 0.025) for x, y in (target, neighbour)]
         height = np.where(masks[0] | masks[1], 0.05, 0.0)
         hm = Heightmap(height, np.zeros((*grid.shape, 3), np.uint8), np.zeros(grid.shape, bool), grid)
-        seen = TargetDetection(visible=True, mask=masks[0], position=np.array([*target, 0.05]), visibility=1.0)
+        seen = TargetDetection(visible=True, mask=masks[0], position=np.array([*target, 0.05]), visibility=visibility)
         zeros = np.zeros(grid.shape, np.float32)
         return View(hm, seen, GraspMaps(zeros, zeros, zeros, grid), 0.0, np.array([*target, 0.05]))
 
@@ -364,3 +365,12 @@ def test_a_drag_that_leaves_the_target_where_it_was_is_futile() -> None:
     assert not _futile(push, True, before, view((0.45, 0.0), (0.45, 0.04)))
     assert _futile(push, False, before, view((0.45, 0.0), (0.45, 0.04)))
     assert _futile(push, True, before, before)
+    # over a partly covered target: a sweep above its top, or a drag pressed off it, that moved
+    # the cover but uncovered no more of the target is futile; one that uncovered more is not
+    covered = view((0.45, 0.0), (0.45, 0.06), visibility=0.5)
+    sweep = Push(np.array([0.43, 0.0, 0.08]), math.pi / 2, 0.1)
+    cover_drag = Push(np.array([0.45, 0.05, 0.05]), math.pi / 2, 0.1, drag=True)
+    for move in (sweep, cover_drag):
+        assert _futile(move, True, covered, view((0.45, 0.0), (0.45, 0.10), visibility=0.52))
+        assert not _futile(move, True, covered, view((0.45, 0.0), (0.45, 0.10), visibility=0.9))
+    assert not _futile(push, True, covered, view((0.45, 0.0), (0.45, 0.10), visibility=0.52))  # a push beside it

@@ -155,6 +155,19 @@ def test_a_partly_covered_target_gets_a_sweep_above_its_top_toward_the_cover() -
     assert abs(direction) < math.radians(30) and start[0] < 0.45 and length > 0.04
 
 
+def test_a_partly_covered_target_that_no_sweep_reaches_gets_its_cover_dragged_off() -> None:
+    """Half the target's top seen under a 9 cm tall box on its +x side, and on its -x side a
+    neighbour a little higher than its top, where the sweep's jaws would come down: no sweep
+    fits, so the closed jaws press on the box's top beside the target and drag it off, along +x."""
+    view = _covered_view(0.45)
+    hm = view.heightmap
+    xy = hm.grid.to_world(np.indices(hm.grid.shape).transpose(1, 2, 0))
+    hm.height[(xy[..., 0] > 0.36) & (xy[..., 0] < 0.42) & (np.abs(xy[..., 1]) < 0.05)] = 0.057
+    drag = heuristic_push(view)
+    assert drag.drag and abs(drag.direction) < math.radians(10)  # straight off the target
+    assert drag.start[0] > 0.45 and drag.start[2] == pytest.approx(0.09)  # pressing on the box's top
+
+
 def test_a_partly_covered_target_is_dragged_out_from_under_its_cover_before_a_sweep() -> None:
     """The target's +x 1.5 cm under a 9 cm tall box: where perception rates the scene after a
     drag graspable, the rule presses on the seen part of the target's top and pulls it out

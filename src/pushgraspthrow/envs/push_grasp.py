@@ -37,7 +37,8 @@ top and pulled off the wall, :meth:`~pushgraspthrow.sim.primitives.Primitives.dr
 correction then shifts, turns and stretches the drag the same way. The rule proposes no push
 like one of this episode's that changed nothing seen (fewer than ``MIN_CHANGED_CELLS`` heightmap
 cells), that the robot could not finish, or a drag that left the target where it was
-(``View.futile``): from an unchanged view it would propose it again. The other action
+(``View.futile``), or a sweep or drag of what covers a partly covered target that uncovered no
+more of it: from an unchanged view it would propose it again. The other action
 configurations make straight pushes only, as in the paper.
 
 ## Action space
@@ -105,7 +106,7 @@ from pushgraspthrow.grasping.network import GraspNet
 from pushgraspthrow.perception.camera import RayCastCamera
 from pushgraspthrow.perception.heightmap import Heightmap, HeightmapBuilder
 from pushgraspthrow.perception.target import TargetDetection, TargetModel, detect_target
-from pushgraspthrow.envs.singulation import PUSH_Z, Push, heuristic_push
+from pushgraspthrow.envs.singulation import FINGERTIP_BELOW_TCP, PARTLY_HIDDEN, PUSH_Z, Push, heuristic_push
 from pushgraspthrow.sim.cell import WorkCell
 from pushgraspthrow.sim.layout import WORKSPACE, in_workspace
 from pushgraspthrow.sim.primitives import PrimitiveConfig, PrimitiveResult, Primitives
@@ -117,6 +118,7 @@ ACTIONS = ("paper", "target", "residual")
 CROP = 16  #: crop side in policy-map cells (8 mm)
 MIN_CHANGED_CELLS = 10  #: a push that changes fewer heightmap cells (4 mm) changed nothing (measured: 0 then)
 MIN_DRAG_MOVE = 0.02  #: a drag on the target that moves it less than this [m] slipped
+MIN_UNCOVERED = 0.05  #: a sweep or drag of its cover that uncovers less of the target than this (share of its top) was futile
 RESIDUAL = np.array([0.015, 0.015, math.pi / 8, 0.02])  #: full-scale corrections of the residual action
 Sampler = Callable[[np.random.Generator], Scenario]
 
@@ -403,14 +405,20 @@ class PushGraspEnv(gym.Env):
 def _futile(push: Push, finished: bool, before: View, after: View) -> bool:
     """Whether ``push`` was futile: the robot could not finish it, it changed fewer than
     ``MIN_CHANGED_CELLS`` heightmap cells by more than 5 mm (a jammed push, or one that slid over
-    everything), or, a drag pressed on the target, it moved the target less than ``MIN_DRAG_MOVE``
-    (the jaws slipped on it)."""
+    everything), a drag pressed on the target moved it less than ``MIN_DRAG_MOVE`` (the jaws
+    slipped on it), or a sweep over a partly covered target (or a drag pressed off it) uncovered
+    less than ``MIN_UNCOVERED`` more of it (the cover stayed: the next sweep heads for another)."""
     if not finished or int((np.abs(after.heightmap.height - before.heightmap.height) > 0.005).sum()) < MIN_CHANGED_CELLS:
         return True
-    if not (push.drag and before.target.visible and after.target.visible):
+    if not before.target.visible:
         return False
-    pressed = before.target.mask[tuple(before.heightmap.grid.clipped_cell(push.start[:2]))]
-    return bool(pressed and np.linalg.norm(after.target.position[:2] - before.target.position[:2]) < MIN_DRAG_MOVE)
+    pressed = push.drag and before.target.mask[tuple(before.heightmap.grid.clipped_cell(push.start[:2]))]
+    over = push.start[2] - FINGERTIP_BELOW_TCP > before.target.position[2]
+    if (before.target.visibility < PARTLY_HIDDEN and (over or push.drag) and not pressed
+            and after.target.visibility < before.target.visibility + MIN_UNCOVERED):
+        return True  # a sweep or drag of what covers the target that uncovered no more of it
+    return bool(pressed and after.target.visible
+                and np.linalg.norm(after.target.position[:2] - before.target.position[:2]) < MIN_DRAG_MOVE)
 
 
 def _crop(image: np.ndarray, centre: np.ndarray, heightmap: Heightmap) -> np.ndarray:

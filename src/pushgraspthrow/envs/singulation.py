@@ -20,13 +20,16 @@ the jaws come down on it). With none of these it pushes the target itself along 
 direction, stopping before the target comes within a finger's room of a wall. A partly covered
 target is first dragged out from under its cover where that leaves it graspable (the drag's jaws
 press only where nothing stands higher than its top), or else swept: a push just above its top,
-toward what covers it. A hidden target lies under
+toward what covers it (toward each cover in turn, the largest first); where no sweep's jaws can
+come down over it, the cover is dragged off it (the jaws press on the cover's top beside it and
+pull it straight away). A hidden target lies under
 something: it is uncovered by a push through the pile with the fingertips just above the target's
 height (known from its model), which carries off what lies on it and passes over what is lower;
 where the pile leaves no free table for the closed jaws, the push comes down higher. Each branch
 offers its pushes in order; the rule makes the first unlike every futile push of this episode
-(``View.futile``: it changed nothing, the robot could not finish it, or a drag left the target
-where it was): a jammed push repeated from the same view would change nothing again. It is
+(``View.futile``: it changed nothing, the robot could not finish it, a drag left the target
+where it was, or a sweep or drag of its cover uncovered no more of a partly covered target): a
+jammed push repeated from the same view would change nothing again. It is
 the ``heuristic`` baseline of Task 1 and the base push of the ``action="residual"``
 configuration of PushGrasp-v0.
 """
@@ -72,6 +75,7 @@ THROUGH_HEIGHTS = (PUSH_Z, 0.045, 0.065, 0.085, 0.105)
 DRAG_BEHIND = 0.015
 DRAG_SLIP = 0.02  #: the jaws slip this much on a dragged object before it follows (measured: 1.5-2 cm) [m]
 DRAG_MARGIN = 0.015  #: a drag out goes this much further than the prediction needs (the slip varies) [m]
+COVER_DRAG = 0.10  #: how far a drag pulls what covers the target off it [m]
 DRAG_OUTS = (0.06, 0.08, 0.10, 0.12)  #: how far a drag may pull a blocked target with a free top out [m]
 #: Pushes along lines this close [m] that go this close to the same way [rad] are alike: the rule
 #: does not repeat a push like one that changed nothing (a residual correction moves a push up to
@@ -137,6 +141,7 @@ def _candidates(view: View) -> Iterator[Push]:
         if view.graspable is not None:  # where the scene after it is rated graspable; else sweep it off
             yield from _drag_out(view, centre, target_cells, inside, under_palm, mask)
         yield from _sweep_off(view, xy, centre)
+        yield from _drag_cover_off(view, xy, centre)
     # a free top: pull the target out of the way, where perception rates the scene after it
     # graspable (without that rating, only where no jaw axis is free)
     if view.target.visibility >= PARTLY_HIDDEN and (view.graspable is not None or
@@ -150,28 +155,58 @@ def _candidates(view: View) -> Iterator[Push]:
     yield from _through(centre, hm.height, xy, target_cells)
 
 
+def _covers(view: View) -> list[np.ndarray]:
+    """What covers the target: the connected groups (masks) of cells that stand higher than its
+    top within ``RING_CELLS`` of its visible part, the largest first (one group of all of them
+    where there is only one); none where fewer than ``MIN_COVER_CELLS`` stand higher."""
+    top = float(view.target.position[2])  # the highest point on its mask
+    ring = ndimage.binary_dilation(view.target.mask, iterations=RING_CELLS) & ~view.target.mask
+    over = ring & (view.heightmap.height > top + 0.01)
+    if over.sum() < MIN_COVER_CELLS:
+        return []
+    labels, n = ndimage.label(over)
+    sizes = ndimage.sum(over, labels, range(1, n + 1))
+    covers = [labels == i + 1 for i in np.argsort(-sizes, kind="stable") if sizes[i] >= MIN_COVER_CELLS]
+    return covers if len(covers) > 1 else [over]
+
+
+def _drag_cover_off(view: View, xy: np.ndarray, centre: np.ndarray) -> Iterator[Push]:
+    """Drags of what covers the target off it, straight away from it: the closed jaws press on
+    the cover's top where it is seen beside the target (where nothing stands higher) and pull it along."""
+    hm = view.heightmap
+    for cover in _covers(view):
+        at = xy[cover.reshape(-1)].mean(axis=0)
+        u = at - centre
+        if np.linalg.norm(u) < 1e-6:
+            continue
+        u /= np.linalg.norm(u)
+        top = float(hm.height[tuple(hm.grid.clipped_cell(at))])
+        if top <= float(view.target.position[2]) + 0.01:  # ``at`` falls between the cover's cells
+            continue
+        drag = _drag(at + u * DRAG_BEHIND, u, COVER_DRAG, top, _higher_than(hm, top))  # pressing at ``at``
+        if drag is not None:
+            yield drag
+
+
 def _sweep_off(view: View, xy: np.ndarray, centre: np.ndarray) -> Iterator[Push]:
     """Pushes just above the target's top, from over its visible part toward what stands higher
     beside it (what covers the rest of it), to carry that off; none where nothing covers it."""
     hm = view.heightmap
     top = float(view.target.position[2])  # the highest point on its mask
-    ring = ndimage.binary_dilation(view.target.mask, iterations=RING_CELLS) & ~view.target.mask
-    over = ring & (hm.height > top + 0.01)
-    if over.sum() < MIN_COVER_CELLS:
-        return
-    u = xy[over.reshape(-1)].mean(axis=0) - centre
-    reach = float(np.linalg.norm(u))
-    if reach < 1e-6:
-        return
-    u /= reach
     z = top + FINGERTIP_BELOW_TCP + SWEEP_CLEARANCE
     below = xy[(hm.height > z - FINGERTIP_BELOW_TCP - 0.005).reshape(-1)]  # would meet the fingertips
     palm = xy[(hm.height > z + PALM_ABOVE_TCP - 0.01).reshape(-1)]
-    for back in np.arange(0.0, 0.12, 0.015):  # from further back where the palm would come down on the cover
-        start = centre - u * back
-        length = _short_of_walls(start, u, reach + back + 0.05)
-        if length >= MIN_PUSH and _free(start, u, below, palm, margin=0.005):
-            yield Push(np.array([start[0], start[1], z]), math.atan2(u[1], u[0]), length)
+    for cover in _covers(view):  # toward each cover, the largest first
+        u = xy[cover.reshape(-1)].mean(axis=0) - centre
+        reach = float(np.linalg.norm(u))
+        if reach < 1e-6:
+            continue
+        u /= reach
+        for back in np.arange(0.0, 0.12, 0.015):  # from further back where the palm would come down on the cover
+            start = centre - u * back
+            length = _short_of_walls(start, u, reach + back + 0.05)
+            if length >= MIN_PUSH and _free(start, u, below, palm, margin=0.005):
+                yield Push(np.array([start[0], start[1], z]), math.atan2(u[1], u[0]), length)
 
 
 def _jaw_axes(centre: np.ndarray, target_cells: np.ndarray) -> list[tuple[np.ndarray, float]]:
