@@ -36,9 +36,9 @@ The rule's proposal may be a drag (a target against a wall that no push frees is
 top and pulled off the wall, :meth:`~pushgraspthrow.sim.primitives.Primitives.drag`); the
 correction then shifts, turns and stretches the drag the same way. The rule proposes no push
 like one of this episode's that changed nothing seen (fewer than ``MIN_CHANGED_CELLS`` heightmap
-cells), that the robot could not finish, or a drag that left the target where it was
-(``View.futile``), or a sweep or drag of what covers a partly covered target that uncovered no
-more of it: from an unchanged view it would propose it again. The other action
+cells), that the robot could not finish, a drag that left the target where it was, or a sweep
+or drag of what covers a partly covered target that uncovered no more of it (``View.futile``):
+from an unchanged view it would propose it again. The other action
 configurations make straight pushes only, as in the paper.
 
 ## Action space
@@ -118,7 +118,9 @@ ACTIONS = ("paper", "target", "residual")
 CROP = 16  #: crop side in policy-map cells (8 mm)
 MIN_CHANGED_CELLS = 10  #: a push that changes fewer heightmap cells (4 mm) changed nothing (measured: 0 then)
 MIN_DRAG_MOVE = 0.02  #: a drag on the target that moves it less than this [m] slipped
-MIN_UNCOVERED = 0.05  #: a sweep or drag of its cover that uncovers less of the target than this (share of its top) was futile
+#: A sweep or drag of its cover that uncovers less of a partly covered target than this (a share
+#: of its top) was futile.
+MIN_UNCOVERED = 0.05
 RESIDUAL = np.array([0.015, 0.015, math.pi / 8, 0.02])  #: full-scale corrections of the residual action
 Sampler = Callable[[np.random.Generator], Scenario]
 
@@ -138,7 +140,8 @@ class View:
     #: perception rates it (the rule's lookahead); None where no grasp rating is at hand
     graspable: Callable[[Heightmap, np.ndarray], bool] | None = None
     #: this episode's futile pushes: they changed nothing seen, the robot could not finish them,
-    #: or (drags) they left the target where it was; the rule proposes none like them again
+    #: (drags) they left the target where it was, or (sweeps, cover drags) they uncovered no more
+    #: of a partly covered target; the rule proposes none like them again
     futile: tuple[Push, ...] = ()
 
 
