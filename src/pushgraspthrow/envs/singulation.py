@@ -170,16 +170,21 @@ def _covers(view: View) -> list[np.ndarray]:
     return covers if len(covers) > 1 else [over]
 
 
+def _toward_covers(view: View, xy: np.ndarray, centre: np.ndarray) -> Iterator[tuple[np.ndarray, np.ndarray, float]]:
+    """For each cover (:func:`_covers`, the largest first): where it is seen beside the target (its
+    cells' mean), the unit vector from ``centre`` toward there, and how far that is."""
+    for cover in _covers(view):
+        at = xy[cover.reshape(-1)].mean(axis=0)
+        reach = float(np.linalg.norm(at - centre))
+        if reach >= 1e-6:
+            yield at, (at - centre) / reach, reach
+
+
 def _drag_cover_off(view: View, xy: np.ndarray, centre: np.ndarray) -> Iterator[Push]:
     """Drags of what covers the target off it, straight away from it: the closed jaws press on
     the cover's top where it is seen beside the target (where nothing stands higher) and pull it along."""
     hm = view.heightmap
-    for cover in _covers(view):
-        at = xy[cover.reshape(-1)].mean(axis=0)
-        u = at - centre
-        if np.linalg.norm(u) < 1e-6:
-            continue
-        u /= np.linalg.norm(u)
+    for at, u, _ in _toward_covers(view, xy, centre):
         top = float(hm.height[tuple(hm.grid.clipped_cell(at))])
         if top <= float(view.target.position[2]) + 0.01:  # ``at`` falls between the cover's cells
             continue
@@ -196,12 +201,7 @@ def _sweep_off(view: View, xy: np.ndarray, centre: np.ndarray) -> Iterator[Push]
     z = top + FINGERTIP_BELOW_TCP + SWEEP_CLEARANCE
     below = xy[(hm.height > z - FINGERTIP_BELOW_TCP - 0.005).reshape(-1)]  # would meet the fingertips
     palm = xy[(hm.height > z + PALM_ABOVE_TCP - 0.01).reshape(-1)]
-    for cover in _covers(view):  # toward each cover, the largest first
-        u = xy[cover.reshape(-1)].mean(axis=0) - centre
-        reach = float(np.linalg.norm(u))
-        if reach < 1e-6:
-            continue
-        u /= reach
+    for _, u, reach in _toward_covers(view, xy, centre):  # toward each cover, the largest first
         for back in np.arange(0.0, 0.12, 0.015):  # from further back where the palm would come down on the cover
             start = centre - u * back
             length = _short_of_walls(start, u, reach + back + 0.05)
