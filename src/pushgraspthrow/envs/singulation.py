@@ -140,8 +140,9 @@ def _candidates(view: View) -> Iterator[Push]:
     if view.target.visibility < PARTLY_HIDDEN:  # something lies on the target: pull it out from under
         if view.graspable is not None:  # where the scene after it is rated graspable; else sweep it off
             yield from _drag_out(view, centre, target_cells, inside, under_palm, mask)
-        yield from _sweep_off(view, xy, centre)
-        yield from _drag_cover_off(view, xy, centre)
+        covers = list(_toward_covers(view, xy, centre))
+        yield from _sweep_off(view, xy, centre, covers)
+        yield from _drag_cover_off(view, covers)
     # a free top: pull the target out of the way, where perception rates the scene after it
     # graspable (without that rating, only where no jaw axis is free)
     if view.target.visibility >= PARTLY_HIDDEN and (view.graspable is not None or
@@ -180,11 +181,12 @@ def _toward_covers(view: View, xy: np.ndarray, centre: np.ndarray) -> Iterator[t
             yield at, (at - centre) / reach, reach
 
 
-def _drag_cover_off(view: View, xy: np.ndarray, centre: np.ndarray) -> Iterator[Push]:
-    """Drags of what covers the target off it, straight away from it: the closed jaws press on
-    the cover's top where it is seen beside the target (where nothing stands higher) and pull it along."""
+def _drag_cover_off(view: View, covers: list[tuple[np.ndarray, np.ndarray, float]]) -> Iterator[Push]:
+    """Drags of what covers the target off it (``covers``: :func:`_toward_covers`), straight away
+    from it: the closed jaws press on the cover's top where it is seen beside the target (where
+    nothing stands higher) and pull it along."""
     hm = view.heightmap
-    for at, u, _ in _toward_covers(view, xy, centre):
+    for at, u, _ in covers:
         top = float(hm.height[tuple(hm.grid.clipped_cell(at))])
         if top <= float(view.target.position[2]) + 0.01:  # ``at`` falls between the cover's cells
             continue
@@ -193,15 +195,17 @@ def _drag_cover_off(view: View, xy: np.ndarray, centre: np.ndarray) -> Iterator[
             yield drag
 
 
-def _sweep_off(view: View, xy: np.ndarray, centre: np.ndarray) -> Iterator[Push]:
+def _sweep_off(view: View, xy: np.ndarray, centre: np.ndarray,
+               covers: list[tuple[np.ndarray, np.ndarray, float]]) -> Iterator[Push]:
     """Pushes just above the target's top, from over its visible part toward what stands higher
-    beside it (what covers the rest of it), to carry that off; none where nothing covers it."""
+    beside it (``covers``: :func:`_toward_covers`, what covers the rest of it), to carry that off;
+    none where nothing covers it."""
     hm = view.heightmap
     top = float(view.target.position[2])  # the highest point on its mask
     z = top + FINGERTIP_BELOW_TCP + SWEEP_CLEARANCE
     below = xy[(hm.height > z - FINGERTIP_BELOW_TCP - 0.005).reshape(-1)]  # would meet the fingertips
     palm = xy[(hm.height > z + PALM_ABOVE_TCP - 0.01).reshape(-1)]
-    for _, u, reach in _toward_covers(view, xy, centre):  # toward each cover, the largest first
+    for _, u, reach in covers:  # toward each cover, the largest first
         for back in np.arange(0.0, 0.12, 0.015):  # from further back where the palm would come down on the cover
             start = centre - u * back
             length = _short_of_walls(start, u, reach + back + 0.05)
