@@ -261,15 +261,16 @@ def test_a_partly_seen_target_against_a_wall_is_cleared_in_front_and_then_dragge
     assert drag.start[2] == pytest.approx(0.05) and FINGER_ROOM <= drag.length <= 0.1
 
 
-def test_in_a_corner_a_target_is_dragged_out_along_a_wall_carrying_one_neighbour_past_the_other() -> None:
-    """Task 1 #4: a target in the far corner with a neighbour on each inward face. It is pulled out
-    of the corner along one wall, pushing the neighbour in its path ahead and sliding past the other
-    (4 mm beside its path) until it has left that one behind, so the jaws can close across the
-    wall's direction."""
+def test_in_a_corner_a_target_is_dragged_out_diagonally_carrying_both_neighbours() -> None:
+    """Task 1 #4: a target in the far corner with a neighbour on each inward face. Pulled out of
+    the corner diagonally, it pushes both neighbours ahead and leaves each behind the other's
+    line, so the jaws can close along either wall's direction."""
     view, _ = _view([(0.622, 0.172), (0.568, 0.172), (0.622, 0.118)])
     drag = heuristic_push(view)
-    assert drag.drag and min(math.cos(drag.direction), math.sin(drag.direction)) < -0.99  # along a wall
-    assert drag.length >= 0.1  # past the neighbour beside it, its 5 cm and a finger's room
+    assert drag.drag
+    assert math.cos(drag.direction) == pytest.approx(-math.sqrt(0.5), abs=1e-6)
+    assert math.sin(drag.direction) == pytest.approx(-math.sqrt(0.5), abs=1e-6)
+    assert drag.length >= 0.1  # each neighbour's 5 cm and a finger's half width, both ways
 
 
 def test_in_a_corner_a_partly_seen_target_has_its_unreachable_neighbour_dragged_ahead_first() -> None:
@@ -340,55 +341,6 @@ def test_what_a_drag_carries_moves_on_ahead_of_the_target_and_not_into_a_wall() 
     assert np.all(moved[n:] == 0)
     near_wall = _view([(0.60, 0.0)])[0]
     assert _carried(np.array([0.545, 0.0]), X, 0.06, target_xy + [0.095, 0.0], cells(near_wall)) is None
-
-
-def test_a_block_ahead_of_a_turned_targets_flank_moves_on_by_what_the_flank_travels_past_the_gap() -> None:
-    """A target turned 45 deg (a diamond seen along x) and a 2.5 x 1.4 cm block beside its tip,
-    1-1.5 cm ahead of its flank and 3 cm ahead of its centre: dragged 6 cm along x, the flank
-    meets the block, which moves on by 6 cm less that gap (taking the target's front to be its
-    tip, 3.5 cm ahead, would have the block carried more than the 6 cm)."""
-    from pushgraspthrow.envs.singulation import _carried
-
-    cells = Grid().to_world(np.indices(Grid().shape).transpose(1, 2, 0)).reshape(-1, 2)
-    rel = cells - [0.45, 0.0]
-    diamond = cells[np.abs(rel[:, 0]) + np.abs(rel[:, 1]) < 0.035]  # a 5 cm square turned 45 deg
-    block = cells[(rel[:, 0] > 0.028) & (rel[:, 0] < 0.053) & (rel[:, 1] > 0.02) & (rel[:, 1] < 0.034)]
-    after, n = _carried(np.array([0.45, 0.0]), X, 0.06, diamond, block)
-    moved = np.linalg.norm(after - block, axis=1)
-    assert n == len(block) and np.allclose(moved, moved[0]) and 0.06 - 0.02 < moved[0] < 0.06 - 0.005
-
-
-def test_a_push_through_the_target_never_pushes_it_into_a_wall() -> None:
-    """A target 1.5 cm from the far wall, in a 1.5 cm layer that covers the workspace (no free
-    table for the closed jaws at the lowest height): every push the rule would make through it,
-    at every height, stops before the target's far side reaches the wall."""
-    from pushgraspthrow.envs.singulation import WALL_GAP, _through
-
-    view, target_xy = _view([(0.61, 0.0), (0.555, 0.0), (0.61, 0.055), (0.61, -0.055)])
-    hm = view.heightmap
-    hm.height[hm.height == 0] = 0.015
-    xy = hm.grid.to_world(np.argwhere(np.ones(hm.grid.shape, bool)))
-    pushes = list(_through(view.anchor[:2], hm.height, xy, target_xy))
-    assert pushes
-    for push in pushes[:-1]:  # the last is the one that reports "blocked"
-        u = np.array([math.cos(push.direction), math.sin(push.direction)])
-        if _swept(push.start, push.direction, push.length, target_xy).any():
-            half = np.abs((target_xy - view.anchor[:2]) @ u).max()
-            end = push.start[:2] + u * (push.length + PUSHER_REACH + half)  # the target's centre at the end
-            assert _room_to_wall(end, u) >= half + WALL_GAP - 1e-6
-
-
-def test_a_drag_presses_further_forward_where_a_higher_neighbour_stands_under_the_jaws_back() -> None:
-    """A taller neighbour 1 cm behind a 5 cm target: pressed 1.5 cm behind its centre the jaws' back
-    would come down on the neighbour, so a drag out presses nearer the centre, on the target alone."""
-    from pushgraspthrow.envs.singulation import PRESS_BEHIND, _drag
-
-    centre, top = np.array([0.45, 0.0]), 0.05
-    behind = _view([(0.45 - 0.06, 0.0)])[0]  # its near face 1 cm behind the target's back face
-    tall = behind.heightmap.grid.to_world(np.argwhere(behind.target.mask))
-    assert _drag(centre, X, 0.1, top, tall) is None
-    drag = _drag(centre, X, 0.1, top, tall, behind=PRESS_BEHIND)
-    assert drag.drag and centre[0] - 0.015 < drag.start[0] <= centre[0]
 
 
 def test_a_drag_never_presses_where_something_higher_stands_under_the_jaws() -> None:

@@ -5,9 +5,7 @@ under the palm (what stands higher than the palm's underside at the grasp, a tal
 A target whose top is free (fully seen) is first dragged out: the closed jaws press on its top and
 pull it along by friction, the one move besides the straight push. The rule predicts, rigidly on
 the heightmap, the scene each drag leaves: the target moved, into free table or through a
-neighbour in its path (where its seen outline sweeps, not its extent along the drag: a turned
-target's flank trails its corner) that it carries ahead, leaving its side neighbours behind; the
-jaws press behind its centre, or nearer it where a taller neighbour stands under their back. It makes the first drag
+neighbour that it carries ahead (it leaves its side neighbours behind). It makes the first drag
 (free ones before carrying ones, then the shortest) whose predicted scene perception rates
 graspable (``View.graspable``: the grasp network and the jaws' check on the predicted heightmap),
 or, without that rating, only where every jaw axis is blocked, one after which some jaw axis is free.
@@ -19,8 +17,7 @@ hit the blocker solidly, leave it room to move and pass the target by. A target 
 can free and that stands within a finger's room of a wall is dragged off the wall: what stands
 in its way is pushed aside first, or, where no push reaches that either, dragged ahead (where
 the jaws come down on it). With none of these it pushes the target itself along the freest
-direction, stopping before the target comes within a finger's room of a wall (or, where no such
-push exists, before it reaches the wall: pushed into a wall, a target can ride up it and over). A partly covered
+direction, stopping before the target comes within a finger's room of a wall. A partly covered
 target is first dragged out from under its cover where that leaves it graspable (the drag's jaws
 press only where nothing stands higher than its top), or else swept: a push just above its top,
 toward what covers it (toward each cover in turn, the largest first); where no sweep's jaws can
@@ -76,9 +73,6 @@ THROUGH_HEIGHTS = (PUSH_Z, 0.045, 0.065, 0.085, 0.105)
 #: A drag presses this far behind the dragged object's centre, seen along the drag: pulled by its
 #: top at its centre, a cube tips over its leading edge (table friction 0.65 > 0.5) and slips out.
 DRAG_BEHIND = 0.015
-#: Where a drag out presses behind the target's centre, the first where the jaws come down on it alone [m]:
-#: a flat target's neighbour behind it may stand under the jaws' back.
-PRESS_BEHIND = (DRAG_BEHIND, 0.0075, 0.0)
 DRAG_SLIP = 0.02  #: the jaws slip this much on a dragged object before it follows (measured: 1.5-2 cm) [m]
 DRAG_MARGIN = 0.015  #: a drag out goes this much further than the prediction needs (the slip varies) [m]
 COVER_DRAG = 0.10  #: how far a drag pulls what covers the target off it [m]
@@ -196,7 +190,7 @@ def _drag_cover_off(view: View, covers: list[tuple[np.ndarray, np.ndarray, float
         top = float(hm.height[tuple(hm.grid.clipped_cell(at))])
         if top <= float(view.target.position[2]) + 0.01:  # ``at`` falls between the cover's cells
             continue
-        drag = _drag(at, u, COVER_DRAG, top, _higher_than(hm, top), behind=(0.0,))
+        drag = _drag(at + u * DRAG_BEHIND, u, COVER_DRAG, top, _higher_than(hm, top))  # pressing at ``at``
         if drag is not None:
             yield drag
 
@@ -307,7 +301,7 @@ def _drag_from_walls(view: View, centre: np.ndarray, target_cells: np.ndarray, o
 def _drag_out(view: View, centre: np.ndarray, target_cells: np.ndarray, others: np.ndarray,
               under_palm: np.ndarray, near_target: np.ndarray) -> Iterator[Push]:
     """The drags (of ``DRAG_OUTS``, along 16 directions) after which the target is graspable, by a
-    rigid prediction: the target moves along, what lies in its path is carried ahead
+    rigid prediction: the target moves along, what lies straight ahead of it is carried ahead
     (:func:`_carried`), the rest stays. Drags that carry nothing come first, then the shortest,
     then the one that carries least. With ``view.graspable``, the predicted scene is rated as
     perception would rate it (the grasp network and the jaws' check on the predicted heightmap);
@@ -323,7 +317,7 @@ def _drag_out(view: View, centre: np.ndarray, target_cells: np.ndarray, others: 
                 continue
             after, load = carried
             length = d + DRAG_SLIP + DRAG_MARGIN
-            drag = _drag(centre, u, length, top, higher, behind=PRESS_BEHIND)
+            drag = _drag(centre, u, length, top, higher)
             if drag is not None and drag.length >= length - 1e-9:
                 candidates.append(((load > 0, d, load, k), u * d, after, drag))
     for _, move, after, drag in sorted(candidates, key=lambda c: c[0]):
@@ -360,48 +354,28 @@ def _shifted(image: np.ndarray, move: np.ndarray, hm: Heightmap) -> np.ndarray:
 def _carried(centre: np.ndarray, u: np.ndarray, d: float, target_cells: np.ndarray,
              others: np.ndarray, overshoot: float = 0.0) -> tuple[np.ndarray, int] | None:
     """``others`` after the target moves ``d`` along ``u``, and how many cells it carried: the cells
-    in its path (:func:`_gaps_ahead`) that it reaches, and those in line behind them, move on as
-    one block. None if that block would meet a wall or is longer than two cubes."""
+    straight ahead of it (within its width) that it reaches, and those in line behind them, move
+    on as one block. None if that block would meet a wall or is longer than two cubes."""
     half = _half_extent(target_cells, centre, u)
+    half_across = _half_extent(target_cells, centre, np.array([-u[1], u[0]]))
     if half + d + overshoot > _room_to_wall(centre, u) - WALL_GAP:
         return None
-    along, _ = _along_across(others, centre, u)
-    gap = _gaps_ahead(target_cells, others, centre, u)
-    ahead = np.flatnonzero(np.isfinite(gap))
-    ahead = ahead[np.argsort(gap[ahead])]
-    shift = d - (gap[ahead[0]] if len(ahead) else math.inf)
+    along, across = _along_across(others, centre, u)
+    ahead = np.flatnonzero((along > 0) & (across < half_across + 0.01))  # others leave out 8 mm round the target
+    ahead = ahead[np.argsort(along[ahead])]
+    shift = half + d - (along[ahead[0]] if len(ahead) else math.inf)
     if shift <= 0:
         return others, 0
     n = 1
-    while n < len(ahead) and gap[ahead[n]] < gap[ahead[n - 1]] + 0.01 + shift:  # touching, or reached
+    while n < len(ahead) and along[ahead[n]] < along[ahead[n - 1]] + 0.01 + shift:  # touching, or reached
         n += 1
     block = ahead[:n]
-    if np.ptp(along[block]) > 4 * CUBE_HALF + 0.01 or \
-            along[block].max() + shift + overshoot > _room_to_wall(centre, u) - WALL_GAP:
+    if along[block[-1]] - along[block[0]] > 4 * CUBE_HALF + 0.01 or \
+            along[block[-1]] + shift + overshoot > _room_to_wall(centre, u) - WALL_GAP:
         return None
     after = others.copy()
     after[block] += u * shift
     return after, n
-
-
-def _gaps_ahead(target_cells: np.ndarray, cells: np.ndarray, centre: np.ndarray, u: np.ndarray,
-                margin: float = 0.01, cell: float = 0.004) -> np.ndarray:
-    """How far the target (its seen cells) moves along ``u`` before it meets each of ``cells``:
-    inf for those out of its path (beside or behind it, or more than ``margin`` to its side)."""
-    perp = np.array([-u[1], u[0]])
-    t_along, t_across = (target_cells - centre) @ u, (target_cells - centre) @ perp
-    c_along, c_across = (cells - centre) @ u, (cells - centre) @ perp
-    lo = math.floor((t_across.min() - margin) / cell)
-    front = np.full(math.floor((t_across.max() + margin) / cell) - lo + 1, -math.inf)
-    np.maximum.at(front, np.floor(t_across / cell).astype(int) - lo, t_along)
-    reach = int(round(margin / cell))  # the target's front, grown sideways by ``margin``
-    front = ndimage.maximum_filter1d(front, 2 * reach + 1, mode="constant", cval=-math.inf)
-    index = np.floor(c_across / cell).astype(int) - lo
-    inside = (index >= 0) & (index < len(front))
-    gap = np.full(len(cells), math.inf)
-    gap[inside] = c_along[inside] - front[index[inside]]
-    gap[~np.isfinite(gap) | (gap < -cell)] = math.inf  # beside the target, not ahead of it
-    return gap
 
 
 def _free_axis(centre: np.ndarray, target_cells: np.ndarray, others: np.ndarray, under_palm: np.ndarray) -> bool:
@@ -411,17 +385,15 @@ def _free_axis(centre: np.ndarray, target_cells: np.ndarray, others: np.ndarray,
     return any(not _blocked_axes(centre, [(axis, half)], others, under_palm) for axis, half in axes)
 
 
-def _drag(centre: np.ndarray, u: np.ndarray, length: float, top: float, higher: np.ndarray,
-          behind: tuple[float, ...] = (DRAG_BEHIND,)) -> Push | None:
-    """A drag of what stands at ``centre`` (its seen top at ``top``) along ``u``, pressed the first
-    of ``behind`` behind it where the closed jaws come down on nothing standing ``higher`` (cells)
-    and cut short of the walls; None if no such press leaves a drag of ``MIN_PUSH`` or more."""
-    for back in behind:
-        start = centre - u * back
-        cut = _short_of_walls(start, u, length)
-        if cut >= MIN_PUSH and not _under_jaws(start, u, higher):
-            return Push(np.array([*start, top]), math.atan2(u[1], u[0]), cut, drag=True)
-    return None
+def _drag(centre: np.ndarray, u: np.ndarray, length: float, top: float, higher: np.ndarray) -> Push | None:
+    """A drag of what stands at ``centre`` (its seen top at ``top``) along ``u``, pressed
+    ``DRAG_BEHIND`` behind it and cut short of the walls; None if that leaves too short a drag, or
+    if the closed jaws would come down on something standing ``higher`` (cells) instead."""
+    start = centre - u * DRAG_BEHIND
+    length = _short_of_walls(start, u, length)
+    if length < MIN_PUSH or _under_jaws(start, u, higher):
+        return None
+    return Push(np.array([*start, top]), math.atan2(u[1], u[0]), length, drag=True)
 
 
 def _higher_than(hm: Heightmap, top: float) -> np.ndarray:
@@ -461,24 +433,23 @@ def _through(centre: np.ndarray, height: np.ndarray, xy: np.ndarray,
     """Pushes through ``centre`` from a free start behind it, along the freest of 16 directions first.
 
     With the target's cells, the push stops before it brings the target within a finger's room
-    of a wall, at every height (a target against a wall can only be grasped with the jaws closing
-    along it), or where no such push exists, before it reaches the wall (into a wall, a target
-    lying on something rides up and over it). Where the closed jaws find no free
+    of a wall: a target against a wall can only be grasped with the jaws closing along it (and
+    where no such push exists, the target is pushed anyway). Where the closed jaws find no free
     table to come down on around ``centre`` (a dense pile), the push is made higher, over what
     is lower, carrying off the tops of the pile; it is made no lower than ``lowest`` (TCP height)
     where such a push carries something."""
+    occupied, tall = _obstacles(height, xy, PUSH_Z)
+    if target_cells is not None:
+        yield from _through_at(centre, occupied, tall, PUSH_Z, target_cells)
     above = [lowest] * (lowest > PUSH_Z) + [z for z in THROUGH_HEIGHTS if z >= lowest]
-    heights = above + [z for z in THROUGH_HEIGHTS if z < lowest]  # lower only where nothing higher carries anything
-    # the target is pushed no closer to a wall than a finger's room, or else up to it, never into it
-    for room in (FINGER_ROOM, WALL_GAP) if target_cells is not None else (None,):
-        for z in heights:
-            yield from _through_at(centre, *_obstacles(height, xy, z), z, target_cells, room)
+    for z in above + [z for z in THROUGH_HEIGHTS if z < lowest]:  # lower only where nothing higher carries anything
+        yield from _through_at(centre, *_obstacles(height, xy, z), z)
     # nowhere to come down even over the pile: a push that will report "blocked"
     yield Push(np.array([centre[0] - 0.08, centre[1], PUSH_Z]), 0.0, 0.1)
 
 
 def _through_at(centre: np.ndarray, occupied: np.ndarray, tall: np.ndarray, z: float,
-                target_cells: np.ndarray | None = None, room: float | None = None) -> Iterator[Push]:
+                target_cells: np.ndarray | None = None) -> Iterator[Push]:
     """:func:`_through`'s pushes at TCP height ``z`` (``occupied``/``tall``: what it meets there)."""
     for back in np.arange(0.0, 0.1, 0.015):  # boxed in all round: push the neighbours behind too
         pushes = []
@@ -490,7 +461,7 @@ def _through_at(centre: np.ndarray, occupied: np.ndarray, tall: np.ndarray, z: f
                 half = _half_extent(target_cells, centre, u)
                 # the pusher's front carries the target's near edge: its centre ends
                 # length + PUSHER_REACH + half ahead of the start
-                length = min(length, _room_to_wall(start, u) - PUSHER_REACH - 2 * half - room)
+                length = min(length, _room_to_wall(start, u) - PUSHER_REACH - 2 * half - FINGER_ROOM)
             if (length < MIN_PUSH or not _free(start, u, occupied, tall)
                     or _first_contact(start, u, occupied, -0.004) > length + PUSHER_REACH - MIN_CARRY):
                 continue
