@@ -81,6 +81,7 @@ def test_push_eval_writes_the_design_json_fields(tmp_path) -> None:
     assert {"suite", "algo", "episodes", "success_rate", "avg_actions", "avg_pushes", "failures", "wall_s"} <= set(summary)
     assert summary["suite"] == "task1" and len(summary["rows"]) == 10
     assert set(summary["failures"]) >= {"target_out_of_workspace", "inaccurate_grasp", "push_budget_exhausted"}
+    assert summary["environment"]["mujoco"] and summary["environment"]["cpu"]  # what the records replay on
     records = (tmp_path / "task1_heuristic_seed0.jsonl").read_text().splitlines()
     assert len(records) == 10
     assert main(["eval", "cubic", "--algo", "heuristic,telepathy", "--episodes", "1"]) == 2

@@ -220,7 +220,7 @@ def _eval_grasping(args: argparse.Namespace) -> int:
         confident = "-" if r["success_if_q_gt_0.7"] is None else f"{r['success_if_q_gt_0.7'] * 100:.1f}%"
         print(f"| {r['algo']} | {r['success_rate'] * 100:.1f}% | {confident} | {r['wall_s']:.0f} |")
     if args.json:
-        write_json(args.json, report["results"][0] if len(algos) == 1 else report)
+        _write_summary(args.json, report["results"][0] if len(algos) == 1 else report)
     return 0
 
 
@@ -246,8 +246,15 @@ def _eval_push(args: argparse.Namespace) -> int:
                   f"{t['avg_pushes']:.2f} | {f['target_out_of_workspace']} | {f['inaccurate_grasp']} | "
                   f"{f['push_budget_exhausted']} | {f['throw_miss']} |")
     if args.json:
-        write_json(args.json, report["results"][0] if len(algos) == 1 else report)
+        _write_summary(args.json, report["results"][0] if len(algos) == 1 else report)
     return 0
+
+
+def _write_summary(path: str, summary: dict) -> None:
+    """An evaluation's summary JSON, with what it was measured with (``provenance.environment``)."""
+    from pushgraspthrow.provenance import environment
+
+    write_json(path, {**summary, "environment": environment()})
 
 
 def _policy_files(items: list[str] | None, learned: tuple[str, ...]) -> dict[str, str]:
@@ -295,7 +302,7 @@ def _eval(args: argparse.Namespace) -> int:
         print(f"| {r['algo']} | {r['success_rate'] * 100:.1f}% | {r['landing_error_median'] * 100:.1f} cm | {r['wall_s']:.0f} |")
     payload = report["results"][0] if len(report["results"]) == 1 else report
     if args.json:
-        write_json(args.json, payload)
+        _write_summary(args.json, payload)
     print(f"records and plots in {out}")
     return 0
 

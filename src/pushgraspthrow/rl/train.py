@@ -34,6 +34,7 @@ from stable_baselines3.common.noise import NormalActionNoise
 
 import pushgraspthrow
 from pushgraspthrow.errors import ConfigError
+from pushgraspthrow.provenance import environment
 from pushgraspthrow.rl.config import TrainConfig
 
 ALGO_CLASSES = {"sac": SAC, "ddpg": DDPG}
@@ -259,7 +260,7 @@ class Run:
             "steps_to_threshold": self.steps_to_threshold(), "threshold": self.config.success_threshold,
             "final_eval": self.curve[-1], "git": self._git, "pushgraspthrow": pushgraspthrow.__version__,
             "stable_baselines3": stable_baselines3.__version__, "torch": torch.__version__,
-            "date": time.strftime("%Y-%m-%d"),
+            "date": time.strftime("%Y-%m-%d"), "environment": environment(),
         }
         (self.out / "meta.json").write_text(json.dumps(meta, indent=2) + "\n")
 

@@ -1,0 +1,39 @@
+"""What a result was measured with: the package versions and the machine.
+
+Simulated piles are chaotic: a last-bit difference in MuJoCo's or NumPy's arithmetic (another CPU's
+vector instructions, another release) settles a pile differently, and the episode goes another way.
+Records replay exactly only with the same versions on the same kind of CPU, so every evaluation
+summary and training run says which ones it had (:func:`environment`).
+"""
+
+from __future__ import annotations
+
+import os
+import platform
+from importlib import metadata
+
+#: The distributions whose versions decide what a simulated episode does.
+PACKAGES = ("pushgraspthrow", "mujoco", "numpy", "scipy", "torch", "gymnasium", "stable-baselines3")
+
+
+def cpu_model() -> str:
+    """The CPU's model name (from ``/proc/cpuinfo`` on Linux; else what ``platform`` says)."""
+    try:
+        with open("/proc/cpuinfo") as f:
+            for line in f:
+                if line.startswith("model name"):
+                    return line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    return platform.processor() or platform.machine()
+
+
+def environment() -> dict[str, object]:
+    """Python, the versions of :data:`PACKAGES` (None where one is not installed), the CPU and its cores."""
+    versions: dict[str, object] = {"python": platform.python_version()}
+    for name in PACKAGES:
+        try:
+            versions[name] = metadata.version(name)
+        except metadata.PackageNotFoundError:
+            versions[name] = None
+    return {**versions, "cpu": cpu_model(), "cores": os.cpu_count()}
