@@ -1,5 +1,6 @@
-"""Draw one push-suite episode look by look: the heightmap at each look, the target outlined, the
-push (white) or drag (orange) made from it, and the grasp (magenta) where one was rated.
+"""Draw one push-suite episode look by look: what the robot saw and did at each look
+(``viz.perception_panel``: the heightmap with the target's outline and the grasp-quality map, with the
+push or drag made from it, or the grasp), one panel under the other, and print each look.
 
 Usage:
     python tools/episode_looks.py piles --row partial --seed 100462 --out out/looks.png
@@ -11,22 +12,20 @@ Episode ``seed`` of a row is the one ``pgt eval SUITE --seed S`` plays as its ep
 from __future__ import annotations
 
 import argparse
-import math
 from pathlib import Path
 
-import matplotlib
+import imageio.v2 as imageio
+import numpy as np
+import torch
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-import torch  # noqa: E402
-
-from pushgraspthrow.eval.push import make_env, make_push_policy, policy_env_config  # noqa: E402
-from pushgraspthrow.eval.suites import suite_rows, suite_scenario  # noqa: E402
+from pushgraspthrow.eval.push import make_env, make_push_policy, policy_env_config
+from pushgraspthrow.eval.suites import suite_rows, suite_scenario
+from pushgraspthrow.viz import perception_panel
 
 
-def play(suite: str, row: str, seed: int, algo: str, policy_file: str | None) -> tuple[list, dict]:
-    """The episode's looks, each with the push made from it (None for the last look, or a grasp)."""
+def play(suite: str, row: str, seed: int, algo: str, policy_file: str | None) -> tuple[list, dict, float]:
+    """The episode's looks, each with the push made from it (None for the last look, or a grasp),
+    its final info and the env's grasp threshold."""
     env = make_env(suite, policy_env_config(algo, policy_file))
     policy = make_push_policy(algo, env, policy_file=policy_file)
     obs, info = env.reset(seed=seed, options={"scenario": suite_scenario(suite, row, seed)})
@@ -37,36 +36,7 @@ def play(suite: str, row: str, seed: int, algo: str, policy_file: str | None) ->
         looks.append((view, env.executed if env.executed is not before else None))
         done = terminated or truncated
     looks.append((env.view, None))
-    return looks, info
-
-
-def draw(looks: list, info: dict, out: Path) -> None:
-    """One panel per look, side by side, saved to ``out``."""
-    fig, axes = plt.subplots(1, len(looks), figsize=(3.2 * len(looks), 3.4), squeeze=False)
-    for ax, (view, push) in zip(axes[0], looks):
-        grid = view.heightmap.grid
-        x0, x1, y0, y1 = grid.bounds
-        ax.imshow(view.heightmap.height.T, origin="lower", extent=(x0, x1, y0, y1), cmap="viridis", vmin=0, vmax=0.12)
-        if view.target.mask.any():
-            ax.contour(np.linspace(x0, x1, grid.shape[0]), np.linspace(y0, y1, grid.shape[1]),
-                       view.target.mask.T.astype(float), [0.5], colors="r", linewidths=1)
-        title = f"seen {view.target.visibility:.2f}, rated {view.quality:.2f}"
-        if push is not None:
-            ax.arrow(push.start[0], push.start[1], push.length * math.cos(push.direction),
-                     push.length * math.sin(push.direction), color="orange" if push.drag else "w", width=0.002,
-                     length_includes_head=True)
-            title += f"\n{'drag' if push.drag else 'push'} at z {push.start[2]:.3f} m"
-        if view.grasp is not None:
-            g = view.grasp
-            dx, dy = math.cos(g.angle) * g.width / 2, math.sin(g.angle) * g.width / 2
-            ax.plot([g.x - dx, g.x + dx], [g.y - dy, g.y + dy], "m-", linewidth=2)
-        ax.set_title(title, fontsize=8)
-        ax.tick_params(labelsize=6)
-    outcome = "success" if info.get("success") else f"failed: {info.get('failure')}"
-    fig.suptitle(f"{outcome}, {info.get('pushes', 0)} pushes", fontsize=9)
-    fig.tight_layout()
-    out.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(out, dpi=90)
+    return looks, info, env.grasp_threshold
 
 
 def main() -> None:
@@ -80,8 +50,14 @@ def main() -> None:
     args = parser.parse_args()
     torch.set_num_threads(1)
     row = args.row or suite_rows(args.suite)[0]
-    looks, info = play(args.suite, row, args.seed, args.algo, args.policy)
-    draw(looks, info, args.out)
+    looks, info, threshold = play(args.suite, row, args.seed, args.algo, args.policy)
+    panels = []
+    for k, (view, push) in enumerate(looks):
+        move = "-" if push is None else f"{'drag' if push.drag else 'push'} at z {push.start[2]:.3f} m, {push.length:.3f} m"
+        print(f"look {k}: seen {view.target.visibility:.2f}, rated {view.quality:.2f}; {move}")
+        panels.append(perception_panel(view, push=push, grasp=view.grasp if push is None else None, threshold=threshold))
+    args.out.parent.mkdir(parents=True, exist_ok=True)
+    imageio.imwrite(args.out, np.concatenate(panels, axis=0))
     print(f"{args.out}: {len(looks)} looks, success {bool(info.get('success'))}, failure {info.get('failure')}")
 
 
