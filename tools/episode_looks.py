@@ -53,9 +53,10 @@ def main() -> None:
     looks, info, threshold = play(args.suite, row, args.seed, args.algo, args.policy)
     panels = []
     for k, (view, push) in enumerate(looks):
-        move = "-" if push is None else f"{'drag' if push.drag else 'push'} at z {push.start[2]:.3f} m, {push.length:.3f} m"
+        move = "-" if push is None else f"{'drag' if push.drag else 'push'} {push.length:.3f} m at z {push.start[2]:.3f} m"
         print(f"look {k}: seen {view.target.visibility:.2f}, rated {view.quality:.2f}; {move}")
-        panels.append(perception_panel(view, push=push, grasp=view.grasp if push is None else None, threshold=threshold))
+        grasp = view.grasp if push is None else None
+        panels.append(perception_panel(view, push=push, grasp=grasp, threshold=threshold))
     args.out.parent.mkdir(parents=True, exist_ok=True)
     imageio.imwrite(args.out, np.concatenate(panels, axis=0))
     print(f"{args.out}: {len(looks)} looks, success {bool(info.get('success'))}, failure {info.get('failure')}")
