@@ -53,7 +53,8 @@ def main() -> None:
     looks, info, threshold = play(args.suite, row, args.seed, args.algo, args.policy)
     panels = []
     for k, (view, push) in enumerate(looks):
-        move = "-" if push is None else f"{'drag' if push.drag else 'push'} {push.length:.3f} m at z {push.start[2]:.3f} m"
+        kind = "-" if push is None else ("drag" if push.drag else "push")
+        move = kind if push is None else f"{kind} {push.length:.3f} m at z {push.start[2]:.3f} m"
         print(f"look {k}: seen {view.target.visibility:.2f}, rated {view.quality:.2f}; {move}")
         grasp = view.grasp if push is None else None
         panels.append(perception_panel(view, push=push, grasp=grasp, threshold=threshold))
