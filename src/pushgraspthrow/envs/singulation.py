@@ -17,7 +17,8 @@ hit the blocker solidly, leave it room to move and pass the target by. A target 
 can free and that stands within a finger's room of a wall is dragged off the wall: what stands
 in its way is pushed aside first, or, where no push reaches that either, dragged ahead (where
 the jaws come down on it). With none of these it pushes the target itself along the freest
-direction, stopping before the target comes within a finger's room of a wall. A partly covered
+direction, stopping before the target comes within a finger's room of a wall (or, where no such
+push exists, before it reaches the wall: pushed into a wall, a target can ride up it and over). A partly covered
 target is first dragged out from under its cover where that leaves it graspable (the drag's jaws
 press only where nothing stands higher than its top), or else swept: a push just above its top,
 toward what covers it (toward each cover in turn, the largest first); where no sweep's jaws can
@@ -433,24 +434,26 @@ def _through(centre: np.ndarray, height: np.ndarray, xy: np.ndarray,
     """Pushes through ``centre`` from a free start behind it, along the freest of 16 directions first.
 
     With the target's cells, the push stops before it brings the target within a finger's room
-    of a wall: a target against a wall can only be grasped with the jaws closing along it (and
-    where no such push exists, the target is pushed anyway). Where the closed jaws find no free
+    of a wall, at every height (a target against a wall can only be grasped with the jaws closing
+    along it), or where no such push exists, before it reaches the wall (into a wall, a target
+    lying on something rides up and over it). Where the closed jaws find no free
     table to come down on around ``centre`` (a dense pile), the push is made higher, over what
     is lower, carrying off the tops of the pile; it is made no lower than ``lowest`` (TCP height)
     where such a push carries something."""
-    occupied, tall = _obstacles(height, xy, PUSH_Z)
-    if target_cells is not None:
-        yield from _through_at(centre, occupied, tall, PUSH_Z, target_cells)
     above = [lowest] * (lowest > PUSH_Z) + [z for z in THROUGH_HEIGHTS if z >= lowest]
-    for z in above + [z for z in THROUGH_HEIGHTS if z < lowest]:  # lower only where nothing higher carries anything
-        yield from _through_at(centre, *_obstacles(height, xy, z), z)
+    heights = above + [z for z in THROUGH_HEIGHTS if z < lowest]  # lower only where nothing higher carries anything
+    # the target is pushed no closer to a wall than a finger's room, or else up to it, never into it
+    for wall_room in (FINGER_ROOM, WALL_GAP) if target_cells is not None else (0.0,):
+        for z in heights:
+            yield from _through_at(centre, *_obstacles(height, xy, z), z, target_cells, wall_room)
     # nowhere to come down even over the pile: a push that will report "blocked"
     yield Push(np.array([centre[0] - 0.08, centre[1], PUSH_Z]), 0.0, 0.1)
 
 
 def _through_at(centre: np.ndarray, occupied: np.ndarray, tall: np.ndarray, z: float,
-                target_cells: np.ndarray | None = None) -> Iterator[Push]:
-    """:func:`_through`'s pushes at TCP height ``z`` (``occupied``/``tall``: what it meets there)."""
+                target_cells: np.ndarray | None = None, wall_room: float = FINGER_ROOM) -> Iterator[Push]:
+    """:func:`_through`'s pushes at TCP height ``z`` (``occupied``/``tall``: what it meets there), leaving
+    the target (its cells) ``wall_room`` from the wall ahead."""
     for back in np.arange(0.0, 0.1, 0.015):  # boxed in all round: push the neighbours behind too
         pushes = []
         for k in range(16):
@@ -461,7 +464,7 @@ def _through_at(centre: np.ndarray, occupied: np.ndarray, tall: np.ndarray, z: f
                 half = _half_extent(target_cells, centre, u)
                 # the pusher's front carries the target's near edge: its centre ends
                 # length + PUSHER_REACH + half ahead of the start
-                length = min(length, _room_to_wall(start, u) - PUSHER_REACH - 2 * half - FINGER_ROOM)
+                length = min(length, _room_to_wall(start, u) - PUSHER_REACH - 2 * half - wall_room)
             if (length < MIN_PUSH or not _free(start, u, occupied, tall)
                     or _first_contact(start, u, occupied, -0.004) > length + PUSHER_REACH - MIN_CARRY):
                 continue
