@@ -437,6 +437,25 @@ def test_a_blocker_off_the_axis_line_is_pushed_further_off_it() -> None:
     assert push is not None and math.cos(push.direction) == pytest.approx(1.0)
 
 
+def test_a_blocker_that_no_push_reaches_is_dragged_off_the_axis_by_its_top() -> None:
+    """A blocker 1 cm off the y axis: its drag presses on its top (no free table is needed beside
+    it) and pulls it on toward +x, out of the jaws' corridor; against the wall the drag would be
+    cut too short to clear the corridor, and none is made."""
+    from pushgraspthrow.envs.singulation import BLOCKER_DRAG, _blocker_drag
+
+    view, _ = _view([(0.45, 0.0), (0.46, 0.065)])
+    hm = view.heightmap
+    others = hm.grid.to_world(np.argwhere((hm.height > 0.01) & ~view.target.mask))
+    drag = next(_blocker_drag(hm, np.array([0.46, 0.065]), np.array([-1.0, 0.0]), np.array([0.45, 0.0]), others))
+    assert drag.drag and math.cos(drag.direction) == pytest.approx(1.0) and drag.length >= BLOCKER_DRAG
+    assert drag.start[2] == pytest.approx(0.05) and np.linalg.norm(drag.start[:2] - [0.46, 0.065]) < 0.01
+    view, _ = _view([(0.56, 0.0), (0.57, 0.065)])  # the blocker 5.5 cm from the far wall (x = 0.65)
+    hm = view.heightmap
+    others = hm.grid.to_world(np.argwhere((hm.height > 0.01) & ~view.target.mask))
+    assert next(_blocker_drag(hm, np.array([0.57, 0.065]), np.array([-1.0, 0.0]), np.array([0.56, 0.0]), others),
+                None) is None
+
+
 def test_a_drag_out_is_the_first_whose_predicted_scene_perception_rates_graspable() -> None:
     """Neighbours on three sides: the rule asks ``view.graspable`` about the scene each drag
     would leave (target and mask moved, its old place free) and makes the first it accepts."""

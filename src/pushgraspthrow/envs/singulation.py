@@ -16,7 +16,9 @@ further off the axis first, from where the closed jaws come down on free table; 
 hit the blocker solidly, leave it room to move and pass the target by. A target that no push
 can free and that stands within a finger's room of a wall is dragged off the wall: what stands
 in its way is pushed aside first, or, where no push reaches that either, dragged ahead (where
-the jaws come down on it). With none of these it pushes the target itself along the freest
+the jaws come down on it). Failing those, a blocker is dragged off the axis by its top, out of the
+jaws' corridor (in a dense pile no free table may be left beside it to push it from). With none
+of these it pushes the target itself along the freest
 direction, stopping before the target comes within a finger's room of a wall (or, where no such
 push exists, before it reaches the wall: pushed into a wall, a target can ride up it and over). A partly covered
 target is first dragged out from under its cover where that leaves it graspable (the drag's jaws
@@ -77,6 +79,8 @@ DRAG_BEHIND = 0.015
 DRAG_SLIP = 0.02  #: the jaws slip this much on a dragged object before it follows (measured: 1.5-2 cm) [m]
 DRAG_MARGIN = 0.015  #: a drag out goes this much further than the prediction needs (the slip varies) [m]
 COVER_DRAG = 0.10  #: how far a drag pulls what covers the target off it [m]
+#: A blocker's drag must carry it at least this far, out of the jaws' corridor (a wall may cut it shorter) [m]
+BLOCKER_DRAG = 2 * CORRIDOR + DRAG_SLIP
 DRAG_OUTS = (0.06, 0.08, 0.10, 0.12)  #: how far a drag may pull a blocked target with a free top out [m]
 #: Pushes along lines this close [m] that go this close to the same way [rad] are alike: the rule
 #: does not repeat a push like one that changed nothing (a residual correction moves a push up to
@@ -153,6 +157,8 @@ def _candidates(view: View) -> Iterator[Push]:
         yield from _blocker_push(blocker, perp, occupied, tall, target_near, centre)
     if blocked or not axes:  # what the walls leave of the jaw axes is blocked, and no push frees it
         yield from _drag_from_walls(view, centre, target_cells, others, occupied, tall, target_near)
+    for _, blocker, perp in blocked:  # no push reaches a blocker: drag one off the axis by its top
+        yield from _blocker_drag(hm, blocker, perp, centre, others)
     # nothing blocks any axis (the net may still doubt), or no blocker can be pushed: push the target
     yield from _through(centre, hm.height, xy, target_cells)
 
@@ -270,6 +276,21 @@ def _blocker_push(blocker: np.ndarray, perp: np.ndarray, occupied: np.ndarray, t
                     and _room_ahead(start, direction, occupied, contact) >= MIN_CARRY
                     and _first_contact(start, direction, target_near, 0.005) > length + PUSHER_REACH):
                 yield Push(np.array([start[0], start[1], PUSH_Z]), math.atan2(direction[1], direction[0]), length)
+
+
+def _blocker_drag(hm: Heightmap, blocker: np.ndarray, perp: np.ndarray, centre: np.ndarray,
+                  others: np.ndarray) -> Iterator[Push]:
+    """A drag that pulls a blocker sideways (along ``perp``, away from the axis through ``centre``)
+    out of the jaws' corridor, the closed jaws pressing on its top at the cell of ``others`` nearest
+    to ``blocker`` (where it blocks the axis): in a dense pile no free table may be left beside it
+    to push it from. Nothing where that cell is bare table, something higher than its top stands
+    under the jaws, or a wall leaves less than ``BLOCKER_DRAG`` of the drag."""
+    u = perp if (blocker - centre) @ perp >= 0 else -perp
+    press = others[np.argmin(np.linalg.norm(others - blocker, axis=1))] if len(others) else blocker
+    top = float(hm.height[tuple(hm.grid.clipped_cell(press))])
+    drag = _drag(press + u * DRAG_BEHIND, u, COVER_DRAG + DRAG_SLIP, top, _higher_than(hm, top)) if top > 0.01 else None
+    if drag is not None and drag.length >= BLOCKER_DRAG:
+        yield drag
 
 
 def _drag_from_walls(view: View, centre: np.ndarray, target_cells: np.ndarray, others: np.ndarray,
