@@ -1,0 +1,55 @@
+#!/usr/bin/env bash
+# Re-measure every push-suite record that RESULTS.md's Task 1 and Task 3 tables are built from (the rule,
+# the shipped SAC and DDPG, the training seeds, random) on this machine, in two lanes of one core each,
+# then rebuild the tables with `pgt report`. A change to the rule, the grasp check or the envs changes
+# every one of these records, and records made on another machine do not replay here (RESULTS.md, top),
+# so they are re-measured together, on one machine.
+#
+# Usage: benchmarks/remeasure_push.sh [LOGDIR]      (from the repository root, with `pgt` on PATH)
+# About 2.5 h on the project's 2-core AMD EPYC machine. Each finished command leaves LOGDIR/<name>.done
+# (its wall clock and command line); rerunning the script skips those, so an interrupted run resumes.
+set -euo pipefail
+LOG=${1:-runs/remeasure}
+T=results/task1/training_seeds
+mkdir -p "$LOG"
+# the combined runs below write one summary per suite (shipped_seed<S>.json): drop the per-policy ones
+rm -f results/{task1,piles,cubic,task3}/{heuristic,sac,ddpg}_seed{0,100}.json
+
+run() {  # run CORE NAME ARGS...: `pgt eval ARGS` pinned to CORE, once
+    local core=$1 name=$2 start=$SECONDS
+    shift 2
+    [ -f "$LOG/$name.done" ] && return 0
+    taskset -c "$core" pgt eval "$@" > "$LOG/$name.log" 2>&1
+    echo "$((SECONDS - start)) s: pgt eval $*" > "$LOG/$name.done"
+}
+
+seed() {  # seed CORE SUITE ALGO CONFIG T: a training seed's policy on SUITE
+    local core=$1 suite=$2 algo=$3 config=$4 t=$5
+    run "$core" "${suite}_${config}_seed$t" "$suite" --algo "$algo" --policy "$algo=$T/push_${config}_seed$t/model.zip" \
+        --episodes 100 --out "results/$suite/seeds/${config}_seed$t"
+}
+
+lane_a() {
+    run 0 task1 task1 --algo heuristic,sac,ddpg --episodes 100 --out results/task1 --json results/task1/shipped_seed0.json
+    for t in 0 1 2; do seed 0 piles sac sac-residual "$t"; done
+    seed 0 task1 sac sac-residual 0
+    run 0 task3 task3 --algo sac,ddpg,heuristic --episodes 100 --out results/task3 --json results/task3/shipped_seed0.json
+    run 0 cubic cubic --algo heuristic,sac,ddpg --episodes 100 --out results/cubic --json results/cubic/shipped_seed0.json
+    run 0 cubic_random cubic --algo random --episodes 40 --out results/cubic --json results/cubic/random_seed0.json
+}
+
+lane_b() {
+    run 1 piles piles --algo heuristic,sac,ddpg --episodes 100 --out results/piles --json results/piles/shipped_seed0.json
+    run 1 piles_random piles --algo random --episodes 40 --out results/piles --json results/piles/random_seed0.json
+    run 1 task1_random task1 --algo random --episodes 40 --out results/task1 --json results/task1/random_seed0.json
+    for t in 1 2; do seed 1 task1 sac sac-residual "$t"; done
+    for t in 1 2; do seed 1 task1 ddpg ddpg-residual "$t"; seed 1 piles ddpg ddpg-residual "$t"; done
+    run 1 task3_100 task3 --algo sac,ddpg,heuristic --episodes 100 --seed 100 --out results/task3 \
+        --json results/task3/shipped_seed100.json
+}
+
+lane_a & a=$!
+lane_b & b=$!
+wait $a && wait $b
+pgt report
+cat "$LOG"/*.done
