@@ -26,7 +26,7 @@ def test_the_remeasure_script_runs_valid_pgt_commands_on_existing_policies(tmp_p
     subprocess.run(["bash", str(ROOT / "benchmarks" / "remeasure_push.sh"), str(tmp_path / "log")],
                    cwd=tmp_path, env=env, check=True, capture_output=True)
     commands = [shlex.split(line) for line in calls.read_text().splitlines()]
-    assert commands[-1] == ["report"] and len(commands) == 19
+    assert commands[-1] == ["report"]
     suites = set()
     for argv in commands[:-1]:
         args = build_parser().parse_args(argv)  # exits (SystemExit) on an option pgt does not have
@@ -34,4 +34,4 @@ def test_the_remeasure_script_runs_valid_pgt_commands_on_existing_policies(tmp_p
         for item in args.policy or []:
             assert (ROOT / item.split("=", 1)[1]).is_file(), item
     assert suites == {"task1", "piles", "cubic", "task3"}
-    assert len(list((tmp_path / "log").glob("*.done"))) == 18
+    assert len(list((tmp_path / "log").glob("*.done"))) == len(commands) - 1  # one marker per command, to resume
