@@ -16,16 +16,18 @@ ROOT = Path(__file__).resolve().parents[1]
 
 
 @pytest.mark.skipif(shutil.which("taskset") is None, reason="the script pins its lanes with taskset")
-def test_the_remeasure_script_runs_valid_pgt_commands_on_existing_policies(tmp_path: Path) -> None:
+def test_the_remeasure_script_runs_valid_pgt_commands_on_existing_policies_once(tmp_path: Path) -> None:
     fake = tmp_path / "bin"
     fake.mkdir()
     (fake / "pgt").write_text('#!/bin/sh\necho "$@" >> "$PGT_CALLS"\n')
     (fake / "pgt").chmod(0o755)
     calls = tmp_path / "calls.txt"
     env = {**os.environ, "PATH": f"{fake}:{os.environ['PATH']}", "PGT_CALLS": str(calls)}
-    subprocess.run(["bash", str(ROOT / "benchmarks" / "remeasure_push.sh"), str(tmp_path / "log")],
-                   cwd=tmp_path, env=env, check=True, capture_output=True)
+    script = ["bash", str(ROOT / "benchmarks" / "remeasure_push.sh"), str(tmp_path / "log")]
+    subprocess.run(script, cwd=tmp_path, env=env, check=True, capture_output=True)
     commands = [shlex.split(line) for line in calls.read_text().splitlines()]
+    subprocess.run(script, cwd=tmp_path, env=env, check=True, capture_output=True)  # resumed: all done
+    assert calls.read_text().splitlines()[len(commands):] == ["report"]
     assert commands[-1] == ["report"]
     suites = set()
     for argv in commands[:-1]:
