@@ -50,6 +50,12 @@ lane_b() {
 
 lane_a & a=$!
 lane_b & b=$!
-wait $a && wait $b
+failed=0
+wait "$a" || failed=1  # wait for both lanes before judging either
+wait "$b" || failed=1
+if [ "$failed" = 1 ]; then
+    echo "a lane failed (its last command's log in $LOG); rerun to resume" >&2
+    exit 1
+fi
 pgt report
 cat "$LOG"/*.done

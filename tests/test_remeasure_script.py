@@ -13,17 +13,25 @@ import pytest
 from pushgraspthrow.cli import build_parser
 
 ROOT = Path(__file__).resolve().parents[1]
+SCRIPT = ROOT / "benchmarks" / "remeasure_push.sh"
+needs_taskset = pytest.mark.skipif(shutil.which("taskset") is None, reason="the script pins its lanes with taskset")
 
 
-@pytest.mark.skipif(shutil.which("taskset") is None, reason="the script pins its lanes with taskset")
-def test_the_remeasure_script_runs_valid_pgt_commands_on_existing_policies_once(tmp_path: Path) -> None:
+def _fake_pgt(tmp_path: Path, fail_on: str = "") -> tuple[dict, Path]:
+    """An environment whose `pgt` only appends its arguments to a file (and fails on ``fail_on``)."""
     fake = tmp_path / "bin"
     fake.mkdir()
-    (fake / "pgt").write_text('#!/bin/sh\necho "$@" >> "$PGT_CALLS"\n')
+    fail = f'case "$*" in *"{fail_on}"*) exit 3;; esac\n' if fail_on else ""
+    (fake / "pgt").write_text(f'#!/bin/sh\necho "$@" >> "$PGT_CALLS"\n{fail}')
     (fake / "pgt").chmod(0o755)
     calls = tmp_path / "calls.txt"
-    env = {**os.environ, "PATH": f"{fake}:{os.environ['PATH']}", "PGT_CALLS": str(calls)}
-    script = ["bash", str(ROOT / "benchmarks" / "remeasure_push.sh"), str(tmp_path / "log")]
+    return {**os.environ, "PATH": f"{fake}:{os.environ['PATH']}", "PGT_CALLS": str(calls)}, calls
+
+
+@needs_taskset
+def test_the_remeasure_script_runs_valid_pgt_commands_on_existing_policies_once(tmp_path: Path) -> None:
+    env, calls = _fake_pgt(tmp_path)
+    script = ["bash", str(SCRIPT), str(tmp_path / "log")]
     subprocess.run(script, cwd=tmp_path, env=env, check=True, capture_output=True)
     commands = [shlex.split(line) for line in calls.read_text().splitlines()]
     subprocess.run(script, cwd=tmp_path, env=env, check=True, capture_output=True)  # resumed: all done
@@ -37,3 +45,13 @@ def test_the_remeasure_script_runs_valid_pgt_commands_on_existing_policies_once(
             assert (ROOT / item.split("=", 1)[1]).is_file(), item
     assert suites == {"task1", "piles", "cubic", "task3"}
     assert len(list((tmp_path / "log").glob("*.done"))) == len(commands) - 1  # one marker per command, to resume
+
+
+@needs_taskset
+def test_a_failed_command_stops_the_report_after_both_lanes_end(tmp_path: Path) -> None:
+    env, calls = _fake_pgt(tmp_path, fail_on="task1 --algo heuristic,sac,ddpg")
+    done = subprocess.run(["bash", str(SCRIPT), str(tmp_path / "log")], cwd=tmp_path, env=env, capture_output=True)
+    called = calls.read_text().splitlines()
+    assert done.returncode != 0 and "report" not in called
+    assert any(line.startswith("eval task3") and "--seed 100" in line for line in called)  # the other lane's last
+    assert not (tmp_path / "log" / "task1.done").exists()  # so a rerun makes it again
