@@ -61,8 +61,53 @@ def test_with_the_targets_mask_nothing_else_lies_between_target_and_pad() -> Non
     hm.height[(np.abs(xy[..., 0] - 0.492) < 0.008) & (np.abs(xy[..., 1]) < 0.008)] = 0.04
     mask = _boxes(target).height > 0
     assert jaws_clear(hm, 0.45, 0.0, 0.0, 0.12).all()  # without the mask: only where the fingers land
-    along_x, along_y = jaws_clear(hm, [0.45, 0.45], [0.0, 0.0], [0.0, math.pi / 2], [0.12, 0.09], target_mask=mask)
+    along_x, along_y = jaws_clear(hm, [0.45, 0.45], [0.0, 0.0], [0.0, math.pi / 2], [0.12, 0.09], target_mask=mask,
+                                 squeeze=True)
     assert not along_x and along_y
+
+
+def test_a_neighbour_beside_a_turned_targets_flank_is_squeezed_in() -> None:
+    """A 2 x 12 cm bar turned 60 deg from the closing axis (x) and a post beside its flank, in the
+    pads' band: the bar's ends reach further along x than the post, but outside the band, where
+    the rigid pad never meets them; closing, the pad meets the post first."""
+    grid = Grid()
+    xy = grid.to_world(np.indices(grid.shape).transpose(1, 2, 0)) - np.array([0.45, 0.0])
+    u = np.array([math.cos(math.pi / 3), math.sin(math.pi / 3)])
+    bar = (np.abs(xy @ u) < 0.06) & (np.abs(xy @ np.array([-u[1], u[0]])) < 0.01)
+    post = (xy[..., 0] > 0.027) & (xy[..., 0] < 0.037) & (xy[..., 1] > -0.012) & (xy[..., 1] < 0.0)
+    assert not (bar & post).any()
+    hm = Heightmap(np.where(bar | post, 0.03, 0.0), np.zeros((*grid.shape, 3), np.uint8), np.zeros(grid.shape, bool),
+                   grid)
+    assert jaws_clear(hm, 0.45, 0.0, 0.0, 0.12).all()  # the fingers come down on free table
+    assert not jaws_clear(hm, 0.45, 0.0, 0.0, 0.12, target_mask=bar, squeeze=True).any()
+
+
+def test_a_neighbour_side_by_side_with_the_target_between_the_pads_is_not_clear() -> None:
+    """Grasped near its +y edge, a cube's neighbour beside it (2 mm off that face) lies in the pads'
+    band, as long along the closing axis (x) as the cube: the jaws would close on both, and may
+    lift the neighbour. Centred on the cube, or beside a narrower post, the jaws close on the cube."""
+    target = (0.45, 0.0, 0.05)
+    hm, mask = _boxes(target, (0.45, 0.052, 0.05)), _boxes(target).height > 0
+    near_edge, centred = jaws_clear(hm, [0.45, 0.45], [0.022, 0.0], [0.0, 0.0], [0.098, 0.098], target_mask=mask)
+    assert jaws_clear(hm, 0.45, 0.022, 0.0, 0.098).all()  # the fingers come down on free table
+    assert not near_edge and centred
+    xy = hm.grid.to_world(np.indices(hm.grid.shape).transpose(1, 2, 0))
+    hm.height[xy[..., 1] > 0.026] = 0.0
+    hm.height[(np.abs(xy[..., 0] - 0.45) < 0.01) & (np.abs(xy[..., 1] - 0.037) < 0.01)] = 0.05  # a 2 cm post
+    assert jaws_clear(hm, 0.45, 0.022, 0.0, 0.098, target_mask=mask).all()
+
+
+def test_the_networks_own_opening_never_closes_on_a_neighbour_beside_the_target() -> None:
+    """The network rates best a cell near the cube's edge by its neighbour, closing along x with its
+    own (wide) opening: the jaws would grip both, so the grasp is made where they grip the cube alone."""
+    target = (0.45, 0.0, 0.05)
+    hm, mask = _boxes(target, (0.45, 0.052, 0.05)), _boxes(target).height > 0
+    quality = np.where(mask, 0.5, 0.0).astype(np.float32)
+    edge = tuple(hm.grid.to_cell(np.array([0.45, 0.018])))
+    quality[edge] = 0.9
+    maps = GraspMaps(quality, np.zeros(hm.grid.shape, np.float32), np.full(hm.grid.shape, 0.098, np.float32), hm.grid)
+    grasp = target_grasp(maps, mask, hm, core_fraction=1.0)
+    assert grasp is not None and grasp.quality == np.float32(0.5) and grasp.y < 0.018
 
 
 def test_fingers_outside_the_walls_are_not_clear() -> None:

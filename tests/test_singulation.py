@@ -343,6 +343,39 @@ def test_what_a_drag_carries_moves_on_ahead_of_the_target_and_not_into_a_wall() 
     assert _carried(np.array([0.545, 0.0]), X, 0.06, target_xy + [0.095, 0.0], cells(near_wall)) is None
 
 
+def test_a_push_through_the_target_never_pushes_it_into_a_wall() -> None:
+    """A target 1.5 cm from the far wall, in a 1.5 cm layer that covers the workspace (no free
+    table for the closed jaws at the lowest height): every push the rule would make through it,
+    at every height, stops before the target's far side reaches the wall."""
+    from pushgraspthrow.envs.singulation import WALL_GAP, _through
+
+    view, target_xy = _view([(0.61, 0.0), (0.555, 0.0), (0.61, 0.055), (0.61, -0.055)])
+    hm = view.heightmap
+    hm.height[hm.height == 0] = 0.015
+    xy = hm.grid.to_world(np.argwhere(np.ones(hm.grid.shape, bool)))
+    pushes = list(_through(view.anchor[:2], hm.height, xy, target_xy))
+    assert pushes
+    for push in pushes[:-1]:  # the last is the one that reports "blocked"
+        u = np.array([math.cos(push.direction), math.sin(push.direction)])
+        if _swept(push.start, push.direction, push.length, target_xy).any():
+            half = np.abs((target_xy - view.anchor[:2]) @ u).max()
+            end = push.start[:2] + u * (push.length + PUSHER_REACH + half)  # the target's centre at the end
+            assert _room_to_wall(end, u) >= half + WALL_GAP - 1e-6
+
+
+def test_a_free_target_mid_table_may_be_pushed_through_its_full_length_every_way() -> None:
+    """Alone in the middle of the table, the target is a full push (10 cm) from every wall's finger
+    room, whichever direction the rule pushes it along: the wall limit of one direction does not
+    carry over to the next."""
+    from pushgraspthrow.envs.singulation import _through
+
+    view, target_xy = _view([(0.45, 0.0)])
+    xy = view.heightmap.grid.to_world(np.argwhere(np.ones(view.heightmap.grid.shape, bool)))
+    first = list(_through(view.anchor[:2], view.heightmap.height, xy, target_xy))[:12]
+    assert len({round(p.direction, 6) for p in first}) == 12  # the diagonals start too near the target
+    assert all(p.length == pytest.approx(0.1) and p.start[2] == PUSH_Z for p in first)
+
+
 def test_a_drag_never_presses_where_something_higher_stands_under_the_jaws() -> None:
     """The closed jaws come down on the dragged object's top; a taller neighbour under their
     footprint would stop them first (and the object would not move), so no such drag is made."""
@@ -402,6 +435,25 @@ def test_a_blocker_off_the_axis_line_is_pushed_further_off_it() -> None:
     push = next(_blocker_push(np.array([0.46, 0.065]), np.array([-1.0, 0.0]), occupied, np.empty((0, 2)),
                               target_near, centre=np.array([0.45, 0.0])), None)
     assert push is not None and math.cos(push.direction) == pytest.approx(1.0)
+
+
+def test_a_blocker_that_no_push_reaches_is_dragged_off_the_axis_by_its_top() -> None:
+    """A blocker 1 cm off the y axis: its drag presses on its top (no free table is needed beside
+    it) and pulls it on toward +x, out of the jaws' corridor; against the wall the drag would be
+    cut too short to clear the corridor, and none is made."""
+    from pushgraspthrow.envs.singulation import BLOCKER_DRAG, _blocker_drag
+
+    view, _ = _view([(0.45, 0.0), (0.46, 0.065)])
+    hm = view.heightmap
+    others = hm.grid.to_world(np.argwhere((hm.height > 0.01) & ~view.target.mask))
+    drag = next(_blocker_drag(hm, np.array([0.46, 0.065]), np.array([-1.0, 0.0]), np.array([0.45, 0.0]), others))
+    assert drag.drag and math.cos(drag.direction) == pytest.approx(1.0) and drag.length >= BLOCKER_DRAG
+    assert drag.start[2] == pytest.approx(0.05) and np.linalg.norm(drag.start[:2] - [0.46, 0.065]) < 0.01
+    view, _ = _view([(0.56, 0.0), (0.57, 0.065)])  # the blocker 5.5 cm from the far wall (x = 0.65)
+    hm = view.heightmap
+    others = hm.grid.to_world(np.argwhere((hm.height > 0.01) & ~view.target.mask))
+    assert next(_blocker_drag(hm, np.array([0.57, 0.065]), np.array([-1.0, 0.0]), np.array([0.56, 0.0]), others),
+                None) is None
 
 
 def test_a_drag_out_is_the_first_whose_predicted_scene_perception_rates_graspable() -> None:

@@ -16,8 +16,11 @@ further off the axis first, from where the closed jaws come down on free table; 
 hit the blocker solidly, leave it room to move and pass the target by. A target that no push
 can free and that stands within a finger's room of a wall is dragged off the wall: what stands
 in its way is pushed aside first, or, where no push reaches that either, dragged ahead (where
-the jaws come down on it). With none of these it pushes the target itself along the freest
-direction, stopping before the target comes within a finger's room of a wall. A partly covered
+the jaws come down on it). Failing those, a blocker is dragged off the axis by its top, out of the
+jaws' corridor (in a dense pile no free table may be left beside it to push it from). With none
+of these it pushes the target itself along the freest
+direction, stopping before the target comes within a finger's room of a wall (or, where no such
+push exists, before it reaches the wall: pushed into a wall, a target can ride up it and over). A partly covered
 target is first dragged out from under its cover where that leaves it graspable (the drag's jaws
 press only where nothing stands higher than its top), or else swept: a push just above its top,
 toward what covers it (toward each cover in turn, the largest first); where no sweep's jaws can
@@ -76,6 +79,8 @@ DRAG_BEHIND = 0.015
 DRAG_SLIP = 0.02  #: the jaws slip this much on a dragged object before it follows (measured: 1.5-2 cm) [m]
 DRAG_MARGIN = 0.015  #: a drag out goes this much further than the prediction needs (the slip varies) [m]
 COVER_DRAG = 0.10  #: how far a drag pulls what covers the target off it [m]
+#: A blocker's drag must carry it at least this far, out of the jaws' corridor (a wall may cut it shorter) [m]
+BLOCKER_DRAG = 2 * CORRIDOR + DRAG_SLIP
 DRAG_OUTS = (0.06, 0.08, 0.10, 0.12)  #: how far a drag may pull a blocked target with a free top out [m]
 #: Pushes along lines this close [m] that go this close to the same way [rad] are alike: the rule
 #: does not repeat a push like one that changed nothing (a residual correction moves a push up to
@@ -152,6 +157,8 @@ def _candidates(view: View) -> Iterator[Push]:
         yield from _blocker_push(blocker, perp, occupied, tall, target_near, centre)
     if blocked or not axes:  # what the walls leave of the jaw axes is blocked, and no push frees it
         yield from _drag_from_walls(view, centre, target_cells, others, occupied, tall, target_near)
+    for _, blocker, perp in blocked:  # no push reaches a blocker: drag one off the axis by its top
+        yield from _blocker_drag(hm, blocker, perp, centre, others)
     # nothing blocks any axis (the net may still doubt), or no blocker can be pushed: push the target
     yield from _through(centre, hm.height, xy, target_cells)
 
@@ -269,6 +276,21 @@ def _blocker_push(blocker: np.ndarray, perp: np.ndarray, occupied: np.ndarray, t
                     and _room_ahead(start, direction, occupied, contact) >= MIN_CARRY
                     and _first_contact(start, direction, target_near, 0.005) > length + PUSHER_REACH):
                 yield Push(np.array([start[0], start[1], PUSH_Z]), math.atan2(direction[1], direction[0]), length)
+
+
+def _blocker_drag(hm: Heightmap, blocker: np.ndarray, perp: np.ndarray, centre: np.ndarray,
+                  others: np.ndarray) -> Iterator[Push]:
+    """A drag that pulls a blocker sideways (along ``perp``, away from the axis through ``centre``)
+    out of the jaws' corridor, the closed jaws pressing on its top at the cell of ``others`` nearest
+    to ``blocker`` (where it blocks the axis): in a dense pile no free table may be left beside it
+    to push it from. Nothing where that cell is bare table, something higher than its top stands
+    under the jaws, or a wall leaves less than ``BLOCKER_DRAG`` of the drag."""
+    u = perp if (blocker - centre) @ perp >= 0 else -perp
+    press = others[np.argmin(np.linalg.norm(others - blocker, axis=1))] if len(others) else blocker
+    top = float(hm.height[tuple(hm.grid.clipped_cell(press))])
+    drag = _drag(press + u * DRAG_BEHIND, u, COVER_DRAG + DRAG_SLIP, top, _higher_than(hm, top)) if top > 0.01 else None
+    if drag is not None and drag.length >= BLOCKER_DRAG:
+        yield drag
 
 
 def _drag_from_walls(view: View, centre: np.ndarray, target_cells: np.ndarray, others: np.ndarray,
@@ -433,24 +455,26 @@ def _through(centre: np.ndarray, height: np.ndarray, xy: np.ndarray,
     """Pushes through ``centre`` from a free start behind it, along the freest of 16 directions first.
 
     With the target's cells, the push stops before it brings the target within a finger's room
-    of a wall: a target against a wall can only be grasped with the jaws closing along it (and
-    where no such push exists, the target is pushed anyway). Where the closed jaws find no free
+    of a wall, at every height (a target against a wall can only be grasped with the jaws closing
+    along it), or where no such push exists, before it reaches the wall (into a wall, a target
+    lying on something rides up and over it). Where the closed jaws find no free
     table to come down on around ``centre`` (a dense pile), the push is made higher, over what
     is lower, carrying off the tops of the pile; it is made no lower than ``lowest`` (TCP height)
     where such a push carries something."""
-    occupied, tall = _obstacles(height, xy, PUSH_Z)
-    if target_cells is not None:
-        yield from _through_at(centre, occupied, tall, PUSH_Z, target_cells)
     above = [lowest] * (lowest > PUSH_Z) + [z for z in THROUGH_HEIGHTS if z >= lowest]
-    for z in above + [z for z in THROUGH_HEIGHTS if z < lowest]:  # lower only where nothing higher carries anything
-        yield from _through_at(centre, *_obstacles(height, xy, z), z)
+    heights = above + [z for z in THROUGH_HEIGHTS if z < lowest]  # lower only where nothing higher carries anything
+    # the target is pushed no closer to a wall than a finger's room, or else up to it, never into it
+    for wall_room in (FINGER_ROOM, WALL_GAP) if target_cells is not None else (0.0,):
+        for z in heights:
+            yield from _through_at(centre, *_obstacles(height, xy, z), z, target_cells, wall_room)
     # nowhere to come down even over the pile: a push that will report "blocked"
     yield Push(np.array([centre[0] - 0.08, centre[1], PUSH_Z]), 0.0, 0.1)
 
 
 def _through_at(centre: np.ndarray, occupied: np.ndarray, tall: np.ndarray, z: float,
-                target_cells: np.ndarray | None = None) -> Iterator[Push]:
-    """:func:`_through`'s pushes at TCP height ``z`` (``occupied``/``tall``: what it meets there)."""
+                target_cells: np.ndarray | None = None, wall_room: float = FINGER_ROOM) -> Iterator[Push]:
+    """:func:`_through`'s pushes at TCP height ``z`` (``occupied``/``tall``: what it meets there), leaving
+    the target (its cells) ``wall_room`` from the wall ahead."""
     for back in np.arange(0.0, 0.1, 0.015):  # boxed in all round: push the neighbours behind too
         pushes = []
         for k in range(16):
@@ -461,7 +485,7 @@ def _through_at(centre: np.ndarray, occupied: np.ndarray, tall: np.ndarray, z: f
                 half = _half_extent(target_cells, centre, u)
                 # the pusher's front carries the target's near edge: its centre ends
                 # length + PUSHER_REACH + half ahead of the start
-                length = min(length, _room_to_wall(start, u) - PUSHER_REACH - 2 * half - FINGER_ROOM)
+                length = min(length, _room_to_wall(start, u) - PUSHER_REACH - 2 * half - wall_room)
             if (length < MIN_PUSH or not _free(start, u, occupied, tall)
                     or _first_contact(start, u, occupied, -0.004) > length + PUSHER_REACH - MIN_CARRY):
                 continue

@@ -12,6 +12,7 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+from scipy import ndimage
 
 from pushgraspthrow.perception.heightmap import Grid, Heightmap
 from pushgraspthrow.sim.cell import MAX_OPENING
@@ -117,13 +118,15 @@ def palm_underside(top: float | np.ndarray) -> float | np.ndarray:
 
 
 def jaws_clear(heightmap: Heightmap, x: np.ndarray, y: np.ndarray, angle: np.ndarray, width: np.ndarray,
-               margin: float = 0.002, target_mask: np.ndarray | None = None) -> np.ndarray:
+               margin: float = 0.002, target_mask: np.ndarray | None = None, squeeze: bool = False) -> np.ndarray:
     """Whether the open jaws of each grasp (arrays of centres, closing angles and openings) come
     down on free table: no seen cell higher than ``FINGER_STOP_HEIGHT`` under either finger
     (grown by ``margin``), both fingers inside the walled workspace, and nothing under the palm
     higher than the palm's underside at the grasp height. A cell counts wherever any of it lies
-    (it is ``heightmap.grid.size`` wide, not a point at its centre). With the target's mask,
-    nothing else may lie between the target and a pad either (:func:`_squeezed_in`).
+    (it is ``heightmap.grid.size`` wide, not a point at its centre). With the target's mask, no
+    other object between the pads may reach as far as the target on both sides (:func:`_spans_target`:
+    the jaws would close on it as well, or instead), and with ``squeeze`` (an opening the rule
+    chose, not the network) nothing else may lie between the target and a pad (:func:`_squeezed_in`).
 
     This is the geometric check a force-guarded descent makes physically: a finger that lands on
     a neighbour (or on a wall) ends the grasp as ``blocked``, however good the network rates it.
@@ -140,23 +143,59 @@ def jaws_clear(heightmap: Heightmap, x: np.ndarray, y: np.ndarray, angle: np.nda
     palm = palm_underside(heightmap.height[rows, cols])  # over the surface the TCP goes down into
     under |= ((along <= PALM_HALF_LENGTH + grow) & (across <= PALM_HALF_WIDTH + grow)
               & (height[None, :] > palm[:, None] - margin))
+    spanned = np.zeros(len(x), bool)
     if target_mask is not None:
-        squeezed = _squeezed_in(signed, target_mask[tuple(cells.T)], inner - grow, heightmap.grid.size)
-        under |= squeezed & (across <= FINGER_WIDTH / 2 + grow)
+        on_target = target_mask[tuple(cells.T)]
+        band = across <= FINGER_WIDTH / 2 + grow  # the cells a pad sweeps over as it closes
+        spanned = _spans_target(signed, band & (along < inner - grow), on_target,
+                                _other_objects(heightmap, target_mask)[tuple(cells.T)], heightmap.grid.size)
+        if squeeze:
+            under |= band & _squeezed_in(signed, band, on_target, inner - grow, heightmap.grid.size)
     # the fingers' outer corners must stay inside the walls
-    return ~under.any(axis=1) & rectangle_in_workspace(x, y, np.cos(angle), np.sin(angle),
-                                                        width / 2 + FINGER_THICKNESS + margin, FINGER_WIDTH / 2 + margin)
+    inside = rectangle_in_workspace(x, y, np.cos(angle), np.sin(angle),
+                                    width / 2 + FINGER_THICKNESS + margin, FINGER_WIDTH / 2 + margin)
+    return ~under.any(axis=1) & ~spanned & inside
 
 
-def _squeezed_in(signed: np.ndarray, on_target: np.ndarray, pad: np.ndarray, cell: float) -> np.ndarray:
+def _other_objects(heightmap: Heightmap, target_mask: np.ndarray) -> np.ndarray:
+    """Labels (1, 2, ...; 0 elsewhere) of the seen objects besides the target: connected cells
+    higher than ``FINGER_STOP_HEIGHT``, leaving out a cell's ring round the target (its own
+    edges, which the mask misses, would join its neighbours into one)."""
+    others = (heightmap.height > FINGER_STOP_HEIGHT) & ~ndimage.binary_dilation(target_mask)
+    return ndimage.label(others)[0]
+
+
+def _spans_target(signed: np.ndarray, between: np.ndarray, on_target: np.ndarray, label: np.ndarray,
+                  cell: float) -> np.ndarray:
+    """(n grasps,): whether some other object (``label``, per occupied cell) reaches, among the
+    cells ``between`` the pads and in their band, as far along the closing axis as the target's
+    cells there on both sides, to within a cell: side by side with the target (a turned target
+    beside a neighbour), the closing jaws grip the wider of the two, or both, and may lift it
+    instead (``other_object``). (``signed``, ``between``: (n, m), :func:`_jaw_frame`.)"""
+    on = between & on_target[None, :]
+    low = np.where(on, signed, np.inf).min(axis=1, keepdims=True)
+    high = np.where(on, signed, -np.inf).max(axis=1, keepdims=True)
+    grasp, cells = np.nonzero(between & (label > 0)[None, :])
+    other_low = np.full((len(signed), label.max(initial=0) + 1), np.inf)
+    other_high = np.full_like(other_low, -np.inf)
+    np.minimum.at(other_low, (grasp, label[cells]), signed[grasp, cells])
+    np.maximum.at(other_high, (grasp, label[cells]), signed[grasp, cells])
+    return ((other_low <= low + cell) & (other_high >= high - cell)).any(axis=1)
+
+
+def _squeezed_in(signed: np.ndarray, band: np.ndarray, on_target: np.ndarray, pad: np.ndarray,
+                 cell: float) -> np.ndarray:
     """(n grasps, m cells): which occupied cells (``signed``: their distance along each grasp's
-    closing axis, :func:`_jaw_frame`; ``on_target``: the target's) lie between the target and a
-    pad (``pad`` from the grasp centre), a cell or more past the target's furthest cell on that
-    side: closing, the pad would squeeze them in with the target, or close on them instead. Cells
-    within the target's reach but off its mask are left alone (its own edges, which the mask misses)."""
+    closing axis, :func:`_jaw_frame`; ``band``: whether they lie across it within the pads' width;
+    ``on_target``: the target's) lie between the target and a pad (``pad`` from the grasp centre),
+    a cell or more past the target's furthest cell in the pads' band on that side: the rigid pad
+    first meets them, and squeezes them in with the target or closes on them instead. (The reach
+    is the band's: a turned target's corner outside it does not shield a neighbour beside its
+    flank.) Cells within the target's reach but off its mask are left alone (its own edges, which
+    the mask misses)."""
     squeezed = np.zeros(signed.shape, bool)
     for side in (signed, -signed):
-        reach = np.where(on_target[None, :], side, -np.inf).max(axis=1, keepdims=True, initial=-np.inf)
+        reach = np.where(on_target[None, :] & band, side, -np.inf).max(axis=1, keepdims=True, initial=-np.inf)
         squeezed |= (side > reach + cell) & (side < pad)
     return squeezed & ~on_target[None, :]
 
@@ -193,9 +232,11 @@ def target_grasp(maps: GraspMaps, target_mask: np.ndarray, heightmap: Heightmap 
     network's angle is blocked even so, the snug jaws turn to the narrowest of the target's
     squeeze angles (:func:`_squeeze_angles`; on a box, across a pair of faces) that comes down
     clear: in a pile the free sides of a target are often not the ones the network closes on.
-    A snug or turned opening must also leave nothing else between the target and either pad
-    (``jaws_clear(..., target_mask=...)``): centred off the target's middle, it may take in a
-    neighbour on its near side. A cell keeps the network's quality however its jaws turn
+    No opening, the network's included, may close on another object lying side by side with the
+    target between the pads (``jaws_clear(..., target_mask=...)``): the jaws would grip it too, or
+    instead. A snug or turned opening must also leave nothing else between the target and either
+    pad (``squeeze=True``): centred off the target's middle, it may take in a neighbour on its near
+    side. A cell keeps the network's quality however its jaws turn
     (``Grasp.turn`` says how far), and the best-rated cell with clear jaws is the grasp."""
     region = grasp_region(target_mask, core_fraction)
     if not region.any():
@@ -208,7 +249,7 @@ def target_grasp(maps: GraspMaps, target_mask: np.ndarray, heightmap: Heightmap 
     quality = maps.quality[rows, cols]
     angle, width = maps.angle[rows, cols].astype(float), maps.width[rows, cols].astype(float)
     target_xy = maps.grid.to_world(np.argwhere(target_mask))
-    ok = jaws_clear(heightmap, x, y, angle, width)
+    ok = jaws_clear(heightmap, x, y, angle, width, target_mask=target_mask)
     todo = _rated_above_clear(ok, quality)  # the network's angle, opened snug
     snug, clear = _snug_and_clear(heightmap, target_mask, target_xy, x[todo], y[todo], angle[todo], width[todo])
     width[todo[clear]], ok[todo[clear]] = snug[clear], True
@@ -253,7 +294,8 @@ def _snug_and_clear(heightmap: Heightmap, target_mask: np.ndarray, target_xy: np
     # cells are centres: the target reaches half a cell further on either side
     snug = snug_opening(target_xy, x, y, angle) + heightmap.grid.size  # target_xy: the mask's cells, world (x, y)
     clear = snug < limit
-    clear[clear] = jaws_clear(heightmap, x[clear], y[clear], angle[clear], snug[clear], target_mask=target_mask)
+    clear[clear] = jaws_clear(heightmap, x[clear], y[clear], angle[clear], snug[clear], target_mask=target_mask,
+                              squeeze=True)
     return snug, clear
 
 
