@@ -14,6 +14,7 @@ T=results/task1/training_seeds
 mkdir -p "$LOG"
 # the combined runs below write one summary per suite (shipped_seed<S>.json): drop the per-policy ones
 rm -f results/{task1,piles,cubic,task3}/{heuristic,sac,ddpg}_seed{0,100}.json
+rm -f results/{task1,piles}/seeds/*/summary.json  # `pgt report` reads the seeds' JSONL; no summary is rewritten
 
 run() {  # run CORE NAME ARGS...: `pgt eval ARGS` pinned to CORE, once
     local core=$1 name=$2 start=$SECONDS
