@@ -6,8 +6,9 @@
 # so they are re-measured together, on one machine.
 #
 # Usage: benchmarks/remeasure_push.sh [LOGDIR]      (from the repository root, with `pgt` on PATH)
-# About 2.5 h on the project's 2-core AMD EPYC machine. Each finished command leaves LOGDIR/<name>.done
-# (its wall clock and command line); rerunning the script skips those, so an interrupted run resumes.
+# 2 h 5 min on the project's 2-core AMD EPYC machine (2026-12-17, results/remeasure_log.txt). Each finished
+# command leaves LOGDIR/<name>.done (its wall clock and command line); rerunning the script skips those, so an
+# interrupted run resumes.
 set -euo pipefail
 LOG=${1:-runs/remeasure}
 T=results/task1/training_seeds
