@@ -165,8 +165,12 @@ def test_heuristic_singulates_a_tee() -> None:
     env = _env(state="crop", action="residual")
     with pytest.raises(ConfigError, match="residual"):
         HeuristicPush(_env(state="crop", action="target"))  # it could not ask for a drag there
-    record = run_episode(env, HeuristicPush(env), task1_scenarios()[1])
+    steps = []
+    record = run_episode(env, HeuristicPush(env), task1_scenarios()[1], on_step=lambda *step: steps.append(step))
     assert record["success"] and 1 <= record["pushes"] <= 3 and record["actions"] == record["pushes"] + 1
+    # on_step sees each view the policy acted on, with the push made from it (a step may grasp after it)
+    assert len(steps) == record["pushes"] and all(push is not None and push.length > 0 for _, push in steps)
+    assert round(steps[0][0].target.visibility, 3) == record["start_visibility"]
     assert record["grasp_failure"] is None and record["grasp_quality"] > env.grasp_threshold
     assert 0.0 < record["grasp_width"] and record["grasp_visibility"] > 0.9
 

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 import pickle
 
 import pytest
@@ -25,6 +26,9 @@ def test_train_checkpoint_and_resume(tmp_path) -> None:
         assert (out / name).is_file(), name
     with open(out / "checkpoint/replay_buffer.pkl", "rb") as f:
         assert pickle.load(f).size() == 60
+    meta = json.loads((out / "meta.json").read_text())  # the run's provenance, each version named once
+    assert meta["env_steps"] == 60 and meta["git"] and meta["environment"]["stable-baselines3"]
+    assert meta["environment"]["torch"] and not {"torch", "stable_baselines3", "pushgraspthrow"} & set(meta)
     with pytest.raises(ConfigError, match="--resume"):
         Run(_tiny("sac", 120), out).train(progress_bar=False)
     run = Run(_tiny("sac", 120), out)

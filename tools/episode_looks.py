@@ -18,25 +18,21 @@ import imageio.v2 as imageio
 import numpy as np
 import torch
 
-from pushgraspthrow.eval.push import make_env, make_push_policy, policy_env_config
+from pushgraspthrow.eval.push import make_env, make_push_policy, policy_env_config, run_episode
 from pushgraspthrow.eval.suites import suite_rows, suite_scenario
 from pushgraspthrow.viz import perception_panel
 
 
 def play(suite: str, row: str, seed: int, algo: str, policy_file: str | None) -> tuple[list, dict, float]:
     """The episode's looks, each with the push made from it (None for the last look, or a grasp),
-    its final info and the env's grasp threshold."""
+    its record (``eval.push.run_episode``'s) and the env's grasp threshold."""
     env = make_env(suite, policy_env_config(algo, policy_file))
     policy = make_push_policy(algo, env, policy_file=policy_file)
-    obs, info = env.reset(seed=seed, options={"scenario": suite_scenario(suite, row, seed)})
-    looks, done = [], False
-    while not done:
-        view, before = env.view, env.executed
-        obs, _, terminated, truncated, info = env.step(policy(obs))
-        looks.append((view, env.executed if env.executed is not before else None))
-        done = terminated or truncated
+    looks = []
+    record = run_episode(env, policy, suite_scenario(suite, row, seed), seed,
+                         on_step=lambda view, push: looks.append((view, push)))
     looks.append((env.view, None))
-    return looks, info, env.grasp_threshold
+    return looks, record, env.grasp_threshold
 
 
 def main() -> None:
@@ -50,7 +46,7 @@ def main() -> None:
     args = parser.parse_args()
     torch.set_num_threads(1)
     row = args.row or suite_rows(args.suite)[0]
-    looks, info, threshold = play(args.suite, row, args.seed, args.algo, args.policy)
+    looks, record, threshold = play(args.suite, row, args.seed, args.algo, args.policy)
     panels = []
     for k, (view, push) in enumerate(looks):
         kind = "-" if push is None else ("drag" if push.drag else "push")
@@ -60,7 +56,7 @@ def main() -> None:
         panels.append(perception_panel(view, push=push, grasp=grasp, threshold=threshold))
     args.out.parent.mkdir(parents=True, exist_ok=True)
     imageio.imwrite(args.out, np.concatenate(panels, axis=0))
-    print(f"{args.out}: {len(looks)} looks, success {bool(info.get('success'))}, failure {info.get('failure')}")
+    print(f"{args.out}: {len(looks)} looks, success {record['success']}, failure {record['failure']}")
 
 
 if __name__ == "__main__":

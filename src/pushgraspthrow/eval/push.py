@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import time
 from collections import Counter
+from collections.abc import Callable
 from functools import partial
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
@@ -25,7 +26,8 @@ from pushgraspthrow.policies import Policy, as_policy, load_sb3, shipped_path
 from pushgraspthrow.sim.scenario import Scenario
 
 if TYPE_CHECKING:  # the envs pull in the grasp network (torch); `pgt report` needs only summarize
-    from pushgraspthrow.envs.push_grasp import PushGraspEnv
+    from pushgraspthrow.envs.push_grasp import PushGraspEnv, View
+    from pushgraspthrow.envs.singulation import Push
     from pushgraspthrow.sim.primitives import PrimitiveResult
 
 LEARNED = ("sac", "ddpg")
@@ -136,16 +138,21 @@ def make_env(suite: str, config: dict[str, Any]) -> PushGraspEnv:
     return PushGraspThrowEnv(**config) if suite == "task3" else PushGraspEnv(**config)
 
 
-def run_episode(env: PushGraspEnv, policy: Policy, scenario: Scenario, seed: int | None = None) -> dict[str, Any]:
+def run_episode(env: PushGraspEnv, policy: Policy, scenario: Scenario, seed: int | None = None,
+                on_step: Callable[[View, Push | None], None] | None = None) -> dict[str, Any]:
     """One episode on ``scenario``: pushes until the env grasps, truncates or loses the target.
     Its record: success, pushes, grasps, actions, failure class, how much of the target was seen
-    at the start, and, where it grasped, what the grasp was (:func:`_grasp_record`)."""
+    at the start, and, where it grasped, what the grasp was (:func:`_grasp_record`).
+    ``on_step(view, push)``, if given, is called after each step with the view the policy acted
+    on and the push or drag made from it (None where the step only grasped)."""
     obs, info = env.reset(seed=seed, options={"scenario": scenario})
     start_visibility = info["visibility"]
-    done, steps = False, 0
+    done = False
     while not done:
+        view, before = env.view, env.executed
         obs, _, terminated, truncated, info = env.step(policy(obs))
-        steps += 1
+        if on_step is not None:
+            on_step(view, env.executed if env.executed is not before else None)
         done = terminated or truncated
     grasps = int(info.get("grasp") is not None)
     record = {"success": bool(info["success"]), "pushes": int(info["pushes"]), "grasps": grasps,

@@ -32,7 +32,6 @@ from stable_baselines3 import DDPG, SAC
 from stable_baselines3.common.callbacks import BaseCallback
 from stable_baselines3.common.noise import NormalActionNoise
 
-import pushgraspthrow
 from pushgraspthrow.errors import ConfigError
 from pushgraspthrow.provenance import environment
 from pushgraspthrow.rl.config import TrainConfig
@@ -252,15 +251,12 @@ class Run:
         return model
 
     def _write_meta(self, model: Any) -> None:
-        import stable_baselines3
-
-        meta = {
+        meta = {  # the package versions are in "environment" (the shipped policies' older JSONs name three at the top)
             "env_id": self.config.env_id, "algo": self.config.algo, "seed": self.config.seed,
             "env_steps": int(model.num_timesteps), "wall_s": round(self.wall_s, 1),
             "steps_to_threshold": self.steps_to_threshold(), "threshold": self.config.success_threshold,
-            "final_eval": self.curve[-1], "git": self._git, "pushgraspthrow": pushgraspthrow.__version__,
-            "stable_baselines3": stable_baselines3.__version__, "torch": torch.__version__,
-            "date": time.strftime("%Y-%m-%d"), "environment": environment(),
+            "final_eval": self.curve[-1], "git": self._git, "date": time.strftime("%Y-%m-%d"),
+            "environment": environment(),
         }
         (self.out / "meta.json").write_text(json.dumps(meta, indent=2) + "\n")
 
