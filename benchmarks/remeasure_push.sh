@@ -7,8 +7,9 @@
 #
 # Usage: benchmarks/remeasure_push.sh [LOGDIR]      (from the repository root, with `pgt` on PATH)
 # 2 h 5 min on the project's 2-core AMD EPYC machine (2026-12-17, results/remeasure_log.txt, the last command
-# started by hand on the core that came free); by those commands' times the lanes now take ~7,150 s and
-# ~7,650 s (task1_random moved to lane A), so ~2 h 8 min unattended. Each finished
+# started by hand on the core that came free), before the mixed-scene SAC seeds were added; by the measured
+# times of every command (those seeds' ~800-1,000 s per suite included) the lanes now take ~9,900 s and
+# ~10,300 s, so ~2 h 52 min unattended. Each finished
 # command leaves LOGDIR/<name>.done (its wall clock and command line); rerunning the script skips those, so an
 # interrupted run resumes.
 set -euo pipefail
@@ -35,7 +36,7 @@ seed() {  # seed CORE SUITE ALGO CONFIG T: a training seed's policy on SUITE
 
 lane_a() {
     run 0 task1 task1 --algo heuristic,sac,ddpg --episodes 100 --out results/task1 --json results/task1/shipped_seed0.json
-    for t in 0 1 2; do seed 0 piles sac sac-residual "$t"; done
+    for t in 0 1 2; do seed 0 piles sac sac-residual "$t"; seed 0 piles sac sac-residual-mixed "$t"; done
     seed 0 task1 sac sac-residual 0
     run 0 task3 task3 --algo sac,ddpg,heuristic --episodes 100 --out results/task3 --json results/task3/shipped_seed0.json
     run 0 cubic cubic --algo heuristic,sac,ddpg --episodes 100 --out results/cubic --json results/cubic/shipped_seed0.json
@@ -47,6 +48,7 @@ lane_b() {
     run 1 piles piles --algo heuristic,sac,ddpg --episodes 100 --out results/piles --json results/piles/shipped_seed0.json
     run 1 piles_random piles --algo random --episodes 40 --out results/piles --json results/piles/random_seed0.json
     for t in 1 2; do seed 1 task1 sac sac-residual "$t"; done
+    for t in 0 1 2; do seed 1 task1 sac sac-residual-mixed "$t"; done
     for t in 1 2; do seed 1 task1 ddpg ddpg-residual "$t"; seed 1 piles ddpg ddpg-residual "$t"; done
     run 1 task3_100 task3 --algo sac,ddpg,heuristic --episodes 100 --seed 100 --out results/task3 \
         --json results/task3/shipped_seed100.json

@@ -412,8 +412,8 @@ def build_parser() -> argparse.ArgumentParser:
     ev.add_argument("--no-latency", action="store_true", help="no gripper-release latency")
     ev.add_argument("--residual-scope", choices=["visible", "all"], default="visible",
                     help="push suites: where a learned residual policy corrects the rule's push: only while the "
-                         "target is fully visible (default; the shipped residuals were trained on fully visible "
-                         "targets), or everywhere")
+                         "target is fully visible and the rule pushes straight (default, as every result in "
+                         "RESULTS.md was measured), or everywhere")
     ev.add_argument("--grasp-threshold", type=float, metavar="Q",
                     help="push suites: grasp once the target's clear grasp is rated above Q (default: the policy "
                          "configuration's; with the jaw check 0.1, calibrated in RESULTS.md; 0.7 is the paper's)")
