@@ -8,8 +8,8 @@
 # Usage: benchmarks/remeasure_push.sh [LOGDIR]      (from the repository root, with `pgt` on PATH)
 # 2 h 5 min on the project's 2-core AMD EPYC machine (2026-12-17, results/remeasure_log.txt, the last command
 # started by hand on the core that came free), before the mixed-scene SAC seeds were added; by the measured
-# times of every command (those seeds' ~800-1,000 s per suite included) the lanes now take ~9,900 s and
-# ~10,300 s, so ~2 h 52 min unattended. Each finished
+# times of every command (the log's end: those seeds' 830-921 s per suite) the lanes now take ~9,800 s and
+# ~10,200 s, so ~2 h 50 min unattended. Each finished
 # command leaves LOGDIR/<name>.done (its wall clock and command line); rerunning the script skips those, so an
 # interrupted run resumes.
 set -euo pipefail
