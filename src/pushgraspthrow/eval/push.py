@@ -49,9 +49,9 @@ BASELINE_ENV = {"random": DEFAULT_ENV, "heuristic": {"state": "crop", "action": 
 CLEAR_GRASP_THRESHOLD = 0.1
 #: Where a learned residual policy's correction is used: ``visible``, only while the target is
 #: fully visible and the rule proposes a straight push (elsewhere the zero correction, i.e. the
-#: rule's own push or drag: the shipped DDPG and the cubic-trained SAC seeds were trained on fully
-#: visible cubic targets, with a rule that did not drag yet, a drag out is the one the rule checked on
-#: its prediction, and the shipped SAC, trained on cubic scenes and piles, was evaluated so), or
+#: rule's own push or drag: a drag out is the one the rule checked on its prediction, and the shipped
+#: DDPG and the cubic-trained SAC seeds were trained on fully visible cubic targets, before the rule
+#: dragged; every result in RESULTS.md, the mixed-scene SAC's too, is measured in this scope), or
 #: ``all``, everywhere.
 RESIDUAL_SCOPES = ("visible", "all")
 
