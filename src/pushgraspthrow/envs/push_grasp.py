@@ -101,19 +101,26 @@ import gymnasium as gym
 import numpy as np
 
 from pushgraspthrow.errors import ActionError, ConfigError, SimulationError
+from pushgraspthrow.threads import use_one_thread
 from pushgraspthrow.grasping.maps import CORE_FRACTION, Grasp, GraspMaps, max_pool, target_grasp
 from pushgraspthrow.grasping.network import GraspNet
-from pushgraspthrow.perception.camera import RayCastCamera
+from pushgraspthrow.perception.camera import RayCastCamera, SceneCachedCamera
 from pushgraspthrow.perception.heightmap import Heightmap, HeightmapBuilder
 from pushgraspthrow.perception.target import TargetDetection, TargetModel, detect_target
 from pushgraspthrow.envs.singulation import FINGERTIP_BELOW_TCP, PARTLY_HIDDEN, PUSH_Z, Push, heuristic_push
+from pushgraspthrow.grasping.first_look import SETTLE_S
 from pushgraspthrow.sim.cell import WorkCell
+from pushgraspthrow.sim.free_gripper import FreeGripperPrimitives
 from pushgraspthrow.sim.layout import WORKSPACE, in_workspace
 from pushgraspthrow.sim.primitives import PrimitiveConfig, PrimitiveResult, Primitives
 from pushgraspthrow.sim.scenario import Scenario, scene_sampler
 
 GRASP_THRESHOLD = 0.7
 STATES = ("paper", "crop")
+SIMS = ("full", "fast")
+#: Physics time step of the fast simulator [s] (the full cell's is 2 ms): checked against the full
+#: simulator by ``benchmarks/bench_training_sim.py``.
+FAST_TIMESTEP = 0.004
 ACTIONS = ("paper", "target", "residual")
 CROP = 16  #: crop side in policy-map cells (8 mm)
 MIN_CHANGED_CELLS = 10  #: a push that changes fewer heightmap cells (4 mm) changed nothing (measured: 0 then)
@@ -160,7 +167,10 @@ class PushGraspEnv(gym.Env):
                  scenes: str = "cubic", sampler: Sampler | None = None, grasp_net: Callable[..., GraspMaps] | None = None,
                  max_pushes: int = 5, grasp_threshold: float = GRASP_THRESHOLD, action_penalty: float = 0.0,
                  jaw_check: bool = False, grasp_core: float = CORE_FRACTION,
-                 primitive_config: PrimitiveConfig | None = None, render_mode: str | None = None) -> None:
+                 primitive_config: PrimitiveConfig | None = None, sim: str = "full",
+                 render_mode: str | None = None) -> None:
+        if sim not in SIMS:
+            raise ConfigError(f"sim: expected one of {SIMS}, got {sim!r}")
         if state not in STATES:
             raise ConfigError(f"state: expected one of {STATES}, got {state!r}")
         if action not in ACTIONS:
@@ -173,6 +183,7 @@ class PushGraspEnv(gym.Env):
             raise ConfigError(f"grasp_core: expected a fraction in (0, 1], got {grasp_core}")
         if render_mode not in (None, "rgb_array"):
             raise ConfigError(f"render_mode: expected None or 'rgb_array', got {render_mode!r}")
+        use_one_thread()
         self.state_kind, self.action_kind = state, action
         self.scenarios, self.sampler = scenarios, sampler or scene_sampler(scenes)
         self.grasp_net = grasp_net or GraspNet.shipped()
@@ -180,6 +191,7 @@ class PushGraspEnv(gym.Env):
         self.jaw_check = bool(jaw_check)
         self.grasp_core = float(grasp_core)
         self.primitive_config = primitive_config
+        self.sim = sim
         self.render_mode = render_mode
         self.action_space = gym.spaces.Box(-1.0, 1.0, (4,), np.float32)
         n_quality = 2500 if state == "paper" else CROP * CROP
@@ -191,6 +203,7 @@ class PushGraspEnv(gym.Env):
         low, high = low.astype(np.float32), high.astype(np.float32)
         self.observation_space = gym.spaces.Box(low, high, dtype=np.float32)
         self.cell: WorkCell | None = None
+        self.builder: HeightmapBuilder | None = None
         self.on_look: Callable[[View], Any] | None = None  #: called with every new view (e.g. to draw it)
         self._penalty = 0.0
         self._episode = 0
@@ -207,11 +220,15 @@ class PushGraspEnv(gym.Env):
             scenario = self.sampler(self.np_random)
         self._episode += 1
         self.close_renderer()
-        self.cell = WorkCell(scenario)
-        self.cell.run_for(0.3)
-        self.skills = Primitives(self.cell, self.primitive_config)
-        self.camera = RayCastCamera(self.cell.model, "topdown")
-        self.builder = HeightmapBuilder(self.camera.intrinsics)
+        fast = self.sim == "fast"
+        self.cell = WorkCell(scenario, robot="gripper" if fast else "arm", timestep=FAST_TIMESTEP if fast else None)
+        self.cell.run_for(SETTLE_S)
+        self.skills = (FreeGripperPrimitives if fast else Primitives)(self.cell, self.primitive_config)
+        # the free gripper waits out of view, so its sim ray-casts only the table and the objects
+        self.camera = (SceneCachedCamera(self.cell.model, "topdown", geom_groups=(0, 2)) if fast
+                       else RayCastCamera(self.cell.model, "topdown"))
+        if self.builder is None or self.builder.k != self.camera.intrinsics:
+            self.builder = HeightmapBuilder(self.camera.intrinsics)
         self.target_model = TargetModel.for_object(scenario.objects[scenario.target_index])
         self.pushes = 0
         self.executed: Push | None = None  #: the last push (or drag) made, after clipping
@@ -294,7 +311,8 @@ class PushGraspEnv(gym.Env):
         return self._propose(self._perceive())
 
     def _perceive(self) -> View:
-        heightmap = self.builder.build(self.camera.render(self.cell.data))
+        pixels = self.builder.pixels(self.camera.world_from_camera(self.cell.data))
+        heightmap = self.builder.build(self.camera.render(self.cell.data, pixels))
         target = detect_target(heightmap, self.target_model)
         maps = self.grasp_net(heightmap, target.mask)
         if target.visible:

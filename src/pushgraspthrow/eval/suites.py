@@ -52,14 +52,14 @@ def task1_scenarios() -> list[Scenario]:
     wall_x = 0.65 - CUBE_HALF - 0.003  # against the far wall
     return [
         replace(first, name="task1-01-like-training"),
-        _cubes([(0, 0), (1, 0), (0, 1), (0, -1)], (0.45, 0.0), 0.3, name="task1-02-tee"),
+        _cubes([(0, 0), (1, 0), (0, 1), (0, -1), (1, 1), (1, -1)], (0.45, 0.0), 0.3, name="task1-02-tee"),
         _cubes([(0, 0), (-1, 0), (0, -1), (0, 1)], (wall_x, 0.02), 0.0, name="task1-03-against-wall"),
         _cubes([(0, 0), (-1, 0), (0, -1)], (wall_x, 0.2 - CUBE_HALF - 0.003), 0.0, name="task1-04-corner"),
         _cubes([(u, v) for u in (-1, 0, 1) for v in (-1, 0, 1)], (0.45, 0.0), 0.5, target=4, gap=0.002,
                name="task1-05-tight-3x3"),
         _cubes([(1, 0), (0, 0), (2, 0), (3, 0), (0, 1), (1, 1), (2, 1), (3, 1)], (0.38, -0.08), -0.4,
                name="task1-06-two-rows"),
-        _cubes([(0, 0), (1, 0), (0, 1), (-1, 0)], (0.45, 0.05), 0.8, half=0.02, name="task1-07-small-cubes"),
+        _cubes([(0, 0), (1, 0), (0, 1), (-1, 0), (0, -1)], (0.45, 0.05), 0.8, half=0.02, name="task1-07-small-cubes"),
         _cubes([(0, 0), (1, 0), (0, -1), (-1, 0), (0, 1)], (0.46, -0.02), 0.2, half=0.03, gap=0.003,
                name="task1-08-large-cubes-cross"),
         _cubes([(0, 0), (1, 0), (1, 1), (0, 1), (-1, 1), (-1, 0)], (0.4, 0.06), -0.9, name="task1-09-pack-of-six"),

@@ -108,6 +108,11 @@ class HeightmapBuilder:
             self._roi_key = key
         return self._roi_index, self._roi_dirs
 
+    def pixels(self, world_from_camera: np.ndarray) -> np.ndarray:
+        """Flat indices of the pixels that can see the grid from this camera pose: all that
+        :meth:`build` reads (``RayCastCamera.render(data, pixels=...)`` casts only these)."""
+        return self._roi(np.asarray(world_from_camera, dtype=np.float64))[0]
+
     def build(self, frame: RGBDFrame) -> Heightmap:
         """The heightmap of one frame (see the module docstring)."""
         validate_frame(frame)

@@ -35,7 +35,7 @@ class TrainConfig:
     buffer_size: int = 1_000_000
     tau: float = 0.005
     train_freq: int = 1
-    gradient_steps: int = 1
+    gradient_steps: int = 1  #: per rollout; -1: one per env step collected (n_envs per rollout step)
     target_update_interval: int = 1
     learning_starts: int = 256
     net_arch: list[int] = field(default_factory=lambda: [256, 256])
@@ -51,16 +51,20 @@ class TrainConfig:
     success_threshold: float = 0.95  #: reported: env steps until the curve first reaches this
     checkpoint_every: int = 2000
     torch_threads: int = 1
+    n_envs: int = 1  #: training envs, each in its own subprocess when more than one
 
     def __post_init__(self) -> None:
         if self.algo not in ALGOS:
             raise ConfigError(f"algo: expected one of {ALGOS}, got {self.algo!r}")
-        positive = ("total_timesteps", "batch_size", "buffer_size", "train_freq", "gradient_steps", "eval_every",
-                    "eval_episodes", "checkpoint_every", "torch_threads")
+        positive = ("total_timesteps", "batch_size", "buffer_size", "train_freq", "eval_every",
+                    "eval_episodes", "checkpoint_every", "torch_threads", "n_envs")
         for name in positive:
             value = getattr(self, name)
             if not isinstance(value, int) or isinstance(value, bool) or value < 1:
                 raise ConfigError(f"{name}: expected a positive integer, got {value!r}")
+        steps = self.gradient_steps
+        if not isinstance(steps, int) or isinstance(steps, bool) or not (steps >= 1 or steps == -1):
+            raise ConfigError(f"gradient_steps: expected a positive integer or -1 (one per env step), got {steps!r}")
         for name, lo, hi in (("learning_rate", 0, 1), ("gamma", 0, 1), ("tau", 0, 1), ("success_threshold", 0, 1)):
             value = getattr(self, name)
             if not isinstance(value, (int, float)) or not lo < value <= hi:

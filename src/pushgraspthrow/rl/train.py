@@ -22,6 +22,7 @@ import shutil
 import subprocess
 import time
 from pathlib import Path
+from collections.abc import Callable
 from typing import Any
 
 import gymnasium as gym
@@ -31,6 +32,7 @@ import yaml
 from stable_baselines3 import DDPG, SAC
 from stable_baselines3.common.callbacks import BaseCallback
 from stable_baselines3.common.noise import NormalActionNoise
+from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv, VecEnv
 
 from pushgraspthrow.errors import ConfigError
 from pushgraspthrow.provenance import environment
@@ -83,6 +85,39 @@ def zero_actor(model: Any) -> None:
             model.actor_target.load_state_dict(model.actor.state_dict())
 
 
+def _env_factory(cfg: TrainConfig) -> Callable[[], gym.Env]:
+    def make() -> gym.Env:
+        import pushgraspthrow  # noqa: F401  (a fresh subprocess registers the env ids)
+
+        return gym.make(cfg.env_id, **cfg.env_kwargs)
+
+    return make
+
+
+def make_vec_env(cfg: TrainConfig) -> VecEnv:
+    """The training envs: ``n_envs`` of them, each in its own subprocess when more than one (SB3
+    seeds env i with seed + i)."""
+    if cfg.n_envs == 1:
+        return DummyVecEnv([_env_factory(cfg)])
+    return SubprocVecEnv([_env_factory(cfg) for _ in range(cfg.n_envs)], start_method="spawn")
+
+
+def env_rng_states(env: VecEnv) -> list[dict]:
+    """The random generator state of each training env (for an exact resume)."""
+    return [g.bit_generator.state for g in env.get_attr("np_random")]
+
+
+def set_env_rng_states(env: VecEnv, states: list[dict] | dict) -> None:
+    """Put back :func:`env_rng_states` (a single dict: a checkpoint of a one-env run)."""
+    states = [states] if isinstance(states, dict) else states
+    if len(states) != env.num_envs:
+        raise ConfigError(f"cannot resume: the checkpoint has {len(states)} env(s), the config {env.num_envs}")
+    for i, state in enumerate(states):
+        rng = np.random.default_rng()
+        rng.bit_generator.state = state
+        env.set_attr("np_random", rng, indices=[i])
+
+
 class _Progress(BaseCallback):
     """Periodic evaluation (curve.csv/png, TensorBoard), atomic checkpoints, and the actor warm-up
     (the actor's weights are put back after every update, before the next action, until
@@ -92,8 +127,10 @@ class _Progress(BaseCallback):
         super().__init__()
         self.run = run
         self.frozen: dict[str, torch.Tensor] | None = None
+        self.last: int | None = None
 
     def _on_training_start(self) -> None:
+        self.last = self.num_timesteps
         if self.num_timesteps < self.run.config.actor_warmup:
             self.frozen = {k: v.clone() for k, v in self.model.actor.state_dict().items()}
 
@@ -113,9 +150,10 @@ class _Progress(BaseCallback):
 
     def _on_step(self) -> bool:
         cfg, n = self.run.config, self.num_timesteps
-        if n % cfg.eval_every == 0:
+        last, self.last = self.last, n  # with n envs the step count moves n at a time
+        if last is not None and n // cfg.eval_every > last // cfg.eval_every:
             self.run.record_eval(self.model, self.logger)
-        if n % cfg.checkpoint_every == 0:
+        if last is not None and n // cfg.checkpoint_every > last // cfg.checkpoint_every:
             self.run.save_checkpoint(self.model)
         return True
 
@@ -162,7 +200,7 @@ class Run:
         torch.set_rng_state(state["torch"])
         np.random.set_state(state["numpy"])
         random.setstate(state["random"])
-        env.unwrapped.np_random.bit_generator.state = state["env"]
+        set_env_rng_states(env, state["env"])
         self.curve, self.wall_before = state["curve"], state["wall_s"]
         return model
 
@@ -174,7 +212,7 @@ class Run:
         model.save(tmp / "model.zip")
         model.save_replay_buffer(tmp / "replay_buffer.pkl")
         state = {"torch": torch.get_rng_state(), "numpy": np.random.get_state(), "random": random.getstate(),
-                 "env": model.get_env().envs[0].unwrapped.np_random.bit_generator.state, "curve": self.curve,
+                 "env": env_rng_states(model.get_env()), "curve": self.curve,
                  "wall_s": self.wall_s, "num_timesteps": model.num_timesteps}
         with open(tmp / "state.pkl", "wb") as f:
             pickle.dump(state, f)
@@ -216,7 +254,7 @@ class Run:
         cfg = self.config
         torch.set_num_threads(cfg.torch_threads)
         self.out.mkdir(parents=True, exist_ok=True)
-        env = gym.make(cfg.env_id, **cfg.env_kwargs)
+        env = make_vec_env(cfg)
         if resume:
             if not (self.ckpt / "model.zip").exists():
                 raise ConfigError(f"cannot resume: no checkpoint in {self.ckpt}")
@@ -227,7 +265,6 @@ class Run:
             random.seed(cfg.seed)
             np.random.seed(cfg.seed)
             torch.manual_seed(cfg.seed)
-            env.reset(seed=cfg.seed)
             model = self._new_model(env)
             if cfg.actor_init == "zero":
                 zero_actor(model)
@@ -248,6 +285,7 @@ class Run:
         self.save_checkpoint(model)
         model.save(self.out / "model.zip")
         self._write_meta(model)
+        env.close()
         return model
 
     def _write_meta(self, model: Any) -> None:

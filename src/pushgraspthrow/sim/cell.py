@@ -90,15 +90,53 @@ def _add_basket(body: mujoco.MjsBody, spec: BasketSpec) -> None:
         basket.add_geom(name=f"basket_wall{i}", size=[hx, hy, h / 2], pos=[x, y, h / 2], **kw)
 
 
-def build_spec(scenario: Scenario | None = None) -> mujoco.MjSpec:
-    """The cell's MjSpec: scene, UR5e on the base mount, gripper on the flange, objects, basket."""
+ROBOTS = ("arm", "gripper")
+#: The free gripper's mocap body and the prefix of its elements (``robot="gripper"``).
+PUSHER = "pusher"
+FREE_GRIPPER = "gripper/"
+#: Where the free gripper's TCP waits between moves: out of the top-down camera's view, touching nothing.
+PARK_POS = (0.0, -0.8, 0.6)
+#: The free gripper's servos: x, y, z slides [N/m] and the yaw hinge [Nm/rad], critically damped; z is softer,
+#: so that a drag presses on an object with about the arm's force (30-60 N, measured in the full cell).
+FREE_GRIPPER_KP = (20000.0, 20000.0, 8000.0, 300.0)
+FREE_GRIPPER_FORCE = 200.0  #: force limit of the slide servos [N] (the arm's joints give at least this)
+
+
+def _add_free_gripper(spec: mujoco.MjSpec, gripper: mujoco.MjSpec) -> None:
+    """The gripper pointing down on x, y, z slides and a yaw hinge, each position-servoed."""
+    pusher = spec.worldbody.add_body(name=PUSHER, pos=[0, 0, 0], gravcomp=1)
+    pusher.add_geom(type=mujoco.mjtGeom.mjGEOM_SPHERE, size=[0.01, 0, 0], mass=0.2, contype=0, conaffinity=0,
+                    group=1)
+    masses = (1.2, 1.2, 1.2, 0.004)  # what each servo moves: the gripper's mass, its yaw inertia
+    for name, axis, kind, kp, mass in zip(("x", "y", "z", "yaw"), ((1, 0, 0), (0, 1, 0), (0, 0, 1), (0, 0, 1)),
+                                          ("slide",) * 3 + ("hinge",), FREE_GRIPPER_KP, masses):
+        jtype = mujoco.mjtJoint.mjJNT_SLIDE if kind == "slide" else mujoco.mjtJoint.mjJNT_HINGE
+        pusher.add_joint(name=f"{PUSHER}_{name}", type=jtype, axis=list(axis), armature=0.01)
+        act = spec.add_actuator(name=f"{PUSHER}_{name}", target=f"{PUSHER}_{name}",
+                                trntype=mujoco.mjtTrn.mjTRN_JOINT)
+        act.set_to_position(kp=kp, kv=2 * math.sqrt(kp * mass))
+        limit = FREE_GRIPPER_FORCE if kind == "slide" else 20.0
+        act.forcelimited, act.forcerange = True, [-limit, limit]
+    mount = pusher.add_site(name="attachment", quat=[0, 1, 0, 0])  # gripper z (approach) points down
+    mount.attach_body(gripper.body("gripper_base"), FREE_GRIPPER, "")
+
+
+def build_spec(scenario: Scenario | None = None, robot: str = "arm") -> mujoco.MjSpec:
+    """The cell's MjSpec: scene, the robot, objects, basket. ``robot="arm"``: the UR5e on its base
+    mount with the gripper on its flange; ``robot="gripper"``: the gripper alone on a mocap body
+    (moved kinematically; its fingers keep their joints and actuator), for fast training."""
+    if robot not in ROBOTS:
+        raise ConfigError(f"robot: expected one of {ROBOTS}, got {robot!r}")
     spec = mujoco.MjSpec.from_file(str(ASSETS / "scene.xml"))
-    arm = mujoco.MjSpec.from_file(str(ASSETS / "ur5e.xml"))
     gripper = mujoco.MjSpec.from_file(str(ASSETS / "gripper_2f140.xml"))
-    arm.site("attachment_site").attach_body(gripper.body("gripper_base"), "gripper/", "")
-    # Rotate the base by 180 deg about z so that the zero configuration points along world +x.
-    mount = spec.worldbody.add_site(name="robot_mount", pos=[0, 0, TABLE_Z], quat=[0, 0, 0, 1])
-    mount.attach_body(arm.body("base"), "ur5e/", "")
+    if robot == "arm":
+        arm = mujoco.MjSpec.from_file(str(ASSETS / "ur5e.xml"))
+        arm.site("attachment_site").attach_body(gripper.body("gripper_base"), "gripper/", "")
+        # Rotate the base by 180 deg about z so that the zero configuration points along world +x.
+        mount = spec.worldbody.add_site(name="robot_mount", pos=[0, 0, TABLE_Z], quat=[0, 0, 0, 1])
+        mount.attach_body(arm.body("base"), "ur5e/", "")
+    else:
+        _add_free_gripper(spec, gripper)
     if scenario is not None:
         for obj in scenario.objects:
             _add_object(spec.worldbody, obj)
@@ -107,9 +145,9 @@ def build_spec(scenario: Scenario | None = None) -> mujoco.MjSpec:
     return spec
 
 
-def build_model(scenario: Scenario | None = None) -> mujoco.MjModel:
+def build_model(scenario: Scenario | None = None, robot: str = "arm") -> mujoco.MjModel:
     """Compile the cell for ``scenario`` (no objects and no basket when None)."""
-    return build_spec(scenario).compile()
+    return build_spec(scenario, robot).compile()
 
 
 class WorkCell:
@@ -118,32 +156,53 @@ class WorkCell:
     Args:
         scenario: objects, target and basket; None gives an empty table.
         config: actuator settings.
+        robot: ``"arm"`` (the UR5e with its gripper) or ``"gripper"`` (the gripper alone on a
+            mocap body, parked out of view: :mod:`pushgraspthrow.sim.free_gripper` moves it).
     """
 
-    def __init__(self, scenario: Scenario | None = None, config: CellConfig | None = None) -> None:
+    def __init__(self, scenario: Scenario | None = None, config: CellConfig | None = None, robot: str = "arm",
+                 timestep: float | None = None) -> None:
         self.scenario = scenario
         self.config = config or CellConfig()
-        self.model = build_model(scenario)
+        self.robot = robot
+        self.model = build_model(scenario, robot)
+        if timestep is not None:
+            self.model.opt.timestep = timestep
         self.data = mujoco.MjData(self.model)
         self._dt = float(self.model.opt.timestep)
         m = self.model
-        jid = [m.joint(ARM + n).id for n in ARM_JOINTS]
-        self.arm_qpos_adr = np.array([m.jnt_qposadr[j] for j in jid])
-        self.arm_dof_adr = np.array([m.jnt_dofadr[j] for j in jid])
+        grip = GRIPPER if robot == "arm" else FREE_GRIPPER
+        if robot == "arm":
+            jid = [m.joint(ARM + n).id for n in ARM_JOINTS]
+            self._pos_act = np.array([m.actuator(f"{ARM}{n}_pos").id for n in ARM_JOINTS])
+            self._vel_act = np.array([m.actuator(f"{ARM}{n}_vel").id for n in ARM_JOINTS])
+            robot_root = m.body(ARM + "base").id
+        else:
+            jid, self._pos_act, self._vel_act = [], np.zeros(0, int), np.zeros(0, int)
+            robot_root = m.body(PUSHER).id
+        pusher = [m.joint(f"{PUSHER}_{n}").id for n in ("x", "y", "z", "yaw")] if robot == "gripper" else []
+        self._pusher_qpos = np.array([m.jnt_qposadr[j] for j in pusher], dtype=int)
+        self._pusher_dof = np.array([m.jnt_dofadr[j] for j in pusher], dtype=int)
+        self._pusher_act = np.array([m.actuator(f"{PUSHER}_{n}").id for n in ("x", "y", "z", "yaw")]
+                                    if robot == "gripper" else [], dtype=int)
+        #: TCP below the free gripper's carrier [m] (it points straight down)
+        self._tcp_drop = float(m.site_pos[m.site(grip + "tcp").id][2]) if robot == "gripper" else 0.0
+        self.arm_qpos_adr = np.array([m.jnt_qposadr[j] for j in jid], dtype=int)
+        self.arm_dof_adr = np.array([m.jnt_dofadr[j] for j in jid], dtype=int)
         self.arm_range = m.jnt_range[jid].copy()
-        self._pos_act = np.array([m.actuator(f"{ARM}{n}_pos").id for n in ARM_JOINTS])
-        self._vel_act = np.array([m.actuator(f"{ARM}{n}_vel").id for n in ARM_JOINTS])
         self._servo_gains = [(float(m.actuator_gainprm[p, 0]), float(m.actuator_gainprm[v, 0]))
                              for p, v in zip(self._pos_act, self._vel_act)]
-        self._grip_act = m.actuator(GRIPPER + "gripper").id
-        self._finger_qpos = m.jnt_qposadr[m.joint(GRIPPER + "left_finger_joint").id]
-        self.tcp_site = m.site(GRIPPER + "tcp").id
+        self._grip_act = m.actuator(grip + "gripper").id
+        self._finger_qpos = m.jnt_qposadr[m.joint(grip + "left_finger_joint").id]
+        fingers = [m.joint(grip + f"{side}_finger_joint").id for side in ("left", "right")]
+        self.finger_qpos_adr = np.array([m.jnt_qposadr[j] for j in fingers])
+        self._finger_dofs = np.array([m.jnt_dofadr[j] for j in fingers])
+        self.tcp_site = m.site(grip + "tcp").id
         self.table_geom = m.geom("table").id
-        self.pad_geoms = (m.geom(GRIPPER + "left_pad").id, m.geom(GRIPPER + "right_pad").id)
-        robot_root = m.body(ARM + "base").id
+        self.pad_geoms = (m.geom(grip + "left_pad").id, m.geom(grip + "right_pad").id)
         self.robot_geoms = frozenset(g for g in range(m.ngeom) if _is_descendant(m, m.geom_bodyid[g], robot_root))
         self.gripper_geoms = frozenset(
-            g for g in range(m.ngeom) if _is_descendant(m, m.geom_bodyid[g], m.body(GRIPPER + "gripper_base").id)
+            g for g in range(m.ngeom) if _is_descendant(m, m.geom_bodyid[g], m.body(grip + "gripper_base").id)
         )
         names = [o.name for o in scenario.objects] if scenario else []
         self.object_names = names
@@ -166,8 +225,11 @@ class WorkCell:
     def reset(self, arm_q: np.ndarray = HOME_Q) -> None:
         """Put the arm at ``arm_q`` at rest with the gripper open and objects at their scenario poses."""
         mujoco.mj_resetData(self.model, self.data)
-        self.data.qpos[self.arm_qpos_adr] = arm_q
-        self.set_arm_command(arm_q)
+        if self.robot == "arm":
+            self.data.qpos[self.arm_qpos_adr] = arm_q
+            self.set_arm_command(arm_q)
+        else:
+            self._place_pusher(np.array(PARK_POS), 0.0)
         self.data.ctrl[self._grip_act] = 0.0
         self._grip_target = 0.0
         self._pending_grip: tuple[float, float] | None = None
@@ -250,6 +312,39 @@ class WorkCell:
         self.data.ctrl[self._pos_act] = q
         self.data.ctrl[self._vel_act] = 0.0 if qd is None else qd
 
+    def set_gripper_pose(self, tcp: np.ndarray, yaw: float, velocity: np.ndarray | None = None) -> None:
+        """Free gripper (``robot="gripper"``): servo reference of the TCP position [m] and the jaws'
+        closing yaw [rad], pointing straight down; ``velocity`` (x, y, z [m/s]) is the reference's
+        rate, fed forward through the servos' damping."""
+        turned = float(self.data.qpos[self._pusher_qpos[3]])
+        yaw = turned + math.remainder(yaw - turned, 2 * math.pi)  # never the long way round
+        self.data.ctrl[self._pusher_act] = [tcp[0], tcp[1], tcp[2] + self._tcp_drop, yaw]
+        if velocity is not None:  # kp (ref - q) + kv (v - qd) = kp (ref + kv / kp v - q) - kv qd
+            act = self._pusher_act[:3]
+            kv, kp = -self.model.actuator_biasprm[act, 2], self.model.actuator_gainprm[act, 0]
+            self.data.ctrl[act] += kv / kp * np.asarray(velocity)
+
+    def _place_pusher(self, tcp: np.ndarray, yaw: float) -> None:
+        yaw = math.remainder(yaw, 2 * math.pi)
+        self.data.qpos[self._pusher_qpos] = [tcp[0], tcp[1], tcp[2] + self._tcp_drop, yaw]
+        self.data.qvel[self._pusher_dof] = 0.0
+        self.set_gripper_pose(tcp, yaw)
+
+    def place_gripper(self, tcp: np.ndarray, yaw: float) -> None:
+        """Free gripper: move the TCP to ``tcp`` at yaw ``yaw`` at once (kinematically, at rest) and
+        update contacts; the objects do not move."""
+        self._place_pusher(np.asarray(tcp, float), float(yaw))
+        mujoco.mj_forward(self.model, self.data)
+
+    def set_jaws(self, width: float) -> None:
+        """Free gripper: put the jaws at opening ``width`` [m] at once (kinematically)."""
+        travel = float(np.clip((MAX_OPENING - width) / 2, 0.0, MAX_OPENING / 2))
+        self.data.qpos[self.finger_qpos_adr] = travel
+        self.data.qvel[self._finger_dofs] = 0.0
+        self.data.ctrl[self._grip_act] = self._grip_target = travel
+        self._pending_grip = None
+        mujoco.mj_forward(self.model, self.data)
+
     def set_compliant(self, joints: list[int], compliant: bool = True) -> None:
         """Freedrive: switch the servos of arm joints (indices 0-5) off or back on.
 
@@ -287,6 +382,11 @@ class WorkCell:
         else:
             self._pending_grip, self._grip_target = None, travel
 
+    def commanded_opening(self) -> float:
+        """The jaw opening [m] last commanded (a delayed command included)."""
+        travel = self._pending_grip[1] if self._pending_grip is not None else self._grip_target
+        return float(MAX_OPENING - 2 * travel)
+
     def gripper_opening(self) -> float:
         """Measured jaw opening [m]."""
         return float(MAX_OPENING - 2 * self.data.qpos[self._finger_qpos])
@@ -295,8 +395,17 @@ class WorkCell:
     def step(self, n: int = 1) -> None:
         """Advance physics by ``n`` steps; raises SimulationError if the state diverges."""
         rate = self.config.gripper_speed / 2 * self.dt  # finger travel per step
-        ctrl, act = self.data.ctrl, self._grip_act
-        for _ in range(n):
+        ctrl, act, every = self.data.ctrl, self._grip_act, self.config.check_every
+        while n > 0:
+            if self._pending_grip is None and self.recorder is None and float(ctrl[act]) == self._grip_target:
+                k = min(n, every - self._unchecked)  # jaws at rest, nothing to record: step in MuJoCo's loop
+                mujoco.mj_step(self.model, self.data, k)
+                n -= k
+                self._unchecked += k
+                if self._unchecked >= every:
+                    self.check_physics()
+                continue
+            n -= 1
             if self._pending_grip is not None and self.time >= self._pending_grip[0]:
                 self._grip_target, self._pending_grip = self._pending_grip[1], None
             c = float(ctrl[act])
@@ -308,7 +417,7 @@ class WorkCell:
                 self._next_frame_time = self.time + 1.0 / self.record_fps
                 self.recorder(self)
             self._unchecked += 1
-            if self._unchecked >= self.config.check_every:
+            if self._unchecked >= every:
                 self.check_physics()
 
     def run_for(self, seconds: float) -> None:

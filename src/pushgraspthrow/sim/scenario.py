@@ -316,29 +316,57 @@ def _cube(name: str, xy: np.ndarray, yaw: float, rgba: tuple, rng: np.random.Gen
     )
 
 
-def sample_cubic(rng: np.random.Generator, basket: BasketSpec | None = None, n_distractors: int | None = None) -> Scenario:
-    """The paper's cubic training scenario: a 5 cm target cube boxed in by 5 cm cubes.
+#: Centre spacing [m] below which two 5 cm cubes turned by up to 0.08 rad may touch.
+MIN_CUBE_SPACING = 0.056
+#: Redraws of a cubic scene whose target is graspable at the first look, before giving up.
+MAX_CUBIC_DRAWS = 100
 
-    Neighbours sit flush (2-8 mm gaps) against the target's sides so that along each of the
-    cluster's two axes at least one side is blocked: no top-down parallel-jaw grasp fits. The
-    whole cluster has a random position and yaw in the workspace; 0-3 free distractor cubes may
-    lie elsewhere.
+
+def sample_cubic(rng: np.random.Generator, basket: BasketSpec | None = None, n_distractors: int | None = None,
+                 ungraspable: bool = True) -> Scenario:
+    """The paper's cubic training scenario: a 5 cm target cube boxed in by 5 cm cubes, initially
+    ungraspable.
+
+    Neighbours sit flush (2-8 mm gaps) against three or all four of the target's sides, and some
+    of the four diagonal places beside it hold a cube too (what else leaves a diagonal grasp
+    between two neighbours). The cluster has a random position and yaw in the workspace; 0-3 free
+    distractor cubes may lie elsewhere. With ``ungraspable`` (default) a scene whose target is
+    graspable at the robot's first look by the paper's or the pipeline's criterion
+    (:mod:`pushgraspthrow.grasping.first_look`) is drawn again from the same generator, so the
+    same generator state always gives the same scene.
     """
+    for _ in range(MAX_CUBIC_DRAWS):
+        scenario = _draw_cubic(rng, basket, n_distractors)
+        if not ungraspable or not _graspable_at_first_look(scenario):
+            return scenario
+    raise ConfigError(f"no initially ungraspable cubic scene in {MAX_CUBIC_DRAWS} draws")
+
+
+def _graspable_at_first_look(scenario: Scenario) -> bool:
+    from pushgraspthrow.grasping.first_look import first_look  # the check perceives: it sits above sim/
+
+    return first_look(scenario).graspable
+
+
+def _draw_cubic(rng: np.random.Generator, basket: BasketSpec | None, n_distractors: int | None) -> Scenario:
+    """One cubic scene as :func:`sample_cubic` describes it, graspable or not."""
     x0, x1, y0, y1 = WORKSPACE
     margin = 0.11
     centre = np.array([rng.uniform(x0 + margin, x1 - margin), rng.uniform(y0 + margin, y1 - margin)])
     yaw = float(rng.uniform(-math.pi, math.pi))
     axes = [np.array([math.cos(yaw + k * math.pi / 2), math.sin(yaw + k * math.pi / 2)]) for k in range(4)]
-    # sides 0/2 are one axis, 1/3 the other: block one side of each axis, then maybe more.
-    sides = {int(rng.integers(2)) * 2, int(rng.integers(2)) * 2 + 1}
-    sides |= {k for k in range(4) if rng.random() < 0.4}
+    open_side = int(rng.integers(4)) if rng.random() < 0.5 else None  # three sides blocked, or all four
     objects = [_cube("target", centre, yaw, TARGET_RGBA, rng)]
-    for k in sorted(sides):
-        gap = rng.uniform(0.002, 0.008)
-        tangent = axes[(k + 1) % 4] * rng.uniform(-0.008, 0.008)
-        xy = centre + axes[k] * (2 * CUBE_HALF + gap) + tangent
+    step = 2 * CUBE_HALF
+    places = [axes[k] * (step + rng.uniform(0.002, 0.008)) + axes[(k + 1) % 4] * rng.uniform(-0.008, 0.008)
+              for k in range(4) if k != open_side]
+    corners = [(axes[k] + axes[(k + 1) % 4]) * (step + rng.uniform(0.002, 0.008)) for k in range(4)
+               if rng.random() < 0.35]
+    # a corner cube may not touch the side neighbours beside it (their tangent offset and turn)
+    places += [p for p in corners if min(np.linalg.norm(p - q) for q in places) > MIN_CUBE_SPACING]
+    for offset in places:
         rgba = DISTRACTOR_RGBAS[len(objects) % len(DISTRACTOR_RGBAS)]
-        objects.append(_cube(f"cube{len(objects)}", xy, yaw + rng.uniform(-0.08, 0.08), rgba, rng))
+        objects.append(_cube(f"cube{len(objects)}", centre + offset, yaw + rng.uniform(-0.08, 0.08), rgba, rng))
     n_free = int(rng.integers(0, 4)) if n_distractors is None else n_distractors
     for _ in range(200):
         if n_free == 0:
@@ -423,7 +451,8 @@ VISIBILITY_CLASSES = ("full", "partial", "hidden")
 
 
 def sample_pile(rng: np.random.Generator, visibility: str, max_tries: int = 200) -> Scenario:
-    """A settled pile of 10 household-like objects whose target is ``visibility`` (see module doc)."""
+    """A settled pile of 10 household-like objects whose target is ``visibility`` (see module doc)
+    and ungraspable at the first look (as :func:`sample_cubic`'s)."""
     from pushgraspthrow.perception.heightmap import topdown_heightmap
     from pushgraspthrow.perception.target import TargetModel, detect_target
     from pushgraspthrow.sim.cell import WorkCell
@@ -442,8 +471,10 @@ def sample_pile(rng: np.random.Generator, visibility: str, max_tries: int = 200)
         seen = detect_target(heightmap, TargetModel.for_object(target))
         got = "hidden" if not seen.visible or seen.visibility < 0.15 else "full" if seen.visibility >= 0.9 else "partial"
         if got == visibility:
-            return _settled(scenario, cell, f"pile-{visibility}")
-    raise ConfigError(f"no {visibility} pile in {max_tries} draws")
+            settled = _settled(scenario, cell, f"pile-{visibility}")
+            if not _graspable_at_first_look(settled):  # a pile that needs no push is drawn again
+                return settled
+    raise ConfigError(f"no initially ungraspable {visibility} pile in {max_tries} draws")
 
 
 def _drop_pile(rng: np.random.Generator, visibility: str) -> Scenario:

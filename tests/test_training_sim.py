@@ -1,0 +1,129 @@
+"""The fast training simulator (``sim="fast"``), the scene criteria and the one-thread setting."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+import torch
+from threadpoolctl import threadpool_info
+
+from pushgraspthrow.envs.push_grasp import PushGraspEnv
+from pushgraspthrow.errors import ConfigError
+from pushgraspthrow.grasping.first_look import CLEAR_GRASP_THRESHOLD, PAPER_GRASP_THRESHOLD, first_look
+from pushgraspthrow.perception.camera import RayCastCamera, SceneCachedCamera
+from pushgraspthrow.perception.heightmap import HeightmapBuilder
+from pushgraspthrow.sim.cell import WorkCell
+from pushgraspthrow.sim.free_gripper import FreeGripperPrimitives
+from pushgraspthrow.sim.primitives import Failure, Primitives
+from pushgraspthrow.sim.scenario import _draw_cubic, sample_cubic, single_object
+
+
+@pytest.mark.parametrize("seed", [0, 1, 2])
+def test_cubic_scenes_are_ungraspable_at_the_envs_first_look_by_both_criteria(seed: int) -> None:
+    scenario = sample_cubic(np.random.default_rng(seed))
+    paper = PushGraspEnv(jaw_check=False)
+    paper.reset(seed=0, options={"scenario": scenario})
+    assert paper.view.quality <= PAPER_GRASP_THRESHOLD
+    pipeline = PushGraspEnv(jaw_check=True, grasp_threshold=CLEAR_GRASP_THRESHOLD)
+    pipeline.reset(seed=0, options={"scenario": scenario})
+    assert pipeline.view.quality <= CLEAR_GRASP_THRESHOLD
+
+
+def test_the_sampler_redraws_graspable_scenes_deterministically() -> None:
+    # seed 4's first raw draw is graspable at the first look: sample_cubic must not return it
+    raw = _draw_cubic(np.random.default_rng(4), None, None)
+    assert first_look(raw).graspable
+    drawn = sample_cubic(np.random.default_rng(4))
+    assert drawn.to_dict() != raw.to_dict() and not first_look(drawn).graspable
+    assert drawn.to_dict() == sample_cubic(np.random.default_rng(4)).to_dict()
+    assert sample_cubic(np.random.default_rng(4), ungraspable=False).to_dict() == raw.to_dict()
+
+
+def test_fast_and_full_envs_have_the_same_spaces() -> None:
+    for kwargs in ({}, {"state": "crop", "action": "residual"}):
+        full, fast = PushGraspEnv(**kwargs), PushGraspEnv(sim="fast", **kwargs)
+        assert full.observation_space == fast.observation_space
+        assert full.action_space == fast.action_space
+    with pytest.raises(ConfigError, match="sim: expected one of"):
+        PushGraspEnv(sim="gpu")
+
+
+def test_fast_env_is_deterministic() -> None:
+    def episode() -> list:
+        env = PushGraspEnv(sim="fast", jaw_check=True, grasp_threshold=0.1)
+        obs, _ = env.reset(seed=3)
+        out, done, rng = [obs], False, np.random.default_rng(0)
+        while not done:
+            obs, reward, terminated, truncated, _ = env.step(rng.uniform(-1, 1, 4).astype(np.float32))
+            out += [obs, reward]
+            done = terminated or truncated
+        return out
+
+    a, b = episode(), episode()
+    assert len(a) == len(b) and all(np.array_equal(x, y) for x, y in zip(a, b))
+
+
+@pytest.mark.parametrize("seed", [30, 33])
+def test_the_rules_push_ends_the_same_in_both_simulators(seed: int) -> None:
+    # the rule's first move on these scenes (a drag out) frees the target in the full simulator
+    outcomes = []
+    scenario = sample_cubic(np.random.default_rng(seed))
+    for sim in ("full", "fast"):
+        env = PushGraspEnv(sim=sim, state="crop", action="residual", jaw_check=True, grasp_threshold=0.1)
+        env.reset(seed=0, options={"scenario": scenario})
+        _, reward, terminated, truncated, info = env.step(np.zeros(4, np.float32))
+        outcomes.append((reward, terminated, truncated, info["success"]))
+    assert outcomes[0] == outcomes[1] == (1.0, True, False, True)
+
+
+def test_free_gripper_push_moves_a_cube_as_the_arm_does() -> None:
+    ends = []
+    for robot, skills in (("arm", Primitives), ("gripper", FreeGripperPrimitives)):
+        cell = WorkCell(single_object(xy=(0.45, 0.0)), robot=robot, timestep=None if robot == "arm" else 0.004)
+        cell.run_for(0.3)
+        result = skills(cell).push([0.38, 0.0, 0.025], 0.0, 0.1)
+        assert result.ok, result
+        ends.append(cell.object_pos(0))
+    assert np.linalg.norm(ends[0] - ends[1]) < 0.005
+
+
+def test_free_gripper_grasps_lifts_and_shakes_a_cube_and_reports_a_blocked_descent() -> None:
+    cell = WorkCell(single_object(xy=(0.45, 0.0)), robot="gripper", timestep=0.004)
+    cell.run_for(0.3)
+    skills = FreeGripperPrimitives(cell)
+    assert skills.grasp(0.45, 0.0, 0.0, 0.1).ok
+    assert cell.held_object() == 0 and cell.object_pos(0)[2] > 0.15
+    cell = WorkCell(single_object(xy=(0.45, 0.0)), robot="gripper", timestep=0.004)
+    cell.run_for(0.3)
+    blocked = FreeGripperPrimitives(cell).push([0.45, 0.0, 0.025], 0.0, 0.1)  # starts on the cube
+    assert blocked.reason is Failure.BLOCKED
+    with pytest.raises(ConfigError, match="cannot throw"):
+        FreeGripperPrimitives(cell).throw(0.0, 1.0, 0.5, 0.2)
+    with pytest.raises(ConfigError, match="robot='gripper'"):
+        FreeGripperPrimitives(WorkCell(single_object()))
+
+
+def test_scene_cached_and_roi_frames_equal_the_full_ray_cast() -> None:
+    cell = WorkCell(sample_cubic(np.random.default_rng(4), ungraspable=False), robot="gripper", timestep=0.004)
+    cell.run_for(0.3)
+    skills = FreeGripperPrimitives(cell)
+    full = RayCastCamera(cell.model, geom_groups=(0, 2))
+    cached = SceneCachedCamera(cell.model, geom_groups=(0, 2))
+    builder = HeightmapBuilder(full.intrinsics)
+    pixels = builder.pixels(full.world_from_camera(cell.data))
+    for angle in (0.0, 2.0):
+        x, y, _ = cell.object_pos(0)
+        skills.push([x - 0.08 * math.cos(angle), y - 0.08 * math.sin(angle), 0.025], angle, 0.1)
+        cell.settle()
+        whole, roi, fast = full.render(cell.data), full.render(cell.data, pixels), cached.render(cell.data, pixels)
+        assert np.array_equal(roi.depth, fast.depth) and np.array_equal(roi.rgb, fast.rgb)
+        assert np.array_equal(builder.build(whole).height, builder.build(roi).height)
+
+
+def test_envs_set_one_compute_thread() -> None:
+    torch.set_num_threads(2)
+    PushGraspEnv(sim="fast")
+    assert torch.get_num_threads() == 1
+    assert all(pool["num_threads"] == 1 for pool in threadpool_info())
