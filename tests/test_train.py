@@ -116,3 +116,17 @@ def test_residual_configs_start_from_the_rule() -> None:
         config = TrainConfig.load(str(path))
         assert config.env_kwargs["action"] == "residual" and config.actor_init == "zero"
         assert gym.make(config.env_id, **config.env_kwargs).observation_space.shape == (528,)
+
+
+def test_two_env_training_in_subprocesses_checkpoints_and_resumes(tmp_path) -> None:
+    config = _tiny("ddpg", 80).replace(n_envs=2, gradient_steps=-1, eval_every=40, checkpoint_every=40)
+    out = tmp_path / "run"
+    Run(config, out).train(progress_bar=False)
+    with open(out / "checkpoint/state.pkl", "rb") as f:
+        assert len(pickle.load(f)["env"]) == 2  # each env's generator, for the resume
+    run = Run(config.replace(total_timesteps=160), out)
+    model = run.train(resume=True, progress_bar=False)
+    assert model.num_timesteps == 160 and model.replay_buffer.size() * 2 == 160  # (buffer rows hold 2 envs)
+    assert [r["env_steps"] for r in run.curve] == [40, 80, 120, 160]
+    with pytest.raises(ConfigError, match="gradient_steps"):
+        config.replace(gradient_steps=0)

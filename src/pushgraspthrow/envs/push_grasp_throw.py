@@ -54,6 +54,8 @@ class PushGraspThrowEnv(PushGraspEnv):
 
     def __init__(self, *, thrower: ThrowController | None = None, latency: tuple[float, float] = (0.0, 0.05),
                  **kwargs: Any) -> None:
+        if kwargs.get("sim", "full") != "full":
+            raise ConfigError("PushGraspThrow-v0: sim: only 'full' (the fast simulator's free gripper cannot throw)")
         if not 0.0 <= latency[0] <= latency[1] <= 0.5:
             raise ConfigError(f"latency: expected 0 <= low <= high <= 0.5 s, got {latency}")
         self.thrower = thrower or shipped_thrower()

@@ -49,6 +49,7 @@ from pushgraspthrow.errors import ConfigError
 from pushgraspthrow.sim.cell import WorkCell
 from pushgraspthrow.sim.primitives import PrimitiveConfig, Primitives
 from pushgraspthrow.sim.scenario import BasketSpec, single_object
+from pushgraspthrow.threads import use_one_thread
 from pushgraspthrow.throwing.kernel import ThrowKernel
 
 #: Default residual scale on (j_i, j_f, tau, t_r): rad, rad, s, s per unit action.
@@ -66,6 +67,7 @@ class ThrowEnv(gym.Env):
                  basket_azimuth_deg: tuple[float, float] = (-25.0, 25.0), latency: tuple[float, float] = (0.0, 0.05),
                  residual_scale: tuple[float, float, float, float] = RESIDUAL_SCALE,
                  baskets: list[BasketSpec] | None = None, render_mode: str | None = None) -> None:
+        use_one_thread()
         self.kernel = kernel if isinstance(kernel, ThrowKernel) else ThrowKernel.load(kernel)
         if not (0.0 <= latency[0] <= latency[1] <= 0.5):
             raise ConfigError(f"latency: expected 0 <= low <= high <= 0.5 s, got {latency}")

@@ -6,7 +6,7 @@ env_id: pushgraspthrow/PushGrasp-v0
 algo: ddpg
 total_timesteps: 20000
 seed: 0
-env_kwargs: {state: crop, action: target}
+env_kwargs: {state: crop, action: target, sim: full}  # the full arm, as its policies were trained (sim: fast trains faster)
 learning_rate: 3.0e-4
 batch_size: 256
 gamma: 0.99

@@ -1,25 +1,31 @@
-# Task 1 (PushGrasp-v0), DDPG: the paper's MDP (2511-dim state: 50x50 grasp map + 11 numbers;
-# push start anywhere in the workspace) and hyperparameters (Table I). The paper's 1e6 buffer of
-# 2511-dim states is ~20 GB; 100k transitions (~2 GB) fit this machine. One env step is a push
-# (or the final grasp) with perception and the grasp network: ~0.2 s on one core.
+# Task 1 (PushGrasp-v0), DDPG from scratch in the paper's MDP: the 2511-number state (50 x 50 grasp
+# map + 11 numbers), the continuous push action anywhere in the workspace (action: paper, no rule
+# inside), the paper's reward and terminals and its hyperparameters (Table I), for the paper's 100k
+# env steps. Trained in the fast simulator (sim: fast: the gripper alone, checked against the full
+# arm by benchmarks/bench_training_sim.py) on 2 envs in subprocesses, one gradient step per env
+# step (gradient_steps: -1). The grasp decision keeps the jaw check and the calibrated 0.1
+# threshold of every evaluation (the paper's 0.7 is evaluated too: --grasp-threshold 0.7).
+# Replay buffer: 100k transitions, i.e. every transition of the run (the paper's 1e6 of 2511-number
+# states would be ~20 GB, and never more than 100k fill it in a 100k-step run).
 env_id: pushgraspthrow/PushGrasp-v0
 algo: ddpg
-total_timesteps: 20000
+total_timesteps: 100000
 seed: 0
-env_kwargs: {state: paper, action: paper}
+env_kwargs: {state: paper, action: paper, sim: fast, jaw_check: true, grasp_threshold: 0.1}
 learning_rate: 3.0e-4
 batch_size: 256
 gamma: 0.99
 buffer_size: 100000
 tau: 0.005
 train_freq: 1
-gradient_steps: 1
+gradient_steps: -1
 target_update_interval: 1
-learning_starts: 256
+learning_starts: 1000
 net_arch: [256, 256]
 action_noise_sigma: 0.1
-eval_every: 1000
-eval_episodes: 30
+eval_every: 2000
+eval_episodes: 50
 success_threshold: 0.9
-checkpoint_every: 500
+checkpoint_every: 5000
 torch_threads: 1
+n_envs: 2

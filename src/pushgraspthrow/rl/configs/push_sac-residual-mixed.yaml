@@ -9,7 +9,7 @@ env_id: pushgraspthrow/PushGrasp-v0
 algo: sac
 total_timesteps: 4000
 seed: 0
-env_kwargs: {state: crop, action: residual, action_penalty: 0.2, jaw_check: true, scenes: mixed}
+env_kwargs: {state: crop, action: residual, action_penalty: 0.2, jaw_check: true, scenes: mixed, sim: full}  # the full arm, as its policies were trained (sim: fast trains faster)
 learning_rate: 3.0e-4
 batch_size: 256
 gamma: 0.99
