@@ -112,9 +112,21 @@ def summary(rows: list[dict]) -> dict:
         "self_agreement": round(agree("full", "full_1mm", "either"), 3),
         "agreement_paper_criterion": round(agree("full", "fast", 0), 3),
         "agreement_pipeline_criterion": round(agree("full", "fast", 1), 3),
+        **{f"{key}_{policy}": value for policy in ("random", "rule")
+           for key, value in _speeds([r for r in rows if r["policy"] == policy]).items()},
         "graspable_after_full": round(float(np.mean([r["full"][0] or r["full"][1] for r in rows])), 3),
         "graspable_after_fast": round(float(np.mean([r["fast"][0] or r["fast"][1] for r in rows])), 3),
     }
+
+
+def _speeds(rows: list[dict]) -> dict:
+    """Step times and speed-up of one policy's pushes (the rule's include computing its next
+    proposal after the push, in both simulators)."""
+    if not rows:
+        return {}
+    full_ms, fast_ms = 1000 * np.mean([r["full_s"] for r in rows]), 1000 * np.mean([r["fast_s"] for r in rows])
+    return {"full_step_ms": round(float(full_ms), 1), "fast_step_ms": round(float(fast_ms), 1),
+            "speedup": round(float(full_ms / fast_ms), 2)}
 
 
 if __name__ == "__main__":

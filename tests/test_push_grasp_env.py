@@ -326,7 +326,8 @@ def test_a_push_that_changes_nothing_is_remembered_as_futile_for_the_episode() -
     ``View.futile`` (the rule proposes none like it again); a push that moves the target does
     not; the next episode starts with none."""
     env = _env(state="crop", action="paper")
-    env.reset(seed=0)
+    tee = task1_scenarios()[1]  # a cluster in the middle of the workspace, its corners empty
+    env.reset(seed=0, options={"scenario": tee})
     hm = env.view.heightmap
     corner = hm.grid.to_cell(np.array([[0.28, -0.17], [0.36, -0.13]]))
     assert not (hm.height[corner[0, 0]:corner[1, 0], corner[0, 1]:corner[1, 1]] > 0.005).any()  # empty there
@@ -336,7 +337,7 @@ def test_a_push_that_changes_nothing_is_remembered_as_futile_for_the_episode() -
     target = env.view.anchor  # the cubes round it: a push from the back wall toward it moves the first it meets
     _, _, _, _, info = env.step(env.action_from_push(Push(np.array([0.30, target[1], 0.025]), 0.0, 0.15)))
     assert info["push"].ok and max(info["push"].info["displacement"]) > 0.01 and len(env.view.futile) == 1
-    env.reset(seed=0)
+    env.reset(seed=0, options={"scenario": tee})
     assert env.view.futile == ()
 
 

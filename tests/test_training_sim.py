@@ -127,3 +127,10 @@ def test_envs_set_one_compute_thread() -> None:
     PushGraspEnv(sim="fast")
     assert torch.get_num_threads() == 1
     assert all(pool["num_threads"] == 1 for pool in threadpool_info())
+
+
+@pytest.mark.parametrize("seed", [4, 5, 11])
+def test_the_gripper_only_cell_looks_as_the_arms_cell_does(seed: int) -> None:
+    # the samplers check the first look in the cheaper cell: it must rate the target the same
+    scenario = _draw_cubic(np.random.default_rng(seed), None, None)
+    assert first_look(scenario) == first_look(scenario, robot="gripper")

@@ -15,11 +15,12 @@ A scene is graspable at the first look when either holds. The look is taken as
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Callable
 from dataclasses import dataclass
 
 from pushgraspthrow.grasping.maps import CORE_FRACTION, GraspMaps, target_grasp
-from pushgraspthrow.perception.camera import RayCastCamera
+from pushgraspthrow.perception.camera import CameraIntrinsics, RayCastCamera, SceneCachedCamera
 from pushgraspthrow.perception.heightmap import HeightmapBuilder
 from pushgraspthrow.perception.target import TargetModel, detect_target
 from pushgraspthrow.sim.cell import WorkCell
@@ -31,6 +32,18 @@ PAPER_GRASP_THRESHOLD = 0.7
 CLEAR_GRASP_THRESHOLD = 0.1
 #: Simulated seconds a fresh cell settles before the first look (as ``PushGrasp-v0.reset``).
 SETTLE_S = 0.3
+
+
+@functools.cache
+def _builder(intrinsics: CameraIntrinsics) -> HeightmapBuilder:
+    return HeightmapBuilder(intrinsics)  # it caches the camera's pixel rays
+
+
+@functools.cache
+def _shipped_net() -> Callable[..., GraspMaps]:
+    from pushgraspthrow.grasping.network import GraspNet
+
+    return GraspNet.shipped()
 
 
 @dataclass(frozen=True)
@@ -55,16 +68,16 @@ class FirstLook:
 
 
 def first_look(scenario: Scenario, grasp_net: Callable[..., GraspMaps] | None = None,
-               core_fraction: float = CORE_FRACTION) -> FirstLook:
-    """What the robot's first look at ``scenario`` rates the target's grasps (module docstring)."""
+               core_fraction: float = CORE_FRACTION, robot: str = "arm") -> FirstLook:
+    """What the robot's first look at ``scenario`` rates the target's grasps (module docstring).
+    ``robot="gripper"`` looks in the fast simulator's cell (the robot waits out of view in both)."""
     if grasp_net is None:
-        from pushgraspthrow.grasping.network import GraspNet
-
-        grasp_net = GraspNet.shipped()
-    cell = WorkCell(scenario)
+        grasp_net = _shipped_net()
+    cell = WorkCell(scenario, robot=robot)
     cell.run_for(SETTLE_S)
-    camera = RayCastCamera(cell.model, "topdown")
-    heightmap = HeightmapBuilder(camera.intrinsics).build(camera.render(cell.data))
+    camera = RayCastCamera(cell.model, "topdown") if robot == "arm" else SceneCachedCamera(cell.model, geom_groups=(0, 2))
+    builder = _builder(camera.intrinsics)
+    heightmap = builder.build(camera.render(cell.data, builder.pixels(camera.world_from_camera(cell.data))))
     target = detect_target(heightmap, TargetModel.for_object(scenario.objects[scenario.target_index]))
     if not target.visible:
         return FirstLook(0.0, 0.0)

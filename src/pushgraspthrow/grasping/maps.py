@@ -118,7 +118,8 @@ def palm_underside(top: float | np.ndarray) -> float | np.ndarray:
 
 
 def jaws_clear(heightmap: Heightmap, x: np.ndarray, y: np.ndarray, angle: np.ndarray, width: np.ndarray,
-               margin: float = 0.002, target_mask: np.ndarray | None = None, squeeze: bool = False) -> np.ndarray:
+               margin: float = 0.002, target_mask: np.ndarray | None = None, squeeze: bool = False,
+               others: np.ndarray | None = None) -> np.ndarray:
     """Whether the open jaws of each grasp (arrays of centres, closing angles and openings) come
     down on free table: no seen cell higher than ``FINGER_STOP_HEIGHT`` under either finger
     (grown by ``margin``), both fingers inside the walled workspace, and nothing under the palm
@@ -130,9 +131,12 @@ def jaws_clear(heightmap: Heightmap, x: np.ndarray, y: np.ndarray, angle: np.nda
 
     This is the geometric check a force-guarded descent makes physically: a finger that lands on
     a neighbour (or on a wall) ends the grasp as ``blocked``, however good the network rates it.
+    ``others``: :func:`_other_objects` of this heightmap and mask, where the caller has it already.
     """
     x, y, angle, width = (np.atleast_1d(np.asarray(v, dtype=float)) for v in (x, y, angle, width))
-    cells = np.argwhere(heightmap.height > FINGER_STOP_HEIGHT)
+    if not len(x):
+        return np.zeros(0, bool)
+    cells = _within_reach(heightmap, x, y, width, margin)
     occupied, height = heightmap.grid.to_world(cells), heightmap.height[tuple(cells.T)]
     signed, across = _jaw_frame(occupied, x, y, angle)
     along = np.abs(signed)
@@ -147,14 +151,29 @@ def jaws_clear(heightmap: Heightmap, x: np.ndarray, y: np.ndarray, angle: np.nda
     if target_mask is not None:
         on_target = target_mask[tuple(cells.T)]
         band = across <= FINGER_WIDTH / 2 + grow  # the cells a pad sweeps over as it closes
-        spanned = _spans_target(signed, band & (along < inner - grow), on_target,
-                                _other_objects(heightmap, target_mask)[tuple(cells.T)], heightmap.grid.size)
+        if others is None:
+            others = _other_objects(heightmap, target_mask)
+        spanned = _spans_target(signed, band & (along < inner - grow), on_target, others[tuple(cells.T)],
+                                heightmap.grid.size)
         if squeeze:
             under |= band & _squeezed_in(signed, band, on_target, inner - grow, heightmap.grid.size)
     # the fingers' outer corners must stay inside the walls
     inside = rectangle_in_workspace(x, y, np.cos(angle), np.sin(angle),
                                     width / 2 + FINGER_THICKNESS + margin, FINGER_WIDTH / 2 + margin)
     return ~under.any(axis=1) & ~spanned & inside
+
+
+def _within_reach(heightmap: Heightmap, x: np.ndarray, y: np.ndarray, width: np.ndarray, margin: float) -> np.ndarray:
+    """The occupied cells (higher than ``FINGER_STOP_HEIGHT``) that the fingers, pads or palm of
+    any of these grasps can reach: those in the box round the grasp centres grown by the largest
+    reach; the others cannot change what :func:`jaws_clear` says."""
+    grow = margin + heightmap.grid.size
+    along = max(float(width.max(initial=0.0)) / 2 + FINGER_THICKNESS, PALM_HALF_LENGTH) + grow
+    reach = math.hypot(along, max(FINGER_WIDTH / 2, PALM_HALF_WIDTH) + grow)
+    lo = heightmap.grid.clipped_cell(np.array([x.min(initial=np.inf) - reach, y.min(initial=np.inf) - reach]))
+    hi = heightmap.grid.clipped_cell(np.array([x.max(initial=-np.inf) + reach, y.max(initial=-np.inf) + reach]))
+    window = heightmap.height[lo[0]:hi[0] + 1, lo[1]:hi[1] + 1] > FINGER_STOP_HEIGHT
+    return np.argwhere(window) + lo
 
 
 def _other_objects(heightmap: Heightmap, target_mask: np.ndarray) -> np.ndarray:
@@ -249,15 +268,18 @@ def target_grasp(maps: GraspMaps, target_mask: np.ndarray, heightmap: Heightmap 
     quality = maps.quality[rows, cols]
     angle, width = maps.angle[rows, cols].astype(float), maps.width[rows, cols].astype(float)
     target_xy = maps.grid.to_world(np.argwhere(target_mask))
-    ok = jaws_clear(heightmap, x, y, angle, width, target_mask=target_mask)
+    others = _other_objects(heightmap, target_mask)
+    ok = jaws_clear(heightmap, x, y, angle, width, target_mask=target_mask, others=others)
     todo = _rated_above_clear(ok, quality)  # the network's angle, opened snug
-    snug, clear = _snug_and_clear(heightmap, target_mask, target_xy, x[todo], y[todo], angle[todo], width[todo])
+    snug, clear = _snug_and_clear(heightmap, target_mask, target_xy, x[todo], y[todo], angle[todo], width[todo],
+                                  others)
     width[todo[clear]], ok[todo[clear]] = snug[clear], True
     turn = np.zeros(len(cells))
     for squeeze in _squeeze_angles(target_xy):  # the jaws turned to a squeeze angle, narrowest first
         todo = _rated_above_clear(ok, quality)
         squeezed = np.full(len(todo), squeeze)
-        snug, clear = _snug_and_clear(heightmap, target_mask, target_xy, x[todo], y[todo], squeezed, MAX_OPENING)
+        snug, clear = _snug_and_clear(heightmap, target_mask, target_xy, x[todo], y[todo], squeezed, MAX_OPENING,
+                                      others)
         idx = todo[clear]
         turn[idx] = (squeeze - angle[idx] + math.pi / 2) % math.pi - math.pi / 2
         angle[idx], width[idx], ok[idx] = squeeze, snug[clear], True
@@ -287,7 +309,8 @@ def _squeeze_angles(target_xy: np.ndarray) -> np.ndarray:
 
 
 def _snug_and_clear(heightmap: Heightmap, target_mask: np.ndarray, target_xy: np.ndarray, x: np.ndarray,
-                    y: np.ndarray, angle: np.ndarray, limit: float | np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+                    y: np.ndarray, angle: np.ndarray, limit: float | np.ndarray,
+                    others: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
     """The snug opening of each grasp, and whether it is narrower than ``limit`` with jaws clear
     and nothing else between the target and a pad: an opening this rule chose (unlike the
     network's) may take in what lies beside the target, on the near side of an off-middle cell."""
@@ -295,7 +318,7 @@ def _snug_and_clear(heightmap: Heightmap, target_mask: np.ndarray, target_xy: np
     snug = snug_opening(target_xy, x, y, angle) + heightmap.grid.size  # target_xy: the mask's cells, world (x, y)
     clear = snug < limit
     clear[clear] = jaws_clear(heightmap, x[clear], y[clear], angle[clear], snug[clear], target_mask=target_mask,
-                              squeeze=True)
+                              squeeze=True, others=others)
     return snug, clear
 
 

@@ -34,9 +34,9 @@ from pushgraspthrow.sim.trajectory import MIN_JERK_PEAK, min_jerk
 #: Steps of a kinematic guarded descent [m]: coarse until a touch, then fine from the step above it;
 #: the touch height is found to within the fine step.
 COARSE_STEP, DESCENT_STEP = 0.005, 0.001
-#: The servo reference is updated at this period [s] (100 Hz; between updates the velocity feed-forward
-#: carries it), as the full cell's guards are checked every 5 steps of 2 ms.
-SERVO_PERIOD = 0.01
+#: The servo reference is updated at this period [s] (50 Hz; between updates the velocity feed-forward
+#: carries it); the guards (the robot touching the table or a wall, a touch) are checked as often.
+SERVO_PERIOD = 0.02
 #: A lift after a stroke is simulated this high [m] (clear of what it pushed), the rest made at once.
 SIMULATED_LIFT = 0.04
 

@@ -345,7 +345,9 @@ def sample_cubic(rng: np.random.Generator, basket: BasketSpec | None = None, n_d
 def _graspable_at_first_look(scenario: Scenario) -> bool:
     from pushgraspthrow.grasping.first_look import first_look  # the check perceives: it sits above sim/
 
-    return first_look(scenario).graspable
+    # the gripper-only cell looks as the arm's does (the robot is out of view and touches nothing: the
+    # same qualities, tests/test_training_sim.py), at a fraction of the cost
+    return first_look(scenario, robot="gripper").graspable
 
 
 def _draw_cubic(rng: np.random.Generator, basket: BasketSpec | None, n_distractors: int | None) -> Scenario:
