@@ -130,3 +130,30 @@ def test_two_env_training_in_subprocesses_checkpoints_and_resumes(tmp_path) -> N
     assert [r["env_steps"] for r in run.curve] == [40, 80, 120, 160]
     with pytest.raises(ConfigError, match="gradient_steps"):
         config.replace(gradient_steps=0)
+
+
+@pytest.mark.parametrize("algo", ["sac", "ddpg"])
+def test_sped_up_gradient_steps_make_sb3s_updates(algo: str) -> None:
+    import gymnasium as gym
+    import numpy as np
+    import torch
+    from stable_baselines3 import DDPG, SAC
+
+    from pushgraspthrow.rl.train import speed_up_updates
+
+    env = gym.make("Pendulum-v1")
+
+    def trained(fast: bool) -> list[torch.Tensor]:
+        np.random.seed(0)
+        model = {"sac": SAC, "ddpg": DDPG}[algo]("MlpPolicy", env, learning_starts=0, batch_size=16, seed=0,
+                                                 policy_kwargs={"net_arch": [16, 16]}, device="cpu")
+        if fast:
+            speed_up_updates(model)
+        initial[fast] = [p.detach().clone() for p in model.critic.parameters()]
+        model.learn(60)
+        assert not any(torch.equal(a, b) for a, b in zip(initial[fast], model.critic.parameters()))  # it learns
+        return [p.detach().clone() for p in model.policy.parameters()]
+
+    initial: dict[bool, list[torch.Tensor]] = {}
+    stock, fast = trained(False), trained(True)
+    assert all(torch.equal(a, b) for a, b in zip(stock, fast, strict=True))

@@ -85,6 +85,23 @@ def zero_actor(model: Any) -> None:
             model.actor_target.load_state_dict(model.actor.state_dict())
 
 
+def _no_weight_grad_through_actions(q_network: torch.nn.Module, inputs: tuple[torch.Tensor, ...]) -> None:
+    # A Q-network's input needs a gradient only in the actor's loss, which steps the actor alone:
+    # the critic's weight gradients there would be thrown away (SAC's first layer is 2515 x 256).
+    needed = not inputs[0].requires_grad
+    for p in q_network.parameters():
+        p.requires_grad_(needed)
+
+
+def speed_up_updates(model: Any) -> Any:
+    """Make SB3's gradient steps cheaper without changing them: the critic computes no weight
+    gradients in the actor's loss (same updates bit for bit). Hooks are not saved: call it on
+    every new or loaded model."""
+    for q_network in model.critic.q_networks:
+        q_network.register_forward_pre_hook(_no_weight_grad_through_actions)
+    return model
+
+
 def _env_factory(cfg: TrainConfig) -> Callable[[], gym.Env]:
     def make() -> gym.Env:
         import pushgraspthrow  # noqa: F401  (a fresh subprocess registers the env ids)
@@ -175,7 +192,9 @@ class Run:
         kwargs: dict[str, Any] = dict(
             learning_rate=cfg.learning_rate, buffer_size=cfg.buffer_size, learning_starts=cfg.learning_starts,
             batch_size=cfg.batch_size, tau=cfg.tau, gamma=cfg.gamma, train_freq=cfg.train_freq,
-            gradient_steps=cfg.gradient_steps, policy_kwargs={"net_arch": list(cfg.net_arch)},
+            gradient_steps=cfg.gradient_steps,
+            # fused Adam: one kernel per tensor, same update up to float rounding, ~10% of a step
+            policy_kwargs={"net_arch": list(cfg.net_arch), "optimizer_kwargs": {"fused": True}},
             tensorboard_log=str(self.out / "tb"), seed=cfg.seed, device="cpu", verbose=0,
         )
         if cfg.algo == "sac":
@@ -184,12 +203,13 @@ class Run:
         else:
             n = env.action_space.shape[0]
             kwargs["action_noise"] = NormalActionNoise(np.zeros(n), cfg.action_noise_sigma * np.ones(n))
-        return ALGO_CLASSES[cfg.algo]("MlpPolicy", env, **kwargs)
+        return speed_up_updates(ALGO_CLASSES[cfg.algo]("MlpPolicy", env, **kwargs))
 
     def _load_checkpoint(self, env: gym.Env) -> Any:
         try:
             model = ALGO_CLASSES[self.config.algo].load(self.ckpt / "model.zip", env=env, device="cpu",
                                                         tensorboard_log=str(self.out / "tb"))
+            speed_up_updates(model)
             model.load_replay_buffer(self.ckpt / "replay_buffer.pkl")
             with open(self.ckpt / "state.pkl", "rb") as f:
                 state = pickle.load(f)
