@@ -2,8 +2,10 @@
 # map + 11 numbers), the continuous push action anywhere in the workspace (action: paper, no rule
 # inside), the paper's reward and terminals and its hyperparameters (Table I), for the paper's 100k
 # env steps. Trained in the fast simulator (sim: fast: the gripper alone, checked against the full
-# arm by benchmarks/bench_training_sim.py) on 2 envs in subprocesses, one gradient step per env
-# step (gradient_steps: -1). The grasp decision keeps the jaw check and the calibrated 0.1
+# arm by benchmarks/bench_training_sim.py), one gradient step per env step (gradient_steps: -1).
+# n_envs: 1 because SAC and DDPG train side by side, one core each; a run alone on 2 cores goes
+# faster with n_envs: 2 (env steps in 2 subprocesses while the learner waits; BENCHMARKS.md).
+# The grasp decision keeps the jaw check and the calibrated 0.1
 # threshold of every evaluation (the paper's 0.7 is evaluated too: --grasp-threshold 0.7).
 # Replay buffer: 100k transitions, i.e. every transition of the run (the paper's 1e6 of 2511-number
 # states would be ~20 GB, and never more than 100k fill it in a 100k-step run).
@@ -28,4 +30,4 @@ eval_episodes: 50
 success_threshold: 0.9
 checkpoint_every: 5000
 torch_threads: 1
-n_envs: 2
+n_envs: 1
