@@ -85,3 +85,47 @@ def test_push_eval_writes_the_design_json_fields(tmp_path) -> None:
     records = (tmp_path / "task1_heuristic_seed0.jsonl").read_text().splitlines()
     assert len(records) == 10
     assert main(["eval", "cubic", "--algo", "heuristic,telepathy", "--episodes", "1"]) == 2
+
+
+def _refused(argv: list[str], capsys) -> str:
+    """Run pgt on bad input: exit code 2 and one line on stderr naming the problem, no traceback."""
+    try:
+        code = main(argv)
+    except SystemExit as exit_:  # argparse's own refusals
+        code = exit_.code
+    err = capsys.readouterr().err.strip()
+    assert code == 2, err
+    assert "Traceback" not in err
+    return err.splitlines()[-1]
+
+
+@pytest.mark.parametrize("argv", [["demo", "--seed", "-1"], ["scenario", "sample", "cubic", "--seed", "-1"],
+                                  ["eval", "task2", "--seed", "x"], ["train", "throw", "--seed", "-3"]])
+def test_bad_seeds_are_refused(argv, capsys) -> None:
+    assert "--seed: expected a non-negative integer" in _refused(argv, capsys)
+
+
+def test_wrong_kind_of_model_file_is_named(tmp_path, capsys) -> None:
+    from pushgraspthrow.policies import shipped_path
+
+    throw_sac, push_ddpg = str(shipped_path("throw", "sac")), str(shipped_path("push", "ddpg"))
+    line = _refused(["eval", "task2", "--algo", "ddpg", "--policy", f"ddpg={throw_sac}", "--episodes", "1"], capsys)
+    assert "throw_sac.zip: a SAC model, not DDPG" in line
+    line = _refused(["eval", "task2", "--algo", "ddpg", "--policy", f"ddpg={push_ddpg}", "--episodes", "1",
+                     "--out", str(tmp_path)], capsys)
+    assert "push_ddpg.zip: a model for observations" in line and "Throw-v0" in line
+    line = _refused(["eval", "task1", "--algo", "sac", "--policy", f"sac={throw_sac}", "--episodes", "1",
+                     "--out", str(tmp_path)], capsys)
+    assert "throw_sac.zip: a model for observations (10,)" in line
+
+
+def test_a_policy_file_for_an_algo_not_evaluated_is_refused(capsys) -> None:
+    from pushgraspthrow.policies import shipped_path
+
+    line = _refused(["eval", "task2", "--algo", "kernel", "--policy", f"sac={shipped_path('throw', 'sac')}"], capsys)
+    assert "sac is not evaluated" in line
+
+
+def test_resume_of_no_run_leaves_no_folder(tmp_path, capsys) -> None:
+    assert "no checkpoint" in _refused(["train", "throw", "--resume", "--out", str(tmp_path / "r")], capsys)
+    assert not (tmp_path / "r").exists()

@@ -121,10 +121,11 @@ def test_weights_file_round_trip_and_bad_files(tmp_path: Path) -> None:
     with pytest.raises(ConfigError, match="no such grasp network weights file"):
         GraspNet.load(tmp_path / "missing.pt")
     (tmp_path / "bad.pt").write_bytes(b"not a torch file")
-    with pytest.raises(ConfigError, match="not a readable grasp network weights file"):
+    with pytest.raises(ConfigError, match=r"bad.pt: not pushgraspthrow grasp network weights \(a corrupt") as err:
         GraspNet.load(tmp_path / "bad.pt")
+    assert "weights_only" not in str(err.value)  # torch's advice is not for our users
     torch.save({"something": 1}, tmp_path / "foreign.pt")
-    with pytest.raises(ConfigError, match="not a readable"):
+    with pytest.raises(ConfigError, match="not pushgraspthrow grasp network weights"):
         GraspNet.load(tmp_path / "foreign.pt")
     bad = Heightmap(np.full((100, 100), np.nan, np.float32), hm.color, hm.filled, hm.grid)
     with pytest.raises(ConfigError, match="NaN"):

@@ -84,10 +84,22 @@ def test_bad_actions_are_named() -> None:
     env.reset(seed=0)
     with pytest.raises(ActionError, match="finite"):
         env.step(np.array([np.nan, 0, 0, 0]))
-    with pytest.raises(ActionError, match="4 finite numbers"):
+    with pytest.raises(ActionError, match="expected 4 numbers, got 3"):
         env.step(np.zeros(3))
     with pytest.raises(ConfigError, match="state"):
         _env(state="pixels")
+
+
+def test_out_of_range_actions_are_clipped_and_said_so() -> None:
+    env = _env()
+    runs = []
+    for action in ([1e6, -50.0, 1.5, 0.2], [1.0, -1.0, 1.0, 0.2]):
+        obs, _ = env.reset(seed=2)
+        obs, reward, terminated, truncated, info = env.step(np.array(action))
+        runs.append((obs, reward, info["action_clipped"], info["is_success"] == info["success"]))
+    np.testing.assert_array_equal(runs[0][0], runs[1][0])
+    assert runs[0][1] == runs[1][1]
+    assert [r[2:] for r in runs] == [(True, True), (False, True)]
 
 
 def test_paper_reward() -> None:

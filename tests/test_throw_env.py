@@ -73,6 +73,12 @@ def test_actions_map_to_executable_throws(env: ThrowEnv) -> None:
         env.step(np.array([np.nan, 0, 0, 0], dtype=np.float32))
     with pytest.raises(ActionError, match="4 numbers"):
         env.step(np.zeros(3, dtype=np.float32))
+    env.reset(seed=0)
+    info = env.step(np.array([1e6, -50.0, 1.5, 0.0]))[4]
+    assert info["action_clipped"] and info["params"] == env.params_from_action([1.0, -1.0, 1.0, 0.0])
+    assert info["is_success"] == info["success"]
+    env.reset(seed=0)
+    assert not env.step(np.zeros(4))[4]["action_clipped"]
 
 
 def test_fixed_baskets_and_config_errors() -> None:

@@ -41,6 +41,7 @@ def test_train_checkpoint_and_resume(tmp_path) -> None:
 def test_resume_without_checkpoint_is_a_clear_error(tmp_path) -> None:
     with pytest.raises(ConfigError, match="no checkpoint"):
         Run(_tiny("ddpg", 60), tmp_path / "none").train(resume=True, progress_bar=False)
+    assert not (tmp_path / "none").exists()  # nothing written for a run that never started
 
 
 def test_corrupt_checkpoint_is_a_clear_error(tmp_path) -> None:

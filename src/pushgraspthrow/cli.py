@@ -108,7 +108,7 @@ def _demo(args: argparse.Namespace) -> int:
     print(f"{outcome}: {moves}, grasp {'ok' if log.grasp and log.grasp.ok else 'failed'}, "
           f"{last} {'ok' if log.success else 'missed' if log.delivery else 'not done'}; {env.cell.time:.1f} s "
           f"simulated in {time.perf_counter() - wall0:.1f} s wall; wrote {', '.join(str(p) for p in written)}")
-    return 0 if log.success else 1
+    return 0  # the demo ran; its outcome is printed above
 
 
 def _scenario_sample(args: argparse.Namespace) -> int:
@@ -231,7 +231,7 @@ def _eval_push(args: argparse.Namespace) -> int:
     algos = _algo_list(args.algo, POLICIES)
     scenarios = [Scenario.load(args.scenarios)] if args.scenarios else None
     report, records = evaluate_push(args.suite, algos, args.episodes, args.seed, scenarios,
-                                    policy_files=_policy_files(args.policy, LEARNED), workers=args.workers,
+                                    policy_files=_policy_files(args.policy, LEARNED, algos), workers=args.workers,
                                     residual_scope=args.residual_scope, grasp_threshold=args.grasp_threshold)
     out = Path(args.out or f"results/{args.suite}")
     for algo, recs in records.items():
@@ -257,13 +257,15 @@ def _write_summary(path: str, summary: dict) -> None:
     write_json(path, {**summary, "environment": environment()})
 
 
-def _policy_files(items: list[str] | None, learned: tuple[str, ...]) -> dict[str, str]:
-    """--policy ALGO=FILE options as a dict."""
+def _policy_files(items: list[str] | None, learned: tuple[str, ...], algos: list[str]) -> dict[str, str]:
+    """--policy ALGO=FILE options as a dict; each ALGO must be one of the evaluated ``algos``."""
     files = {}
     for item in items or []:
         algo, sep, path = item.partition("=")
         if not sep or algo not in learned:
             raise PgtError(f"--policy: expected ALGO=FILE with ALGO in {list(learned)}, got {item!r}")
+        if algo not in algos:
+            raise PgtError(f"--policy {item}: {algo} is not evaluated (--algo {','.join(algos)}); add it to --algo")
         files[algo] = path
     return files
 
@@ -290,7 +292,7 @@ def _eval(args: argparse.Namespace) -> int:
         return _eval_push(args)
 
     algos = _algo_list(args.algo, POLICIES)
-    files = _policy_files(args.policy, LEARNED)
+    files = _policy_files(args.policy, LEARNED, algos)
     baskets = load_baskets(args.scenarios) if args.scenarios else None
     out = Path(args.out or f"results/{args.suite}")
     report = evaluate_task2(algos, args.episodes, args.seed, latency=not args.no_latency, baskets=baskets,
@@ -317,6 +319,17 @@ def _report(args: argparse.Namespace) -> int:
     return 0
 
 
+def _seed(text: str) -> int:
+    """A --seed value: a non-negative integer (numpy's and Gymnasium's generators take no other)."""
+    try:
+        seed = int(text)
+    except ValueError:
+        seed = -1
+    if seed < 0:
+        raise argparse.ArgumentTypeError(f"expected a non-negative integer, got {text!r}")
+    return seed
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of ``pgt``."""
     parser = argparse.ArgumentParser(prog="pgt", description="Push, grasp and throw with a simulated UR5e.")
@@ -325,17 +338,19 @@ def build_parser() -> argparse.ArgumentParser:
 
     demo = sub.add_parser("demo", help="run one episode and write a video and a top-down picture",
                           description="The whole pipeline on a sampled cubic scenario: the top-down RGB-D camera "
-                          "and the grasp network rate the target; while its grasp quality is at most 0.7 the push "
-                          "policy pushes (shipped SAC by default), then the robot grasps it and throws it into a "
+                          "and the grasp network rate the target; until it has a clear grasp (open jaws free of other "
+                          "objects) rated above 0.1, the pipeline's calibrated threshold, the push policy pushes "
+                          "(shipped SAC by default), then the robot grasps it and throws it into a "
                           "basket beyond reach with the shipped throw policy (or places it into a near basket). "
-                          "Prints every decision and writes a video and a top-down picture.")
+                          "Prints every decision and writes a video and a top-down picture; exits 0 whenever the "
+                          "episode ran, whatever its outcome.")
     demo.add_argument("--push-policy", choices=["sac", "ddpg", "heuristic", "random"],
                       help="push policy (default: the shipped SAC policy, else the heuristic baseline)")
     demo.add_argument("--basket", choices=["near", "far"], default="far",
                       help="far (default): beyond reach, thrown into; near: reachable, placed into")
     demo.add_argument("--throw-policy", choices=["sac", "ddpg", "ballistic", "kernel"], default="sac",
                       help="throw policy for a far basket (default: the shipped SAC policy)")
-    demo.add_argument("--seed", type=int, default=3, help="scenario seed (default 3: a scene that needs a push; "
+    demo.add_argument("--seed", type=_seed, default=3, help="scenario seed (default 3: a scene that needs a push; "
                       "success rates over many scenes are in RESULTS.md)")
     demo.add_argument("--scenario", metavar="FILE", help="scenario JSON file instead of a sampled one")
     demo.add_argument("--out", default="out/demo", help="output folder (default out/demo)")
@@ -352,7 +367,7 @@ def build_parser() -> argparse.ArgumentParser:
                                  description="Sample a scenario and print it (or write it with --out).")
     sample.add_argument("kind", choices=["cubic", "single"], help="cubic: boxed-in target; single: one cube")
     sample.add_argument("--basket", choices=["near", "far", "none"], default="near", help="basket placement")
-    sample.add_argument("--seed", type=int, default=0, help="sampler seed")
+    sample.add_argument("--seed", type=_seed, default=0, help="sampler seed")
     sample.add_argument("--out", metavar="FILE", help="output file (default: print)")
     sample.set_defaults(func=_scenario_sample)
     check = scen_sub.add_parser("check", help="validate a scenario file and settle it in simulation",
@@ -368,7 +383,7 @@ def build_parser() -> argparse.ArgumentParser:
                        "(Throw-v0); grasp: generate grasp-trial data and train the grasp network")
     train.add_argument("--algo", choices=["sac", "ddpg"], help="push/throw: algorithm (default: the config's, else sac)")
     train.add_argument("--config", metavar="FILE", help="push/throw: YAML config (default: the shipped paper config)")
-    train.add_argument("--seed", type=int, help="override the config's seed")
+    train.add_argument("--seed", type=_seed, help="override the config's seed")
     train.add_argument("--steps", type=int, help="push/throw: override the config's total env steps")
     train.add_argument("--scenes", type=int, help="grasp: round-1 scenes of grasp trials (default 1000, 16 trials each)")
     train.add_argument("--round2-scenes", type=int, help="grasp: round-2 scenes labelling the round-1 network's own "
@@ -400,7 +415,7 @@ def build_parser() -> argparse.ArgumentParser:
                     "kernel, ballistic (default sac,ddpg,kernel,ballistic); grasp suites: network (the grasp network, "
                     "shipped or --weights), analytic (the jaw-fit scorer) (default network,analytic)")
     ev.add_argument("--episodes", type=int, default=100, help="episodes per policy (default 100)")
-    ev.add_argument("--seed", type=int, default=0, help="first episode seed (default 0)")
+    ev.add_argument("--seed", type=_seed, default=0, help="first episode seed (default 0)")
     ev.add_argument("--json", metavar="FILE", help="write the summary JSON here")
     ev.add_argument("--scenarios", metavar="FILE",
                     help='task2: basket positions {"baskets": [{"pos": [x, y]}, ...]}; other suites: a scenario file')

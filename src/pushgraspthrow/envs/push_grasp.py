@@ -47,8 +47,9 @@ direction (a * pi), push length ((a + 1) / 2 * 0.2 m). ``target``: the start is 
 centre plus r (cos phi, sin phi) with phi = a0 * pi and r = 3-12 cm (a1), the direction is
 phi + pi + a2 * pi (a2 = 0 pushes toward the target), the length 2-15 cm (a3). ``residual``:
 the proposed start is shifted by a0, a1 * 1.5 cm along x, y, the direction turned by a2 * 22.5 deg
-and the length changed by a3 * 2 cm (kept within 2-20 cm). The push starts 2.5 cm above the table. Finite values outside [-1, 1] are clipped; NaN/inf raise
-``ActionError``. When the target is not visible, "the target" is the centroid of everything seen
+and the length changed by a3 * 2 cm (kept within 2-20 cm). The push starts 2.5 cm above the table. Finite values outside [-1, 1] are clipped
+(``info["action_clipped"]`` says so); NaN/inf or a wrong count raise ``ActionError``
+(``envs.actions``, the same in every env). When the target is not visible, "the target" is the centroid of everything seen
 (the robot pushes the pile and looks again).
 
 ## Observation space
@@ -80,7 +81,8 @@ residual action it keeps a learned correction small unless it pays.
 drop and settle) or ``"mixed"`` (either, even odds). Then settled for 0.3 s, arm at home.
 
 ## Episode end
-``terminated`` when a grasp was executed (``info["success"]`` says whether the target is held;
+``terminated`` when a grasp was executed (``info["success"]``, and SB3's ``info["is_success"]``,
+say whether the target is held;
 ``info["target_grasp"]`` is the grasp, ``info["grasp"]`` the grasp primitive's result, and
 ``info["grasped"]`` whether the target is in the jaws) or the target left the workspace;
 ``truncated`` after ``max_pushes`` (5) pushes without a grasp.
@@ -100,7 +102,8 @@ from typing import Any
 import gymnasium as gym
 import numpy as np
 
-from pushgraspthrow.errors import ActionError, ConfigError, SimulationError
+from pushgraspthrow.envs.actions import clip_action, outcome_info
+from pushgraspthrow.errors import ConfigError, SimulationError
 from pushgraspthrow.threads import use_one_thread
 from pushgraspthrow.grasping.maps import CORE_FRACTION, Grasp, GraspMaps, max_pool, target_grasp
 from pushgraspthrow.grasping.network import GraspNet
@@ -240,14 +243,13 @@ class PushGraspEnv(gym.Env):
     def step(self, action: Any) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
         if self.cell is None:
             raise ConfigError("PushGrasp-v0: call reset() before step()")
-        a = np.asarray(action, dtype=np.float64).reshape(-1)
-        if a.shape != (4,) or not np.isfinite(a).all():
-            raise ActionError(f"action: expected 4 finite numbers in [-1, 1], got {np.asarray(action).tolist()}")
-        a = np.clip(a, -1.0, 1.0)
+        a, clipped = clip_action(action, 4, "PushGrasp-v0")
         try:
-            return self._act(a)
+            obs, reward, terminated, truncated, info = self._act(a)
         except SimulationError as err:  # documented: the episode ends, the next reset builds a fresh cell
-            return self._end(-0.1, terminated=True, failure="unstable_simulation", error=str(err))
+            obs, reward, terminated, truncated, info = self._end(-0.1, terminated=True, failure="unstable_simulation",
+                                                                 error=str(err))
+        return obs, reward, terminated, truncated, outcome_info(info, clipped)
 
     def _act(self, a: np.ndarray) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
         self._penalty = 0.0

@@ -5,7 +5,7 @@
 ## Action space
 ``Box(-1, 1, (4,), float32)``: residuals on the kernel's (j_i, j_f, tau, t_r), scaled by
 ``residual_scale`` (default 0.3 rad, 0.3 rad, 0.3 s, 0.3 s). Finite values outside [-1, 1] are
-clipped; NaN/inf raise ``ActionError``. The resulting swing is made executable: tau is clipped
+clipped (``info["action_clipped"]`` says so); NaN/inf or a wrong count raise ``ActionError``. The resulting swing is made executable: tau is clipped
 to [0.3, 2] s and stretched to the fastest swing within the 180 deg/s joint limit, t_r to
 [0, tau - 10 ms]; ``info["params"]`` holds what was executed.
 
@@ -33,8 +33,8 @@ azimuth uniform in ``basket_azimuth_deg`` (default -25..25 deg). The gripper-rel
 uniform in ``latency`` (default 0-50 ms) and hidden from the policy.
 
 ## Episode end
-``terminated`` after the single throw; never truncated. ``info["success"]`` says whether the
-object is in the basket.
+``terminated`` after the single throw; never truncated. ``info["success"]`` (and SB3's
+``info["is_success"]``) says whether the object is in the basket.
 """
 
 from __future__ import annotations
@@ -45,6 +45,7 @@ from typing import Any
 import gymnasium as gym
 import numpy as np
 
+from pushgraspthrow.envs.actions import clip_action, outcome_info
 from pushgraspthrow.errors import ConfigError
 from pushgraspthrow.sim.cell import WorkCell
 from pushgraspthrow.sim.primitives import PrimitiveConfig, Primitives
@@ -113,7 +114,8 @@ class ThrowEnv(gym.Env):
         return throw_observation(tuple(k.params()), self.basket, obj), {"basket": self.basket, "latency": self.latency}
 
     def step(self, action: np.ndarray) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
-        j_i, j_f, tau, t_r = self.params_from_action(action)
+        a, clipped = clip_action(action, 4, "Throw-v0")
+        j_i, j_f, tau, t_r = self.params_from_action(a)
         cell, skills = self.cell, self.skills
         cell.set_arm_configuration(skills.throw_configuration(j_i, self.basket))
         cell.run_for(0.1)  # let the grip settle at the new start pose
@@ -123,7 +125,7 @@ class ThrowEnv(gym.Env):
         reward = 1.0 if success else -float(math.hypot(rest[0] - self.basket.pos[0], rest[1] - self.basket.pos[1]))
         info = {"success": success, "params": (j_i, j_f, tau, t_r), "latency": self.latency, "basket": self.basket,
                 "reason": None if result.reason is None else result.reason.value, **result.info}
-        return throw_observation((j_i, j_f, tau, t_r), self.basket, rest), reward, True, False, info
+        return throw_observation((j_i, j_f, tau, t_r), self.basket, rest), reward, True, False, outcome_info(info, clipped)
 
     def render(self) -> np.ndarray | None:
         if self.render_mode != "rgb_array":

@@ -124,7 +124,7 @@ def make_push_policy(name: str, env: PushGraspEnv, policy_file: str | Path | Non
         return HeuristicPush(env)
     check_residual_scope(residual_scope)
     if name in LEARNED:
-        policy = as_policy(load_sb3(policy_file or shipped_path("push", name), name))
+        policy = as_policy(load_sb3(policy_file or shipped_path("push", name), name, env))
         if env.action_kind == "residual" and residual_scope == "visible":
             return VisibleTargetResidual(policy, env)
         return policy
@@ -218,8 +218,8 @@ def evaluate_push(suite: str, algos: list[str], episodes: int, seed: int, scenar
     results, all_records = [], {}
     for algo in algos:
         config = {**(env_config or policy_env_config(algo, files.get(algo))), **threshold}
-        if algo in LEARNED:  # a missing or corrupt policy file fails here, before any work starts
-            load_sb3(files.get(algo) or shipped_path("push", algo), algo)
+        if algo in LEARNED:  # a missing, corrupt or wrong-kind policy file fails here, before any work starts
+            load_sb3(files.get(algo) or shipped_path("push", algo), algo, make_env(suite, config))
         t0 = time.perf_counter()
         records = map_chunks(partial(_run_chunk, suite, algo, config, files.get(algo), residual_scope), numbered, workers,
                              f"{suite} {algo}", progress)

@@ -53,7 +53,7 @@ def make_policy(name: str, env: ThrowEnv, policy_file: str | Path | None = None)
 
         return BallisticThrower(env)
     if name in LEARNED:
-        return as_policy(load_sb3(policy_file or shipped_path("throw", name), name))
+        return as_policy(load_sb3(policy_file or shipped_path("throw", name), name, env))
     raise ConfigError(f"policy: expected one of {POLICIES}, got {name!r}")
 
 

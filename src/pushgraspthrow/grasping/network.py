@@ -116,8 +116,8 @@ class GraspNet:
                 raise ValueError("not a pushgraspthrow grasp network file")
             model = GGCNN(int(blob["width"]))
             model.load_state_dict(blob["state_dict"])
-        except Exception as err:  # noqa: BLE001 - torch raises assorted errors on corrupt or foreign files
-            raise ConfigError(f"{path}: not a readable grasp network weights file ({type(err).__name__}: {err})") from None
+        except Exception:  # noqa: BLE001 - torch raises assorted errors (with advice not meant for us) on foreign files
+            raise ConfigError(f"{path}: not pushgraspthrow grasp network weights (a corrupt or foreign file)") from None
         return cls(model, blob.get("meta"))
 
     @classmethod

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 import zipfile
 from collections.abc import Callable
 from importlib import resources
@@ -20,8 +21,23 @@ def shipped_path(task: str, algo: str) -> Path:
     return Path(str(resources.files("pushgraspthrow").joinpath("policies", f"{task}_{algo}.zip")))
 
 
-def load_sb3(path: str | Path, algo: str) -> Any:
-    """Load an SB3 SAC/DDPG model file with a clear error for missing or corrupt files."""
+#: The policy module SB3 writes into a model file, by the algorithm that loads it (DDPG is SB3's TD3).
+_POLICY_MODULES = {"sac": "stable_baselines3.sac.policies", "ddpg": "stable_baselines3.td3.policies"}
+
+
+def _saved_algo(path: Path) -> str | None:
+    """The algorithm a model file was saved by, from its ``data`` entry (None: cannot tell)."""
+    try:
+        with zipfile.ZipFile(path) as archive:
+            module = json.loads(archive.read("data"))["policy_class"]["__module__"]
+    except (zipfile.BadZipFile, KeyError, TypeError, ValueError, OSError):
+        return None
+    return next((algo for algo, name in _POLICY_MODULES.items() if name == module), module)
+
+
+def load_sb3(path: str | Path, algo: str, env: Any = None) -> Any:
+    """Load an SB3 SAC/DDPG model file, with a one-line error for a missing, corrupt or wrong-kind
+    file; with ``env``, also one where the model's observation or action shape is not the env's."""
     from stable_baselines3 import DDPG, SAC
 
     classes = {"sac": SAC, "ddpg": DDPG}
@@ -30,10 +46,25 @@ def load_sb3(path: str | Path, algo: str) -> Any:
     path = Path(path)
     if not path.is_file():
         raise ConfigError(f"{path}: no such policy file")
+    saved = _saved_algo(path)
+    if saved is not None and saved != algo:
+        raise ConfigError(f"{path}: a {saved.upper()} model, not {algo.upper()} (give it as {saved}=FILE)")
     try:
-        return classes[algo].load(path, device="cpu")
-    except (zipfile.BadZipFile, EOFError, KeyError, ValueError, RuntimeError) as err:
+        model = classes[algo].load(path, device="cpu")
+    except (zipfile.BadZipFile, EOFError, KeyError, ValueError, RuntimeError, AttributeError) as err:
         raise ConfigError(f"{path}: not a readable {algo.upper()} model ({type(err).__name__}: {err})") from None
+    if env is not None:
+        _check_spaces(path, model, env)
+    return model
+
+
+def _check_spaces(path: Path, model: Any, env: Any) -> None:
+    got = (model.observation_space.shape, model.action_space.shape)
+    want = (env.observation_space.shape, env.action_space.shape)
+    if got != want:
+        name = getattr(getattr(env, "spec", None), "id", None) or type(env).__name__
+        raise ConfigError(f"{path}: a model for observations {got[0]} and actions {got[1]}; {name} "
+                          f"(this configuration) has observations {want[0]} and actions {want[1]}")
 
 
 def as_policy(model: Any) -> Policy:

@@ -272,16 +272,18 @@ class Run:
     def train(self, resume: bool = False, progress_bar: bool = True) -> Any:
         """Train to ``total_timesteps`` (continuing a checkpoint with ``resume``); returns the model."""
         cfg = self.config
+        has_checkpoint = (self.ckpt / "model.zip").exists()
+        if resume and not has_checkpoint:  # checked before anything is written: no empty run folder
+            raise ConfigError(f"cannot resume: no checkpoint in {self.ckpt}")
+        if not resume and has_checkpoint:
+            raise ConfigError(f"{self.out} already holds a run; pass --resume to continue it or choose --out")
         torch.set_num_threads(cfg.torch_threads)
         self.out.mkdir(parents=True, exist_ok=True)
         env = make_vec_env(cfg)
         if resume:
-            if not (self.ckpt / "model.zip").exists():
-                raise ConfigError(f"cannot resume: no checkpoint in {self.ckpt}")
             model = self._load_checkpoint(env)
+            print(f"resumed from step {model.num_timesteps} ({self.ckpt})")
         else:
-            if (self.ckpt / "model.zip").exists():
-                raise ConfigError(f"{self.out} already holds a run; pass --resume to continue it or choose --out")
             random.seed(cfg.seed)
             np.random.seed(cfg.seed)
             torch.manual_seed(cfg.seed)
