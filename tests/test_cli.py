@@ -53,6 +53,7 @@ def test_demo_places_into_a_near_basket(tmp_path, capsys) -> None:
     assert "place: ok" in text
 
 
+@pytest.mark.slow
 def test_demo_throws_with_the_shipped_policy_and_writes_video_and_picture(tmp_path, capsys) -> None:
     out = tmp_path / "demo"
     code = main(["demo", "--seed", "3", "--out", str(out), "--gif", "--render", "raycast"])
@@ -84,6 +85,7 @@ def test_push_eval_writes_the_design_json_fields(tmp_path) -> None:
     assert summary["environment"]["mujoco"] and summary["environment"]["cpu"]  # what the records replay on
     records = (tmp_path / "task1_heuristic_seed0.jsonl").read_text().splitlines()
     assert len(records) == 10
+    assert {p.name for p in tmp_path.glob("*.png")} == {"task1_success.png", "task1_actions.png", "failures.png"}
     assert main(["eval", "cubic", "--algo", "heuristic,telepathy", "--episodes", "1"]) == 2
 
 
@@ -129,3 +131,17 @@ def test_a_policy_file_for_an_algo_not_evaluated_is_refused(capsys) -> None:
 def test_resume_of_no_run_leaves_no_folder(tmp_path, capsys) -> None:
     assert "no checkpoint" in _refused(["train", "throw", "--resume", "--out", str(tmp_path / "r")], capsys)
     assert not (tmp_path / "r").exists()
+
+
+@pytest.mark.parametrize("change, message", [
+    (lambda objects: objects[1].update(pos=[objects[0]["pos"][0] + 0.01, *objects[0]["pos"][1:]]),
+     "objects overlap or float"),
+    (lambda objects: objects[2].update(pos=[2.0, 0.0, objects[2]["pos"][2]]), "outside the workspace"),
+])
+def test_scenario_check_refuses_overlapping_and_outside_objects(change, message, tmp_path, capsys) -> None:
+    path = tmp_path / "s.json"
+    assert main(["scenario", "sample", "cubic", "--seed", "3", "--out", str(path)]) == 0
+    data = json.loads(path.read_text())
+    change(data["objects"])
+    path.write_text(json.dumps(data))
+    assert message in _refused(["scenario", "check", str(path)], capsys)

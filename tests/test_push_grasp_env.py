@@ -24,6 +24,7 @@ def _env(**kwargs) -> PushGraspEnv:
     return PushGraspEnv(grasp_net=JawFitScorer(), **kwargs)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("config", [{"state": "paper", "action": "paper"}, {"state": "crop", "action": "target"},
                                     {"state": "crop", "action": "residual"}])
 def test_env_passes_gymnasium_and_sb3_checks(config: dict) -> None:

@@ -60,12 +60,14 @@ def test_a_throw_is_grasped_closer_to_the_middle_than_a_grasp_alone() -> None:
         PushGraspEnv(grasp_net=JawFitScorer(), grasp_core=0.0)
 
 
+@pytest.mark.slow
 def test_records_do_not_depend_on_the_number_of_workers() -> None:
     one = evaluate_push("cubic", ["random"], 3, 7, progress=False)[1]["random"]
     two = evaluate_push("cubic", ["random"], 3, 7, progress=False, workers=2)[1]["random"]
     assert one == two and [r["seed"] for r in one] == [7, 8, 9]
 
 
+@pytest.mark.slow
 def test_grasp_and_throw_records_do_not_depend_on_the_number_of_workers() -> None:
     from pushgraspthrow.eval.grasping import evaluate_grasping
     from pushgraspthrow.eval.task2 import evaluate_task2

@@ -110,3 +110,22 @@ def test_the_physical_basket_moves_with_each_episode(env: ThrowEnv) -> None:
         assert wall @ [np.cos(env.basket.yaw), np.sin(env.basket.yaw)] == pytest.approx(0.155, abs=1e-6)
         env.cell.reset()  # a plain reset keeps the last pose
         np.testing.assert_allclose(d.geom_xpos[m.geom("basket_floor").id][:2], env.basket.pos, atol=1e-9)
+
+
+def test_registrations_declare_the_envs_time_limits() -> None:
+    import inspect
+
+    from pushgraspthrow.envs.push_grasp import PushGraspEnv
+
+    max_pushes = inspect.signature(PushGraspEnv).parameters["max_pushes"].default
+    limits = {env_id: gym.spec(f"pushgraspthrow/{env_id}").max_episode_steps
+              for env_id in ("Throw-v0", "PushGrasp-v0", "PushGraspThrow-v0")}
+    assert limits == {"Throw-v0": 1, "PushGrasp-v0": max_pushes, "PushGraspThrow-v0": 5}
+
+
+def test_sb3_logs_the_success_rate() -> None:
+    from stable_baselines3 import SAC
+
+    model = SAC("MlpPolicy", gym.make("pushgraspthrow/Throw-v0"), learning_starts=100, seed=0, device="cpu")
+    model.learn(8)
+    assert len(model.ep_success_buffer) == 8  # read from info["is_success"], as rollout/success_rate

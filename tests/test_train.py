@@ -119,6 +119,7 @@ def test_residual_configs_start_from_the_rule() -> None:
         assert gym.make(config.env_id, **config.env_kwargs).observation_space.shape == (528,)
 
 
+@pytest.mark.slow
 def test_two_env_training_in_subprocesses_checkpoints_and_resumes(tmp_path) -> None:
     config = _tiny("ddpg", 80).replace(n_envs=2, gradient_steps=-1, eval_every=40, checkpoint_every=40)
     out = tmp_path / "run"

@@ -126,14 +126,26 @@ def _scenario_sample(args: argparse.Namespace) -> int:
     return 0
 
 
+#: How far a valid scenario's objects may move while settling [m] (resting cubes move < 1 mm).
+SETTLING_TOLERANCE = 0.005
+
+
 def _scenario_check(args: argparse.Namespace) -> int:
+    from pushgraspthrow.errors import ScenarioError
     from pushgraspthrow.sim.cell import WorkCell
+    from pushgraspthrow.sim.layout import WORKSPACE, in_workspace
     from pushgraspthrow.sim.scenario import Scenario
 
     scenario = Scenario.load(args.file)
+    outside = [o.name for o in scenario.objects if not in_workspace(o.pos[:2])]
+    if outside:
+        raise ScenarioError(f"{args.file}: outside the workspace (x, y in {WORKSPACE}): {', '.join(outside)}")
     cell = WorkCell(scenario)
     cell.run_for(1.0)  # settles the objects; raises SimulationError if the scene is unstable
     moved = np.linalg.norm(cell.object_positions() - np.array([o.pos for o in scenario.objects]), axis=1)
+    moving = [f"{o.name} ({m * 1000:.0f} mm)" for o, m in zip(scenario.objects, moved) if m > SETTLING_TOLERANCE]
+    if moving:
+        raise ScenarioError(f"{args.file}: objects overlap or float, they moved while settling 1 s: {', '.join(moving)}")
     print(f"{args.file}: valid, {len(scenario.objects)} objects, target {scenario.target!r}, "
           f"basket {'none' if scenario.basket is None else f'{scenario.basket.distance:.2f} m'}; "
           f"largest settling motion in 1 s: {moved.max() * 1000:.1f} mm")
@@ -226,6 +238,7 @@ def _eval_grasping(args: argparse.Namespace) -> int:
 
 def _eval_push(args: argparse.Namespace) -> int:
     from pushgraspthrow.eval.push import LEARNED, POLICIES, evaluate_push
+    from pushgraspthrow.report import plot_push
     from pushgraspthrow.sim.scenario import Scenario
 
     algos = _algo_list(args.algo, POLICIES)
@@ -236,7 +249,9 @@ def _eval_push(args: argparse.Namespace) -> int:
     out = Path(args.out or f"results/{args.suite}")
     for algo, recs in records.items():
         write_jsonl(out / f"{args.suite}_{algo}_seed{args.seed}.jsonl", recs)
-    print(f"{args.suite}: {args.episodes} episodes per row, seed {args.seed}; records in {out}")
+    plots = plot_push(records if args.suite == "task1" else {}, {args.suite: records}, out)
+    print(f"{args.suite}: {args.episodes} episodes per row, seed {args.seed}; records and plots "
+          f"({', '.join(p.name for p in plots)}) in {out}")
     print("| policy | row | success | actions | pushes | out of workspace | inaccurate grasp | push budget | throw miss |")
     print("|---|---|---|---|---|---|---|---|---|")
     for r in report["results"]:

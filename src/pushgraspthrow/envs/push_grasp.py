@@ -85,7 +85,8 @@ drop and settle) or ``"mixed"`` (either, even odds). Then settled for 0.3 s, arm
 say whether the target is held;
 ``info["target_grasp"]`` is the grasp, ``info["grasp"]`` the grasp primitive's result, and
 ``info["grasped"]`` whether the target is in the jaws) or the target left the workspace;
-``truncated`` after ``max_pushes`` (5) pushes without a grasp.
+``truncated`` after ``max_pushes`` (5) pushes without a grasp (registered as ``max_episode_steps=5``:
+with another ``max_pushes``, pass ``max_episode_steps`` to ``gym.make`` as well).
 ``info["failure"]`` names the paper's failure class: ``target_out_of_workspace``,
 ``inaccurate_grasp`` or ``push_budget_exhausted``. Should the physics become unstable during a
 step (a :class:`~pushgraspthrow.errors.SimulationError`), the episode terminates with reward
