@@ -20,8 +20,8 @@ from pathlib import Path
 
 import mujoco
 import numpy as np
-
 from pushgraspthrow.scripted import plan_grasp_axis, plan_push
+
 from pushgraspthrow.sim.cell import WorkCell
 from pushgraspthrow.sim.primitives import Primitives
 from pushgraspthrow.sim.scenario import BasketSpec, Scenario, sample_basket, sample_cubic, single_object

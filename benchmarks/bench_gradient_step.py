@@ -20,7 +20,6 @@ from pathlib import Path
 
 import gymnasium as gym
 import numpy as np
-import torch
 from stable_baselines3 import DDPG, SAC
 
 from pushgraspthrow.provenance import environment

@@ -26,7 +26,12 @@ import numpy as np
 import torch
 
 from pushgraspthrow.eval.grasping import (
-    GRASPERS, calibration_trials, evaluate_grasping, make_grasper, plot_reliability, reliability,
+    GRASPERS,
+    calibration_trials,
+    evaluate_grasping,
+    make_grasper,
+    plot_reliability,
+    reliability,
 )
 from pushgraspthrow.files import write_json, write_jsonl
 from pushgraspthrow.rl.train import git_revision

@@ -28,8 +28,8 @@ import torch
 from tqdm import tqdm
 
 from pushgraspthrow.eval.push import evaluate_push, summarize
-from pushgraspthrow.paper import PAPER
 from pushgraspthrow.files import read_jsonl, write_json, write_jsonl
+from pushgraspthrow.paper import PAPER
 from pushgraspthrow.rl.train import git_revision
 
 CHUNK = 20

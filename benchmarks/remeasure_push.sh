@@ -6,6 +6,8 @@
 # so they are re-measured together, on one machine.
 #
 # Usage: benchmarks/remeasure_push.sh [LOGDIR]      (from the repository root, with `pgt` on PATH)
+# The training seeds' weights are not in the repository: the script trains any that is missing under $SEEDS
+# from its recorded config (seed 0 of the mixed SAC took 68 min on one core; the others 20-40 min).
 # 2 h 5 min on the project's 2-core AMD EPYC machine (2026-12-17, results/remeasure_log.txt, the last command
 # started by hand on the core that came free), before the mixed-scene SAC seeds were added; by the measured
 # times of every command (the log's end: those seeds' 830-921 s per suite) the lanes now take ~9,800 s and
@@ -14,7 +16,8 @@
 # interrupted run resumes.
 set -euo pipefail
 LOG=${1:-runs/remeasure}
-T=results/task1/training_seeds
+T=results/task1/training_seeds   # each seed's config, curve and meta (with its weights' policy_sha256)
+SEEDS=${SEEDS:-runs/training_seeds}  # the seeds' weights; a missing one is trained again from T's config
 mkdir -p "$LOG"
 # the combined runs below write one summary per suite (shipped_seed<S>.json): drop the per-policy ones
 rm -f results/{task1,piles,cubic,task3}/{heuristic,sac,ddpg}_seed{0,100}.json
@@ -28,9 +31,17 @@ run() {  # run CORE NAME ARGS...: `pgt eval ARGS` pinned to CORE, once
     echo "$((SECONDS - start)) s: pgt eval $*" > "$LOG/$name.done"
 }
 
+rebuild() {  # rebuild CORE NAME: train seed NAME again where its weights are missing (same config, same weights)
+    local core=$1 name=$2
+    [ -f "$SEEDS/$name/model.zip" ] && return 0
+    flock "$LOG/$name.lock" sh -c "[ -f '$SEEDS/$name/model.zip' ] || taskset -c $core pgt train push \
+        --config '$T/$name/config.yaml' --out '$SEEDS/$name' --no-progress > '$LOG/train_$name.log' 2>&1"
+}
+
 seed() {  # seed CORE SUITE ALGO CONFIG T: a training seed's policy on SUITE
     local core=$1 suite=$2 algo=$3 config=$4 t=$5
-    run "$core" "${suite}_${config}_seed$t" "$suite" --algo "$algo" --policy "$algo=$T/push_${config}_seed$t/model.zip" \
+    rebuild "$core" "push_${config}_seed$t"
+    run "$core" "${suite}_${config}_seed$t" "$suite" --algo "$algo" --policy "$algo=$SEEDS/push_${config}_seed$t/model.zip" \
         --episodes 100 --out "results/$suite/seeds/${config}_seed$t"
 }
 

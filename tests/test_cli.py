@@ -145,3 +145,16 @@ def test_scenario_check_refuses_overlapping_and_outside_objects(change, message,
     change(data["objects"])
     path.write_text(json.dumps(data))
     assert message in _refused(["scenario", "check", str(path)], capsys)
+
+
+def test_slow_motion_throws_film_the_flight_more_often_and_restore_the_rate() -> None:
+    from types import SimpleNamespace
+
+    from pushgraspthrow.viz import SlowMotionThrows
+
+    cell = SimpleNamespace(record_fps=12.5)
+    during = []
+    thrower = SimpleNamespace(kernel="k", throw=lambda skills, basket, latency=0.0: during.append(cell.record_fps))
+    slow = SlowMotionThrows(thrower, factor=4)
+    slow.throw(SimpleNamespace(cell=cell), basket=None, latency=0.01)
+    assert during == [50.0] and cell.record_fps == 12.5 and slow.kernel == "k"

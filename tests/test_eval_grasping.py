@@ -14,7 +14,7 @@ from pushgraspthrow.eval.grasping import calibration_trials, evaluate_grasping, 
 def test_network_and_analytic_grasp_the_same_scenes() -> None:
     report, records = evaluate_grasping("grasp-isolated", ["network", "analytic"], episodes=3, seed=0, progress=False)
     assert [r["algo"] for r in report["results"]] == ["network", "analytic"]
-    for algo, recs in records.items():
+    for recs in records.values():
         assert [r["seed"] for r in recs] == [0, 1, 2]
         assert all(0.0 <= r["quality"] <= 1.0 for r in recs)
     for summary in report["results"]:

@@ -10,6 +10,7 @@ import pytest
 import torch
 
 from pushgraspthrow.errors import ConfigError
+from pushgraspthrow.eval.suites import task1_scenarios
 from pushgraspthrow.grasping.analytic import JawFitScorer
 from pushgraspthrow.grasping.dataset import SHARD_SCENES, load_shards, scene_trials, shard_path
 from pushgraspthrow.grasping.maps import target_quality
@@ -18,7 +19,6 @@ from pushgraspthrow.grasping.train import GraspRun, GraspTrainConfig, augment, l
 from pushgraspthrow.perception.camera import RayCastCamera
 from pushgraspthrow.perception.heightmap import Heightmap, HeightmapBuilder
 from pushgraspthrow.perception.target import TargetModel, detect_target
-from pushgraspthrow.eval.suites import task1_scenarios
 from pushgraspthrow.sim.cell import WorkCell
 from pushgraspthrow.sim.primitives import Primitives
 from pushgraspthrow.sim.scenario import TARGET_RGBA, ObjectSpec, Scenario

@@ -6,13 +6,12 @@ import math
 
 import numpy as np
 import pytest
+from conftest import make_skills
 
 from pushgraspthrow.errors import ActionError
 from pushgraspthrow.sim.cell import HOME_Q
 from pushgraspthrow.sim.primitives import Failure, Primitives
 from pushgraspthrow.sim.scenario import BasketSpec, single_object
-
-from conftest import make_skills
 
 FAR_BASKET = BasketSpec(pos=(1.3, 0.0))
 

@@ -9,7 +9,7 @@ import gymnasium as gym
 import numpy as np
 import pytest
 
-import pushgraspthrow  # noqa: F401  (registers the envs)
+import pushgraspthrow  # registers the envs
 from pushgraspthrow.envs.push_grasp import GRASP_THRESHOLD, PushGraspEnv, improvement_reward
 from pushgraspthrow.envs.singulation import Push
 from pushgraspthrow.errors import ActionError, ConfigError

@@ -18,11 +18,14 @@ needs_taskset = pytest.mark.skipif(shutil.which("taskset") is None, reason="the 
 
 
 def _fake_pgt(tmp_path: Path, fail_on: str = "") -> tuple[dict, Path]:
-    """An environment whose `pgt` only appends its arguments to a file (and fails on ``fail_on``)."""
+    """An environment whose `pgt` only appends its arguments to a file (and fails on ``fail_on``);
+    its `pgt train` leaves an empty model.zip in --out."""
     fake = tmp_path / "bin"
     fake.mkdir()
     fail = f'case "$*" in *"{fail_on}"*) exit 3;; esac\n' if fail_on else ""
-    (fake / "pgt").write_text(f'#!/bin/sh\necho "$@" >> "$PGT_CALLS"\n{fail}')
+    train = ('if [ "$1" = train ]; then while [ $# -gt 0 ]; do [ "$1" = --out ] && mkdir -p "$2" && '
+             'touch "$2/model.zip"; shift; done; fi\n')  # a training run leaves its model behind
+    (fake / "pgt").write_text(f'#!/bin/sh\necho "$@" >> "$PGT_CALLS"\n{fail}{train}')
     (fake / "pgt").chmod(0o755)
     calls = tmp_path / "calls.txt"
     return {**os.environ, "PATH": f"{fake}:{os.environ['PATH']}", "PGT_CALLS": str(calls)}, calls
@@ -37,14 +40,20 @@ def test_the_remeasure_script_runs_valid_pgt_commands_on_existing_policies_once(
     subprocess.run(script, cwd=tmp_path, env=env, check=True, capture_output=True)  # resumed: all done
     assert calls.read_text().splitlines()[len(commands):] == ["report"]
     assert commands[-1] == ["report"]
-    suites = set()
+    suites, trained = set(), set()
     for argv in commands[:-1]:
         args = build_parser().parse_args(argv)  # exits (SystemExit) on an option pgt does not have
+        if args.command == "train":  # a training seed's weights, rebuilt from its recorded config
+            assert (ROOT / args.config).is_file() and Path(args.config).parent.name == Path(args.out).name
+            trained.add(args.out)
+            continue
         suites.add(args.suite)
         for item in args.policy or []:
-            assert (ROOT / item.split("=", 1)[1]).is_file(), item
+            assert str(Path(item.split("=", 1)[1]).parent) in trained, item  # trained before it is evaluated
     assert suites == {"task1", "piles", "cubic", "task3"}
-    assert len(list((tmp_path / "log").glob("*.done"))) == len(commands) - 1  # one marker per command, to resume
+    assert len(trained) == 8  # each seed once, though two lanes evaluate some of them
+    evals = [c for c in commands[:-1] if c[0] == "eval"]
+    assert len(list((tmp_path / "log").glob("*.done"))) == len(evals)  # one marker per evaluation, to resume
 
 
 @needs_taskset

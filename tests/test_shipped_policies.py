@@ -41,16 +41,17 @@ def test_shipped_push_policy_loads_with_its_env_and_acts(algo: str) -> None:
 
 
 def test_the_shipped_sac_push_policy_is_the_training_seed_results_md_reports() -> None:
-    """RESULTS.md reads the shipped SAC's records as those of mixed-scene training seed 0: same config, same weights."""
+    """RESULTS.md reads the shipped SAC's records as those of mixed-scene training seed 0: same config, same
+    weights (the digest of the run's policy tensors, recorded with the run)."""
     from pathlib import Path
 
-    import torch
     import yaml
-    from stable_baselines3 import SAC
+
+    from pushgraspthrow.provenance import policy_sha256
 
     seed_run = Path(__file__).resolve().parents[1] / "results/task1/training_seeds/push_sac-residual-mixed_seed0"
     shipped = shipped_path("push", "sac")
     assert json.loads(shipped.with_suffix(".json").read_text())["config"] == yaml.safe_load(
         (seed_run / "config.yaml").read_text())
-    ours, theirs = (SAC.load(p, device="cpu").policy.state_dict() for p in (shipped, seed_run / "model.zip"))
-    assert ours.keys() == theirs.keys() and all(torch.equal(ours[k], theirs[k]) for k in ours)
+    assert policy_sha256(shipped) == json.loads((seed_run / "meta.json").read_text())["policy_sha256"]
+    assert policy_sha256(shipped) != policy_sha256(shipped_path("push", "ddpg"))

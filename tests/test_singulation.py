@@ -7,7 +7,15 @@ import math
 import numpy as np
 import pytest
 
-from pushgraspthrow.envs.singulation import FINGER_ROOM, PUSH_Z, PUSHER_REACH, Push, _free, _room_to_wall, heuristic_push
+from pushgraspthrow.envs.singulation import (
+    FINGER_ROOM,
+    PUSH_Z,
+    PUSHER_REACH,
+    Push,
+    _free,
+    _room_to_wall,
+    heuristic_push,
+)
 from pushgraspthrow.grasping.maps import FINGER_WIDTH, GraspMaps
 from pushgraspthrow.perception.heightmap import Grid, Heightmap
 from pushgraspthrow.perception.target import TargetDetection

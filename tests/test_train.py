@@ -8,6 +8,7 @@ import pickle
 import pytest
 
 from pushgraspthrow.errors import ConfigError
+from pushgraspthrow.provenance import policy_sha256
 from pushgraspthrow.rl.config import TrainConfig
 from pushgraspthrow.rl.train import Run
 
@@ -20,7 +21,8 @@ def _tiny(algo: str, steps: int) -> TrainConfig:
 
 def test_train_checkpoint_and_resume(tmp_path) -> None:
     out = tmp_path / "run"
-    Run(_tiny("sac", 60), out).train(progress_bar=False)
+    model = Run(_tiny("sac", 60), out).train(progress_bar=False)
+    assert len(model.ep_success_buffer) > 0  # the training envs are monitored: rollout/success_rate is logged
     for name in ("config.yaml", "meta.json", "curve.csv", "curve.png", "model.zip", "checkpoint/model.zip",
                  "checkpoint/replay_buffer.pkl", "checkpoint/state.pkl"):
         assert (out / name).is_file(), name
@@ -28,14 +30,31 @@ def test_train_checkpoint_and_resume(tmp_path) -> None:
         assert pickle.load(f).size() == 60
     meta = json.loads((out / "meta.json").read_text())  # the run's provenance, each version named once
     assert meta["env_steps"] == 60 and meta["git"] and meta["environment"]["stable-baselines3"]
+    assert meta["policy_sha256"] == policy_sha256(out / "model.zip")  # names the weights without the file
     assert meta["environment"]["torch"] and not {"torch", "stable_baselines3", "pushgraspthrow"} & set(meta)
     with pytest.raises(ConfigError, match="--resume"):
         Run(_tiny("sac", 120), out).train(progress_bar=False)
+    _log_after_the_checkpoint(out / "tb" / "run_1", step=90)  # as a session killed before its next checkpoint
     run = Run(_tiny("sac", 120), out)
     model = run.train(resume=True, progress_bar=False)
     assert model.num_timesteps == 120
     assert model.replay_buffer.size() == 120  # the first 60 transitions were kept
     assert [r["env_steps"] for r in run.curve] == [60, 120]
+    from tensorboard.backend.event_processing.event_accumulator import EventAccumulator
+
+    logged = EventAccumulator(str(out / "tb" / "run_1"))
+    logged.Reload()
+    scalars = logged.Tags()["scalars"]
+    assert "lost/marker" not in scalars or not logged.Scalars("lost/marker")  # logged past step 60: purged
+    steps = [e.step for e in logged.Scalars("time/fps")]
+    assert steps == sorted(set(steps)) and steps[-1] > 60  # each step once, the resumed session's included
+
+
+def _log_after_the_checkpoint(run_dir, step: int) -> None:
+    from torch.utils.tensorboard import SummaryWriter
+
+    with SummaryWriter(str(run_dir)) as writer:
+        writer.add_scalar("lost/marker", 1.0, step)
 
 
 def test_resume_without_checkpoint_is_a_clear_error(tmp_path) -> None:

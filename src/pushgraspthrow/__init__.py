@@ -12,7 +12,7 @@ from pushgraspthrow.errors import ActionError, ConfigError, PgtError, ScenarioEr
 
 __version__ = "0.1.0"
 
-from gymnasium.envs.registration import register  # noqa: E402
+from gymnasium.envs.registration import register
 
 # The time limits are the envs' own (one throw; 5 pushes, each step one push, the default max_pushes),
 # declared so that outside trainers see them: with another max_pushes pass max_episode_steps too.

@@ -28,7 +28,7 @@ def _demo(args: argparse.Namespace) -> int:
     from pushgraspthrow.sim.scenario import Scenario, sample_basket, sample_cubic
     from pushgraspthrow.throwing.controller import ThrowController
     from pushgraspthrow.throwing.kernel import ThrowKernel
-    from pushgraspthrow.viz import VideoRecorder, perception_panel, save_topdown
+    from pushgraspthrow.viz import SlowMotionThrows, VideoRecorder, perception_panel, save_topdown
 
     wall0 = time.perf_counter()
     rng = np.random.default_rng(args.seed)
@@ -43,6 +43,8 @@ def _demo(args: argparse.Namespace) -> int:
     kernel = ThrowKernel.load()
     throw_env = gym.make("pushgraspthrow/Throw-v0").unwrapped if args.throw_policy == "ballistic" else None
     thrower = ThrowController(make_policy(args.throw_policy, throw_env), kernel)
+    if not args.no_video:
+        thrower = SlowMotionThrows(thrower)  # the flight at a quarter speed in the video
     push_name = args.push_policy or ("sac" if shipped_path("push", "sac").is_file() else "heuristic")
     config = policy_env_config(push_name)
     env = PushGraspThrowEnv(**config, thrower=thrower)
@@ -55,7 +57,7 @@ def _demo(args: argparse.Namespace) -> int:
 
     def attach(cell: WorkCell) -> None:
         if not args.no_video:
-            recorders.append(VideoRecorder(cell, camera="overview" if throws else "closeup",
+            recorders.append(VideoRecorder(cell, camera="throw_side" if throws else "closeup",
                                            backend=args.render, overlay=True))
             cell.recorder = recorders[-1]
 

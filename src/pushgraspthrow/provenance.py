@@ -8,9 +8,11 @@ summary and training run says which ones it had (:func:`environment`).
 
 from __future__ import annotations
 
+import hashlib
 import os
 import platform
 from importlib import metadata
+from pathlib import Path
 
 #: The distributions whose versions decide what a simulated episode does.
 PACKAGES = ("pushgraspthrow", "mujoco", "numpy", "scipy", "torch", "gymnasium", "stable-baselines3")
@@ -37,3 +39,16 @@ def environment() -> dict[str, object]:
         except metadata.PackageNotFoundError:
             versions[name] = None
     return {**versions, "cpu": cpu_model(), "cores": os.cpu_count()}
+
+
+def policy_sha256(model_file: str | Path) -> str:
+    """A digest of an SB3 model file's policy tensors (names, dtypes, shapes, values): the same for a
+    training run's ``model.zip`` and the inference-only copy shipped from it, whose files differ."""
+    from stable_baselines3.common.save_util import load_from_zip_file
+
+    _, params, _ = load_from_zip_file(model_file, device="cpu", load_data=False)
+    digest = hashlib.sha256()
+    for name, tensor in sorted(params["policy"].items()):
+        digest.update(f"{name}:{tensor.dtype}:{tuple(tensor.shape)}".encode())
+        digest.update(tensor.detach().contiguous().numpy().tobytes())
+    return digest.hexdigest()

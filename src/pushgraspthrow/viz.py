@@ -7,17 +7,18 @@ the ray-cast camera otherwise, so videos work on machines with no GPU and no dis
 from __future__ import annotations
 
 from pathlib import Path
+from typing import Any
 
 import imageio.v2 as imageio
 import matplotlib
 
 matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import mujoco  # noqa: E402
-import numpy as np  # noqa: E402
+import matplotlib.pyplot as plt
+import mujoco
+import numpy as np
 
-from pushgraspthrow.perception.camera import RayCastCamera, RGBDFrame  # noqa: E402
-from pushgraspthrow.sim.cell import WorkCell  # noqa: E402
+from pushgraspthrow.perception.camera import RayCastCamera, RGBDFrame
+from pushgraspthrow.sim.cell import WorkCell
 
 
 class FrameRenderer:
@@ -88,6 +89,26 @@ class VideoRecorder:
         else:
             imageio.mimsave(path, self.frames, fps=self.fps, macro_block_size=8)
         return path
+
+
+class SlowMotionThrows:
+    """A thrower whose throws a recording cell films ``factor`` times more often, so that the video
+    plays the flight ``factor`` times slower than the rest (a throw lasts about a second)."""
+
+    def __init__(self, thrower: Any, factor: float = 4.0) -> None:
+        self.thrower, self.factor = thrower, factor
+
+    def __getattr__(self, name: str) -> Any:  # everything else is the thrower's (its kernel, policy)
+        return getattr(self.thrower, name)
+
+    def throw(self, skills: Any, basket: Any, **kwargs: Any) -> Any:
+        cell = skills.cell
+        fps = cell.record_fps
+        cell.record_fps = fps * self.factor
+        try:
+            return self.thrower.throw(skills, basket, **kwargs)
+        finally:
+            cell.record_fps = fps
 
 
 def perception_panel(view, push=None, grasp=None, height: int = 360,

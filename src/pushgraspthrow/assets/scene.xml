@@ -50,5 +50,7 @@
     <camera name="topdown" pos="0.45 0 0.75" xyaxes="0 -1 0 1 0 0" fovy="45"/>
     <camera name="overview" pos="2.3 -2.0 1.5" xyaxes="0.762 0.648 0 -0.241 0.283 0.928" fovy="50"/>
     <camera name="closeup" pos="1.3 -1.0 1.0" xyaxes="0.661 0.751 0 -0.387 0.34 0.857" fovy="45"/>
+    <!-- the side of a throw: the robot at the left, baskets 1.0-1.6 m ahead at the right, the flight above -->
+    <camera name="throw_side" pos="0.55 -3.0 1.05" xyaxes="1 0 0 0 0.18 0.984" fovy="42"/>
   </worldbody>
 </mujoco>

@@ -104,20 +104,20 @@ import gymnasium as gym
 import numpy as np
 
 from pushgraspthrow.envs.actions import clip_action, outcome_info
+from pushgraspthrow.envs.singulation import FINGERTIP_BELOW_TCP, PARTLY_HIDDEN, PUSH_Z, Push, heuristic_push
 from pushgraspthrow.errors import ConfigError, SimulationError
-from pushgraspthrow.threads import use_one_thread
+from pushgraspthrow.grasping.first_look import SETTLE_S
 from pushgraspthrow.grasping.maps import CORE_FRACTION, Grasp, GraspMaps, max_pool, target_grasp
 from pushgraspthrow.grasping.network import GraspNet
 from pushgraspthrow.perception.camera import RayCastCamera, SceneCachedCamera
 from pushgraspthrow.perception.heightmap import Heightmap, HeightmapBuilder
 from pushgraspthrow.perception.target import TargetDetection, TargetModel, detect_target
-from pushgraspthrow.envs.singulation import FINGERTIP_BELOW_TCP, PARTLY_HIDDEN, PUSH_Z, Push, heuristic_push
-from pushgraspthrow.grasping.first_look import SETTLE_S
 from pushgraspthrow.sim.cell import WorkCell
 from pushgraspthrow.sim.free_gripper import FreeGripperPrimitives
 from pushgraspthrow.sim.layout import WORKSPACE, in_workspace
 from pushgraspthrow.sim.primitives import PrimitiveConfig, PrimitiveResult, Primitives
 from pushgraspthrow.sim.scenario import Scenario, scene_sampler
+from pushgraspthrow.threads import use_one_thread
 
 GRASP_THRESHOLD = 0.7
 STATES = ("paper", "crop")

@@ -37,7 +37,6 @@ from pushgraspthrow.sim.scenario import sample_task3
 from pushgraspthrow.throwing.controller import ThrowController
 from pushgraspthrow.throwing.kernel import ThrowKernel
 
-
 #: Grasps for a throw are centred closer to the target's middle than PushGrasp-v0's (docstring).
 THROW_GRASP_CORE = 0.35
 

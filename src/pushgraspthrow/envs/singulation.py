@@ -47,8 +47,15 @@ from typing import TYPE_CHECKING
 import numpy as np
 from scipy import ndimage
 
-from pushgraspthrow.grasping.maps import (FINGER_THICKNESS, FINGER_WIDTH, FINGERTIP_BELOW_TCP, PALM_ABOVE_TCP,
-                                         PALM_HALF_LENGTH, PALM_HALF_WIDTH, palm_underside)
+from pushgraspthrow.grasping.maps import (
+    FINGER_THICKNESS,
+    FINGER_WIDTH,
+    FINGERTIP_BELOW_TCP,
+    PALM_ABOVE_TCP,
+    PALM_HALF_LENGTH,
+    PALM_HALF_WIDTH,
+    palm_underside,
+)
 from pushgraspthrow.sim.layout import WORKSPACE, rectangle_in_workspace
 from pushgraspthrow.sim.scenario import CUBE_HALF
 

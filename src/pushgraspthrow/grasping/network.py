@@ -116,7 +116,7 @@ class GraspNet:
                 raise ValueError("not a pushgraspthrow grasp network file")
             model = GGCNN(int(blob["width"]))
             model.load_state_dict(blob["state_dict"])
-        except Exception:  # noqa: BLE001 - torch raises assorted errors (with advice not meant for us) on foreign files
+        except Exception:  # torch raises assorted errors (with advice not meant for us) on foreign files
             raise ConfigError(f"{path}: not pushgraspthrow grasp network weights (a corrupt or foreign file)") from None
         return cls(model, blob.get("meta"))
 

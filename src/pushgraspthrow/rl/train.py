@@ -21,8 +21,8 @@ import random
 import shutil
 import subprocess
 import time
-from pathlib import Path
 from collections.abc import Callable
+from pathlib import Path
 from typing import Any
 
 import gymnasium as gym
@@ -31,11 +31,12 @@ import torch
 import yaml
 from stable_baselines3 import DDPG, SAC
 from stable_baselines3.common.callbacks import BaseCallback
+from stable_baselines3.common.monitor import Monitor
 from stable_baselines3.common.noise import NormalActionNoise
 from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv, VecEnv
 
 from pushgraspthrow.errors import ConfigError
-from pushgraspthrow.provenance import environment
+from pushgraspthrow.provenance import environment, policy_sha256
 from pushgraspthrow.rl.config import TrainConfig
 
 ALGO_CLASSES = {"sac": SAC, "ddpg": DDPG}
@@ -106,7 +107,8 @@ def _env_factory(cfg: TrainConfig) -> Callable[[], gym.Env]:
     def make() -> gym.Env:
         import pushgraspthrow  # noqa: F401  (a fresh subprocess registers the env ids)
 
-        return gym.make(cfg.env_id, **cfg.env_kwargs)
+        # Monitor: SB3 logs rollout/ep_rew_mean and rollout/success_rate (from info["is_success"])
+        return Monitor(gym.make(cfg.env_id, **cfg.env_kwargs))
 
     return make
 
@@ -282,6 +284,7 @@ class Run:
         env = make_vec_env(cfg)
         if resume:
             model = self._load_checkpoint(env)
+            purge_tensorboard_after(self.out / "tb", model.num_timesteps)
             print(f"resumed from step {model.num_timesteps} ({self.ckpt})")
         else:
             random.seed(cfg.seed)
@@ -306,19 +309,30 @@ class Run:
             self.record_eval(model)
         self.save_checkpoint(model)
         model.save(self.out / "model.zip")
-        self._write_meta(model)
+        self._write_meta(model, policy_sha256(self.out / "model.zip"))
         env.close()
         return model
 
-    def _write_meta(self, model: Any) -> None:
+    def _write_meta(self, model: Any, weights: str) -> None:
         meta = {  # the package versions are in "environment" (the shipped policies' older JSONs name three at the top)
             "env_id": self.config.env_id, "algo": self.config.algo, "seed": self.config.seed,
             "env_steps": int(model.num_timesteps), "wall_s": round(self.wall_s, 1),
             "steps_to_threshold": self.steps_to_threshold(), "threshold": self.config.success_threshold,
             "final_eval": self.curve[-1], "git": self._git, "date": time.strftime("%Y-%m-%d"),
+            "policy_sha256": weights,  # provenance.policy_sha256: names the weights once model.zip is gone
             "environment": environment(),
         }
         (self.out / "meta.json").write_text(json.dumps(meta, indent=2) + "\n")
+
+
+def purge_tensorboard_after(tb_dir: Path, step: int) -> None:
+    """Make TensorBoard drop what an interrupted session logged after its last checkpoint (``step``),
+    which the resumed session logs again: a purge marker in each run folder (``SummaryWriter``'s
+    ``purge_step``), read before the resumed session's events."""
+    from torch.utils.tensorboard import SummaryWriter
+
+    for run_dir in sorted(p for p in tb_dir.glob("*") if p.is_dir()):
+        SummaryWriter(str(run_dir), purge_step=step + 1).close()
 
 
 def plot_curve(curve: list[dict[str, float]], path: Path, title: str) -> None:

@@ -53,10 +53,10 @@ class FreeGripperPrimitives(Primitives):
         self._stopped: Failure | None = None
 
     # ------------------------------------------------------------------ what the free gripper cannot do
-    def place(self, basket=None) -> PrimitiveResult:  # noqa: ANN001 - same signature as the arm's
+    def place(self, basket=None) -> PrimitiveResult:  # the arm's signature
         raise ConfigError("the free gripper (sim='fast') cannot place; use the full simulator (sim='full')")
 
-    def throw(self, *args, **kwargs) -> PrimitiveResult:  # noqa: ANN002, ANN003
+    def throw(self, *args, **kwargs) -> PrimitiveResult:
         raise ConfigError("the free gripper (sim='fast') cannot throw; use the full simulator (sim='full')")
 
     def move_joints(self, q: np.ndarray, speed_fraction: float = 1.0, settle: float = 0.1) -> None:
