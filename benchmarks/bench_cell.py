@@ -22,9 +22,10 @@ import mujoco
 import numpy as np
 from pushgraspthrow.scripted import plan_grasp_axis, plan_push
 
+from pushgraspthrow.scenes import sample_cubic
 from pushgraspthrow.sim.cell import WorkCell
 from pushgraspthrow.sim.primitives import Primitives
-from pushgraspthrow.sim.scenario import BasketSpec, Scenario, sample_basket, sample_cubic, single_object
+from pushgraspthrow.sim.scenario import BasketSpec, Scenario, sample_basket, single_object
 
 
 def ten_object_scenario(seed: int) -> Scenario:

@@ -24,8 +24,8 @@ from pushgraspthrow.grasping.network import GraspNet
 from pushgraspthrow.perception.camera import RayCastCamera
 from pushgraspthrow.perception.heightmap import HeightmapBuilder
 from pushgraspthrow.perception.target import detect_target
+from pushgraspthrow.scenes import sample_cubic
 from pushgraspthrow.sim.cell import WorkCell
-from pushgraspthrow.sim.scenario import sample_cubic
 
 
 def main() -> None:

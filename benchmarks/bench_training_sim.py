@@ -37,7 +37,7 @@ from pushgraspthrow.envs.push_grasp import PushGraspEnv
 from pushgraspthrow.grasping.first_look import CLEAR_GRASP_THRESHOLD, PAPER_GRASP_THRESHOLD
 from pushgraspthrow.grasping.maps import target_grasp
 from pushgraspthrow.provenance import environment
-from pushgraspthrow.sim.scenario import sample_cubic
+from pushgraspthrow.scenes import sample_cubic
 from pushgraspthrow.threads import use_one_thread
 
 #: Full-scale start shift of each action kind [m] per action unit: paper (0.4 m workspace over

@@ -34,7 +34,7 @@ from pushgraspthrow.eval.grasping import (
     reliability,
 )
 from pushgraspthrow.files import write_json, write_jsonl
-from pushgraspthrow.rl.train import git_revision
+from pushgraspthrow.provenance import git_revision
 
 CALIBRATION_SEED = 5_000_000
 

@@ -27,7 +27,8 @@ from pushgraspthrow.envs.push_grasp import PushGraspEnv
 from pushgraspthrow.eval.suites import jitter, task1_scenarios
 from pushgraspthrow.grasping.first_look import CLEAR_GRASP_THRESHOLD, PAPER_GRASP_THRESHOLD, first_look
 from pushgraspthrow.provenance import environment
-from pushgraspthrow.sim.scenario import MAX_CUBIC_DRAWS, Scenario, _draw_cubic
+from pushgraspthrow.scenes import MAX_CUBIC_DRAWS
+from pushgraspthrow.sim.scenario import Scenario, draw_cubic
 from pushgraspthrow.threads import use_one_thread
 
 
@@ -48,7 +49,7 @@ def redraws(seed: int) -> tuple[Scenario, int]:
     """The scene ``sample_cubic(default_rng(seed))`` returns, and how many draws it redrew first."""
     rng = np.random.default_rng(seed)
     for drawn in range(MAX_CUBIC_DRAWS):
-        scenario = _draw_cubic(rng, None, None)
+        scenario = draw_cubic(rng, None, None)
         if not first_look(scenario).graspable:
             return scenario, drawn
     raise RuntimeError(f"seed {seed}: no ungraspable scene in {MAX_CUBIC_DRAWS} draws")

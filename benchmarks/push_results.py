@@ -30,7 +30,7 @@ from tqdm import tqdm
 from pushgraspthrow.eval.push import evaluate_push, summarize
 from pushgraspthrow.files import read_jsonl, write_json, write_jsonl
 from pushgraspthrow.paper import PAPER
-from pushgraspthrow.rl.train import git_revision
+from pushgraspthrow.provenance import git_revision
 
 CHUNK = 20
 CHUNKS = Path("results/.chunks")

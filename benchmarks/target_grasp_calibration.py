@@ -32,9 +32,9 @@ from pushgraspthrow.eval.parallel import map_chunks
 from pushgraspthrow.eval.push import grasp_failure, make_env, make_push_policy, policy_env_config
 from pushgraspthrow.eval.suites import suite_scenario
 from pushgraspthrow.files import write_json, write_jsonl
-from pushgraspthrow.rl.train import git_revision
+from pushgraspthrow.provenance import git_revision
+from pushgraspthrow.scenes import VISIBILITY_CLASSES
 from pushgraspthrow.sim.primitives import PrimitiveResult
-from pushgraspthrow.sim.scenario import VISIBILITY_CLASSES
 
 KINDS = ("cubic", *VISIBILITY_CLASSES)
 OUT = Path("results/target-grasp-calibration")

@@ -158,3 +158,11 @@ def test_slow_motion_throws_film_the_flight_more_often_and_restore_the_rate() ->
     slow = SlowMotionThrows(thrower, factor=4)
     slow.throw(SimpleNamespace(cell=cell), basket=None, latency=0.01)
     assert during == [50.0] and cell.record_fps == 12.5 and slow.kernel == "k"
+
+
+def test_corrupt_grasp_weights_are_named_without_torchs_advice(tmp_path, capsys) -> None:
+    bad = tmp_path / "bad.pt"
+    bad.write_bytes(b"not weights")
+    line = _refused(["eval", "grasp-isolated", "--weights", str(bad), "--episodes", "1", "--out", str(tmp_path)],
+                    capsys)
+    assert "bad.pt: not pushgraspthrow grasp network weights" in line and "weights_only" not in line

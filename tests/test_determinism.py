@@ -8,7 +8,8 @@ from pushgraspthrow.envs.push_grasp_throw import PushGraspThrowEnv
 from pushgraspthrow.eval.push_baselines import HeuristicPush
 from pushgraspthrow.grasping.analytic import JawFitScorer
 from pushgraspthrow.pipeline import run_pipeline
-from pushgraspthrow.sim.scenario import sample_basket, sample_cubic
+from pushgraspthrow.scenes import sample_cubic
+from pushgraspthrow.sim.scenario import sample_basket
 
 
 def _episode(seed: int) -> tuple[np.ndarray, list]:

@@ -12,10 +12,11 @@ from pushgraspthrow.grasping.maps import POLICY_MAP_SIZE, target_quality
 from pushgraspthrow.perception.camera import RayCastCamera
 from pushgraspthrow.perception.heightmap import HeightmapBuilder
 from pushgraspthrow.perception.target import detect_target
+from pushgraspthrow.scenes import sample_cubic
 from pushgraspthrow.sim.cell import WorkCell
 from pushgraspthrow.sim.layout import WORKSPACE
 from pushgraspthrow.sim.primitives import Primitives
-from pushgraspthrow.sim.scenario import TARGET_RGBA, ObjectSpec, Scenario, sample_cubic
+from pushgraspthrow.sim.scenario import TARGET_RGBA, ObjectSpec, Scenario
 
 
 def _heightmap(scenario: Scenario):

@@ -7,9 +7,10 @@ import numpy as np
 import pytest
 
 from pushgraspthrow.errors import ConfigError
+from pushgraspthrow.scenes import sample_cubic
 from pushgraspthrow.sim.cell import ARM, GRIPPER, MAX_OPENING, CellConfig, WorkCell
 from pushgraspthrow.sim.layout import FLOOR_Z, TABLE, TABLE_THICKNESS, WALL_HEIGHT, WORKSPACE
-from pushgraspthrow.sim.scenario import sample_basket, sample_cubic
+from pushgraspthrow.sim.scenario import sample_basket
 
 DH_D = [0.1625, 0, 0, 0.1333, 0.0997, 0.0996]
 DH_A = [0, -0.425, -0.3922, 0, 0, 0]

@@ -11,8 +11,9 @@ from pushgraspthrow.errors import ConfigError
 from pushgraspthrow.perception.camera import RayCastCamera, RGBDFrame
 from pushgraspthrow.perception.heightmap import HeightmapBuilder
 from pushgraspthrow.perception.target import TargetModel, detect_target
+from pushgraspthrow.scenes import sample_cubic
 from pushgraspthrow.sim.cell import WorkCell
-from pushgraspthrow.sim.scenario import ObjectSpec, Scenario, sample_cubic, single_object
+from pushgraspthrow.sim.scenario import ObjectSpec, Scenario, single_object
 
 
 def _frame(scenario: Scenario) -> tuple[WorkCell, RGBDFrame]:

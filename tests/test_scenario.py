@@ -13,9 +13,10 @@ from pushgraspthrow.grasping.maps import target_quality
 from pushgraspthrow.perception.camera import RayCastCamera
 from pushgraspthrow.perception.heightmap import HeightmapBuilder
 from pushgraspthrow.perception.target import detect_target
+from pushgraspthrow.scenes import sample_cubic
 from pushgraspthrow.sim.cell import WorkCell
 from pushgraspthrow.sim.layout import UR5E_REACH, in_workspace
-from pushgraspthrow.sim.scenario import BasketSpec, Scenario, sample_basket, sample_cubic
+from pushgraspthrow.sim.scenario import BasketSpec, Scenario, sample_basket
 
 
 def test_same_seed_same_scenario() -> None:

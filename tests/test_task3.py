@@ -104,7 +104,7 @@ def test_in_process_evaluation_runs_single_threaded_torch_like_the_workers() -> 
 
 def test_a_suite_episodes_scene_is_drawn_from_its_row_and_seed_alone() -> None:
     from pushgraspthrow.eval.suites import suite_plan, suite_rows, suite_scenario
-    from pushgraspthrow.sim.scenario import VISIBILITY_CLASSES, sample_cubic
+    from pushgraspthrow.scenes import VISIBILITY_CLASSES, sample_cubic
 
     assert suite_rows("piles") == list(VISIBILITY_CLASSES) and len(suite_rows("task1")) == 10
     assert suite_plan("cubic", 2, 5) == [("cubic", 5), ("cubic", 6)]

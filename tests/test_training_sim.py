@@ -14,10 +14,11 @@ from pushgraspthrow.errors import ConfigError
 from pushgraspthrow.grasping.first_look import CLEAR_GRASP_THRESHOLD, PAPER_GRASP_THRESHOLD, first_look
 from pushgraspthrow.perception.camera import RayCastCamera, SceneCachedCamera
 from pushgraspthrow.perception.heightmap import HeightmapBuilder
+from pushgraspthrow.scenes import sample_cubic
 from pushgraspthrow.sim.cell import WorkCell
 from pushgraspthrow.sim.free_gripper import FreeGripperPrimitives
 from pushgraspthrow.sim.primitives import Failure, Primitives
-from pushgraspthrow.sim.scenario import _draw_cubic, sample_cubic, single_object
+from pushgraspthrow.sim.scenario import draw_cubic, single_object
 
 
 @pytest.mark.parametrize("seed", [0, 1, 2])
@@ -33,7 +34,7 @@ def test_cubic_scenes_are_ungraspable_at_the_envs_first_look_by_both_criteria(se
 
 def test_the_sampler_redraws_graspable_scenes_deterministically() -> None:
     # seed 4's first raw draw is graspable at the first look: sample_cubic must not return it
-    raw = _draw_cubic(np.random.default_rng(4), None, None)
+    raw = draw_cubic(np.random.default_rng(4), None, None)
     assert first_look(raw).graspable
     drawn = sample_cubic(np.random.default_rng(4))
     assert drawn.to_dict() != raw.to_dict() and not first_look(drawn).graspable
@@ -132,5 +133,5 @@ def test_envs_set_one_compute_thread() -> None:
 @pytest.mark.parametrize("seed", [4, 5, 11])
 def test_the_gripper_only_cell_looks_as_the_arms_cell_does(seed: int) -> None:
     # the samplers check the first look in the cheaper cell: it must rate the target the same
-    scenario = _draw_cubic(np.random.default_rng(seed), None, None)
+    scenario = draw_cubic(np.random.default_rng(seed), None, None)
     assert first_look(scenario) == first_look(scenario, robot="gripper")

@@ -24,8 +24,9 @@ def _demo(args: argparse.Namespace) -> int:
     from pushgraspthrow.perception.camera import RayCastCamera
     from pushgraspthrow.pipeline import run_pipeline
     from pushgraspthrow.policies import shipped_path
+    from pushgraspthrow.scenes import sample_cubic
     from pushgraspthrow.sim.cell import WorkCell
-    from pushgraspthrow.sim.scenario import Scenario, sample_basket, sample_cubic
+    from pushgraspthrow.sim.scenario import Scenario, sample_basket
     from pushgraspthrow.throwing.controller import ThrowController
     from pushgraspthrow.throwing.kernel import ThrowKernel
     from pushgraspthrow.viz import SlowMotionThrows, VideoRecorder, perception_panel, save_topdown
@@ -114,7 +115,8 @@ def _demo(args: argparse.Namespace) -> int:
 
 
 def _scenario_sample(args: argparse.Namespace) -> int:
-    from pushgraspthrow.sim.scenario import sample_basket, sample_cubic, single_object
+    from pushgraspthrow.scenes import sample_cubic
+    from pushgraspthrow.sim.scenario import sample_basket, single_object
 
     rng = np.random.default_rng(args.seed)
     basket = None if args.basket == "none" else sample_basket(rng, args.basket)

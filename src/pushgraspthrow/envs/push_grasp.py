@@ -112,11 +112,12 @@ from pushgraspthrow.grasping.network import GraspNet
 from pushgraspthrow.perception.camera import RayCastCamera, SceneCachedCamera
 from pushgraspthrow.perception.heightmap import Heightmap, HeightmapBuilder
 from pushgraspthrow.perception.target import TargetDetection, TargetModel, detect_target
+from pushgraspthrow.scenes import scene_sampler
 from pushgraspthrow.sim.cell import WorkCell
 from pushgraspthrow.sim.free_gripper import FreeGripperPrimitives
 from pushgraspthrow.sim.layout import WORKSPACE, in_workspace
 from pushgraspthrow.sim.primitives import PrimitiveConfig, PrimitiveResult, Primitives
-from pushgraspthrow.sim.scenario import Scenario, scene_sampler
+from pushgraspthrow.sim.scenario import Scenario
 from pushgraspthrow.threads import use_one_thread
 
 GRASP_THRESHOLD = 0.7

@@ -32,8 +32,8 @@ import numpy as np
 
 from pushgraspthrow.envs.push_grasp import PushGraspEnv
 from pushgraspthrow.errors import ConfigError
+from pushgraspthrow.scenes import sample_task3
 from pushgraspthrow.sim.primitives import PrimitiveConfig
-from pushgraspthrow.sim.scenario import sample_task3
 from pushgraspthrow.throwing.controller import ThrowController
 from pushgraspthrow.throwing.kernel import ThrowKernel
 

@@ -52,11 +52,7 @@ from pushgraspthrow.sim.primitives import PrimitiveConfig, Primitives
 from pushgraspthrow.sim.scenario import BasketSpec, single_object
 from pushgraspthrow.threads import use_one_thread
 from pushgraspthrow.throwing.kernel import ThrowKernel
-
-#: Default residual scale on (j_i, j_f, tau, t_r): rad, rad, s, s per unit action.
-RESIDUAL_SCALE = (0.3, 0.3, 0.3, 0.3)
-_OBS_LOW = np.array([-2 * np.pi, -2 * np.pi, -3, -3, -1, 0, -6, -6, 0, 0], dtype=np.float32)
-_OBS_HIGH = np.array([2 * np.pi, 2 * np.pi, 3, 3, 2, 8, 6, 6, 2, 2], dtype=np.float32)
+from pushgraspthrow.throwing.observation import OBS_HIGH, OBS_LOW, RESIDUAL_SCALE, throw_observation
 
 
 class ThrowEnv(gym.Env):
@@ -82,7 +78,7 @@ class ThrowEnv(gym.Env):
         self.fixed_baskets = baskets
         self.render_mode = render_mode
         self.action_space = gym.spaces.Box(-1.0, 1.0, (4,), np.float32)
-        self.observation_space = gym.spaces.Box(_OBS_LOW, _OBS_HIGH, dtype=np.float32)
+        self.observation_space = gym.spaces.Box(OBS_LOW, OBS_HIGH, dtype=np.float32)
 
         start = BasketSpec(pos=(1.3, 0.0))
         self.cell = WorkCell(single_object(basket=start))
@@ -149,12 +145,3 @@ class ThrowEnv(gym.Env):
     def action_from_params(self, j_i: float, j_f: float, tau: float, t_r: float) -> np.ndarray:
         """The residual action that asks for the given parameters (clipped to [-1, 1])."""
         return self.kernel.residual_for((j_i, j_f, tau, t_r), self.scale)
-
-
-def throw_observation(params: tuple[float, float, float, float], basket: BasketSpec, obj: np.ndarray) -> np.ndarray:
-    """The paper's 10-dim throw state for parameters (j_i, j_f, tau, t_r), a basket and the object."""
-    j_i, j_f, tau, t_r = params
-    g = np.array([basket.pos[0], basket.pos[1], 0.01])
-    dx, dy = g[0] - obj[0], g[1] - obj[1]
-    obs = np.array([j_i, j_f, *g, math.hypot(dx, dy), dx, dy, t_r, tau], dtype=np.float32)
-    return np.clip(obs, _OBS_LOW, _OBS_HIGH)

@@ -24,18 +24,8 @@ from pathlib import Path
 import numpy as np
 
 from pushgraspthrow.errors import ConfigError
-from pushgraspthrow.sim.scenario import (
-    CUBE_HALF,
-    DISTRACTOR_RGBAS,
-    TARGET_RGBA,
-    VISIBILITY_CLASSES,
-    ObjectSpec,
-    Scenario,
-    sample_cubic,
-    sample_pile,
-    sample_task3,
-    yaw_quat,
-)
+from pushgraspthrow.scenes import VISIBILITY_CLASSES, sample_cubic, sample_pile, sample_task3
+from pushgraspthrow.sim.scenario import CUBE_HALF, DISTRACTOR_RGBAS, TARGET_RGBA, ObjectSpec, Scenario, yaw_quat
 
 PUSH_SUITES = ("cubic", "task1", "piles", "task3")
 

@@ -49,7 +49,7 @@ def make_policy(name: str, env: ThrowEnv, policy_file: str | Path | None = None)
     if name == "kernel":
         return lambda obs: np.zeros(4, dtype=np.float32)
     if name == "ballistic":
-        from pushgraspthrow.throwing.ballistic import BallisticThrower
+        from pushgraspthrow.eval.ballistic import BallisticThrower
 
         return BallisticThrower(env)
     if name in LEARNED:

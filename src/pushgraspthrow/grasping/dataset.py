@@ -32,7 +32,7 @@ from pushgraspthrow.grasping.maps import GraspMaps
 from pushgraspthrow.perception.heightmap import Heightmap, topdown_heightmap
 from pushgraspthrow.sim.cell import MAX_OPENING, WorkCell
 from pushgraspthrow.sim.primitives import Primitives
-from pushgraspthrow.sim.scenario import Scenario, sample_cubic, sample_household
+from pushgraspthrow.sim.scenario import Scenario, draw_cubic, sample_household
 
 SHARD_SCENES = 20
 #: Scene seeds of the training data start here, far from the evaluation suites' seeds (0-2999).
@@ -50,10 +50,11 @@ class TrialPlan:
 
 def sample_training_scene(rng: np.random.Generator) -> Scenario:
     """The grasp network's training distribution: isolated objects, loose and tight household
-    clutter (1-8 objects), and the paper's boxed-in cubes."""
+    clutter (1-8 objects), and the paper's boxed-in cubes, graspable or not (the shipped network was
+    trained on these draws, before the training scenes were made initially ungraspable)."""
     kind = rng.uniform()
     if kind < 0.3:
-        return sample_cubic(rng)
+        return draw_cubic(rng)
     n = int(rng.integers(1, 9))
     return sample_household(rng, n, spacing=float(rng.uniform(0.07, 0.12)))
 

@@ -31,7 +31,7 @@ from pushgraspthrow.errors import ConfigError
 from pushgraspthrow.files import write_json
 from pushgraspthrow.grasping.dataset import ROUND2_PLAN, ROUND2_SEED_BASE, SHARD_SCENES, generate, join, load_shards
 from pushgraspthrow.grasping.network import GGCNN, GraspNet, network_input
-from pushgraspthrow.rl.train import git_revision
+from pushgraspthrow.provenance import git_revision
 from pushgraspthrow.sim.cell import MAX_OPENING
 
 

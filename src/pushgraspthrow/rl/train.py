@@ -19,7 +19,6 @@ import os
 import pickle
 import random
 import shutil
-import subprocess
 import time
 from collections.abc import Callable
 from pathlib import Path
@@ -36,23 +35,10 @@ from stable_baselines3.common.noise import NormalActionNoise
 from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv, VecEnv
 
 from pushgraspthrow.errors import ConfigError
-from pushgraspthrow.provenance import environment, policy_sha256
+from pushgraspthrow.provenance import environment, git_revision, policy_sha256
 from pushgraspthrow.rl.config import TrainConfig
 
 ALGO_CLASSES = {"sac": SAC, "ddpg": DDPG}
-
-
-def git_revision() -> str:
-    """The source tree's git revision (with "-dirty" when it has uncommitted changes), or "unknown"."""
-    root = Path(__file__).resolve().parents[3]
-    try:
-        rev = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=root, capture_output=True, text=True,
-                             check=True).stdout.strip()
-        dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no"], cwd=root,
-                               capture_output=True, text=True).stdout.strip()
-        return rev + ("-dirty" if dirty else "")
-    except (OSError, subprocess.CalledProcessError):
-        return "unknown"
 
 
 def evaluate(model: Any, env: gym.Env, episodes: int, seed: int) -> dict[str, float]:

@@ -35,16 +35,15 @@ from __future__ import annotations
 
 import json
 import math
-from collections.abc import Callable
 from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from pushgraspthrow.errors import ConfigError, ScenarioError
+from pushgraspthrow.errors import ScenarioError
 from pushgraspthrow.files import read_json
-from pushgraspthrow.sim.layout import UR5E_REACH, WORKSPACE, in_workspace
+from pushgraspthrow.sim.layout import UR5E_REACH, WORKSPACE
 
 FORMAT = "pushgraspthrow-scenario"
 VERSION = 1
@@ -318,40 +317,16 @@ def _cube(name: str, xy: np.ndarray, yaw: float, rgba: tuple, rng: np.random.Gen
 
 #: Centre spacing [m] below which two 5 cm cubes turned by up to 0.08 rad may touch.
 MIN_CUBE_SPACING = 0.056
-#: Redraws of a cubic scene whose target is graspable at the first look, before giving up.
-MAX_CUBIC_DRAWS = 100
 
 
-def sample_cubic(rng: np.random.Generator, basket: BasketSpec | None = None, n_distractors: int | None = None,
-                 ungraspable: bool = True) -> Scenario:
-    """The paper's cubic training scenario: a 5 cm target cube boxed in by 5 cm cubes, initially
-    ungraspable.
+def draw_cubic(rng: np.random.Generator, basket: BasketSpec | None = None, n_distractors: int | None = None) -> Scenario:
+    """One draw of the paper's cubic scene, graspable at the first look or not (the training
+    scenes, :func:`pushgraspthrow.scenes.sample_cubic`, are the draws that are not).
 
-    Neighbours sit flush (2-8 mm gaps) against three or all four of the target's sides, and some
-    of the four diagonal places beside it hold a cube too (what else leaves a diagonal grasp
-    between two neighbours). The cluster has a random position and yaw in the workspace; 0-3 free
-    distractor cubes may lie elsewhere. With ``ungraspable`` (default) a scene whose target is
-    graspable at the robot's first look by the paper's or the pipeline's criterion
-    (:mod:`pushgraspthrow.grasping.first_look`) is drawn again from the same generator, so the
-    same generator state always gives the same scene.
-    """
-    for _ in range(MAX_CUBIC_DRAWS):
-        scenario = _draw_cubic(rng, basket, n_distractors)
-        if not ungraspable or not _graspable_at_first_look(scenario):
-            return scenario
-    raise ConfigError(f"no initially ungraspable cubic scene in {MAX_CUBIC_DRAWS} draws")
-
-
-def _graspable_at_first_look(scenario: Scenario) -> bool:
-    from pushgraspthrow.grasping.first_look import first_look  # the check perceives: it sits above sim/
-
-    # the gripper-only cell looks as the arm's does (the robot is out of view and touches nothing: the
-    # same qualities, tests/test_training_sim.py), at a fraction of the cost
-    return first_look(scenario, robot="gripper").graspable
-
-
-def _draw_cubic(rng: np.random.Generator, basket: BasketSpec | None, n_distractors: int | None) -> Scenario:
-    """One cubic scene as :func:`sample_cubic` describes it, graspable or not."""
+    A 5 cm target cube boxed in by 5 cm cubes: neighbours sit flush (2-8 mm gaps) against three or
+    all four of the target's sides, and some of the four diagonal places beside it hold a cube too
+    (what else leaves a diagonal grasp between two neighbours). The cluster has a random position
+    and yaw in the workspace; 0-3 free distractor cubes may lie elsewhere."""
     x0, x1, y0, y1 = WORKSPACE
     margin = 0.11
     centre = np.array([rng.uniform(x0 + margin, x1 - margin), rng.uniform(y0 + margin, y1 - margin)])
@@ -394,11 +369,6 @@ def sample_basket(rng: np.random.Generator, reach: str = "near") -> BasketSpec:
     else:
         raise ScenarioError(f"basket reach: expected 'near' or 'far', got {reach!r}")
     return BasketSpec(pos=(float(r * math.cos(az)), float(r * math.sin(az))), yaw=float(az))
-
-
-def sample_task3(rng: np.random.Generator) -> Scenario:
-    """A Task 3 scene: the cubic training scene with a basket beyond the arm's reach."""
-    return sample_cubic(rng, basket=sample_basket(rng, "far"))
 
 
 def single_object(shape: str = "box", size: tuple[float, ...] = (CUBE_HALF,) * 3, xy: tuple[float, float] = (0.45, 0.0),
@@ -448,39 +418,10 @@ def sample_household(rng: np.random.Generator, n_objects: int = 1, basket: Baske
     return Scenario(objects=objects, target="target", basket=basket, name=f"household-{n_objects}")
 
 
-#: What the camera sees of a pile's target: visibility >= 0.9, 0.15-0.9, below (or not detected).
-VISIBILITY_CLASSES = ("full", "partial", "hidden")
-
-
-def sample_pile(rng: np.random.Generator, visibility: str, max_tries: int = 200) -> Scenario:
-    """A settled pile of 10 household-like objects whose target is ``visibility`` (see module doc)
-    and ungraspable at the first look (as :func:`sample_cubic`'s)."""
-    from pushgraspthrow.perception.heightmap import topdown_heightmap
-    from pushgraspthrow.perception.target import TargetModel, detect_target
-    from pushgraspthrow.sim.cell import WorkCell
-
-    if visibility not in VISIBILITY_CLASSES:
-        raise ConfigError(f"visibility: expected one of {VISIBILITY_CLASSES}, got {visibility!r}")
-    for _ in range(max_tries):
-        scenario = _drop_pile(rng, visibility)
-        cell = WorkCell(scenario)
-        cell.run_for(1.5)
-        rest = cell.object_positions()
-        if not all(in_workspace(p[:2]) and p[2] > 0 for p in rest):  # something rolled out: draw again
-            continue
-        heightmap = topdown_heightmap(cell.model, cell.data)
-        target = scenario.objects[scenario.target_index]
-        seen = detect_target(heightmap, TargetModel.for_object(target))
-        got = "hidden" if not seen.visible or seen.visibility < 0.15 else "full" if seen.visibility >= 0.9 else "partial"
-        if got == visibility:
-            settled = _settled(scenario, cell, f"pile-{visibility}")
-            if not _graspable_at_first_look(settled):  # a pile that needs no push is drawn again
-                return settled
-    raise ConfigError(f"no initially ungraspable {visibility} pile in {max_tries} draws")
-
-
-def _drop_pile(rng: np.random.Generator, visibility: str) -> Scenario:
-    """Target on the table, nine objects dropped around (or, for a hidden target, onto) it."""
+def drop_pile(rng: np.random.Generator, visibility: str) -> Scenario:
+    """A pile before settling: the target on the table, nine household-like objects dropped around
+    (for a hidden target, onto) it (the evaluated piles, :func:`pushgraspthrow.scenes.sample_pile`,
+    settle them and keep those of the asked visibility)."""
     centre = np.array([rng.uniform(0.38, 0.52), rng.uniform(-0.08, 0.08)])
     # the target is a box (a sponge) whose top view the detector knows
     target = _household("target", "sponge", centre, TARGET_RGBA, rng)
@@ -498,28 +439,8 @@ def _drop_pile(rng: np.random.Generator, visibility: str) -> Scenario:
     return Scenario(objects=objects, target="target", name=f"pile-{visibility}")
 
 
-def _settled(scenario: Scenario, cell, name: str) -> Scenario:
+def settled_scenario(scenario: Scenario, cell, name: str) -> Scenario:
     """The scenario with the objects at their simulated rest poses."""
     objects = [replace(o, pos=tuple(float(v) for v in cell.object_pos(i)),
                        quat=tuple(float(v) for v in cell.object_quat(i))) for i, o in enumerate(scenario.objects)]
     return replace(scenario, objects=objects, name=name)
-
-
-#: Scene distributions a PushGrasp-v0 episode can be drawn from (``scene_sampler``).
-SCENE_KINDS = ("cubic", "piles", "mixed")
-
-
-def scene_sampler(kind: str) -> Callable[[np.random.Generator], Scenario]:
-    """A sampler of scenes of ``kind``: ``cubic`` (the paper's training scenes), ``piles`` (a
-    pile with its target's visibility class drawn uniformly) or ``mixed`` (either, even odds)."""
-    if kind not in SCENE_KINDS:
-        raise ConfigError(f"scenes: expected one of {SCENE_KINDS}, got {kind!r}")
-
-    def pile(rng: np.random.Generator) -> Scenario:
-        return sample_pile(rng, VISIBILITY_CLASSES[int(rng.integers(len(VISIBILITY_CLASSES)))])
-
-    if kind == "cubic":
-        return sample_cubic
-    if kind == "piles":
-        return pile
-    return lambda rng: sample_cubic(rng) if rng.random() < 0.5 else pile(rng)

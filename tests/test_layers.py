@@ -1,0 +1,72 @@
+"""The package's layers: every import in src/ goes down (or sideways without a cycle), never up."""
+
+from __future__ import annotations
+
+import ast
+from pathlib import Path
+
+SRC = Path(__file__).resolve().parents[1] / "src" / "pushgraspthrow"
+
+#: Lowest first. A module may import its own part and anything in a lower layer.
+LAYERS = (
+    {"errors"},
+    {"files", "threads", "provenance", "paper", "policies"},
+    {"sim"},
+    {"perception"},
+    {"grasping"},
+    {"throwing", "scenes", "viz"},
+    {"envs"},
+    {"rl"},
+    {"eval"},
+    {"pipeline", "report"},
+    {"cli"},
+)
+LAYER = {part: i for i, parts in enumerate(LAYERS) for part in parts}
+
+
+def _part(module: str) -> str | None:
+    """``pushgraspthrow.sim.cell`` -> ``sim``; the package root (it only registers the envs) -> None."""
+    names = module.split(".")
+    return names[1] if names[0] == "pushgraspthrow" and len(names) > 1 else None
+
+
+def _here(path: Path) -> str | None:
+    parts = [p for p in path.relative_to(SRC).with_suffix("").parts if p != "__init__"]
+    return _part(".".join(["pushgraspthrow", *parts]))
+
+
+def _imports(path: Path) -> set[str]:
+    found = set()
+    for node in ast.walk(ast.parse(path.read_text())):
+        if isinstance(node, ast.ImportFrom) and node.module:
+            found.add(node.module)
+        elif isinstance(node, ast.Import):
+            found.update(alias.name for alias in node.names)
+    return {m for m in found if m.startswith("pushgraspthrow")}
+
+
+def test_every_part_has_a_layer() -> None:
+    parts = {p.stem if p.is_file() else p.name for p in SRC.iterdir() if p.suffix == ".py" or (p / "__init__.py").is_file()}
+    assert parts - {"__init__"} == set(LAYER)
+
+
+def test_no_import_goes_up_a_layer() -> None:
+    upward = []
+    for path in SRC.rglob("*.py"):
+        here = _here(path)
+        for module in _imports(path):
+            there = _part(module)
+            if here and there and LAYER[there] > LAYER[here]:
+                upward.append(f"{path.relative_to(SRC)} imports {module}")
+    assert not upward, upward
+
+
+def test_parts_of_one_layer_do_not_import_each_other() -> None:
+    sideways = []
+    for path in SRC.rglob("*.py"):
+        here = _here(path)
+        for module in _imports(path):
+            there = _part(module)
+            if here and there and there != here and LAYER[there] == LAYER[here]:
+                sideways.append(f"{path.relative_to(SRC)} imports {module}")
+    assert not sideways, sideways
