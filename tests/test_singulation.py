@@ -115,16 +115,16 @@ def test_a_blocker_push_hits_the_blocker_and_passes_the_target_by() -> None:
 
 
 def test_a_target_push_stops_a_finger_room_short_of_the_wall() -> None:
-    """A target 2 cm from the far wall beside a neighbour that blocks the jaws along the wall: whatever
-    the rule pushes, the target does not end up within a finger's room of a wall."""
+    """A target 2 cm from the far wall beside a neighbour that blocks the jaws along the wall: the rule
+    moves the target, and it does not end up within a finger's room of a wall."""
     view, target_xy = _view([(0.60, 0.0), (0.60, 0.055)])
     push = heuristic_push(view)
     start, direction, length = push.start, push.direction, push.length
     u = np.array([math.cos(direction), math.sin(direction)])
-    if _swept(start, direction, length, target_xy).any():  # it pushes the target: predict where it ends
-        half = np.abs((target_xy - view.anchor[:2]) @ u).max()
-        end = start[:2] + u * (length + PUSHER_REACH + half)
-        assert _room_to_wall(end, u) >= half + FINGER_ROOM - 1e-6
+    assert _swept(start, direction, length, target_xy).any()  # it moves the target: predict where it ends
+    half = np.abs((target_xy - view.anchor[:2]) @ u).max()
+    end = start[:2] + u * (length + PUSHER_REACH + half)
+    assert _room_to_wall(end, u) >= half + FINGER_ROOM - 1e-6
 
 
 def test_no_push_goes_to_an_axis_that_a_wall_blocks() -> None:
