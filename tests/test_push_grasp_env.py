@@ -103,6 +103,17 @@ def test_out_of_range_actions_are_clipped_and_said_so() -> None:
     assert [r[2:] for r in runs] == [(True, True), (False, True)]
 
 
+def test_reward_terms_sum_to_the_reward() -> None:
+    env = _env(action_penalty=0.2)
+    env.reset(seed=2)
+    for action in ([0.9, 0.9, 0.5, 0.0], [-0.3, 0.1, 0.0, 0.5], [0.0, 0.0, 0.0, 0.0]):
+        _, reward, terminated, truncated, info = env.step(np.array(action))
+        assert math.isclose(sum(info["reward_terms"].values()), reward, abs_tol=1e-12)
+        assert info["reward_terms"]["action_penalty"] == pytest.approx(-0.2 * np.mean(np.square(action)))
+        if terminated or truncated:
+            break
+
+
 def test_paper_reward() -> None:
     assert improvement_reward(1.0) == pytest.approx(1.0)
     assert improvement_reward(0.9) == pytest.approx(0.9 * math.exp(-10) + 0.1 * math.exp(-0.2))
@@ -272,6 +283,9 @@ def test_a_training_runs_model_is_evaluated_in_the_env_it_was_trained_in(tmp_pat
                                                    "grasp_threshold": CLEAR_GRASP_THRESHOLD}
     assert policy_env_config("sac", tmp_path / "elsewhere" / "x" / "model.zip") == {
         **DEFAULT_ENV, "grasp_threshold": CLEAR_GRASP_THRESHOLD}
+    shutil.copy(configs / "push_sac.yaml", tmp_path / "config.yaml")  # trained in the fast simulator
+    assert policy_env_config("sac", tmp_path / "model.zip") == {"state": "paper", "action": "paper", "jaw_check": True,
+                                                                "grasp_threshold": 0.1}  # evaluated on the arm
 
 
 def test_jaw_checked_evaluations_grasp_at_the_calibrated_threshold_unless_the_policy_names_one(tmp_path) -> None:

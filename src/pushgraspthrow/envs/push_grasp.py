@@ -71,7 +71,9 @@ target (x, y [m]), the cosine and sine of its direction and its length [m].
 improved, ``0.9 exp(-d^2 / 0.001) + 0.1 exp(-d^2 / 0.05)`` with ``d = 1 - beta`` (beta the new
 target quality), else -0.1 (an ineffective push); a failed grasp also gives -0.1.
 ``action_penalty`` (default 0) subtracts ``action_penalty * mean(a^2)`` on every push: with the
-residual action it keeps a learned correction small unless it pays.
+residual action it keeps a learned correction small unless it pays. ``info["reward_terms"]`` holds the
+step's reward by term (``push``, ``grasp``, ``target_out_of_workspace``, ``unstable_simulation``, and
+``action_penalty``; PushGraspThrow-v0's missed throw: ``throw_miss``); they sum to the reward.
 
 ## Starting state
 ``reset(options={"scenario": s})`` starts from scenario ``s``; otherwise one from ``scenarios``
@@ -249,14 +251,14 @@ class PushGraspEnv(gym.Env):
         try:
             obs, reward, terminated, truncated, info = self._act(a)
         except SimulationError as err:  # documented: the episode ends, the next reset builds a fresh cell
-            obs, reward, terminated, truncated, info = self._end(-0.1, terminated=True, failure="unstable_simulation",
-                                                                 error=str(err))
+            obs, reward, terminated, truncated, info = self._end("unstable_simulation", -0.1, terminated=True,
+                                                                 failure="unstable_simulation", error=str(err))
         return obs, reward, terminated, truncated, outcome_info(info, clipped)
 
     def _act(self, a: np.ndarray) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
         self._penalty = 0.0
         if self.view.quality > self.grasp_threshold:  # graspable from the start: grasp, the action is not needed
-            return self._grasp_step(pushed=False)
+            return self._grasp_step()
         self._penalty = self.action_penalty * float(np.mean(a * a))
         push = self.push_from_action(a)
         if push.drag:
@@ -273,13 +275,15 @@ class PushGraspEnv(gym.Env):
         self.view = self._propose(view)
         self.q_after = self.view.quality
         if not self._target_in_workspace():
-            return self._end(-0.1, terminated=True, failure="target_out_of_workspace", push=result)
+            return self._end("target_out_of_workspace", -0.1, terminated=True, failure="target_out_of_workspace",
+                             push=result)
         if self.view.quality > self.grasp_threshold:
-            return self._grasp_step(pushed=True, push=result)
+            return self._grasp_step(push=result)
         reward = improvement_reward(self.q_after) if self.q_after > self.q_before + 1e-6 else -0.1
         if self.pushes >= self.max_pushes:
-            return self._end(reward, truncated=True, failure="push_budget_exhausted", push=result)
-        return self._observation(), reward - self._penalty, False, False, self._info(push=result)
+            return self._end("push", reward, truncated=True, failure="push_budget_exhausted", push=result)
+        info = self._info(push=result, reward_terms=self._terms("push", reward))
+        return self._observation(), reward - self._penalty, False, False, info
 
     def render(self) -> np.ndarray | None:
         if self.render_mode != "rgb_array" or self.cell is None:
@@ -391,17 +395,21 @@ class PushGraspEnv(gym.Env):
         return result, bool(result.ok and self.cell.held_object() == self.cell.scenario.target_index)
 
     # ------------------------------------------------------------------ internals
-    def _grasp_step(self, pushed: bool, push: Any = None) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
+    def _grasp_step(self, push: Any = None) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
         grasp = self.target_grasp()
         result, ok = self.execute_grasp(grasp)
-        return self._end(1.0 if ok else -0.1, terminated=True, failure=None if ok else "inaccurate_grasp",
+        return self._end("grasp", 1.0 if ok else -0.1, terminated=True, failure=None if ok else "inaccurate_grasp",
                          push=push, grasp=result, target_grasp=grasp, grasped=ok, success=ok)
 
-    def _end(self, reward: float, *, terminated: bool = False, truncated: bool = False, failure: str | None,
-             success: bool = False, **extra: Any) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
+    def _terms(self, term: str, value: float) -> dict[str, float]:
+        """The step's reward by term (``info["reward_terms"]``): they sum to the reward."""
+        return {term: float(value), "action_penalty": -self._penalty}
+
+    def _end(self, term: str, value: float, *, terminated: bool = False, truncated: bool = False,
+             failure: str | None, success: bool = False, **extra: Any) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
         info = self._info(**extra)
-        info.update(success=success, failure=failure)
-        return self._observation(), float(reward) - self._penalty, terminated, truncated, info
+        info.update(success=success, failure=failure, reward_terms=self._terms(term, value))
+        return self._observation(), float(value) - self._penalty, terminated, truncated, info
 
     def _target_in_workspace(self) -> bool:
         pos = self.cell.object_pos(self.cell.scenario.target_index)

@@ -72,8 +72,8 @@ class PushGraspThrowEnv(PushGraspEnv):
         self.latency = float(self.np_random.uniform(*self.latency_range))
         return obs, {**info, "latency": self.latency}
 
-    def _grasp_step(self, pushed: bool, push: Any = None) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
-        obs, reward, terminated, truncated, info = super()._grasp_step(pushed, push)
+    def _grasp_step(self, push: Any = None) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
+        obs, reward, terminated, truncated, info = super()._grasp_step(push)
         if not info["success"]:
             return obs, reward, terminated, truncated, info
         basket = self.cell.scenario.basket
@@ -83,6 +83,6 @@ class PushGraspThrowEnv(PushGraspEnv):
             delivery = self.thrower.throw(self.skills, basket, latency=self.latency)
         info.update(delivery=delivery, latency=self.latency)
         if not delivery.ok:
-            info.update(success=False, failure="throw_miss")
+            info.update(success=False, failure="throw_miss", reward_terms={"throw_miss": -0.1})
             return obs, -0.1, terminated, truncated, info
         return obs, reward, terminated, truncated, info
