@@ -10,7 +10,7 @@ SRC = Path(__file__).resolve().parents[1] / "src" / "pushgraspthrow"
 #: Lowest first. A module may import its own part and anything in a lower layer.
 LAYERS = (
     {"errors"},
-    {"files", "threads", "provenance", "paper", "policies"},
+    {"files", "threads", "provenance", "paper", "policies", "cluster"},
     {"sim"},
     {"perception"},
     {"grasping"},

@@ -156,6 +156,33 @@ def _scenario_check(args: argparse.Namespace) -> int:
     return 0
 
 
+def _seed_list(text: str) -> list[int]:
+    """A --seeds value: comma-separated non-negative integers."""
+    parts = [part.strip() for part in text.split(",") if part.strip()]
+    if not parts or not all(part.isdigit() for part in parts):
+        raise argparse.ArgumentTypeError(f"expected comma-separated non-negative integers, got {text!r}")
+    return [int(part) for part in parts]
+
+
+def _train_sweep(args: argparse.Namespace, config) -> int:
+    from pushgraspthrow.rl.sweep import sweep
+
+    if args.resume:
+        raise PgtError("--seeds/--ray: runs resume on their own from their checkpoints; leave out --resume")
+    seeds = args.seeds if args.seeds is not None else [config.seed]
+    out = Path(args.out or "runs")
+    where = "here, one after another" if args.ray is None else f"on Ray ({args.ray})"
+    print(f"training {config.algo.upper()} on {config.env_id}, seeds {seeds}, {where} -> {out}")
+    try:
+        folders = sweep(config, seeds, out, ray=args.ray)
+    except KeyboardInterrupt:
+        return 130
+    for folder in folders:
+        meta = json.loads((folder / "meta.json").read_text())
+        print(f"{folder}: {meta['env_steps']} env steps, final eval success {meta['final_eval']['success_rate'] * 100:.0f}%")
+    return 0
+
+
 def _train(args: argparse.Namespace) -> int:
     if args.task == "grasp":
         return _train_grasp(args)
@@ -166,6 +193,8 @@ def _train(args: argparse.Namespace) -> int:
     changes = {k: v for k, v in (("seed", args.seed), ("total_timesteps", args.steps), ("algo", args.algo))
                if v is not None}
     config = config.replace(**changes) if changes else config
+    if args.seeds is not None or args.ray is not None:
+        return _train_sweep(args, config)
     out = Path(args.out or f"runs/{args.task}_{config.algo}_seed{config.seed}")
     print(f"training {config.algo.upper()} on {config.env_id} for {config.total_timesteps} env steps -> {out}")
     try:
@@ -226,7 +255,7 @@ def _eval_grasping(args: argparse.Namespace) -> int:
     algos = _algo_list(args.algo, GRASPERS)
     scenarios = [Scenario.load(args.scenarios)] if args.scenarios else None
     report, records = evaluate_grasping(args.suite, algos, args.episodes, args.seed, scenarios, weights=args.weights,
-                                        workers=args.workers)
+                                        workers=args.workers, ray=args.ray)
     out = Path(args.out or f"results/{args.suite}")
     for algo, recs in records.items():
         write_jsonl(out / f"{args.suite}_{algo}_seed{args.seed}.jsonl", recs)
@@ -248,7 +277,7 @@ def _eval_push(args: argparse.Namespace) -> int:
     algos = _algo_list(args.algo, POLICIES)
     scenarios = [Scenario.load(args.scenarios)] if args.scenarios else None
     report, records = evaluate_push(args.suite, algos, args.episodes, args.seed, scenarios,
-                                    policy_files=_policy_files(args.policy, LEARNED, algos), workers=args.workers,
+                                    policy_files=_policy_files(args.policy, LEARNED, algos), workers=args.workers, ray=args.ray,
                                     residual_scope=args.residual_scope, grasp_threshold=args.grasp_threshold)
     out = Path(args.out or f"results/{args.suite}")
     for algo, recs in records.items():
@@ -315,7 +344,8 @@ def _eval(args: argparse.Namespace) -> int:
     baskets = load_baskets(args.scenarios) if args.scenarios else None
     out = Path(args.out or f"results/{args.suite}")
     report = evaluate_task2(algos, args.episodes, args.seed, latency=not args.no_latency, baskets=baskets,
-                            policy_files=files, out_dir=out, workers=args.workers, progress=True)
+                            policy_files=files, out_dir=out, workers=args.workers, progress=True,
+                            ray=args.ray)
     print(f"{report['suite']}: {args.episodes} throws per policy, seed {args.seed}")
     print("| policy | success | landing error (median) | wall s |")
     print("|---|---|---|---|")
@@ -412,6 +442,13 @@ def build_parser() -> argparse.ArgumentParser:
     train.add_argument("--out", metavar="DIR", help="run folder (default runs/<task>_<algo>_seed<seed>, "
                        "runs/grasp_seed<seed>)")
     train.add_argument("--resume", action="store_true", help="continue the run in --out from its checkpoint")
+    train.add_argument("--seeds", type=_seed_list, metavar="S,S,...",
+                       help="push/throw: one run per seed, in --out (default runs/)/<env>_<algo>_seed<S>; a run with a "
+                       "checkpoint there continues from it")
+    train.add_argument("--ray", nargs="?", const="local", metavar="ADDRESS",
+                       help="push/throw: run the seeds as Ray tasks, one core each, on a Ray started here (no ADDRESS) "
+                       "or a running cluster (auto, ray://HEAD:10001); a task whose worker dies resumes from its "
+                       "checkpoint")
     train.add_argument("--no-progress", action="store_true", help="no progress bar")
     train.set_defaults(func=_train)
 
@@ -443,6 +480,10 @@ def build_parser() -> argparse.ArgumentParser:
                     "shipped ones")
     ev.add_argument("--workers", type=int, default=1, help="processes (default 1; 2 uses both cores of a 2-core "
                     "machine; the records do not depend on it)")
+    ev.add_argument("--ray", nargs="?", const="local", metavar="ADDRESS",
+                    help="run the episodes as Ray tasks: on a Ray started here (no ADDRESS), or on a running "
+                    "cluster (auto, or ray://HEAD:10001); needs pip install -e '.[ray]'; the records do not depend "
+                    "on it")
     ev.add_argument("--no-latency", action="store_true", help="no gripper-release latency")
     ev.add_argument("--residual-scope", choices=["visible", "all"], default="visible",
                     help="push suites: where a learned residual policy corrects the rule's push: only while the "

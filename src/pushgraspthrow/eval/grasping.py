@@ -81,7 +81,8 @@ def _trials(suite: str, algo: str, weights: str | Path | None, scenarios: list[S
 
 def evaluate_grasping(suite: str, algos: list[str], episodes: int, seed: int,
                       scenarios: list[Scenario] | None = None, weights: str | Path | None = None,
-                      progress: bool = True, workers: int = 1) -> tuple[dict[str, Any], dict[str, list[dict[str, Any]]]]:
+                      progress: bool = True, workers: int = 1,
+                      ray: str | None = None) -> tuple[dict[str, Any], dict[str, list[dict[str, Any]]]]:
     """Success rate of each grasper's top-ranked grasp on the same scenes (records do not depend
     on ``workers``).
 
@@ -98,7 +99,7 @@ def evaluate_grasping(suite: str, algos: list[str], episodes: int, seed: int,
     for algo in algos:
         t0 = time.perf_counter()
         records = map_chunks(partial(_trials, suite, algo, weights, scenarios, seed), list(range(episodes)), workers,
-                             f"{suite} {algo}", progress, unit="grasp")
+                             f"{suite} {algo}", progress, unit="grasp", ray=ray)
         success = np.array([r["success"] for r in records])
         quality = np.array([r["quality"] for r in records])
         confident = quality > 0.7

@@ -197,7 +197,8 @@ def _run_chunk(suite: str, algo: str, config: dict[str, Any], policy_file: str |
 def evaluate_push(suite: str, algos: list[str], episodes: int, seed: int, scenarios: list[Scenario] | None = None,
                   policy_files: dict[str, str] | None = None, env_config: dict[str, Any] | None = None,
                   progress: bool = True, workers: int = 1, residual_scope: str = "visible",
-                  grasp_threshold: float | None = None) -> tuple[dict[str, Any], dict[str, list[dict[str, Any]]]]:
+                  grasp_threshold: float | None = None,
+                  ray: str | None = None) -> tuple[dict[str, Any], dict[str, list[dict[str, Any]]]]:
     """Evaluate push policies on a suite (``episodes`` per row: per scenario for task1, per
     visibility class for piles). Returns the report and the per-episode records per algo.
     ``residual_scope``: where a learned residual's correction is used (``RESIDUAL_SCOPES``);
@@ -212,7 +213,7 @@ def evaluate_push(suite: str, algos: list[str], episodes: int, seed: int, scenar
     threshold = {} if grasp_threshold is None else {"grasp_threshold": float(grasp_threshold)}
     plan = ([(s.name or f"scenario-{i}", seed + k, s) for i, s in enumerate(scenarios) for k in range(episodes)]
             if scenarios else map_chunks(partial(suite_scenes, suite), suite_plan(suite, episodes, seed), workers,
-                                         f"{suite} scenes", progress, unit="scene"))
+                                         f"{suite} scenes", progress, unit="scene", ray=ray))
     numbered = [(i, row, s, scenario) for i, (row, s, scenario) in enumerate(plan)]
     files = policy_files or {}
     results, all_records = [], {}
@@ -222,11 +223,12 @@ def evaluate_push(suite: str, algos: list[str], episodes: int, seed: int, scenar
             load_sb3(files.get(algo) or shipped_path("push", algo), algo, make_env(suite, config))
         t0 = time.perf_counter()
         records = map_chunks(partial(_run_chunk, suite, algo, config, files.get(algo), residual_scope), numbered, workers,
-                             f"{suite} {algo}", progress)
+                             f"{suite} {algo}", progress, ray=ray)
         rows = {row: summarize([r for r in records if r["row"] == row]) for row in dict.fromkeys(r["row"] for r in records)}
         scope = {"residual_scope": residual_scope} if algo in LEARNED and config.get("action") == "residual" else {}
         results.append({"suite": suite, "algo": algo, **summarize(records), "rows": rows, "env": config, **scope,
-                        "wall_s": round(time.perf_counter() - t0, 2), "workers": workers})
+                        "wall_s": round(time.perf_counter() - t0, 2), "workers": workers,
+                        **({"ray": ray} if ray else {})})
         all_records[algo] = records
     return {"suite": suite, "seed": seed, "episodes": episodes, "results": results}, all_records
 

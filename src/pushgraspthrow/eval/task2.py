@@ -99,7 +99,8 @@ def _throws(algo: str, policy_file: str | None, env_kwargs: dict[str, Any], seed
 
 def evaluate_task2(algos: list[str], episodes: int, seed: int, latency: bool = True,
                    baskets: list[BasketSpec] | None = None, policy_files: dict[str, str] | None = None,
-                   out_dir: str | Path | None = None, workers: int = 1, progress: bool = False) -> dict[str, Any]:
+                   out_dir: str | Path | None = None, workers: int = 1, progress: bool = False,
+                   ray: str | None = None) -> dict[str, Any]:
     """Evaluate each policy on the same throws; write records and plots to ``out_dir`` (records
     do not depend on ``workers``)."""
     env_kwargs: dict[str, Any] = {"baskets": baskets, **({} if latency else {"latency": (0.0, 0.0)})}
@@ -112,7 +113,7 @@ def evaluate_task2(algos: list[str], episodes: int, seed: int, latency: bool = T
     for algo in algos:
         t0 = time.perf_counter()
         records = map_chunks(partial(_throws, algo, files.get(algo), env_kwargs, seed), list(range(episodes)),
-                             workers, f"{suite} {algo}", progress, unit="throw")
+                             workers, f"{suite} {algo}", progress, unit="throw", ray=ray)
         results.append(summarize(records, algo, suite, time.perf_counter() - t0))
         all_records[algo] = records
     if out_dir is not None:
