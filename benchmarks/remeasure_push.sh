@@ -6,6 +6,7 @@
 # so they are re-measured together, on one machine.
 #
 # Usage: benchmarks/remeasure_push.sh [LOGDIR]      (from the repository root, with `pgt` on PATH)
+#        RAY=auto benchmarks/remeasure_push.sh      (every evaluation's episodes as tasks on a running Ray cluster)
 # The training seeds' weights are not in the repository: the script trains any that is missing under $SEEDS
 # from its recorded config (seed 0 of the mixed SAC took 68 min on one core; the others 20-40 min).
 # 2 h 5 min on the project's 2-core AMD EPYC machine (2026-12-17, results/remeasure_log.txt, the last command
@@ -27,7 +28,11 @@ run() {  # run CORE NAME ARGS...: `pgt eval ARGS` pinned to CORE, once
     local core=$1 name=$2 start=$SECONDS
     shift 2
     [ -f "$LOG/$name.done" ] && return 0
-    taskset -c "$core" pgt eval "$@" > "$LOG/$name.log" 2>&1
+    if [ -n "${RAY:-}" ]; then  # RAY=auto (a running cluster) or RAY=local: the episodes as Ray tasks
+        pgt eval "$@" --ray "$RAY" > "$LOG/$name.log" 2>&1
+    else
+        taskset -c "$core" pgt eval "$@" > "$LOG/$name.log" 2>&1
+    fi
     echo "$((SECONDS - start)) s: pgt eval $*" > "$LOG/$name.done"
 }
 

@@ -178,3 +178,34 @@ def test_sped_up_gradient_steps_make_sb3s_updates(algo: str) -> None:
     initial: dict[bool, list[torch.Tensor]] = {}
     stock, fast = trained(False), trained(True)
     assert all(torch.equal(a, b) for a, b in zip(stock, fast, strict=True))
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("stop", ["SIGTERM", "SIGINT"])
+def test_a_stopped_background_run_saves_its_checkpoint(stop: str, tmp_path) -> None:
+    """A run stopped by a scheduler or ``kill`` (SIGTERM; SIGINT, which a background job's shell
+    ignores) saves its checkpoint and exits 130, ready for --resume."""
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    import yaml
+
+    config = tmp_path / "tiny.yaml"
+    config.write_text(yaml.safe_dump(_tiny("ddpg", 100_000).to_dict()))
+    out = tmp_path / "run"
+    argv = [sys.executable, "-m", "pushgraspthrow.cli", "train", "throw", "--config", str(config), "--out", str(out),
+            "--no-progress"]
+    proc = subprocess.Popen(argv, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
+                            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_IGN))  # as a background job
+    deadline = time.time() + 300
+    while not (out / "checkpoint" / "state.pkl").exists() and time.time() < deadline:
+        time.sleep(0.5)
+    time.sleep(2)
+    proc.send_signal(getattr(signal, stop))
+    output, _ = proc.communicate(timeout=120)
+    assert proc.returncode == 130, output
+    assert "checkpoint saved, continue with --resume" in output
+    with open(out / "checkpoint" / "state.pkl", "rb") as f:
+        assert pickle.load(f)["num_timesteps"] > 60

@@ -19,8 +19,11 @@ import os
 import pickle
 import random
 import shutil
+import signal
+import threading
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
 
@@ -284,9 +287,10 @@ class Run:
         self._t0 = time.perf_counter()
         remaining = cfg.total_timesteps - model.num_timesteps
         try:
-            if remaining > 0:
-                model.learn(remaining, callback=_Progress(self), reset_num_timesteps=not resume,
-                            progress_bar=progress_bar, tb_log_name="run")
+            with stop_signals_interrupt():
+                if remaining > 0:
+                    model.learn(remaining, callback=_Progress(self), reset_num_timesteps=not resume,
+                                progress_bar=progress_bar, tb_log_name="run")
         except KeyboardInterrupt:
             self.save_checkpoint(model)
             print(f"\ninterrupted at {model.num_timesteps} steps; checkpoint saved, continue with --resume")
@@ -309,6 +313,24 @@ class Run:
             "environment": environment(),
         }
         (self.out / "meta.json").write_text(json.dumps(meta, indent=2) + "\n")
+
+
+@contextmanager
+def stop_signals_interrupt() -> Iterator[None]:
+    """While training, SIGTERM (a scheduler's or ``kill``'s stop) and SIGINT (also in a background
+    job, whose shell ignores it) raise ``KeyboardInterrupt``, so the run saves its checkpoint."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    def stop(signum: int, frame: Any) -> None:
+        raise KeyboardInterrupt(signal.Signals(signum).name)
+
+    saved = {sig: signal.signal(sig, stop) for sig in (signal.SIGTERM, signal.SIGINT)}
+    try:
+        yield
+    finally:
+        for sig, handler in saved.items():
+            signal.signal(sig, handler)
 
 
 def purge_tensorboard_after(tb_dir: Path, step: int) -> None:
