@@ -67,9 +67,8 @@ def max_pool(image: np.ndarray, size: int = POLICY_MAP_SIZE) -> np.ndarray:
 
 
 #: Target grasps are centred within this fraction of the target's equivalent radius of its centroid
-#: (2.6 cm on a 6 x 10 cm sponge). 0.6 rather than 0.35: a pile target's free part is often off its
-#: middle (development piles, rule alone, seeds 10,100-10,199: partially visible 75 -> 84 of 100 with
-#: PARTLY_HIDDEN 0.95; task1 development scenes unchanged); at 1.0 grasps on cube edges fail.
+#: (2.6 cm on a 6 x 10 cm sponge): wide enough for a pile target whose free part is off its middle,
+#: narrow enough to keep grasps off cube edges (the choice's measurements: docs/results_history.md).
 CORE_FRACTION = 0.6
 
 
