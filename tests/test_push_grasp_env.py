@@ -406,3 +406,18 @@ def test_a_drag_that_leaves_the_target_where_it_was_or_a_sweep_that_uncovers_not
         assert _futile(move, True, covered, view((0.45, 0.0), (0.45, 0.10), visibility=0.52))
         assert not _futile(move, True, covered, view((0.45, 0.0), (0.45, 0.10), visibility=0.9))
     assert not _futile(push, True, covered, view((0.45, 0.0), (0.45, 0.10), visibility=0.52))  # a push beside it
+
+
+def test_network_beta_tracks_the_networks_target_quality_under_the_jaw_check() -> None:
+    """beta="network": the state's quality numbers and the reward follow the network's best target
+    quality, as the paper's beta, while the grasp decision stays jaw-checked."""
+    grasp_beta, network_beta = (PushGraspEnv(jaw_check=True, grasp_threshold=0.1, beta=b, sim="fast")
+                                for b in ("grasp", "network"))  # the shipped network
+    obs_grasp, _ = grasp_beta.reset(seed=1_000_000)
+    obs_network, _ = network_beta.reset(seed=1_000_000)
+    assert network_beta.view.quality == grasp_beta.view.quality <= 0.1  # the same decision quantity
+    assert obs_grasp[-3] == grasp_beta.view.quality
+    assert obs_network[-3] == network_beta.view.network_quality > 0.0  # the network rates the boxed-in target
+    assert network_beta.view.network_quality >= network_beta.view.quality
+    with pytest.raises(ConfigError, match="beta"):
+        _env(beta="jaws")

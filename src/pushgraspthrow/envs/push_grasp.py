@@ -40,6 +40,10 @@ cells), that the robot could not finish, a drag that left the target where it wa
 or drag of what covers a partly covered target that uncovered no more of it (``View.futile``):
 from an unchanged view it would propose it again. The other action
 configurations make straight pushes only, as in the paper.
+``beta="grasp"`` (default): the reward's beta and the state's last three numbers are the target
+quality the grasp decision uses, with ``jaw_check`` the clear grasp's (0 until the target is all but
+graspable); ``beta="network"``: the network's best target quality, the paper's beta, which a push
+can raise step by step (the same without the jaw check).
 
 ## Action space
 ``Box(-1, 1, (4,), float32)``. ``paper``: push start x, y (mapped onto the workspace), push
@@ -124,6 +128,10 @@ from pushgraspthrow.threads import use_one_thread
 
 GRASP_THRESHOLD = 0.7
 STATES = ("paper", "crop")
+#: What the reward's and the state's target quality (beta) is: "grasp", the quality the grasp
+#: decision uses (jaw-checked with ``jaw_check``); "network", the network's best target quality,
+#: as the paper's beta (the same without the jaw check).
+BETAS = ("grasp", "network")
 SIMS = ("full", "fast")
 #: Physics time step of the fast simulator [s] (the full cell's is 2 ms): checked against the full
 #: simulator by ``benchmarks/bench_training_sim.py``.
@@ -157,6 +165,9 @@ class View:
     #: (drags) they left the target where it was, or (sweeps, cover drags) they uncovered no more
     #: of a partly covered target; the rule proposes none like them again
     futile: tuple[Push, ...] = ()
+    #: the network's best quality on the target, jaws unchecked (the paper's beta; = ``quality``
+    #: without the jaw check)
+    network_quality: float = 0.0
 
 
 def improvement_reward(beta: float) -> float:
@@ -174,10 +185,12 @@ class PushGraspEnv(gym.Env):
                  scenes: str = "cubic", sampler: Sampler | None = None, grasp_net: Callable[..., GraspMaps] | None = None,
                  max_pushes: int = 5, grasp_threshold: float = GRASP_THRESHOLD, action_penalty: float = 0.0,
                  jaw_check: bool = False, grasp_core: float = CORE_FRACTION,
-                 primitive_config: PrimitiveConfig | None = None, sim: str = "full",
+                 primitive_config: PrimitiveConfig | None = None, sim: str = "full", beta: str = "grasp",
                  render_mode: str | None = None) -> None:
         if sim not in SIMS:
             raise ConfigError(f"sim: expected one of {SIMS}, got {sim!r}")
+        if beta not in BETAS:
+            raise ConfigError(f"beta: expected one of {BETAS}, got {beta!r}")
         if state not in STATES:
             raise ConfigError(f"state: expected one of {STATES}, got {state!r}")
         if action not in ACTIONS:
@@ -195,7 +208,7 @@ class PushGraspEnv(gym.Env):
         self.scenarios, self.sampler = scenarios, sampler or scene_sampler(scenes)
         self.grasp_net = grasp_net or GraspNet.shipped()
         self.max_pushes, self.grasp_threshold, self.action_penalty = max_pushes, grasp_threshold, action_penalty
-        self.jaw_check = bool(jaw_check)
+        self.jaw_check, self.beta = bool(jaw_check), beta
         self.grasp_core = float(grasp_core)
         self.primitive_config = primitive_config
         self.sim = sim
@@ -241,7 +254,7 @@ class PushGraspEnv(gym.Env):
         self.executed: Push | None = None  #: the last push (or drag) made, after clipping
         self.futile: list[Push] = []  #: this episode's futile pushes (``View.futile``)
         self.view = self.look()
-        self.q_before = self.q_after = self.view.quality
+        self.q_before = self.q_after = self._beta(self.view)
         return self._observation(), self._info()
 
     def step(self, action: Any) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
@@ -267,13 +280,13 @@ class PushGraspEnv(gym.Env):
             result = self.skills.push(push.start, push.direction, push.length)
         self.pushes += 1
         self.executed = push
-        self.q_before = self.view.quality
+        self.q_before = self._beta(self.view)
         self.cell.settle()  # what the push set rolling comes to rest before the camera looks
         view = self._perceive()
         if _futile(push, result.ok, self.view, view):
             self.futile.append(push)
         self.view = self._propose(view)
-        self.q_after = self.view.quality
+        self.q_after = self._beta(self.view)
         if not self._target_in_workspace():
             return self._end("target_out_of_workspace", -0.1, terminated=True, failure="target_out_of_workspace",
                              push=result)
@@ -303,6 +316,10 @@ class PushGraspEnv(gym.Env):
         self.close_renderer()
 
     # ------------------------------------------------------------------ perception and actions
+    def _beta(self, view: View) -> float:
+        """The target quality the reward and the state's last three numbers track (``beta``)."""
+        return view.quality if self.beta == "grasp" else view.network_quality
+
     def _target_grasp(self, maps: GraspMaps, heightmap: Heightmap, mask: np.ndarray) -> Grasp | None:
         return target_grasp(maps, mask, heightmap if self.jaw_check else None, self.grasp_core)
 
@@ -332,7 +349,11 @@ class PushGraspEnv(gym.Env):
             anchor = np.array([xy[0], xy[1], 0.0])
         grasp = self._target_grasp(maps, heightmap, target.mask) if target.visible else None
         quality = 0.0 if grasp is None else grasp.quality
-        return View(heightmap, target, maps, quality, np.asarray(anchor, float), grasp, graspable=self._graspable)
+        network = grasp
+        if self.jaw_check and target.visible:
+            network = target_grasp(maps, target.mask, None, self.grasp_core)
+        return View(heightmap, target, maps, quality, np.asarray(anchor, float), grasp, graspable=self._graspable,
+                    network_quality=0.0 if network is None else network.quality)
 
     def _propose(self, view: View) -> View:
         """``view`` with the rule's proposal (residual action), shown to ``on_look``."""

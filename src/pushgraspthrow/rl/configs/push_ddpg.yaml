@@ -6,14 +6,17 @@
 # n_envs: 1 because SAC and DDPG train side by side, one core each; a run alone on 2 cores goes
 # faster with n_envs: 2 (env steps in 2 subprocesses while the learner waits; BENCHMARKS.md).
 # The grasp decision keeps the jaw check and the calibrated 0.1
-# threshold of every evaluation (the paper's 0.7 is evaluated too: --grasp-threshold 0.7).
+# threshold of every evaluation (the paper's 0.7 is evaluated too: --grasp-threshold 0.7); the
+# reward's beta and the state's quality numbers are the network's target quality (beta: network),
+# as the paper's: the jaw-checked quality is 0 until the target is all but graspable, which left the
+# improvement reward dead and those numbers 0 (RESULTS.md, issue #33, attempt 1).
 # Replay buffer: 100k transitions, i.e. every transition of the run (the paper's 1e6 of 2511-number
 # states would be ~20 GB, and never more than 100k fill it in a 100k-step run).
 env_id: pushgraspthrow/PushGrasp-v0
 algo: ddpg
 total_timesteps: 100000
 seed: 0
-env_kwargs: {state: paper, action: paper, sim: fast, jaw_check: true, grasp_threshold: 0.1}
+env_kwargs: {state: paper, action: paper, sim: fast, jaw_check: true, grasp_threshold: 0.1, beta: network}
 learning_rate: 3.0e-4
 batch_size: 256
 gamma: 0.99
