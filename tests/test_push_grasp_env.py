@@ -285,7 +285,7 @@ def test_a_training_runs_model_is_evaluated_in_the_env_it_was_trained_in(tmp_pat
         **DEFAULT_ENV, "grasp_threshold": CLEAR_GRASP_THRESHOLD}
     shutil.copy(configs / "push_sac.yaml", tmp_path / "config.yaml")  # trained in the fast simulator
     assert policy_env_config("sac", tmp_path / "model.zip") == {"state": "paper", "action": "paper", "jaw_check": True,
-                                                                "grasp_threshold": 0.1}  # evaluated on the arm
+                                                                "grasp_threshold": 0.1, "beta": "network"}  # on the arm
 
 
 def test_jaw_checked_evaluations_grasp_at_the_calibrated_threshold_unless_the_policy_names_one(tmp_path) -> None:

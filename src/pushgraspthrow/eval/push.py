@@ -80,6 +80,12 @@ def check_residual_scope(residual_scope: str) -> None:
         raise ConfigError(f"residual scope: expected one of {RESIDUAL_SCOPES}, got {residual_scope!r}")
 
 
+#: What of a training run's env_kwargs an evaluation keeps besides DEFAULT_ENV's keys: what shapes
+#: the policy's observations and the grasp decision (not ``sim``: evaluations run on the full arm;
+#: not ``scenes``: the suite decides).
+POLICY_ENV_KEYS = ("grasp_threshold", "beta", "grasp_core")
+
+
 def policy_env_config(algo: str, policy_file: str | Path | None = None) -> dict[str, Any]:
     """The env configuration a policy acts in: for a learned one, the one it was trained in (from
     the provenance JSON beside a shipped file, or the ``config.yaml`` of the training run whose
@@ -100,8 +106,7 @@ def policy_env_config(algo: str, policy_file: str | Path | None = None) -> dict[
             return _with_threshold(DEFAULT_ENV)
         env_kwargs = TrainConfig.load(run_config).env_kwargs
     config = {k: env_kwargs.get(k, v) for k, v in DEFAULT_ENV.items()}
-    if "grasp_threshold" in env_kwargs:
-        config["grasp_threshold"] = env_kwargs["grasp_threshold"]
+    config.update({k: env_kwargs[k] for k in POLICY_ENV_KEYS if k in env_kwargs})
     return _with_threshold(config)
 
 
