@@ -74,7 +74,7 @@ def test_corrupt_checkpoint_is_a_clear_error(tmp_path) -> None:
 @pytest.mark.parametrize(
     ("change", "match"),
     [({"algo": "ppo"}, "algo"), ({"batch_size": 0}, "batch_size"), ({"learning_rate": -1}, "learning_rate"),
-     ({"nonsense": 1}, "unknown setting")],
+     ({"nonsense": 1}, "unknown setting"), ({"bootstrap_truncation": "no"}, "bootstrap_truncation")],
 )
 def test_bad_configs(change, match: str) -> None:
     with pytest.raises(ConfigError, match=match):
@@ -209,3 +209,11 @@ def test_a_stopped_background_run_saves_its_checkpoint(stop: str, tmp_path) -> N
     assert "checkpoint saved, continue with --resume" in output
     with open(out / "checkpoint" / "state.pkl", "rb") as f:
         assert pickle.load(f)["num_timesteps"] > 60
+
+
+@pytest.mark.parametrize("bootstrap", [True, False])
+def test_bootstrap_truncation_sets_how_the_replay_buffer_treats_time_limits(bootstrap: bool, tmp_path) -> None:
+    """False: a time-limit truncation ends the return (stored as done), as the paper's push limit does."""
+    model = Run(_tiny("sac", 60).replace(bootstrap_truncation=bootstrap), tmp_path / "run").train(progress_bar=False)
+    assert model.replay_buffer.handle_timeout_termination is bootstrap
+    assert TrainConfig.default("push", "sac").bootstrap_truncation is False  # the paper configuration

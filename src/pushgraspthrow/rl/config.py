@@ -52,6 +52,10 @@ class TrainConfig:
     checkpoint_every: int = 2000
     torch_threads: int = 1
     n_envs: int = 1  #: training envs, each in its own subprocess when more than one
+    #: True (SB3's default): a time-limit truncation bootstraps from the last state, as if the episode
+    #: went on; False: it ends the return there, as the paper's "episode ends after 5 pushes" (with
+    #: bootstrapping, SAC's entropy bonus compounds past the limit and outweighs the grasp's reward)
+    bootstrap_truncation: bool = True
 
     def __post_init__(self) -> None:
         if self.algo not in ALGOS:
@@ -75,6 +79,8 @@ class TrainConfig:
             raise ConfigError(f"actor_init: expected 'default' or 'zero', got {self.actor_init!r}")
         if not isinstance(self.actor_warmup, int) or isinstance(self.actor_warmup, bool) or self.actor_warmup < 0:
             raise ConfigError(f"actor_warmup: expected a non-negative integer, got {self.actor_warmup!r}")
+        if not isinstance(self.bootstrap_truncation, bool):
+            raise ConfigError(f"bootstrap_truncation: expected true or false, got {self.bootstrap_truncation!r}")
         if not self.net_arch or not all(isinstance(n, int) and n > 0 for n in self.net_arch):
             raise ConfigError(f"net_arch: expected a list of positive layer widths, got {self.net_arch!r}")
 

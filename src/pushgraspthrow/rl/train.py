@@ -186,6 +186,7 @@ class Run:
             gradient_steps=cfg.gradient_steps,
             # fused Adam: one kernel per tensor, same update up to float rounding, ~10% of a step
             policy_kwargs={"net_arch": list(cfg.net_arch), "optimizer_kwargs": {"fused": True}},
+            replay_buffer_kwargs={"handle_timeout_termination": cfg.bootstrap_truncation},
             tensorboard_log=str(self.out / "tb"), seed=cfg.seed, device="cpu", verbose=0,
         )
         if cfg.algo == "sac":

@@ -34,3 +34,6 @@ success_threshold: 0.9
 checkpoint_every: 5000
 torch_threads: 1
 n_envs: 1
+# The paper ends an episode after 5 pushes: the return stops there (SB3 would bootstrap the time limit,
+# and SAC's entropy bonus then outweighs the grasp's reward: RESULTS.md, issue #33, attempt 2).
+bootstrap_truncation: false
