@@ -17,6 +17,7 @@ def test_zoo_hyperparameters_are_the_training_configs() -> None:
     entry = sac.hyperparams["pushgraspthrow/PushGrasp-v0"]
     assert entry["env_kwargs"] == push_sac.env_kwargs and entry["buffer_size"] == push_sac.buffer_size == 100_000
     assert entry["policy_kwargs"] == {"net_arch": [256, 256]} and entry["batch_size"] == 256
+    assert entry["replay_buffer_kwargs"] == {"handle_timeout_termination": False}  # the paper's 5-push end
     assert ddpg.hyperparams["pushgraspthrow/Throw-v0"]["noise_std"] == TrainConfig.default("throw", "ddpg").action_noise_sigma
     assert set(sac.hyperparams) == set(ddpg.hyperparams) == {"pushgraspthrow/Throw-v0", "pushgraspthrow/PushGrasp-v0"}
 

@@ -24,6 +24,7 @@ def zoo_hyperparams(config: TrainConfig) -> dict[str, Any]:
         "tau": config.tau, "train_freq": config.train_freq, "gradient_steps": config.gradient_steps,
         "learning_starts": config.learning_starts, "env_kwargs": dict(config.env_kwargs),
         "policy_kwargs": {"net_arch": list(config.net_arch)},
+        "replay_buffer_kwargs": {"handle_timeout_termination": config.bootstrap_truncation},
     }
     if config.algo == "sac":
         entry.update(ent_coef=config.ent_coef, target_update_interval=config.target_update_interval)
