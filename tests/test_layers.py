@@ -50,23 +50,23 @@ def test_every_part_has_a_layer() -> None:
     assert parts - {"__init__"} == set(LAYER)
 
 
-def test_no_import_goes_up_a_layer() -> None:
-    upward = []
+def _cross_imports() -> list[tuple[str, str, str]]:
+    """(file, imported module, its part) for every import of another part of the package."""
+    found = []
     for path in SRC.rglob("*.py"):
         here = _here(path)
         for module in _imports(path):
             there = _part(module)
-            if here and there and LAYER[there] > LAYER[here]:
-                upward.append(f"{path.relative_to(SRC)} imports {module}")
+            if here and there and there != here:
+                found.append((here, there, f"{path.relative_to(SRC)} imports {module}"))
+    return found
+
+
+def test_no_import_goes_up_a_layer() -> None:
+    upward = [line for here, there, line in _cross_imports() if LAYER[there] > LAYER[here]]
     assert not upward, upward
 
 
 def test_parts_of_one_layer_do_not_import_each_other() -> None:
-    sideways = []
-    for path in SRC.rglob("*.py"):
-        here = _here(path)
-        for module in _imports(path):
-            there = _part(module)
-            if here and there and there != here and LAYER[there] == LAYER[here]:
-                sideways.append(f"{path.relative_to(SRC)} imports {module}")
+    sideways = [line for here, there, line in _cross_imports() if LAYER[there] == LAYER[here]]
     assert not sideways, sideways

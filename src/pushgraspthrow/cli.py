@@ -174,7 +174,7 @@ def _train_sweep(args: argparse.Namespace, config) -> int:
     where = "here, one after another" if args.ray is None else f"on Ray ({args.ray})"
     print(f"training {config.algo.upper()} on {config.env_id}, seeds {seeds}, {where} -> {out}")
     try:
-        folders = sweep(config, seeds, out, ray=args.ray)
+        folders = sweep(config, seeds, out, f"{args.task}_{config.algo}", ray=args.ray)  # as a single run's
     except KeyboardInterrupt:
         return 130
     for folder in folders:
@@ -443,7 +443,7 @@ def build_parser() -> argparse.ArgumentParser:
                        "runs/grasp_seed<seed>)")
     train.add_argument("--resume", action="store_true", help="continue the run in --out from its checkpoint")
     train.add_argument("--seeds", type=_seed_list, metavar="S,S,...",
-                       help="push/throw: one run per seed, in --out (default runs/)/<env>_<algo>_seed<S>; a run with a "
+                       help="push/throw: one run per seed, in --out (default runs/)/<task>_<algo>_seed<S>; a run with a "
                        "checkpoint there continues from it")
     train.add_argument("--ray", nargs="?", const="local", metavar="ADDRESS",
                        help="push/throw: run the seeds as Ray tasks, one core each, on a Ray started here (no ADDRESS) "

@@ -166,8 +166,8 @@ class View:
     #: of a partly covered target; the rule proposes none like them again
     futile: tuple[Push, ...] = ()
     #: the network's best quality on the target, jaws unchecked (the paper's beta; = ``quality``
-    #: without the jaw check)
-    network_quality: float = 0.0
+    #: without the jaw check; None where the env does not track it: jaw check and ``beta="grasp"``)
+    network_quality: float | None = None
 
 
 def improvement_reward(beta: float) -> float:
@@ -320,6 +320,16 @@ class PushGraspEnv(gym.Env):
         """The target quality the reward and the state's last three numbers track (``beta``)."""
         return view.quality if self.beta == "grasp" else view.network_quality
 
+    def _network_quality(self, maps: GraspMaps, target: TargetDetection, quality: float) -> float | None:
+        """The network's best target quality: ``quality`` itself without the jaw check; with it, rated
+        again jaws unchecked where ``beta="network"`` needs it (None: not tracked)."""
+        if not self.jaw_check:
+            return quality
+        if self.beta != "network":
+            return None
+        grasp = target_grasp(maps, target.mask, None, self.grasp_core) if target.visible else None
+        return 0.0 if grasp is None else grasp.quality
+
     def _target_grasp(self, maps: GraspMaps, heightmap: Heightmap, mask: np.ndarray) -> Grasp | None:
         return target_grasp(maps, mask, heightmap if self.jaw_check else None, self.grasp_core)
 
@@ -349,11 +359,8 @@ class PushGraspEnv(gym.Env):
             anchor = np.array([xy[0], xy[1], 0.0])
         grasp = self._target_grasp(maps, heightmap, target.mask) if target.visible else None
         quality = 0.0 if grasp is None else grasp.quality
-        network = grasp
-        if self.jaw_check and target.visible:
-            network = target_grasp(maps, target.mask, None, self.grasp_core)
         return View(heightmap, target, maps, quality, np.asarray(anchor, float), grasp, graspable=self._graspable,
-                    network_quality=0.0 if network is None else network.quality)
+                    network_quality=self._network_quality(maps, target, quality))
 
     def _propose(self, view: View) -> View:
         """``view`` with the rule's proposal (residual action), shown to ``on_look``."""

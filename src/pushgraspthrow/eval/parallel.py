@@ -3,9 +3,10 @@
 Every evaluation numbers its episodes and derives each one's randomness from its own seed, so
 splitting them into chunks changes nothing but the wall clock. Workers are spawned (not forked:
 MuJoCo and torch state is not fork-safe), or are Ray tasks (``ray=``: a local Ray started on the
-spot, or a running cluster's address; each chunk is one task, retried if its worker dies). Work always runs on single-threaded torch, in this
-process too: a network's float rounding depends on its thread count, and a push episode is
-chaotic enough that one rounding difference changes its outcome.
+spot, or a running cluster's address; each chunk is one task, retried if its worker dies). Work
+always runs on single-threaded torch, in this process too: a network's float rounding depends on
+its thread count, and a push episode is chaotic enough that one rounding difference changes its
+outcome.
 """
 
 from __future__ import annotations

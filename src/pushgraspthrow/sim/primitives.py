@@ -118,7 +118,7 @@ class Primitives:
         ``direction_rad`` (world yaw), lifts and returns home.
         """
         c, t0 = self.cell, self.cell.time
-        p = _finite_vector(point_xyz, 3, "push point_xyz")
+        p = finite_vector(point_xyz, 3, "push point_xyz")
         theta = _finite(direction_rad, "push direction_rad")
         length = _finite(length_m, "push length_m")
         clipped = self._clip_info(z=(p[2], self.cfg.tcp_min_z, 0.2), length=(length, 0.0, self.cfg.max_push_length))
@@ -530,7 +530,8 @@ def _finite(value: Any, name: str) -> float:
     return v
 
 
-def _finite_vector(value: Any, n: int, name: str) -> np.ndarray:
+def finite_vector(value: Any, n: int, name: str) -> np.ndarray:
+    """``value`` as ``n`` floats; a wrong count, NaN or inf raise ``ActionError`` naming ``name``."""
     try:
         v = np.asarray(value, dtype=float).reshape(-1)
     except (TypeError, ValueError):
