@@ -7,7 +7,8 @@ The paper's networks (2x256 ReLU, batch 256) on its 2511-number state and 4-numb
 one torch and BLAS thread, a replay buffer of random transitions. Three variants of each of
 SAC and DDPG, timed in turn in the same process: SB3 as shipped (``stock``); with the
 critic's weight gradients skipped in the actor's loss (``rl.train.speed_up_updates``: the
-same updates bit for bit); and with fused Adam too (``training``: what ``pgt train`` runs).
+same updates bit for bit); with fused Adam too (``training``); and that with the CNN features
+of the push state (``push_cnn``: ``features: push_cnn``, what the paper-MDP configs train).
 """
 
 from __future__ import annotations
@@ -23,6 +24,7 @@ import numpy as np
 from stable_baselines3 import DDPG, SAC
 
 from pushgraspthrow.provenance import environment
+from pushgraspthrow.rl.features import PushStateFeatures
 from pushgraspthrow.rl.train import speed_up_updates
 from pushgraspthrow.threads import use_one_thread
 
@@ -39,8 +41,10 @@ class _Shapes(gym.Env):
         return np.zeros(STATE, np.float32), {}
 
 
-def _model(algo: type, skip_critic_grads: bool, fused: bool) -> SAC | DDPG:
-    kwargs = {"optimizer_kwargs": {"fused": True}} if fused else {}
+def _model(algo: type, skip_critic_grads: bool, fused: bool, cnn: bool = False) -> SAC | DDPG:
+    kwargs: dict = {"optimizer_kwargs": {"fused": True}} if fused else {}
+    if cnn:
+        kwargs["features_extractor_class"] = PushStateFeatures
     model = algo("MlpPolicy", _Shapes(), buffer_size=2000, learning_starts=0, batch_size=BATCH, seed=0,
                  policy_kwargs={"net_arch": [256, 256], **kwargs}, device="cpu")
     if skip_critic_grads:
@@ -61,7 +65,8 @@ def main() -> None:
     parser.add_argument("--json", type=Path, help="write the numbers here")
     args = parser.parse_args()
     use_one_thread()
-    variants = {"stock": (False, False), "skip_critic_grads": (True, False), "training": (True, True)}
+    variants = {"stock": (False, False), "skip_critic_grads": (True, False), "training": (True, True),
+                "push_cnn": (True, True, True)}
     result: dict = {"steps": args.steps, "rounds": args.rounds, "batch": BATCH, "state": STATE,
                     "date": date.today().isoformat(), "environment": environment()}
     for name, algo in (("sac", SAC), ("ddpg", DDPG)):

@@ -39,6 +39,10 @@ class TrainConfig:
     target_update_interval: int = 1
     learning_starts: int = 256
     net_arch: list[int] = field(default_factory=lambda: [256, 256])
+    #: what the networks make of the observation before ``net_arch`` (``rl.features.FEATURES``):
+    #: "flat" (SB3's flatten) or "push_cnn" (the paper's push state: a CNN on the grasp map, the
+    #: 11 numbers in action units)
+    features: str = "flat"
     action_noise_sigma: float = 0.1  #: DDPG exploration noise (Gaussian, in action units)
     ent_coef: str | float = "auto"  #: SAC entropy coefficient: "auto" (learned, the paper's SB3 default) or fixed
     #: "zero": the actor starts at the zero action (SAC: exploration std 0.2), so that a residual
@@ -81,6 +85,10 @@ class TrainConfig:
             raise ConfigError(f"actor_warmup: expected a non-negative integer, got {self.actor_warmup!r}")
         if not isinstance(self.bootstrap_truncation, bool):
             raise ConfigError(f"bootstrap_truncation: expected true or false, got {self.bootstrap_truncation!r}")
+        from pushgraspthrow.rl.features import FEATURES
+
+        if self.features not in FEATURES:
+            raise ConfigError(f"features: expected one of {sorted(FEATURES)}, got {self.features!r}")
         if not self.net_arch or not all(isinstance(n, int) and n > 0 for n in self.net_arch):
             raise ConfigError(f"net_arch: expected a list of positive layer widths, got {self.net_arch!r}")
 

@@ -40,6 +40,7 @@ from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv, VecEnv
 from pushgraspthrow.errors import ConfigError
 from pushgraspthrow.provenance import environment, git_revision, policy_sha256
 from pushgraspthrow.rl.config import TrainConfig
+from pushgraspthrow.rl.features import FEATURES
 
 ALGO_CLASSES = {"sac": SAC, "ddpg": DDPG}
 
@@ -83,13 +84,32 @@ def _no_weight_grad_through_actions(q_network: torch.nn.Module, inputs: tuple[to
         p.requires_grad_(needed)
 
 
+def _no_extractor_grad_through_actions(critic: torch.nn.Module, inputs: tuple[torch.Tensor, ...]) -> None:
+    # The same for the critic's own features extractor (SAC's actor loss calls critic(obs, actions)).
+    needed = not inputs[1].requires_grad
+    for p in critic.features_extractor.parameters():
+        p.requires_grad_(needed)
+
+
 def speed_up_updates(model: Any) -> Any:
     """Make SB3's gradient steps cheaper without changing them: the critic computes no weight
     gradients in the actor's loss (same updates bit for bit). Hooks are not saved: call it on
     every new or loaded model."""
     for q_network in model.critic.q_networks:
         q_network.register_forward_pre_hook(_no_weight_grad_through_actions)
+    if not model.critic.share_features_extractor:
+        model.critic.register_forward_pre_hook(_no_extractor_grad_through_actions)
     return model
+
+
+def policy_kwargs(cfg: TrainConfig) -> dict[str, Any]:
+    """SB3 ``policy_kwargs`` for ``cfg``: its ``net_arch`` after its ``features`` extractor."""
+    # fused Adam: one kernel per tensor, same update up to float rounding, ~10% of a step
+    kwargs: dict[str, Any] = {"net_arch": list(cfg.net_arch), "optimizer_kwargs": {"fused": True}}
+    extractor = FEATURES[cfg.features]
+    if extractor is not None:
+        kwargs["features_extractor_class"] = extractor
+    return kwargs
 
 
 def _env_factory(cfg: TrainConfig) -> Callable[[], gym.Env]:
@@ -184,8 +204,7 @@ class Run:
             learning_rate=cfg.learning_rate, buffer_size=cfg.buffer_size, learning_starts=cfg.learning_starts,
             batch_size=cfg.batch_size, tau=cfg.tau, gamma=cfg.gamma, train_freq=cfg.train_freq,
             gradient_steps=cfg.gradient_steps,
-            # fused Adam: one kernel per tensor, same update up to float rounding, ~10% of a step
-            policy_kwargs={"net_arch": list(cfg.net_arch), "optimizer_kwargs": {"fused": True}},
+            policy_kwargs=policy_kwargs(cfg),
             replay_buffer_kwargs={"handle_timeout_termination": cfg.bootstrap_truncation},
             tensorboard_log=str(self.out / "tb"), seed=cfg.seed, device="cpu", verbose=0,
         )

@@ -10,6 +10,11 @@
 # reward's beta and the state's quality numbers are the network's target quality (beta: network),
 # as the paper's: the jaw-checked quality is 0 until the target is all but graspable, which left the
 # improvement reward dead and those numbers 0 (RESULTS.md, issue #33, attempt 1).
+# The networks read the state through features: push_cnn (rl/features.py: a small CNN on the grasp
+# map, the 11 numbers in the action's units) before the paper's 2 x 256 ReLU layers: an MLP on the
+# flat 2500-number map over-fits it and never relates the push start to the target (attempt 3:
+# pushes drifted away from the target; RESULTS.md, issue #33, attempt 4). learning_starts: 5000
+# uniform random pushes first, for a critic that has seen pushes at every place and direction.
 # Replay buffer: 100k transitions, i.e. every transition of the run (the paper's 1e6 of 2511-number
 # states would be ~20 GB, and never more than 100k fill it in a 100k-step run).
 env_id: pushgraspthrow/PushGrasp-v0
@@ -25,8 +30,9 @@ tau: 0.005
 train_freq: 1
 gradient_steps: -1
 target_update_interval: 1
-learning_starts: 1000
+learning_starts: 5000
 net_arch: [256, 256]
+features: push_cnn
 action_noise_sigma: 0.1
 eval_every: 2000
 eval_episodes: 50

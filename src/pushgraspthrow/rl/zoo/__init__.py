@@ -11,6 +11,7 @@ from __future__ import annotations
 from typing import Any
 
 from pushgraspthrow.rl.config import TrainConfig
+from pushgraspthrow.rl.features import FEATURES
 
 #: The env ids rl-zoo gets hyperparameters for, by the task whose shipped config they come from.
 TASKS = {"pushgraspthrow/Throw-v0": "throw", "pushgraspthrow/PushGrasp-v0": "push"}
@@ -26,6 +27,9 @@ def zoo_hyperparams(config: TrainConfig) -> dict[str, Any]:
         "policy_kwargs": {"net_arch": list(config.net_arch)},
         "replay_buffer_kwargs": {"handle_timeout_termination": config.bootstrap_truncation},
     }
+    extractor = FEATURES[config.features]
+    if extractor is not None:
+        entry["policy_kwargs"]["features_extractor_class"] = extractor
     if config.algo == "sac":
         entry.update(ent_coef=config.ent_coef, target_update_interval=config.target_update_interval)
     else:

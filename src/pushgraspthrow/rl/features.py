@@ -1,0 +1,71 @@
+"""What the actor and the critic make of the paper's push state (PushGrasp-v0, ``state="paper"``).
+
+The state stays the paper's 2511 numbers; only the networks' first stage differs from SB3's
+flatten. :class:`PushStateFeatures` reads the 50 x 50 grasp-quality map with a small CNN (an MLP's
+2500 x 256 first layer over-fits it: on a replay buffer of the paper-MDP runs a 2 x 256 MLP given
+the flat map predicted a grasp worse than the base rate, RESULTS.md, issue #33, attempt 4) and
+rescales the 11 numbers so that positions read in the action's own units: the target's x, y in
+[-1, 1] where the action's push start x, y is (the flat state gives them in metres, ~5 cm of
+spread around 0.45 m). SB3's ``net_arch`` MLP follows, as before.
+"""
+
+from __future__ import annotations
+
+import math
+
+import gymnasium as gym
+import numpy as np
+import torch
+from stable_baselines3.common.torch_layers import BaseFeaturesExtractor
+from torch import nn
+
+from pushgraspthrow.errors import ConfigError
+from pushgraspthrow.sim.layout import WORKSPACE
+
+MAP_SIDE = 50  #: the paper's grasp-quality map is MAP_SIDE x MAP_SIDE
+N_NUMBERS = 11  #: the numbers after the map (envs.push_grasp, "Observation space")
+CNN_FEATURES = 64  #: what the CNN hands on to the MLP, beside the 11 numbers
+
+
+def number_scaling() -> tuple[np.ndarray, np.ndarray]:
+    """``(offset, scale)`` with ``(numbers - offset) / scale`` the 11 numbers in action units:
+    push start and target x, y as the action's start x, y ([-1, 1] over the workspace), heights in
+    5 cm (a cube's side), the direction in units of pi and the length as the action's a[3]; the
+    qualities (already in [0, 1]) unchanged."""
+    x0, x1, y0, y1 = WORKSPACE
+    cx, cy, hx, hy = (x0 + x1) / 2, (y0 + y1) / 2, (x1 - x0) / 2, (y1 - y0) / 2
+    offset = np.array([cx, cy, 0.0, 0.0, 0.1, cx, cy, 0.0, 0.0, 0.0, 0.0])
+    scale = np.array([hx, hy, 0.05, math.pi, 0.1, hx, hy, 0.05, 1.0, 1.0, 1.0])
+    return offset, scale
+
+
+class PushStateFeatures(BaseFeaturesExtractor):
+    """The paper's push state -> CNN features of the grasp map + the 11 numbers in action units."""
+
+    def __init__(self, observation_space: gym.spaces.Box) -> None:
+        expected = MAP_SIDE * MAP_SIDE + N_NUMBERS
+        if observation_space.shape != (expected,):
+            raise ConfigError(f"features: push_cnn reads the paper's {expected}-number push state "
+                              f"(PushGrasp-v0 with state: paper, action: paper), got shape {observation_space.shape}")
+        super().__init__(observation_space, CNN_FEATURES + N_NUMBERS)
+        # the best grasp in each 16 mm cell first: a third of the cost of convolving 8 mm cells,
+        # and as good a predictor of a push's grasp on the replay data (RESULTS.md, attempt 4)
+        self.cnn = nn.Sequential(
+            nn.MaxPool2d(2),  # 25 x 25
+            nn.Conv2d(1, 8, 3, stride=2, padding=1), nn.ReLU(),  # 13 x 13
+            nn.Conv2d(8, 16, 3, stride=2, padding=1), nn.ReLU(),  # 7 x 7
+            nn.Flatten(), nn.Linear(16 * 7 * 7, CNN_FEATURES), nn.ReLU(),
+        )
+        offset, scale = number_scaling()
+        self.register_buffer("offset", torch.as_tensor(offset, dtype=torch.float32))
+        self.register_buffer("scale", torch.as_tensor(scale, dtype=torch.float32))
+
+    def forward(self, observations: torch.Tensor) -> torch.Tensor:
+        n_map = MAP_SIDE * MAP_SIDE
+        grasp_map = observations[:, :n_map].reshape(-1, 1, MAP_SIDE, MAP_SIDE)
+        numbers = (observations[:, n_map:] - self.offset) / self.scale
+        return torch.cat([self.cnn(grasp_map), numbers], dim=1)
+
+
+#: ``features`` setting of a training config -> SB3 features extractor (None: SB3's flatten)
+FEATURES = {"flat": None, "push_cnn": PushStateFeatures}
