@@ -31,7 +31,7 @@ import gymnasium as gym
 import numpy as np
 import torch
 import yaml
-from stable_baselines3 import DDPG, SAC
+from stable_baselines3 import DDPG, SAC, TD3
 from stable_baselines3.common.callbacks import BaseCallback
 from stable_baselines3.common.monitor import Monitor
 from stable_baselines3.common.noise import NormalActionNoise
@@ -76,29 +76,31 @@ def zero_actor(model: Any) -> None:
             model.actor_target.load_state_dict(model.actor.state_dict())
 
 
-def _no_weight_grad_through_actions(q_network: torch.nn.Module, inputs: tuple[torch.Tensor, ...]) -> None:
-    # A Q-network's input needs a gradient only in the actor's loss, which steps the actor alone:
+def _critic_weight_grads(critic: torch.nn.Module, needed: bool) -> None:
+    for p in critic.parameters():
+        p.requires_grad_(needed)
+
+
+def _weight_grads_unless_actions_need_grads(critic: torch.nn.Module, inputs: tuple[torch.Tensor, ...]) -> None:
+    # The critic's input actions need a gradient only in the actor's loss, which steps the actor alone:
     # the critic's weight gradients there would be thrown away (SAC's first layer is 2515 x 256).
-    needed = not inputs[0].requires_grad
-    for p in q_network.parameters():
-        p.requires_grad_(needed)
-
-
-def _no_extractor_grad_through_actions(critic: torch.nn.Module, inputs: tuple[torch.Tensor, ...]) -> None:
-    # The same for the critic's own features extractor (SAC's actor loss calls critic(obs, actions)).
-    needed = not inputs[1].requires_grad
-    for p in critic.features_extractor.parameters():
-        p.requires_grad_(needed)
+    _critic_weight_grads(critic, not inputs[1].requires_grad)
 
 
 def speed_up_updates(model: Any) -> Any:
     """Make SB3's gradient steps cheaper without changing them: the critic computes no weight
     gradients in the actor's loss (same updates bit for bit). Hooks are not saved: call it on
     every new or loaded model."""
-    for q_network in model.critic.q_networks:
-        q_network.register_forward_pre_hook(_no_weight_grad_through_actions)
-    if not model.critic.share_features_extractor:
-        model.critic.register_forward_pre_hook(_no_extractor_grad_through_actions)
+    critic = model.critic
+    critic.register_forward_pre_hook(_weight_grads_unless_actions_need_grads)  # SAC's actor loss, every critic loss
+    if isinstance(model, TD3):  # DDPG's (TD3's) actor loss calls q1_forward alone
+        q1_forward = critic.q1_forward
+
+        def q1_forward_without_weight_grads(obs: torch.Tensor, actions: torch.Tensor) -> torch.Tensor:
+            _critic_weight_grads(critic, False)
+            return q1_forward(obs, actions)
+
+        critic.q1_forward = q1_forward_without_weight_grads
     return model
 
 

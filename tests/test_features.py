@@ -1,0 +1,92 @@
+"""The networks' reading of the paper's push state (rl/features.py)."""
+
+from __future__ import annotations
+
+import gymnasium as gym
+import numpy as np
+import pytest
+import torch
+
+from pushgraspthrow.errors import ConfigError
+from pushgraspthrow.rl.config import TrainConfig
+from pushgraspthrow.rl.features import MAP_SIDE, PushStateFeatures, number_scaling
+
+
+def test_the_numbers_read_in_the_actions_units() -> None:
+    """A push asked for by action a is, in the scaled numbers, a itself: the network sees the
+    target where the action's start would be at the target."""
+    from pushgraspthrow.envs.push_grasp import PushGraspEnv
+
+    env = PushGraspEnv(grasp_net=lambda *args: None)
+    offset, scale = number_scaling()
+    rng = np.random.default_rng(0)
+    for a in rng.uniform(-1, 1, (20, 4)):
+        push = env.push_from_action(a)
+        last_push = np.array([*push.start, push.direction, push.length])
+        scaled = (last_push - offset[:5]) / scale[:5]
+        np.testing.assert_allclose(scaled[[0, 1, 3, 4]], a, atol=1e-9)
+        target = np.array([push.start[0], push.start[1], 0.025])  # a target there reads as the start
+        np.testing.assert_allclose(((target - offset[5:8]) / scale[5:8])[:2], a[:2], atol=1e-9)
+
+
+def test_features_see_the_map_and_the_numbers() -> None:
+    space = gym.spaces.Box(-np.inf, np.inf, (MAP_SIDE * MAP_SIDE + 11,), np.float32)
+    torch.manual_seed(0)
+    features = PushStateFeatures(space)
+    obs = torch.rand(3, space.shape[0])
+    out = features(obs)
+    assert out.shape == (3, features.features_dim)
+    moved_map, moved_number = obs.clone(), obs.clone()
+    moved_map[:, 1200] += 1.0
+    moved_number[:, -6] += 0.1  # the target's x
+    assert not torch.allclose(features(moved_map), out) and not torch.allclose(features(moved_number), out)
+
+
+def test_features_refuse_another_state() -> None:
+    with pytest.raises(ConfigError, match="2511-number push state"):
+        PushStateFeatures(gym.spaces.Box(-1, 1, (523,), np.float32))
+    with pytest.raises(ConfigError, match="features"):
+        TrainConfig.default("push", "sac").replace(features="resnet")
+
+
+class _PushShapes(gym.Env):
+    """Random 2511-number states, the push action's space, a random reward."""
+
+    observation_space = gym.spaces.Box(-np.inf, np.inf, (MAP_SIDE * MAP_SIDE + 11,), np.float32)
+    action_space = gym.spaces.Box(-1.0, 1.0, (4,), np.float32)
+
+    def reset(self, *, seed: int | None = None, options: dict | None = None) -> tuple[np.ndarray, dict]:
+        super().reset(seed=seed)
+        return self.np_random.random(self.observation_space.shape, np.float32), {}
+
+    def step(self, action: np.ndarray) -> tuple[np.ndarray, float, bool, bool, dict]:
+        obs = self.np_random.random(self.observation_space.shape, np.float32)
+        return obs, float(self.np_random.random()), bool(self.np_random.random() < 0.2), False, {}
+
+
+@pytest.mark.parametrize("algo", ["sac", "ddpg"])
+def test_cnn_features_train_saved_and_loaded(algo: str, tmp_path) -> None:
+    """With the CNN features the sped-up updates are SB3's own, and the saved policy acts the same."""
+    from stable_baselines3 import DDPG, SAC
+
+    from pushgraspthrow.rl.train import policy_kwargs, speed_up_updates
+
+    kwargs = policy_kwargs(TrainConfig.default("push", algo).replace(net_arch=[16, 16]))
+    cls = {"sac": SAC, "ddpg": DDPG}[algo]
+
+    def trained(fast: bool) -> object:
+        model = cls("MlpPolicy", _PushShapes(), learning_starts=0, batch_size=8, buffer_size=100, seed=0,
+                    policy_kwargs=kwargs, device="cpu")
+        if fast:
+            speed_up_updates(model)
+        before = [p.detach().clone() for p in model.critic.features_extractor.parameters()]
+        model.learn(30)
+        assert not all(torch.equal(a, b) for a, b in zip(before, model.critic.features_extractor.parameters()))
+        return model
+
+    stock, fast = trained(False), trained(True)
+    assert all(torch.equal(a, b) for a, b in zip(stock.policy.parameters(), fast.policy.parameters(), strict=True))
+    fast.save(tmp_path / "m.zip")
+    loaded = cls.load(tmp_path / "m.zip", device="cpu")
+    obs = _PushShapes().reset(seed=1)[0]
+    np.testing.assert_array_equal(loaded.predict(obs, deterministic=True)[0], fast.predict(obs, deterministic=True)[0])
