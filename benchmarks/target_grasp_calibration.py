@@ -26,13 +26,13 @@ from pathlib import Path
 
 import numpy as np
 
-from pushgraspthrow.envs.push_grasp import View
 from pushgraspthrow.eval.grasping import plot_reliability, reliability
 from pushgraspthrow.eval.parallel import map_chunks
 from pushgraspthrow.eval.push import grasp_failure, make_env, make_push_policy, policy_env_config
 from pushgraspthrow.eval.suites import suite_scenario
 from pushgraspthrow.files import write_json, write_jsonl
 from pushgraspthrow.provenance import git_revision
+from pushgraspthrow.pushing.view import View
 from pushgraspthrow.scenes import VISIBILITY_CLASSES
 from pushgraspthrow.sim.primitives import PrimitiveResult
 

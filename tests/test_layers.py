@@ -14,7 +14,7 @@ LAYERS = (
     {"sim"},
     {"perception"},
     {"grasping"},
-    {"throwing", "scenes", "viz"},
+    {"throwing", "pushing", "scenes", "viz"},
     {"envs"},
     {"rl"},
     {"eval"},
@@ -70,3 +70,37 @@ def test_no_import_goes_up_a_layer() -> None:
 def test_parts_of_one_layer_do_not_import_each_other() -> None:
     sideways = [line for here, there, line in _cross_imports() if LAYER[there] == LAYER[here]]
     assert not sideways, sideways
+
+
+def _module(path: Path) -> str:
+    parts = [p for p in path.relative_to(SRC).with_suffix("").parts if p != "__init__"]
+    return ".".join(["pushgraspthrow", *parts])
+
+
+def test_no_module_imports_itself_round_a_cycle() -> None:
+    """Within a part too: every import (lazy ones and type-only ones included) of one module by
+    another leaves the import graph without a cycle."""
+    modules = {_module(p): p for p in SRC.rglob("*.py")}
+    graph = {m: {i for i in _imports(p) if i in modules and i != m} for m, p in modules.items()}
+    state: dict[str, int] = {}  # 1: on the current path, 2: done
+
+    def walk(module: str, path: list[str]) -> list[str] | None:
+        state[module] = 1
+        for nxt in sorted(graph[module]):
+            if state.get(nxt) == 1:
+                return [*path, module, nxt]
+            if nxt not in state and (cycle := walk(nxt, [*path, module])):
+                return cycle
+        state[module] = 2
+        return None
+
+    for module in sorted(graph):
+        if module not in state:
+            cycle = walk(module, [])
+            assert cycle is None, " -> ".join(cycle)
+
+
+def test_envs_hold_only_envs() -> None:
+    """``envs/`` defines the MDPs (and their shared action contract); no policy lives there."""
+    names = {p.stem for p in (SRC / "envs").glob("*.py")} - {"__init__"}
+    assert names == {"actions", "push_grasp", "push_grasp_throw", "throw"}

@@ -11,12 +11,12 @@ import pytest
 
 import pushgraspthrow  # registers the envs
 from pushgraspthrow.envs.push_grasp import GRASP_THRESHOLD, PushGraspEnv, improvement_reward
-from pushgraspthrow.envs.singulation import Push
 from pushgraspthrow.errors import ActionError, ConfigError
 from pushgraspthrow.eval.push import CLEAR_GRASP_THRESHOLD, DEFAULT_ENV, policy_env_config, run_episode, summarize
 from pushgraspthrow.eval.push_baselines import HeuristicPush, RandomPush
 from pushgraspthrow.eval.suites import jitter, sample_pile, shipped_task1_dir, task1_scenarios
 from pushgraspthrow.grasping.analytic import JawFitScorer
+from pushgraspthrow.pushing.push import Push
 from pushgraspthrow.sim.scenario import Scenario
 
 
@@ -137,7 +137,7 @@ def test_push_parametrisation_round_trip(action: str) -> None:
 
 
 def test_residual_zero_action_is_the_rules_push() -> None:
-    from pushgraspthrow.envs.singulation import heuristic_push
+    from pushgraspthrow.pushing.singulation import heuristic_push
 
     env = _env(state="crop", action="residual")
     obs, _ = env.reset(seed=2)
@@ -368,15 +368,15 @@ def test_a_push_that_changes_nothing_is_remembered_as_futile_for_the_episode() -
     assert env.view.futile == ()
 
 
-def test_a_drag_that_leaves_the_target_where_it_was_or_a_sweep_that_uncovers_nothing_is_futile() -> None:
+def test_a_drag_that_leaves_the_target_where_it_was_or_a_sweep_that_uncovers_nothing_isfutile() -> None:
     """The jaws slipped on the target: the scene changed (a neighbour moved) but the target did
     not, so the drag is futile; the same drag that moved the target 6 cm, or a push, is not; an
     unfinished push is futile whatever it moved. A sweep or drag of a partly covered target's
     cover is futile where the target's seen share grew by less than ``MIN_UNCOVERED``."""
-    from pushgraspthrow.envs.push_grasp import View, _futile
     from pushgraspthrow.grasping.maps import GraspMaps
     from pushgraspthrow.perception.heightmap import Grid, Heightmap
     from pushgraspthrow.perception.target import TargetDetection
+    from pushgraspthrow.pushing.view import View, futile
 
     grid = Grid()
     xy = grid.to_world(np.indices(grid.shape).transpose(1, 2, 0))
@@ -391,21 +391,21 @@ def test_a_drag_that_leaves_the_target_where_it_was_or_a_sweep_that_uncovers_not
 
     before = view((0.45, 0.0), (0.45, 0.06))
     drag = Push(np.array([0.435, 0.0, 0.05]), 0.0, 0.1, drag=True)
-    assert _futile(drag, True, before, view((0.455, 0.0), (0.45, 0.10)))
-    assert not _futile(drag, True, before, view((0.51, 0.0), (0.45, 0.06)))
+    assert futile(drag, True, before, view((0.455, 0.0), (0.45, 0.10)))
+    assert not futile(drag, True, before, view((0.51, 0.0), (0.45, 0.06)))
     push = Push(np.array([0.45, 0.12, 0.025]), -math.pi / 2, 0.05)
-    assert not _futile(push, True, before, view((0.45, 0.0), (0.45, 0.04)))
-    assert _futile(push, False, before, view((0.45, 0.0), (0.45, 0.04)))
-    assert _futile(push, True, before, before)
+    assert not futile(push, True, before, view((0.45, 0.0), (0.45, 0.04)))
+    assert futile(push, False, before, view((0.45, 0.0), (0.45, 0.04)))
+    assert futile(push, True, before, before)
     # over a partly covered target: a sweep above its top, or a drag pressed off it, that moved
     # the cover but uncovered no more of the target is futile; one that uncovered more is not
     covered = view((0.45, 0.0), (0.45, 0.06), visibility=0.5)
     sweep = Push(np.array([0.43, 0.0, 0.08]), math.pi / 2, 0.1)
     cover_drag = Push(np.array([0.45, 0.05, 0.05]), math.pi / 2, 0.1, drag=True)
     for move in (sweep, cover_drag):
-        assert _futile(move, True, covered, view((0.45, 0.0), (0.45, 0.10), visibility=0.52))
-        assert not _futile(move, True, covered, view((0.45, 0.0), (0.45, 0.10), visibility=0.9))
-    assert not _futile(push, True, covered, view((0.45, 0.0), (0.45, 0.10), visibility=0.52))  # a push beside it
+        assert futile(move, True, covered, view((0.45, 0.0), (0.45, 0.10), visibility=0.52))
+        assert not futile(move, True, covered, view((0.45, 0.0), (0.45, 0.10), visibility=0.9))
+    assert not futile(push, True, covered, view((0.45, 0.0), (0.45, 0.10), visibility=0.52))  # a push beside it
 
 
 def test_network_beta_tracks_the_networks_target_quality_under_the_jaw_check() -> None:

@@ -7,7 +7,10 @@ import math
 import numpy as np
 import pytest
 
-from pushgraspthrow.envs.singulation import (
+from pushgraspthrow.grasping.maps import FINGER_WIDTH, GraspMaps
+from pushgraspthrow.perception.heightmap import Grid, Heightmap
+from pushgraspthrow.perception.target import TargetDetection
+from pushgraspthrow.pushing.singulation import (
     FINGER_ROOM,
     PUSH_Z,
     PUSHER_REACH,
@@ -16,9 +19,6 @@ from pushgraspthrow.envs.singulation import (
     _room_to_wall,
     heuristic_push,
 )
-from pushgraspthrow.grasping.maps import FINGER_WIDTH, GraspMaps
-from pushgraspthrow.perception.heightmap import Grid, Heightmap
-from pushgraspthrow.perception.target import TargetDetection
 from pushgraspthrow.sim.primitives import PrimitiveConfig
 
 X = np.array([1.0, 0.0])
@@ -62,7 +62,7 @@ def test_boxed_in_target_gets_a_push_from_free_table() -> None:
     hm = Heightmap(height, np.zeros((*grid.shape, 3), np.uint8), np.zeros(grid.shape, bool), grid)
     detection = TargetDetection(visible=True, mask=target, position=np.array([0.45, 0.0, 0.05]), visibility=0.9)
     zeros = np.zeros(grid.shape, np.float32)
-    from pushgraspthrow.envs.push_grasp import View
+    from pushgraspthrow.pushing.view import View
 
     view = View(hm, detection, GraspMaps(zeros, zeros, zeros, grid), 0.0, np.array([0.45, 0.0, 0.05]))
     push = heuristic_push(view)
@@ -75,7 +75,7 @@ def test_boxed_in_target_gets_a_push_from_free_table() -> None:
 
 def _view(cubes: list[tuple[float, float]], target: int = 0):
     """A View of 5 cm cubes centred at ``cubes`` (the first is the target) that the net rates 0."""
-    from pushgraspthrow.envs.push_grasp import View
+    from pushgraspthrow.pushing.view import View
 
     grid = Grid()
     height = np.zeros(grid.shape)
@@ -155,7 +155,7 @@ def _covered_view(cover_from: float):
 def test_a_partly_covered_target_gets_a_sweep_above_its_top_toward_the_cover() -> None:
     """Half the target's top seen, a 9 cm tall box on its +x side: the rule's push starts over the
     visible half, with the fingertips above the target's top, heading for the box."""
-    from pushgraspthrow.envs.singulation import FINGERTIP_BELOW_TCP
+    from pushgraspthrow.pushing.singulation import FINGERTIP_BELOW_TCP
 
     push = heuristic_push(_covered_view(0.45))
     start, direction, length = push.start, push.direction, push.length
@@ -194,7 +194,7 @@ def test_a_pile_with_no_free_table_gets_a_push_over_its_lower_layer() -> None:
     and carries off what stands higher, instead of a push that would report ``blocked``."""
     from dataclasses import replace
 
-    from pushgraspthrow.envs.singulation import FINGERTIP_BELOW_TCP
+    from pushgraspthrow.pushing.singulation import FINGERTIP_BELOW_TCP
 
     view, _ = _view([(0.45, 0.0), (0.45, 0.055), (0.50, 0.0)])
     hm = view.heightmap
@@ -214,7 +214,7 @@ def test_a_hidden_target_gets_a_push_that_passes_over_it_and_carries_off_what_li
     and neither the target nor the low boxes around."""
     from dataclasses import replace
 
-    from pushgraspthrow.envs.singulation import FINGERTIP_BELOW_TCP
+    from pushgraspthrow.pushing.singulation import FINGERTIP_BELOW_TCP
 
     ring = [(0.45 + 0.08 * math.cos(a), 0.08 * math.sin(a)) for a in np.linspace(0, 2 * math.pi, 6, endpoint=False)]
     view, _ = _view([(0.45, 0.0), *ring])
@@ -307,7 +307,7 @@ def test_no_drag_where_a_jaw_axis_is_free_of_walls_and_neighbours() -> None:
 def test_a_blocked_target_with_a_free_top_is_dragged_out_toward_free_table() -> None:
     """Neighbours on three sides, free table toward the robot (-x): the rule presses on the
     target's top, behind its centre, and pulls it out that way, far enough for a finger behind it."""
-    from pushgraspthrow.envs.singulation import DRAG_MARGIN, DRAG_OUTS, DRAG_SLIP
+    from pushgraspthrow.pushing.singulation import DRAG_MARGIN, DRAG_OUTS, DRAG_SLIP
 
     view, _ = _view([(0.45, 0.0), (0.45, 0.055), (0.45, -0.055), (0.505, 0.0)])
     drag = heuristic_push(view)
@@ -335,7 +335,7 @@ def test_no_drag_out_where_it_would_carry_more_than_two_cubes() -> None:
 def test_what_a_drag_carries_moves_on_ahead_of_the_target_and_not_into_a_wall() -> None:
     """The rigid prediction: a cube 5 mm ahead moves on by what the target travels past the gap;
     cubes off to the side stay; a block that the drag would push into the wall is refused."""
-    from pushgraspthrow.envs.singulation import _carried
+    from pushgraspthrow.pushing.singulation import _carried
 
     view, target_xy = _view([(0.45, 0.0)])
     ahead = _view([(0.505, 0.0)])[0]
@@ -355,7 +355,7 @@ def test_a_push_through_the_target_never_pushes_it_into_a_wall() -> None:
     """A target 1.5 cm from the far wall, in a 1.5 cm layer that covers the workspace (no free
     table for the closed jaws at the lowest height): every push the rule would make through it,
     at every height, stops before the target's far side reaches the wall."""
-    from pushgraspthrow.envs.singulation import WALL_GAP, _through
+    from pushgraspthrow.pushing.singulation import WALL_GAP, _through
 
     view, target_xy = _view([(0.61, 0.0), (0.555, 0.0), (0.61, 0.055), (0.61, -0.055)])
     hm = view.heightmap
@@ -375,7 +375,7 @@ def test_a_free_target_mid_table_may_be_pushed_through_its_full_length_every_way
     """Alone in the middle of the table, the target is a full push (10 cm) from every wall's finger
     room, whichever direction the rule pushes it along: the wall limit of one direction does not
     carry over to the next."""
-    from pushgraspthrow.envs.singulation import _through
+    from pushgraspthrow.pushing.singulation import _through
 
     view, target_xy = _view([(0.45, 0.0)])
     xy = view.heightmap.grid.to_world(np.argwhere(np.ones(view.heightmap.grid.shape, bool)))
@@ -387,7 +387,7 @@ def test_a_free_target_mid_table_may_be_pushed_through_its_full_length_every_way
 def test_a_drag_never_presses_where_something_higher_stands_under_the_jaws() -> None:
     """The closed jaws come down on the dragged object's top; a taller neighbour under their
     footprint would stop them first (and the object would not move), so no such drag is made."""
-    from pushgraspthrow.envs.singulation import DRAG_BEHIND, _drag
+    from pushgraspthrow.pushing.singulation import DRAG_BEHIND, _drag
 
     centre, top = np.array([0.45, 0.0]), 0.05
     beside = _view([(0.45 - DRAG_BEHIND - 0.02, 0.0)])[0]  # behind the press point, under the jaws
@@ -407,7 +407,7 @@ def test_a_tall_neighbour_under_the_palm_blocks_a_jaw_axis_that_the_fingers_clea
     """Closing along y, the fingers stand 2.5-7.5 cm either side of the target and within 2.5 cm
     across; the palm reaches 10 cm along and 3.5 cm across. A tall neighbour 3 cm off the axis
     misses the fingers but not the palm."""
-    from pushgraspthrow.envs.singulation import _blocked_axes
+    from pushgraspthrow.pushing.singulation import _blocked_axes
 
     centre, axis, none = np.array([0.45, 0.0]), np.array([0.0, 1.0]), np.empty((0, 2))
     assert not _blocked_axes(centre, [(axis, 0.025)], none, under_palm=none)
@@ -419,7 +419,7 @@ def test_a_tall_neighbour_under_the_palm_blocks_a_jaw_axis_that_the_fingers_clea
 def test_under_palm_is_what_stands_higher_than_the_palm_at_the_grasp() -> None:
     """A 5 cm target is grasped with the TCP 2.5 cm up, the palm's underside 7.1 cm above that:
     a 10 cm neighbour is under the palm, a 5 cm one is not, and the target itself never is."""
-    from pushgraspthrow.envs.singulation import _under_palm
+    from pushgraspthrow.pushing.singulation import _under_palm
 
     view, _ = _view([(0.45, 0.0), (0.45, 0.06), (0.45, -0.06)])
     hm = view.heightmap
@@ -434,7 +434,7 @@ def test_under_palm_is_what_stands_higher_than_the_palm_at_the_grasp() -> None:
 def test_a_blocker_off_the_axis_line_is_pushed_further_off_it() -> None:
     """A neighbour that blocks the y axis 1 cm to the +x side of it is pushed on toward +x, out of the
     corridor the short way, not back across it."""
-    from pushgraspthrow.envs.singulation import _blocker_push
+    from pushgraspthrow.pushing.singulation import _blocker_push
 
     view, _ = _view([(0.45, 0.0), (0.46, 0.065)])
     hm = view.heightmap
@@ -449,7 +449,7 @@ def test_a_blocker_that_no_push_reaches_is_dragged_off_the_axis_by_its_top() -> 
     """A blocker 1 cm off the y axis: its drag presses on its top (no free table is needed beside
     it) and pulls it on toward +x, out of the jaws' corridor; against the wall the drag would be
     cut too short to clear the corridor, and none is made."""
-    from pushgraspthrow.envs.singulation import BLOCKER_DRAG, _blocker_drag
+    from pushgraspthrow.pushing.singulation import BLOCKER_DRAG, _blocker_drag
 
     view, _ = _view([(0.45, 0.0), (0.46, 0.065)])
     hm = view.heightmap
@@ -495,7 +495,7 @@ def test_no_drag_out_where_perception_rates_no_predicted_scene_graspable() -> No
 def test_pushes_along_the_same_line_the_same_way_are_alike() -> None:
     """A push that starts further back on a futile push's line covers the same ground first; one
     on a line 3 cm aside, turned 30 deg, higher, or a drag is another push."""
-    from pushgraspthrow.envs.singulation import _alike
+    from pushgraspthrow.pushing.singulation import _alike
 
     push = Push(np.array([0.45, 0.0, PUSH_Z]), 0.0, 0.1)
     assert _alike(Push(np.array([0.42, 0.01, PUSH_Z]), math.radians(10), 0.15), push)
@@ -510,7 +510,7 @@ def test_the_rule_does_not_repeat_a_push_like_one_that_changed_nothing() -> None
     that one; with every push it has futile, it makes its first again."""
     from dataclasses import replace
 
-    from pushgraspthrow.envs.singulation import _alike, _candidates
+    from pushgraspthrow.pushing.singulation import _alike, _candidates
 
     view, _ = _view([(0.45, 0.0), (0.45, 0.055), (0.40, -0.06)])
     view.target = replace(view.target, visibility=0.9)  # partly seen: no drag out

@@ -116,7 +116,7 @@ def perception_panel(view, push=None, grasp=None, height: int = 360,
     """What the robot saw and decided, as an (height, 2 height, 3) image like the paper's perception
     figure: the top-down colour heightmap with the target's outline, and the grasp-quality map with
     the push arrow (red; a drag's is orange) or the chosen grasp's jaws (green). ``view`` is a
-    PushGrasp-v0 view, ``push`` an :class:`~pushgraspthrow.envs.singulation.Push`."""
+    PushGrasp-v0 view, ``push`` an :class:`~pushgraspthrow.pushing.push.Push`."""
     hm, size = view.heightmap, view.heightmap.grid.size
     fig, axes = plt.subplots(1, 2, figsize=(2 * height / 100, height / 100), dpi=100)
     fig.subplots_adjust(left=0.01, right=0.99, bottom=0.01, top=0.9, wspace=0.04)

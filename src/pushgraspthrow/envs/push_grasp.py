@@ -30,7 +30,7 @@ centred on the target, plus the same 11 numbers: 523 floats).
 ``action="paper"`` (default): push start anywhere in the workspace. ``action="target"``: push
 start placed relative to the target (polar offset), which most pushes worth making need.
 ``action="residual"``: the policy corrects the push that the hand-written singulation rule
-(:mod:`pushgraspthrow.envs.singulation`) proposes for the current view (residual policy
+(:mod:`pushgraspthrow.pushing.singulation`) proposes for the current view (residual policy
 learning: the zero action is the rule's push); the observation then ends with that proposal.
 The rule's proposal may be a drag (a target against a wall that no push frees is pressed on its
 top and pulled off the wall, :meth:`~pushgraspthrow.sim.primitives.Primitives.drag`); the
@@ -103,14 +103,12 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
-from dataclasses import dataclass
 from typing import Any
 
 import gymnasium as gym
 import numpy as np
 
 from pushgraspthrow.envs.actions import clip_action, outcome_info
-from pushgraspthrow.envs.singulation import FINGERTIP_BELOW_TCP, PARTLY_HIDDEN, PUSH_Z, Push, heuristic_push
 from pushgraspthrow.errors import ConfigError, SimulationError
 from pushgraspthrow.grasping.first_look import SETTLE_S
 from pushgraspthrow.grasping.maps import CORE_FRACTION, Grasp, GraspMaps, max_pool, target_grasp
@@ -118,6 +116,9 @@ from pushgraspthrow.grasping.network import GraspNet
 from pushgraspthrow.perception.camera import RayCastCamera, SceneCachedCamera
 from pushgraspthrow.perception.heightmap import Heightmap, HeightmapBuilder
 from pushgraspthrow.perception.target import TargetDetection, TargetModel, detect_target
+from pushgraspthrow.pushing.push import PUSH_Z, Push
+from pushgraspthrow.pushing.singulation import heuristic_push
+from pushgraspthrow.pushing.view import View, futile
 from pushgraspthrow.scenes import scene_sampler
 from pushgraspthrow.sim.cell import WorkCell
 from pushgraspthrow.sim.free_gripper import FreeGripperPrimitives
@@ -138,36 +139,10 @@ SIMS = ("full", "fast")
 FAST_TIMESTEP = 0.004
 ACTIONS = ("paper", "target", "residual")
 CROP = 16  #: crop side in policy-map cells (8 mm)
-MIN_CHANGED_CELLS = 10  #: a push that changes fewer heightmap cells (4 mm) changed nothing (measured: 0 then)
-MIN_DRAG_MOVE = 0.02  #: a drag on the target that moves it less than this [m] slipped
-#: A sweep or drag of its cover that uncovers less of a partly covered target than this (a share
-#: of its top) was futile.
-MIN_UNCOVERED = 0.05
 RESIDUAL = np.array([0.015, 0.015, math.pi / 8, 0.02])  #: full-scale corrections of the residual action
 Sampler = Callable[[np.random.Generator], Scenario]
 
 
-@dataclass
-class View:
-    """What the robot sees at one moment."""
-
-    heightmap: Heightmap
-    target: TargetDetection
-    maps: GraspMaps
-    quality: float  #: the target's best grasp quality (0 when not visible)
-    anchor: np.ndarray  #: target position, or the centroid of what is seen when it is hidden
-    grasp: Grasp | None = None  #: the grasp on the target that ``quality`` rates (None when not visible)
-    proposal: Push | None = None  #: the rule's push (residual action only)
-    #: whether the target would be graspable on a (predicted) heightmap with this target mask, as
-    #: perception rates it (the rule's lookahead); None where no grasp rating is at hand
-    graspable: Callable[[Heightmap, np.ndarray], bool] | None = None
-    #: this episode's futile pushes: they changed nothing seen, the robot could not finish them,
-    #: (drags) they left the target where it was, or (sweeps, cover drags) they uncovered no more
-    #: of a partly covered target; the rule proposes none like them again
-    futile: tuple[Push, ...] = ()
-    #: the network's best quality on the target, jaws unchecked (the paper's beta; = ``quality``
-    #: without the jaw check; None where the env does not track it: jaw check and ``beta="grasp"``)
-    network_quality: float | None = None
 
 
 def improvement_reward(beta: float) -> float:
@@ -283,7 +258,7 @@ class PushGraspEnv(gym.Env):
         self.q_before = self._beta(self.view)
         self.cell.settle()  # what the push set rolling comes to rest before the camera looks
         view = self._perceive()
-        if _futile(push, result.ok, self.view, view):
+        if futile(push, result.ok, self.view, view):
             self.futile.append(push)
         self.view = self._propose(view)
         self.q_after = self._beta(self.view)
@@ -463,23 +438,6 @@ class PushGraspEnv(gym.Env):
         return np.clip(obs, self.observation_space.low, self.observation_space.high)
 
 
-def _futile(push: Push, finished: bool, before: View, after: View) -> bool:
-    """Whether ``push`` was futile: the robot could not finish it, it changed fewer than
-    ``MIN_CHANGED_CELLS`` heightmap cells by more than 5 mm (a jammed push, or one that slid over
-    everything), a drag pressed on the target moved it less than ``MIN_DRAG_MOVE`` (the jaws
-    slipped on it), or a sweep over a partly covered target (or a drag pressed off it) uncovered
-    less than ``MIN_UNCOVERED`` more of it (the cover stayed: the next sweep heads for another)."""
-    if not finished or int((np.abs(after.heightmap.height - before.heightmap.height) > 0.005).sum()) < MIN_CHANGED_CELLS:
-        return True
-    if not before.target.visible:
-        return False
-    pressed = push.drag and before.target.mask[tuple(before.heightmap.grid.clipped_cell(push.start[:2]))]
-    over = push.start[2] - FINGERTIP_BELOW_TCP > before.target.position[2]
-    if (before.target.visibility < PARTLY_HIDDEN and (over or push.drag) and not pressed
-            and after.target.visibility < before.target.visibility + MIN_UNCOVERED):
-        return True  # a sweep or drag of what covers the target that uncovered no more of it
-    return bool(pressed and after.target.visible
-                and np.linalg.norm(after.target.position[:2] - before.target.position[:2]) < MIN_DRAG_MOVE)
 
 
 def _crop(image: np.ndarray, centre: np.ndarray, heightmap: Heightmap) -> np.ndarray:

@@ -26,8 +26,9 @@ from pushgraspthrow.policies import Policy, as_policy, load_sb3, shipped_path
 from pushgraspthrow.sim.scenario import Scenario
 
 if TYPE_CHECKING:  # the envs pull in the grasp network (torch); `pgt report` needs only summarize
-    from pushgraspthrow.envs.push_grasp import PushGraspEnv, View
-    from pushgraspthrow.envs.singulation import Push
+    from pushgraspthrow.envs.push_grasp import PushGraspEnv
+    from pushgraspthrow.pushing.push import Push
+    from pushgraspthrow.pushing.view import View
     from pushgraspthrow.sim.primitives import PrimitiveResult
 
 LEARNED = ("sac", "ddpg")
@@ -58,12 +59,12 @@ RESIDUAL_SCOPES = ("visible", "all")
 
 class VisibleTargetResidual:
     """A residual push policy whose correction applies only to the rule's straight pushes while the
-    target is fully visible (seen >= ``singulation.PARTLY_HIDDEN`` of its top); on a covered or
+    target is fully visible (seen >= ``pushing.view.PARTLY_HIDDEN`` of its top); on a covered or
     hidden target, and to a drag, it returns the zero correction, so the rule's move is made as it
     stands."""
 
     def __init__(self, policy: Policy, env: PushGraspEnv) -> None:
-        from pushgraspthrow.envs.singulation import PARTLY_HIDDEN
+        from pushgraspthrow.pushing.view import PARTLY_HIDDEN
 
         self.policy, self.env, self.fully_visible = policy, env, PARTLY_HIDDEN
 

@@ -1,7 +1,7 @@
 """Push baselines for Task 1, working from perception only.
 
 ``random``: a uniformly random action. ``heuristic``: the hand-written singulation rule of
-:mod:`pushgraspthrow.envs.singulation` (push the neighbour that blocks the least-blocked jaw
+:mod:`pushgraspthrow.pushing.singulation` (push the neighbour that blocks the least-blocked jaw
 axis sideways, out of the jaws' corridor).
 """
 

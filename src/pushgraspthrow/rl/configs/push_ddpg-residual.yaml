@@ -1,5 +1,5 @@
 # Task 1 (PushGrasp-v0), DDPG, named configuration "residual": residual policy learning on the
-# perception-only singulation rule (envs/singulation.py). The policy sees the crop state (16x16
+# perception-only singulation rule (pushing/singulation.py). The policy sees the crop state (16x16
 # target-centred windows of grasp map and heightmap + the paper's 11 numbers) plus the rule's
 # proposed push (528 floats) and outputs a bounded correction of it (the zero action is the
 # rule's push). The first 1000 steps explore uniformly over the correction range (so that the

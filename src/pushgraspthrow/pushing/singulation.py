@@ -41,7 +41,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Iterator
-from dataclasses import dataclass, replace
+from dataclasses import replace
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -56,14 +56,14 @@ from pushgraspthrow.grasping.maps import (
     PALM_HALF_WIDTH,
     palm_underside,
 )
+from pushgraspthrow.pushing.push import PUSH_Z, Push
+from pushgraspthrow.pushing.view import PARTLY_HIDDEN, View
 from pushgraspthrow.sim.layout import WORKSPACE, rectangle_in_workspace
 from pushgraspthrow.sim.scenario import CUBE_HALF
 
 if TYPE_CHECKING:
-    from pushgraspthrow.envs.push_grasp import View
     from pushgraspthrow.perception.heightmap import Heightmap
 
-PUSH_Z = 0.025  #: push height above the table [m]
 FINGER_ROOM = 0.05  #: free space a finger needs beside the target [m]
 CORRIDOR = 0.025  #: half width of the jaws' corridor [m]
 PUSHER_REACH = FINGER_THICKNESS  #: closed jaws reach ahead of the TCP (one finger's thickness) [m]
@@ -71,9 +71,6 @@ WALL_GAP = 0.01  #: pushes end this far short of the walls [m]
 MIN_PUSH = 0.04  #: pushes shorter than this (cut by a wall) are not worth making [m]
 MIN_CARRY = 0.02  #: a push must carry what it meets at least this far [m]
 BLOCKER_PUSH = 0.15  #: length of a push that carries a blocker out of the jaws' corridor [m]
-#: A target seen less than this fraction of its top view is partly covered (and gets a sweep if
-#: something stands higher beside it): a block lying on a corner hides only 10-20% of a sponge.
-PARTLY_HIDDEN = 0.95
 SWEEP_CLEARANCE = 0.008  #: a sweep's fingertips pass this far above the target's top [m]
 RING_CELLS = 5  #: what covers the target is looked for this many cells around its visible part
 MIN_COVER_CELLS = 8  #: fewer higher cells than this beside the target are noise
@@ -95,17 +92,6 @@ DRAG_OUTS = (0.06, 0.08, 0.10, 0.12)  #: how far a drag may pull a blocked targe
 ALIKE_LINE, ALIKE_TURN = 0.025, math.radians(25)
 
 
-@dataclass(frozen=True)
-class Push:
-    """A push: the closed jaws come down at ``start`` (TCP, world [m]) and move ``length`` [m]
-    along ``direction`` [rad]. With ``drag``, they come down on the top of what lies under
-    ``start`` instead (``start[2]``: its seen top) and drag it along by friction
-    (:meth:`~pushgraspthrow.sim.primitives.Primitives.drag`)."""
-
-    start: np.ndarray
-    direction: float
-    length: float
-    drag: bool = False
 
 
 def heuristic_push(view: View) -> Push:
