@@ -55,8 +55,13 @@ def bench_steps(repeats: int) -> dict:
             for _ in range(n):
                 mujoco.mj_step(m, d)
             rates.append(n / (time.perf_counter() - t))
-        out[label] = {"objects": len(cell.object_names), "contacts": int(d.ncon), "timestep_s": m.opt.timestep,
-                      "steps_per_s": float(np.median(rates)), "rtf": float(np.median(rates) * m.opt.timestep)}
+        out[label] = {
+            "objects": len(cell.object_names),
+            "contacts": int(d.ncon),
+            "timestep_s": m.opt.timestep,
+            "steps_per_s": float(np.median(rates)),
+            "rtf": float(np.median(rates) * m.opt.timestep),
+        }
     return out
 
 
@@ -68,8 +73,14 @@ def _timed(fn) -> tuple[float, float, object]:
 
 def _summary(walls: list[float], sims: list[float], oks: list[bool]) -> dict:
     w, s = np.array(walls), np.array(sims)
-    return {"n": len(w), "wall_ms_median": float(np.median(w) * 1e3), "wall_ms_p90": float(np.percentile(w, 90) * 1e3),
-            "sim_s_median": float(np.median(s)), "rtf_median": float(np.median(s / w)), "ok_rate": float(np.mean(oks))}
+    return {
+        "n": len(w),
+        "wall_ms_median": float(np.median(w) * 1e3),
+        "wall_ms_p90": float(np.percentile(w, 90) * 1e3),
+        "sim_s_median": float(np.median(s)),
+        "rtf_median": float(np.median(s / w)),
+        "ok_rate": float(np.mean(oks)),
+    }
 
 
 def bench_push_grasp(repeats: int) -> dict:
@@ -126,21 +137,30 @@ def main() -> None:
         os.sched_setaffinity(0, {sorted(os.sched_getaffinity(0))[0]})
     results = {"steps": bench_steps(5), **bench_push_grasp(args.repeats), **bench_throw(args.repeats)}
     rev = subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True, text=True).stdout.strip()
-    results["meta"] = {"date": date.today().isoformat(), "machine": f"{platform.processor() or platform.machine()}, "
-                       f"{os.cpu_count()} cores (pinned to 1)", "python": platform.python_version(),
-                       "mujoco": mujoco.__version__, "git": rev, "repeats": args.repeats}
+    results["meta"] = {
+        "date": date.today().isoformat(),
+        "machine": f"{platform.processor() or platform.machine()}, {os.cpu_count()} cores (pinned to 1)",
+        "python": platform.python_version(),
+        "mujoco": mujoco.__version__,
+        "git": rev,
+        "repeats": args.repeats,
+    }
     Path(args.json).parent.mkdir(parents=True, exist_ok=True)
     Path(args.json).write_text(json.dumps(results, indent=2) + "\n")
     for label, s in results["steps"].items():
-        print(f"physics ({label}): {s['objects']} objects, {s['contacts']} active contacts, dt "
-              f"{s['timestep_s'] * 1e3:.0f} ms: {s['steps_per_s']:.0f} steps/s ({s['rtf']:.0f}x real time)")
+        print(
+            f"physics ({label}): {s['objects']} objects, {s['contacts']} active contacts, dt "
+            f"{s['timestep_s'] * 1e3:.0f} ms: {s['steps_per_s']:.0f} steps/s ({s['rtf']:.0f}x real time)"
+        )
     print()
     print("| primitive | n | wall ms (median) | wall ms (p90) | simulated s | real-time factor | ok |")
     print("|---|---|---|---|---|---|---|")
     for name in ("push", "grasp", "throw_from_pose", "throw_with_carry"):
         r = results[name]
-        print(f"| {name} | {r['n']} | {r['wall_ms_median']:.0f} | {r['wall_ms_p90']:.0f} | {r['sim_s_median']:.2f} | "
-              f"{r['rtf_median']:.0f}x | {r['ok_rate'] * 100:.0f}% |")
+        print(
+            f"| {name} | {r['n']} | {r['wall_ms_median']:.0f} | {r['wall_ms_p90']:.0f} | {r['sim_s_median']:.2f} | "
+            f"{r['rtf_median']:.0f}x | {r['ok_rate'] * 100:.0f}% |"
+        )
 
 
 if __name__ == "__main__":

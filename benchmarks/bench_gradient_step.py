@@ -45,15 +45,29 @@ def _model(algo: type, skip_critic_grads: bool, fused: bool, cnn: bool = False) 
     kwargs: dict = {"optimizer_kwargs": {"fused": True}} if fused else {}
     if cnn:
         kwargs["features_extractor_class"] = PushStateFeatures
-    model = algo("MlpPolicy", _Shapes(), buffer_size=2000, learning_starts=0, batch_size=BATCH, seed=0,
-                 policy_kwargs={"net_arch": [256, 256], **kwargs}, device="cpu")
+    model = algo(
+        "MlpPolicy",
+        _Shapes(),
+        buffer_size=2000,
+        learning_starts=0,
+        batch_size=BATCH,
+        seed=0,
+        policy_kwargs={"net_arch": [256, 256], **kwargs},
+        device="cpu",
+    )
     if skip_critic_grads:
         speed_up_updates(model)
     rng = np.random.default_rng(0)
     for _ in range(1000):
         obs = rng.random((1, STATE), dtype=np.float32)
-        model.replay_buffer.add(obs, rng.random((1, STATE), dtype=np.float32),
-                                rng.uniform(-1, 1, (1, ACTION)).astype(np.float32), rng.random(1), np.zeros(1), [{}])
+        model.replay_buffer.add(
+            obs,
+            rng.random((1, STATE), dtype=np.float32),
+            rng.uniform(-1, 1, (1, ACTION)).astype(np.float32),
+            rng.random(1),
+            np.zeros(1),
+            [{}],
+        )
     model._setup_learn(1)
     return model
 
@@ -65,10 +79,20 @@ def main() -> None:
     parser.add_argument("--json", type=Path, help="write the numbers here")
     args = parser.parse_args()
     use_one_thread()
-    variants = {"stock": (False, False), "skip_critic_grads": (True, False), "training": (True, True),
-                "push_cnn": (True, True, True)}
-    result: dict = {"steps": args.steps, "rounds": args.rounds, "batch": BATCH, "state": STATE,
-                    "date": date.today().isoformat(), "environment": environment()}
+    variants = {
+        "stock": (False, False),
+        "skip_critic_grads": (True, False),
+        "training": (True, True),
+        "push_cnn": (True, True, True),
+    }
+    result: dict = {
+        "steps": args.steps,
+        "rounds": args.rounds,
+        "batch": BATCH,
+        "state": STATE,
+        "date": date.today().isoformat(),
+        "environment": environment(),
+    }
     for name, algo in (("sac", SAC), ("ddpg", DDPG)):
         models = {v: _model(algo, *flags) for v, flags in variants.items()}
         times: dict[str, list[float]] = {v: [] for v in variants}

@@ -35,9 +35,13 @@ def main() -> None:
     args = parser.parse_args()
     if hasattr(os, "sched_setaffinity"):
         os.sched_setaffinity(0, {sorted(os.sched_getaffinity(0))[0]})
-    times: dict[str, list[float]] = {"render (ray cast, 320x240)": [], "heightmap (RGB-D to 100x100)": [],
-                                     "target detection": [], "grasp network (100x100 maps)": [],
-                                     "analytic grasp maps (16 angles)": []}
+    times: dict[str, list[float]] = {
+        "render (ray cast, 320x240)": [],
+        "heightmap (RGB-D to 100x100)": [],
+        "target detection": [],
+        "grasp network (100x100 maps)": [],
+        "analytic grasp maps (16 angles)": [],
+    }
     scorer = JawFitScorer()
     torch.set_num_threads(1)
     net = GraspNet.shipped()
@@ -62,8 +66,10 @@ def main() -> None:
             scorer(hm, target.mask)
             times["analytic grasp maps (16 angles)"].append(time.perf_counter() - t)
     rev = subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True, text=True).stdout.strip()
-    out = {k: {"median_ms": float(np.median(v) * 1e3), "p90_ms": float(np.percentile(v, 90) * 1e3), "n": len(v)}
-           for k, v in times.items()}
+    out = {
+        k: {"median_ms": float(np.median(v) * 1e3), "p90_ms": float(np.percentile(v, 90) * 1e3), "n": len(v)}
+        for k, v in times.items()
+    }
     out["meta"] = {"date": date.today().isoformat(), "git": rev, "cores": "pinned to 1"}
     Path(args.json).parent.mkdir(parents=True, exist_ok=True)
     Path(args.json).write_text(json.dumps(out, indent=2) + "\n")

@@ -51,8 +51,7 @@ def graspable_after(env: PushGraspEnv) -> tuple[bool, bool]:
     if not view.target.visible:
         return False, False
     paper = target_grasp(view.maps, view.target.mask, None, env.grasp_core)
-    return (paper is not None and paper.quality > PAPER_GRASP_THRESHOLD,
-            view.quality > CLEAR_GRASP_THRESHOLD)
+    return (paper is not None and paper.quality > PAPER_GRASP_THRESHOLD, view.quality > CLEAR_GRASP_THRESHOLD)
 
 
 def play(env: PushGraspEnv, scenario, seed: int, action: np.ndarray) -> tuple[tuple[bool, bool], float]:
@@ -73,8 +72,11 @@ def main() -> None:
         parser.error("--pushes: expected at least 2")
     use_one_thread()
     config = dict(state="crop", jaw_check=True, grasp_threshold=CLEAR_GRASP_THRESHOLD)
-    envs = {(sim, action): PushGraspEnv(sim=sim, action=action, **config)
-            for sim in ("full", "fast") for action in ("paper", "residual")}
+    envs = {
+        (sim, action): PushGraspEnv(sim=sim, action=action, **config)
+        for sim in ("full", "fast")
+        for action in ("paper", "residual")
+    }
     rng = np.random.default_rng(args.seed)
     rows = []
     for i in tqdm(range(args.pushes), desc="pushes", unit="push"):
@@ -88,32 +90,52 @@ def main() -> None:
         full, full_s = play(envs["full", kind], scenario, seed, action)
         moved, _ = play(envs["full", kind], scenario, seed, nudged)
         fast, fast_s = play(envs["fast", kind], scenario, seed, action)
-        rows.append({"seed": seed, "policy": "random" if kind == "paper" else "rule", "full": full, "full_1mm": moved,
-                     "fast": fast, "full_s": full_s, "fast_s": fast_s})
+        rows.append(
+            {
+                "seed": seed,
+                "policy": "random" if kind == "paper" else "rule",
+                "full": full,
+                "full_1mm": moved,
+                "fast": fast,
+                "full_s": full_s,
+                "fast_s": fast_s,
+            }
+        )
     print(json.dumps(summary(rows), indent=2))
     if args.json:
         args.json.parent.mkdir(parents=True, exist_ok=True)
-        out = {**summary(rows), "pushes": args.pushes, "seed": args.seed, "date": date.today().isoformat(),
-               "environment": environment(), "records": rows}
+        out = {
+            **summary(rows),
+            "pushes": args.pushes,
+            "seed": args.seed,
+            "date": date.today().isoformat(),
+            "environment": environment(),
+            "records": rows,
+        }
         args.json.write_text(json.dumps(out, indent=1) + "\n")
 
 
 def summary(rows: list[dict]) -> dict:
     """The benchmark's numbers from its per-push records."""
+
     def agree(a: str, b: str, criterion: slice | int) -> float:
         pick = (lambda g: g[0] or g[1]) if criterion == "either" else (lambda g: g[criterion])
         return float(np.mean([pick(r[a]) == pick(r[b]) for r in rows]))
 
     full_ms, fast_ms = 1000 * np.mean([r["full_s"] for r in rows]), 1000 * np.mean([r["fast_s"] for r in rows])
     return {
-        "full_step_ms": round(float(full_ms), 1), "fast_step_ms": round(float(fast_ms), 1),
+        "full_step_ms": round(float(full_ms), 1),
+        "fast_step_ms": round(float(fast_ms), 1),
         "speedup": round(float(full_ms / fast_ms), 2),
         "agreement": round(agree("full", "fast", "either"), 3),
         "self_agreement": round(agree("full", "full_1mm", "either"), 3),
         "agreement_paper_criterion": round(agree("full", "fast", 0), 3),
         "agreement_pipeline_criterion": round(agree("full", "fast", 1), 3),
-        **{f"{key}_{policy}": value for policy in ("random", "rule")
-           for key, value in _speeds([r for r in rows if r["policy"] == policy]).items()},
+        **{
+            f"{key}_{policy}": value
+            for policy in ("random", "rule")
+            for key, value in _speeds([r for r in rows if r["policy"] == policy]).items()
+        },
         "graspable_after_full": round(float(np.mean([r["full"][0] or r["full"][1] for r in rows])), 3),
         "graspable_after_fast": round(float(np.mean([r["fast"][0] or r["fast"][1] for r in rows])), 3),
     }
@@ -125,8 +147,11 @@ def _speeds(rows: list[dict]) -> dict:
     if not rows:
         return {}
     full_ms, fast_ms = 1000 * np.mean([r["full_s"] for r in rows]), 1000 * np.mean([r["fast_s"] for r in rows])
-    return {"full_step_ms": round(float(full_ms), 1), "fast_step_ms": round(float(fast_ms), 1),
-            "speedup": round(float(full_ms / fast_ms), 2)}
+    return {
+        "full_step_ms": round(float(full_ms), 1),
+        "fast_step_ms": round(float(fast_ms), 1),
+        "speedup": round(float(full_ms / fast_ms), 2),
+    }
 
 
 if __name__ == "__main__":

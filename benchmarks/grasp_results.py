@@ -60,42 +60,63 @@ def main() -> None:
     parser.add_argument("--seeds", type=int, nargs="+", default=[0, 1000, 2000])
     parser.add_argument("--calibration-scenes", type=int, default=200)
     parser.add_argument("--workers", type=int, default=2)
-    parser.add_argument("--calibration-only", action="store_true",
-                        help="rerun only the calibration; keep the suites' results in the summary")
+    parser.add_argument(
+        "--calibration-only",
+        action="store_true",
+        help="rerun only the calibration; keep the suites' results in the summary",
+    )
     args = parser.parse_args()
     t0, revision = time.perf_counter(), git_revision()  # before this run writes into the tree
     jobs = [(suite, seed, args.episodes) for suite in ("grasp-isolated", "grasp-clutter") for seed in args.seeds]
     seeds = list(range(CALIBRATION_SEED, CALIBRATION_SEED + args.calibration_scenes))
-    chunks = [seeds[i::args.workers * 2] for i in range(args.workers * 2)]
+    chunks = [seeds[i :: args.workers * 2] for i in range(args.workers * 2)]
     with get_context("spawn").Pool(args.workers) as pool:
         reports = [] if args.calibration_only else pool.map(_suite_job, jobs)
         calibration = [r for part in pool.map(_calibration_job, chunks) for r in part]
     write_jsonl("results/grasp-calibration/network.jsonl", calibration)
     table = reliability(calibration)
-    plot_reliability(table, Path("docs/grasp_reliability.png"),
-                     f"grasp network reliability ({len(calibration)} executed grasps)")
+    plot_reliability(
+        table, Path("docs/grasp_reliability.png"), f"grasp network reliability ({len(calibration)} executed grasps)"
+    )
     clear_records = [r for r in calibration if r["jaws_clear"]]
     clear_table = reliability(clear_records)
-    plot_reliability(clear_table, Path("docs/grasp_reliability_jaws_clear.png"),
-                     f"grasps whose jaws come down clear ({len(clear_records)})")
+    plot_reliability(
+        clear_table,
+        Path("docs/grasp_reliability_jaws_clear.png"),
+        f"grasps whose jaws come down clear ({len(clear_records)})",
+    )
     q = np.array([r["quality"] for r in calibration])
     ok = np.array([r["success"] for r in calibration])
     clear = np.array([r["jaws_clear"] for r in calibration])
     gated = (q > 0.7) & clear  # what PushGrasp-v0 executes: network quality > 0.7 and the jaws clear
-    calib = {"trials": len(calibration), "success_if_q_gt_0.7": float(ok[q > 0.7].mean()),
-             "n_q_gt_0.7": int((q > 0.7).sum()), "success_if_q_gt_0.7_and_jaws_clear": float(ok[gated].mean()),
-             "n_q_gt_0.7_and_jaws_clear": int(gated.sum()), "bins": table,
-             "bins_jaws_clear": clear_table,
-             "date": date.today().isoformat(), "git": revision}
+    calib = {
+        "trials": len(calibration),
+        "success_if_q_gt_0.7": float(ok[q > 0.7].mean()),
+        "n_q_gt_0.7": int((q > 0.7).sum()),
+        "success_if_q_gt_0.7_and_jaws_clear": float(ok[gated].mean()),
+        "n_q_gt_0.7_and_jaws_clear": int(gated.sum()),
+        "bins": table,
+        "bins_jaws_clear": clear_table,
+        "date": date.today().isoformat(),
+        "git": revision,
+    }
     if args.calibration_only:
         summary = json.loads(Path("results/grasp_summary.json").read_text())
         summary["calibration"] = calib
     else:
-        summary = {"date": date.today().isoformat(), "git": revision, "episodes": args.episodes,
-                   "seeds": args.seeds, "wall_s": round(time.perf_counter() - t0, 1), "suites": {},
-                   "calibration": calib}
-    print(f"| suite | grasper | success (mean +- std over {len(args.seeds)} seeds x {args.episodes}) | "
-          "success if q > 0.7 |\n|---|---|---|---|")
+        summary = {
+            "date": date.today().isoformat(),
+            "git": revision,
+            "episodes": args.episodes,
+            "seeds": args.seeds,
+            "wall_s": round(time.perf_counter() - t0, 1),
+            "suites": {},
+            "calibration": calib,
+        }
+    print(
+        f"| suite | grasper | success (mean +- std over {len(args.seeds)} seeds x {args.episodes}) | "
+        "success if q > 0.7 |\n|---|---|---|---|"
+    )
     for suite in ("grasp-isolated", "grasp-clutter"):
         for algo in GRASPERS:
             rows = [r for rep in reports if rep["suite"] == suite for r in rep["results"] if r["algo"] == algo]
@@ -104,13 +125,20 @@ def main() -> None:
             rates = np.array([r["success_rate"] for r in rows])
             conf = [r["success_if_q_gt_0.7"] for r in rows if r["success_if_q_gt_0.7"] is not None]
             summary["suites"].setdefault(suite, {})[algo] = {
-                "mean": float(rates.mean()), "std": float(rates.std()), "per_seed": rates.tolist(),
-                "success_if_q_gt_0.7": float(np.mean(conf)) if conf else None}
-            print(f"| {suite} | {algo} | {rates.mean() * 100:.1f} +- {rates.std() * 100:.1f}% | "
-                  f"{np.mean(conf) * 100:.1f}% |")
-    print(f"\ncalibration: {len(calibration)} grasps, {int((q > 0.7).sum())} with q > 0.7, of which "
-          f"{ok[q > 0.7].mean() * 100:.1f}% succeeded; {int(gated.sum())} with q > 0.7 and the jaws clear, of which "
-          f"{ok[gated].mean() * 100:.1f}% succeeded")
+                "mean": float(rates.mean()),
+                "std": float(rates.std()),
+                "per_seed": rates.tolist(),
+                "success_if_q_gt_0.7": float(np.mean(conf)) if conf else None,
+            }
+            print(
+                f"| {suite} | {algo} | {rates.mean() * 100:.1f} +- {rates.std() * 100:.1f}% | "
+                f"{np.mean(conf) * 100:.1f}% |"
+            )
+    print(
+        f"\ncalibration: {len(calibration)} grasps, {int((q > 0.7).sum())} with q > 0.7, of which "
+        f"{ok[q > 0.7].mean() * 100:.1f}% succeeded; {int(gated.sum())} with q > 0.7 and the jaws clear, of which "
+        f"{ok[gated].mean() * 100:.1f}% succeeded"
+    )
     print("| predicted quality | grasps | observed success |\n|---|---|---|")
     for b in table:
         observed = "-" if b["success"] is None else f"{b['success'] * 100:.0f}%"

@@ -87,8 +87,9 @@ def main() -> None:
     print(json.dumps(out, indent=2))
     if args.json:
         args.json.parent.mkdir(parents=True, exist_ok=True)
-        args.json.write_text(json.dumps({**out, "date": date.today().isoformat(), "environment": environment()},
-                                        indent=2) + "\n")
+        args.json.write_text(
+            json.dumps({**out, "date": date.today().isoformat(), "environment": environment()}, indent=2) + "\n"
+        )
 
 
 if __name__ == "__main__":

@@ -58,8 +58,9 @@ class _Probe(nn.Module):
     def __init__(self, front: str) -> None:
         super().__init__()
         self.front = _front_end(front)
-        self.head = nn.Sequential(nn.Linear(self.front.features_dim + 4, 256), nn.ReLU(), nn.Linear(256, 256), nn.ReLU(),
-                                  nn.Linear(256, 1))
+        self.head = nn.Sequential(
+            nn.Linear(self.front.features_dim + 4, 256), nn.ReLU(), nn.Linear(256, 256), nn.ReLU(), nn.Linear(256, 1)
+        )
 
     def forward(self, obs: torch.Tensor, action: torch.Tensor) -> torch.Tensor:
         return self.head(torch.cat([self.front(obs), action], dim=1)).squeeze(-1)
@@ -80,7 +81,7 @@ def probe(front: str, obs: np.ndarray, actions: np.ndarray, labels: np.ndarray, 
     """Train the probe with ``front`` on 75% of the transitions; held-out AUC and log-loss."""
     rng = np.random.default_rng(seed)
     order = rng.permutation(len(labels))
-    train, test = order[: len(order) * 3 // 4], order[len(order) * 3 // 4:]
+    train, test = order[: len(order) * 3 // 4], order[len(order) * 3 // 4 :]
     torch.manual_seed(seed)
     net = _Probe(front)
     opt = torch.optim.Adam(net.parameters(), 3e-4)
@@ -110,9 +111,15 @@ def main() -> None:
     args = parser.parse_args()
     use_one_thread()
     obs, actions, labels = load_transitions(args.buffer)
-    result: dict = {"buffer": str(args.buffer), "transitions": len(labels), "grasps": int(labels.sum()),
-                    "epochs": args.epochs, "seed": args.seed, "date": date.today().isoformat(),
-                    "environment": environment()}
+    result: dict = {
+        "buffer": str(args.buffer),
+        "transitions": len(labels),
+        "grasps": int(labels.sum()),
+        "epochs": args.epochs,
+        "seed": args.seed,
+        "date": date.today().isoformat(),
+        "environment": environment(),
+    }
     for front in ("flat", "numbers", "push_cnn"):
         result[front] = probe(front, obs, actions, labels, args.epochs, args.seed)
         print(front, result[front], flush=True)

@@ -63,42 +63,74 @@ def main() -> None:
     t0 = time.perf_counter()
     if not args.resume:
         shutil.rmtree(CHUNKS, ignore_errors=True)
-    jobs = [(suite, [a for a in args.algos if not _chunk_file(suite, a, args.seed + k, n).exists()],
-             args.seed + k, n, files)
-            for suite in args.suites for k in range(0, args.episodes, CHUNK) for n in [min(CHUNK, args.episodes - k)]]
+    jobs = [
+        (
+            suite,
+            [a for a in args.algos if not _chunk_file(suite, a, args.seed + k, n).exists()],
+            args.seed + k,
+            n,
+            files,
+        )
+        for suite in args.suites
+        for k in range(0, args.episodes, CHUNK)
+        for n in [min(CHUNK, args.episodes - k)]
+    ]
     jobs = [job for job in jobs if job[1]]
     with get_context("spawn").Pool(args.workers) as pool:
         for _ in tqdm(pool.imap_unordered(_job, jobs), total=len(jobs), desc="chunks", unit="chunk"):
             pass
-    parts = [(suite, algo, read_jsonl(_chunk_file(suite, algo, args.seed + k, min(CHUNK, args.episodes - k))))
-             for suite in args.suites for algo in args.algos for k in range(0, args.episodes, CHUNK)]
-    summary = {"date": date.today().isoformat(), "git": git_revision(), "episodes_per_row": args.episodes,
-               "seed": args.seed, "paper": PAPER, "suites": {}}
+    parts = [
+        (suite, algo, read_jsonl(_chunk_file(suite, algo, args.seed + k, min(CHUNK, args.episodes - k))))
+        for suite in args.suites
+        for algo in args.algos
+        for k in range(0, args.episodes, CHUNK)
+    ]
+    summary = {
+        "date": date.today().isoformat(),
+        "git": git_revision(),
+        "episodes_per_row": args.episodes,
+        "seed": args.seed,
+        "paper": PAPER,
+        "suites": {},
+    }
     for suite in args.suites:
         print(f"\n### {suite} ({args.episodes} episodes per row)\n")
-        print("| policy | row | success | actions | pushes | out of workspace | inaccurate grasp | push budget | "
-              "throw miss |")
+        print(
+            "| policy | row | success | actions | pushes | out of workspace | inaccurate grasp | push budget | "
+            "throw miss |"
+        )
         print("|---|---|---|---|---|---|---|---|---|")
         for algo in args.algos:
             records = [r for s, a, recs in parts if s == suite and a == algo for r in recs]
             records.sort(key=lambda r: (r["row"], r["seed"]))
             write_jsonl(Path("results") / suite / f"{suite}_{algo}_seed{args.seed}.jsonl", records)
-            rows = {row: summarize([r for r in records if r["row"] == row])
-                    for row in dict.fromkeys(r["row"] for r in records)}
+            rows = {
+                row: summarize([r for r in records if r["row"] == row])
+                for row in dict.fromkeys(r["row"] for r in records)
+            }
             total = summarize(records)
-            summary["suites"].setdefault(suite, {})[algo] = {**total, "rows": rows, "episodes_per_row": args.episodes,
-                                                             "date": summary["date"], "git": summary["git"]}
+            summary["suites"].setdefault(suite, {})[algo] = {
+                **total,
+                "rows": rows,
+                "episodes_per_row": args.episodes,
+                "date": summary["date"],
+                "git": summary["git"],
+            }
             for row, t in {**rows, "all": total}.items():
                 f = t["failures"]
-                print(f"| {algo} | {row} | {t['success_rate'] * 100:.1f}% | {t['avg_actions']:.2f} | "
-                      f"{t['avg_pushes']:.2f} | {f['target_out_of_workspace']} | {f['inaccurate_grasp']} | "
-                      f"{f['push_budget_exhausted']} | {f['throw_miss']} |")
+                print(
+                    f"| {algo} | {row} | {t['success_rate'] * 100:.1f}% | {t['avg_actions']:.2f} | "
+                    f"{t['avg_pushes']:.2f} | {f['target_out_of_workspace']} | {f['inaccurate_grasp']} | "
+                    f"{f['push_budget_exhausted']} | {f['throw_miss']} |"
+                )
     summary["wall_s"] = round(time.perf_counter() - t0, 1)
     path = Path("results/task1_summary.json")
     if path.exists():  # keep the suites and policies measured by earlier runs
         earlier = json.loads(path.read_text()).get("suites", {})
-        summary["suites"] = {suite: {**earlier.get(suite, {}), **summary["suites"].get(suite, {})}
-                             for suite in {**earlier, **summary["suites"]}}
+        summary["suites"] = {
+            suite: {**earlier.get(suite, {}), **summary["suites"].get(suite, {})}
+            for suite in {**earlier, **summary["suites"]}
+        }
     write_json(path, summary)
     print(f"\nwall {summary['wall_s']:.0f} s on {args.workers} processes; summary in results/task1_summary.json")
 

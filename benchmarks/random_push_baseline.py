@@ -40,9 +40,14 @@ def main() -> None:
             ret, done = ret + float(reward), terminated or truncated
         successes.append(bool(info["success"]))
         returns.append(ret)
-    result = {"episodes": cfg.eval_episodes, "eval_seed": cfg.eval_seed, "env_kwargs": cfg.env_kwargs,
-              "success_rate": float(np.mean(successes)), "mean_return": round(float(np.mean(returns)), 4),
-              "environment": environment()}
+    result = {
+        "episodes": cfg.eval_episodes,
+        "eval_seed": cfg.eval_seed,
+        "env_kwargs": cfg.env_kwargs,
+        "success_rate": float(np.mean(successes)),
+        "mean_return": round(float(np.mean(returns)), 4),
+        "environment": environment(),
+    }
     print(json.dumps({k: result[k] for k in ("episodes", "success_rate", "mean_return")}))
     if args.json:
         args.json.write_text(json.dumps(result, indent=2) + "\n")

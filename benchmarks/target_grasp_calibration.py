@@ -41,10 +41,20 @@ OUT = Path("results/target-grasp-calibration")
 BIN_BAR = 0.9  #: every bin above the reported threshold succeeded at least this often
 
 
-def _record(kind: str, seed: int, look: int, view: View, result: PrimitiveResult, success: bool, executed: bool) -> dict:
-    return {"kind": kind, "seed": seed, "look": look, "visibility": round(view.target.visibility, 3),
-            "quality": round(view.grasp.quality, 4), "turn": round(view.grasp.turn, 4), "success": success,
-            "executed": executed, "reason": grasp_failure(result, success)}
+def _record(
+    kind: str, seed: int, look: int, view: View, result: PrimitiveResult, success: bool, executed: bool
+) -> dict:
+    return {
+        "kind": kind,
+        "seed": seed,
+        "look": look,
+        "visibility": round(view.target.visibility, 3),
+        "quality": round(view.grasp.quality, 4),
+        "turn": round(view.grasp.turn, 4),
+        "success": success,
+        "executed": executed,
+        "reason": grasp_failure(result, success),
+    }
 
 
 def _episodes(items: list[tuple[str, int]]) -> list[list[dict]]:
@@ -98,19 +108,39 @@ def main() -> None:
     turned = [r for r in records if r["turn"]]
     turned_success = float(np.mean([r["success"] for r in turned] or [np.nan]))
     threshold = lowest_threshold(table)
-    plot_reliability(table, Path("docs/target_grasp_reliability.png"),
-                     f"clear target grasps along the rule's episodes ({len(records)})",
-                     thresholds=(0.7,) if threshold is None else (0.7, threshold))
-    per_kind = {k: {"n": sum(r["kind"] == k for r in records),
-                    "success": float(np.mean([r["success"] for r in records if r["kind"] == k] or [np.nan]))}
-                for k in KINDS}
-    write_json(OUT / "summary.json", {
-        "episodes_per_kind": args.episodes, "seed": args.seed, "grasps": len(records), "bins": table,
-        "bins_fully_seen": seen, "per_kind": per_kind,
-        "turned": {"n": len(turned), "success": turned_success, "bins": reliability(turned)},
-        "lowest_threshold": threshold, "bin_bar": BIN_BAR,
-        "wall_s": round(time.perf_counter() - t0, 1), "date": date.today().isoformat(), "git": git_revision()})
-    print("| predicted quality | grasps | observed success | target seen >= 95%: grasps | success |\n|---|---|---|---|---|")
+    plot_reliability(
+        table,
+        Path("docs/target_grasp_reliability.png"),
+        f"clear target grasps along the rule's episodes ({len(records)})",
+        thresholds=(0.7,) if threshold is None else (0.7, threshold),
+    )
+    per_kind = {
+        k: {
+            "n": sum(r["kind"] == k for r in records),
+            "success": float(np.mean([r["success"] for r in records if r["kind"] == k] or [np.nan])),
+        }
+        for k in KINDS
+    }
+    write_json(
+        OUT / "summary.json",
+        {
+            "episodes_per_kind": args.episodes,
+            "seed": args.seed,
+            "grasps": len(records),
+            "bins": table,
+            "bins_fully_seen": seen,
+            "per_kind": per_kind,
+            "turned": {"n": len(turned), "success": turned_success, "bins": reliability(turned)},
+            "lowest_threshold": threshold,
+            "bin_bar": BIN_BAR,
+            "wall_s": round(time.perf_counter() - t0, 1),
+            "date": date.today().isoformat(),
+            "git": git_revision(),
+        },
+    )
+    print(
+        "| predicted quality | grasps | observed success | target seen >= 95%: grasps | success |\n|---|---|---|---|---|"
+    )
     for b, s in zip(table, seen):
         pct = lambda r: "-" if r["success"] is None else f"{r['success'] * 100:.0f}%"  # noqa: E731
         print(f"| {b['lo']:.1f}-{b['hi']:.1f} | {b['n']} | {pct(b)} | {s['n']} | {pct(s)} |")

@@ -43,8 +43,13 @@ def keep_training_records(runs: str, configs: list[str], seeds: list[int], out: 
             for name in ("config.yaml", "meta.json", "curve.csv"):
                 shutil.copyfile(run / name, dest / name)
             rows = [line.split(",") for line in (run / "curve.csv").read_text().splitlines()[1:]]
-            ax.plot([int(r[0]) for r in rows], [100 * float(r[2]) for r in rows], color=f"C{i}", alpha=0.8,
-                    label=config if seed == seeds[0] else None)
+            ax.plot(
+                [int(r[0]) for r in rows],
+                [100 * float(r[2]) for r in rows],
+                color=f"C{i}",
+                alpha=0.8,
+                label=config if seed == seeds[0] else None,
+            )
     ax.set_xlabel("env steps (one throw each)")
     ax.set_ylabel("success on 100 training-eval throws [%]")
     ax.set_ylim(40, 100)
@@ -61,15 +66,20 @@ def main() -> None:
     parser.add_argument("--seeds", type=int, nargs="+", default=[0, 1, 2])
     parser.add_argument("--episodes", type=int, default=500)
     parser.add_argument("--out", default="results/task2")
-    parser.add_argument("--configs", nargs="+", default=["sac", "ddpg"],
-                        help="training configurations (runs/throw_<config>_seed<k>), default sac ddpg")
+    parser.add_argument(
+        "--configs",
+        nargs="+",
+        default=["sac", "ddpg"],
+        help="training configurations (runs/throw_<config>_seed<k>), default sac ddpg",
+    )
     parser.add_argument("--workers", type=int, default=1, help="processes per evaluation (same records for any number)")
     args = parser.parse_args()
     rows: dict[tuple[str, bool], list[dict]] = {}
     training: dict[str, list[dict]] = {}
     for latency in (True, False):
-        base = evaluate_task2(["kernel", "ballistic"], args.episodes, 0, latency=latency, out_dir=args.out,
-                             workers=args.workers)
+        base = evaluate_task2(
+            ["kernel", "ballistic"], args.episodes, 0, latency=latency, out_dir=args.out, workers=args.workers
+        )
         for r in base["results"]:
             rows[(r["algo"], latency)] = [r]
         for config in args.configs:
@@ -78,19 +88,30 @@ def main() -> None:
                 run = Path(args.runs) / f"throw_{config}_seed{seed}"
                 if not (run / "model.zip").is_file():
                     continue
-                rep = evaluate_task2([algo], args.episodes, 0, latency=latency,
-                                     policy_files={algo: str(run / "model.zip")},
-                                     out_dir=Path(args.out) / f"{config}_seed{seed}", workers=args.workers)
+                rep = evaluate_task2(
+                    [algo],
+                    args.episodes,
+                    0,
+                    latency=latency,
+                    policy_files={algo: str(run / "model.zip")},
+                    out_dir=Path(args.out) / f"{config}_seed{seed}",
+                    workers=args.workers,
+                )
                 rows.setdefault((config, latency), []).append({**rep["results"][0], "training_seed": seed})
                 if latency:
                     training.setdefault(config, []).append(json.loads((run / "meta.json").read_text()))
     Path(args.out).mkdir(parents=True, exist_ok=True)
     keep_training_records(args.runs, args.configs, args.seeds, Path(args.out) / "training")
-    summary = {"episodes": args.episodes, "rows": {f"{a}|{'latency' if lat else 'no-latency'}": v
-                                                   for (a, lat), v in rows.items()}, "training": training}
+    summary = {
+        "episodes": args.episodes,
+        "rows": {f"{a}|{'latency' if lat else 'no-latency'}": v for (a, lat), v in rows.items()},
+        "training": training,
+    }
     (Path(args.out) / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
 
-    print("| policy | training seeds | success, latency 0-50 ms | success, no latency | median landing error | paper (sim) |")
+    print(
+        "| policy | training seeds | success, latency 0-50 ms | success, no latency | median landing error | paper (sim) |"
+    )
     print("|---|---|---|---|---|---|")
     for algo in (*args.configs, "ballistic", "kernel"):
         with_lat, without = rows.get((algo, True), []), rows.get((algo, False), [])
@@ -108,6 +129,7 @@ def main() -> None:
     print()
     runs = [Path(args.runs) / f"throw_{config}_seed{m['seed']}" for config, metas in training.items() for m in metas]
     print(training_table(runs))
+
 
 if __name__ == "__main__":
     main()

@@ -52,7 +52,9 @@ def throughput(run_dir: Path) -> dict[str, float | int | str]:
                 before_steps, before_wall = before_steps + s1 - s0, before_wall + t1 - t0
     last = max(p[-1][0] for p in _log_points(run_dir))
     return {
-        "run": run_dir.name, "algo": config.get("algo", "?"), "n_envs": int(config.get("n_envs", 1)),
+        "run": run_dir.name,
+        "algo": config.get("algo", "?"),
+        "n_envs": int(config.get("n_envs", 1)),
         "env_steps_logged": int(last),
         "with_updates": round(steps / wall, 2) if wall else float("nan"),
         "between_evaluations": round(float(np.median(windows)), 2) if windows else float("nan"),

@@ -9,10 +9,20 @@ import pytest
 from pushgraspthrow.cli import main
 
 
-@pytest.mark.parametrize("argv", [["--help"], ["demo", "--help"], ["scenario", "--help"],
-                                  ["scenario", "sample", "--help"], ["scenario", "check", "--help"],
-                                  ["train", "--help"], ["eval", "--help"], ["teach", "--help"],
-                                  ["report", "--help"]])
+@pytest.mark.parametrize(
+    "argv",
+    [
+        ["--help"],
+        ["demo", "--help"],
+        ["scenario", "--help"],
+        ["scenario", "sample", "--help"],
+        ["scenario", "check", "--help"],
+        ["train", "--help"],
+        ["eval", "--help"],
+        ["teach", "--help"],
+        ["report", "--help"],
+    ],
+)
 def test_help(argv, capsys) -> None:
     with pytest.raises(SystemExit) as info:
         main(argv)
@@ -40,8 +50,10 @@ def test_eval_rejects_unknown_policies_and_writes_json(tmp_path, capsys) -> None
     assert main(["eval", "task2", "--algo", "sac,ppo"]) == 2
     assert "--algo" in capsys.readouterr().err
     summary = tmp_path / "k.json"
-    assert main(["eval", "task2", "--algo", "kernel", "--episodes", "3", "--json", str(summary),
-                 "--out", str(tmp_path)]) == 0
+    assert (
+        main(["eval", "task2", "--algo", "kernel", "--episodes", "3", "--json", str(summary), "--out", str(tmp_path)])
+        == 0
+    )
     data = json.loads(summary.read_text())
     assert data["suite"] == "task2" and data["algo"] == "kernel" and data["episodes"] == 3
 
@@ -76,10 +88,14 @@ def test_demo_throws_with_the_shipped_policy_and_writes_video_and_picture(tmp_pa
 
 def test_push_eval_writes_the_design_json_fields(tmp_path) -> None:
     out = tmp_path / "task1.json"
-    assert main(["eval", "task1", "--algo", "heuristic", "--episodes", "1", "--json", str(out),
-                 "--out", str(tmp_path)]) == 0
+    assert (
+        main(["eval", "task1", "--algo", "heuristic", "--episodes", "1", "--json", str(out), "--out", str(tmp_path)])
+        == 0
+    )
     summary = json.loads(out.read_text())
-    assert {"suite", "algo", "episodes", "success_rate", "avg_actions", "avg_pushes", "failures", "wall_s"} <= set(summary)
+    assert {"suite", "algo", "episodes", "success_rate", "avg_actions", "avg_pushes", "failures", "wall_s"} <= set(
+        summary
+    )
     assert summary["suite"] == "task1" and len(summary["rows"]) == 10
     assert set(summary["failures"]) >= {"target_out_of_workspace", "inaccurate_grasp", "push_budget_exhausted"}
     assert summary["environment"]["mujoco"] and summary["environment"]["cpu"]  # what the records replay on
@@ -101,8 +117,15 @@ def _refused(argv: list[str], capsys) -> str:
     return err.splitlines()[-1]
 
 
-@pytest.mark.parametrize("argv", [["demo", "--seed", "-1"], ["scenario", "sample", "cubic", "--seed", "-1"],
-                                  ["eval", "task2", "--seed", "x"], ["train", "throw", "--seed", "-3"]])
+@pytest.mark.parametrize(
+    "argv",
+    [
+        ["demo", "--seed", "-1"],
+        ["scenario", "sample", "cubic", "--seed", "-1"],
+        ["eval", "task2", "--seed", "x"],
+        ["train", "throw", "--seed", "-3"],
+    ],
+)
 def test_bad_seeds_are_refused(argv, capsys) -> None:
     assert "--seed: expected a non-negative integer" in _refused(argv, capsys)
 
@@ -113,11 +136,15 @@ def test_wrong_kind_of_model_file_is_named(tmp_path, capsys) -> None:
     throw_sac, push_ddpg = str(shipped_path("throw", "sac")), str(shipped_path("push", "ddpg"))
     line = _refused(["eval", "task2", "--algo", "ddpg", "--policy", f"ddpg={throw_sac}", "--episodes", "1"], capsys)
     assert "throw_sac.zip: a SAC model, not DDPG" in line
-    line = _refused(["eval", "task2", "--algo", "ddpg", "--policy", f"ddpg={push_ddpg}", "--episodes", "1",
-                     "--out", str(tmp_path)], capsys)
+    line = _refused(
+        ["eval", "task2", "--algo", "ddpg", "--policy", f"ddpg={push_ddpg}", "--episodes", "1", "--out", str(tmp_path)],
+        capsys,
+    )
     assert "push_ddpg.zip: a model for observations" in line and "Throw-v0" in line
-    line = _refused(["eval", "task1", "--algo", "sac", "--policy", f"sac={throw_sac}", "--episodes", "1",
-                     "--out", str(tmp_path)], capsys)
+    line = _refused(
+        ["eval", "task1", "--algo", "sac", "--policy", f"sac={throw_sac}", "--episodes", "1", "--out", str(tmp_path)],
+        capsys,
+    )
     assert "throw_sac.zip: a model for observations (10,)" in line
 
 
@@ -133,11 +160,16 @@ def test_resume_of_no_run_leaves_no_folder(tmp_path, capsys) -> None:
     assert not (tmp_path / "r").exists()
 
 
-@pytest.mark.parametrize("change, message", [
-    (lambda objects: objects[1].update(pos=[objects[0]["pos"][0] + 0.01, *objects[0]["pos"][1:]]),
-     "objects overlap or float"),
-    (lambda objects: objects[2].update(pos=[2.0, 0.0, objects[2]["pos"][2]]), "outside the workspace"),
-])
+@pytest.mark.parametrize(
+    "change, message",
+    [
+        (
+            lambda objects: objects[1].update(pos=[objects[0]["pos"][0] + 0.01, *objects[0]["pos"][1:]]),
+            "objects overlap or float",
+        ),
+        (lambda objects: objects[2].update(pos=[2.0, 0.0, objects[2]["pos"][2]]), "outside the workspace"),
+    ],
+)
 def test_scenario_check_refuses_overlapping_and_outside_objects(change, message, tmp_path, capsys) -> None:
     path = tmp_path / "s.json"
     assert main(["scenario", "sample", "cubic", "--seed", "3", "--out", str(path)]) == 0
@@ -163,6 +195,7 @@ def test_slow_motion_throws_film_the_flight_more_often_and_restore_the_rate() ->
 def test_corrupt_grasp_weights_are_named_without_torchs_advice(tmp_path, capsys) -> None:
     bad = tmp_path / "bad.pt"
     bad.write_bytes(b"not weights")
-    line = _refused(["eval", "grasp-isolated", "--weights", str(bad), "--episodes", "1", "--out", str(tmp_path)],
-                    capsys)
+    line = _refused(
+        ["eval", "grasp-isolated", "--weights", str(bad), "--episodes", "1", "--out", str(tmp_path)], capsys
+    )
     assert "bad.pt: not pushgraspthrow grasp network weights" in line and "weights_only" not in line

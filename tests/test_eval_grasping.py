@@ -36,8 +36,25 @@ def test_calibration_trials_span_the_quality_range() -> None:
 
 def test_cli_grasp_eval_writes_json_and_records(tmp_path) -> None:
     out = tmp_path / "summary.json"
-    assert main(["eval", "grasp-clutter", "--algo", "network", "--episodes", "2", "--seed", "7",
-                 "--json", str(out), "--out", str(tmp_path)]) == 0
+    assert (
+        main(
+            [
+                "eval",
+                "grasp-clutter",
+                "--algo",
+                "network",
+                "--episodes",
+                "2",
+                "--seed",
+                "7",
+                "--json",
+                str(out),
+                "--out",
+                str(tmp_path),
+            ]
+        )
+        == 0
+    )
     summary = json.loads(out.read_text())
     assert summary["suite"] == "grasp-clutter" and summary["algo"] == "network" and summary["episodes"] == 2
     assert {"success_rate", "avg_actions", "avg_pushes", "failures", "wall_s"} <= set(summary)

@@ -14,7 +14,9 @@ from pushgraspthrow.policies import load_sb3
 def test_baselines_report_the_design_fields(tmp_path) -> None:
     report = evaluate_task2(["kernel", "ballistic"], episodes=4, seed=0, out_dir=tmp_path)
     for r in report["results"]:
-        assert {"suite", "algo", "episodes", "success_rate", "avg_actions", "avg_pushes", "failures", "wall_s"} <= set(r)
+        assert {"suite", "algo", "episodes", "success_rate", "avg_actions", "avg_pushes", "failures", "wall_s"} <= set(
+            r
+        )
         assert r["episodes"] == 4 and r["failures"]["throw_miss"] == round(4 * (1 - r["success_rate"]))
     assert (tmp_path / "task2_kernel_seed0.jsonl").read_text().count("\n") == 4
     assert (tmp_path / "task2_seed0.png").is_file()

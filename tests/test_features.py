@@ -75,8 +75,16 @@ def test_cnn_features_train_saved_and_loaded(algo: str, tmp_path) -> None:
     cls = {"sac": SAC, "ddpg": DDPG}[algo]
 
     def trained(fast: bool) -> object:
-        model = cls("MlpPolicy", _PushShapes(), learning_starts=0, batch_size=8, buffer_size=100, seed=0,
-                    policy_kwargs=kwargs, device="cpu")
+        model = cls(
+            "MlpPolicy",
+            _PushShapes(),
+            learning_starts=0,
+            batch_size=8,
+            buffer_size=100,
+            seed=0,
+            policy_kwargs=kwargs,
+            device="cpu",
+        )
         if fast:
             speed_up_updates(model)
         before = [p.detach().clone() for p in model.critic.features_extractor.parameters()]

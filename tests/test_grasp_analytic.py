@@ -34,8 +34,16 @@ def test_runs_along_rows() -> None:
 
 @pytest.mark.parametrize("yaw", [0.0, 0.5, 2.5])
 def test_thin_box_is_grasped_at_its_centre_across_its_short_side(yaw: float) -> None:
-    box = ObjectSpec(name="target", shape="box", size=(0.01, 0.04, 0.02), mass=0.05, friction=0.7, rgba=TARGET_RGBA,
-                     pos=(0.45, 0.0, 0.02), quat=(math.cos(yaw / 2), 0, 0, math.sin(yaw / 2)))
+    box = ObjectSpec(
+        name="target",
+        shape="box",
+        size=(0.01, 0.04, 0.02),
+        mass=0.05,
+        friction=0.7,
+        rgba=TARGET_RGBA,
+        pos=(0.45, 0.0, 0.02),
+        quat=(math.cos(yaw / 2), 0, 0, math.sin(yaw / 2)),
+    )
     grasp = JawFitScorer()(_heightmap(Scenario(objects=[box], target="target"))).best()
     assert grasp is not None and grasp.quality > 0.9
     assert math.hypot(grasp.x - 0.45, grasp.y) < 0.012
@@ -57,8 +65,16 @@ def test_boxed_in_target_is_not_graspable(seed: int) -> None:
 @pytest.mark.parametrize("xy", [(0.62, 0.0), (0.28, 0.05), (0.45, -0.165), (0.57, 0.12)])
 def test_fingers_stay_off_the_walls(xy: tuple[float, float]) -> None:
     """A box near a wall (or in a corner) is grasped with both fingers inside the workspace."""
-    box = ObjectSpec(name="target", shape="box", size=(0.022, 0.03, 0.03), mass=0.05, friction=0.7, rgba=TARGET_RGBA,
-                     pos=(*xy, 0.03), quat=(math.cos(0.3), 0, 0, math.sin(0.3)))
+    box = ObjectSpec(
+        name="target",
+        shape="box",
+        size=(0.022, 0.03, 0.03),
+        mass=0.05,
+        friction=0.7,
+        rgba=TARGET_RGBA,
+        pos=(*xy, 0.03),
+        quat=(math.cos(0.3), 0, 0, math.sin(0.3)),
+    )
     scorer = JawFitScorer()
     grasp = scorer(_heightmap(Scenario(objects=[box], target="target"))).best()
     assert grasp is not None
@@ -66,5 +82,8 @@ def test_fingers_stay_off_the_walls(xy: tuple[float, float]) -> None:
     ends = np.array([grasp.x, grasp.y]) + np.outer([-1, 1], [math.cos(grasp.angle), math.sin(grasp.angle)]) * reach
     x0, x1, y0, y1 = WORKSPACE
     assert (ends[:, 0] > x0).all() and (ends[:, 0] < x1).all() and (ends[:, 1] > y0).all() and (ends[:, 1] < y1).all()
-    assert Primitives(WorkCell(Scenario(objects=[box], target="target"))).grasp(
-        grasp.x, grasp.y, grasp.angle, grasp.width).ok
+    assert (
+        Primitives(WorkCell(Scenario(objects=[box], target="target")))
+        .grasp(grasp.x, grasp.y, grasp.angle, grasp.width)
+        .ok
+    )

@@ -31,8 +31,16 @@ def _heightmap(scenario: Scenario) -> Heightmap:
 
 
 def _box(yaw: float, xy: tuple[float, float] = (0.45, 0.0)) -> Scenario:
-    box = ObjectSpec(name="target", shape="box", size=(0.012, 0.04, 0.02), mass=0.05, friction=0.7,
-                     rgba=TARGET_RGBA, pos=(*xy, 0.02), quat=(math.cos(yaw / 2), 0, 0, math.sin(yaw / 2)))
+    box = ObjectSpec(
+        name="target",
+        shape="box",
+        size=(0.012, 0.04, 0.02),
+        mass=0.05,
+        friction=0.7,
+        rgba=TARGET_RGBA,
+        pos=(*xy, 0.02),
+        quat=(math.cos(yaw / 2), 0, 0, math.sin(yaw / 2)),
+    )
     return Scenario(objects=[box], target="target")
 
 
@@ -52,8 +60,14 @@ def test_augmentation_turns_angles_with_the_map(k: int) -> None:
     label[0, :, r, c] = [math.cos(t), math.sin(t), 0.5]
     marker = np.zeros((1, *maps.quality.shape), np.float32)
     marker[0, r, c] = 1
-    out = augment({"angle_width": torch.from_numpy(label), "marker": torch.from_numpy(marker),
-                   "height": torch.from_numpy(hm.height[None].astype(np.float32))}, k)
+    out = augment(
+        {
+            "angle_width": torch.from_numpy(label),
+            "marker": torch.from_numpy(marker),
+            "height": torch.from_numpy(hm.height[None].astype(np.float32)),
+        },
+        k,
+    )
     r2, c2 = np.argwhere(out["marker"][0].numpy() > 0)[0]
     cos2, sin2 = out["angle_width"][0, :2, r2, c2].tolist()
     moved = Heightmap(out["height"][0].numpy(), hm.color, hm.filled, hm.grid)
@@ -75,12 +89,19 @@ def _synthetic_shard(folder: Path, rng: np.random.Generator) -> None:
     rows = []
     for s in range(SHARD_SCENES):
         r, c = rng.integers(20, 80, size=2)
-        heights[s, r - 5:r + 5, c - 8:c + 8] = 0.04
+        heights[s, r - 5 : r + 5, c - 8 : c + 8] = 0.04
         rows += [(s, (r, c), 0.0, 0.08, True), (s, (r + 9, c), 1.0, 0.1, False)]
-    np.savez_compressed(shard_path(folder, 0), heights=heights, scene=np.array([x[0] for x in rows], np.int32),
-                        cell=np.array([x[1] for x in rows], np.int32), angle=np.array([x[2] for x in rows], np.float32),
-                        width=np.array([x[3] for x in rows], np.float32), analytic=np.zeros(len(rows), np.float32),
-                        success=np.array([x[4] for x in rows]), seeds=np.arange(SHARD_SCENES))
+    np.savez_compressed(
+        shard_path(folder, 0),
+        heights=heights,
+        scene=np.array([x[0] for x in rows], np.int32),
+        cell=np.array([x[1] for x in rows], np.int32),
+        angle=np.array([x[2] for x in rows], np.float32),
+        width=np.array([x[3] for x in rows], np.float32),
+        analytic=np.zeros(len(rows), np.float32),
+        success=np.array([x[4] for x in rows]),
+        seeds=np.arange(SHARD_SCENES),
+    )
 
 
 def test_labels_follow_the_trials(tmp_path: Path) -> None:

@@ -61,8 +61,9 @@ def test_with_the_targets_mask_nothing_else_lies_between_target_and_pad() -> Non
     hm.height[(np.abs(xy[..., 0] - 0.492) < 0.008) & (np.abs(xy[..., 1]) < 0.008)] = 0.04
     mask = _boxes(target).height > 0
     assert jaws_clear(hm, 0.45, 0.0, 0.0, 0.12).all()  # without the mask: only where the fingers land
-    along_x, along_y = jaws_clear(hm, [0.45, 0.45], [0.0, 0.0], [0.0, math.pi / 2], [0.12, 0.09], target_mask=mask,
-                                 squeeze=True)
+    along_x, along_y = jaws_clear(
+        hm, [0.45, 0.45], [0.0, 0.0], [0.0, math.pi / 2], [0.12, 0.09], target_mask=mask, squeeze=True
+    )
     assert not along_x and along_y
 
 
@@ -76,8 +77,9 @@ def test_a_neighbour_beside_a_turned_targets_flank_is_squeezed_in() -> None:
     bar = (np.abs(xy @ u) < 0.06) & (np.abs(xy @ np.array([-u[1], u[0]])) < 0.01)
     post = (xy[..., 0] > 0.027) & (xy[..., 0] < 0.037) & (xy[..., 1] > -0.012) & (xy[..., 1] < 0.0)
     assert not (bar & post).any()
-    hm = Heightmap(np.where(bar | post, 0.03, 0.0), np.zeros((*grid.shape, 3), np.uint8), np.zeros(grid.shape, bool),
-                   grid)
+    hm = Heightmap(
+        np.where(bar | post, 0.03, 0.0), np.zeros((*grid.shape, 3), np.uint8), np.zeros(grid.shape, bool), grid
+    )
     assert jaws_clear(hm, 0.45, 0.0, 0.0, 0.12).all()  # the fingers come down on free table
     assert not jaws_clear(hm, 0.45, 0.0, 0.0, 0.12, target_mask=bar, squeeze=True).any()
 
@@ -120,8 +122,9 @@ def _rated_along_y(hm: Heightmap, mask: np.ndarray, width: float = 0.09) -> Gras
     """Grasp maps that rate the target's cells 0.5, its middle 0.9, with the jaws closing along y."""
     quality = np.where(mask, 0.5, 0.0).astype(np.float32)
     quality[tuple(np.argwhere(mask).mean(axis=0).round().astype(int))] = 0.9
-    return GraspMaps(quality, np.full(hm.grid.shape, math.pi / 2, np.float32),
-                     np.full(hm.grid.shape, width, np.float32), hm.grid)
+    return GraspMaps(
+        quality, np.full(hm.grid.shape, math.pi / 2, np.float32), np.full(hm.grid.shape, width, np.float32), hm.grid
+    )
 
 
 def test_target_grasp_skips_blocked_cells() -> None:
@@ -195,14 +198,22 @@ def test_a_grasp_opens_snug_where_the_networks_opening_lands_on_a_neighbour() ->
 
     hm = _boxes((0.45, 0.0, 0.05), (0.45, 0.10, 0.05))
     mask = _boxes((0.45, 0.0, 0.05)).height > 0
-    maps = GraspMaps(np.where(mask, 0.9, 0.0).astype(np.float32), np.full(hm.grid.shape, math.pi / 2, np.float32),
-                     np.full(hm.grid.shape, 0.12, np.float32), hm.grid)
+    maps = GraspMaps(
+        np.where(mask, 0.9, 0.0).astype(np.float32),
+        np.full(hm.grid.shape, math.pi / 2, np.float32),
+        np.full(hm.grid.shape, 0.12, np.float32),
+        hm.grid,
+    )
     assert not jaws_clear(hm, 0.45, 0.0, math.pi / 2, 0.12).any()
     grasp = target_grasp(maps, mask, hm)
     assert grasp is not None and grasp.width < 0.12
     assert jaws_clear(hm, grasp.x, grasp.y, grasp.angle, grasp.width).all()
     target_xy = hm.grid.to_world(np.argwhere(mask))
-    assert grasp.width >= snug_opening(target_xy, [grasp.x], [grasp.y], [grasp.angle])[0] >= 0.05 + 2 * SNUG_CLEARANCE - 0.004
+    assert (
+        grasp.width
+        >= snug_opening(target_xy, [grasp.x], [grasp.y], [grasp.angle])[0]
+        >= 0.05 + 2 * SNUG_CLEARANCE - 0.004
+    )
 
 
 def test_a_tall_neighbour_under_the_palm_blocks_a_grasp_a_low_one_does_not() -> None:

@@ -46,7 +46,9 @@ def _imports(path: Path) -> set[str]:
 
 
 def test_every_part_has_a_layer() -> None:
-    parts = {p.stem if p.is_file() else p.name for p in SRC.iterdir() if p.suffix == ".py" or (p / "__init__.py").is_file()}
+    parts = {
+        p.stem if p.is_file() else p.name for p in SRC.iterdir() if p.suffix == ".py" or (p / "__init__.py").is_file()
+    }
     assert parts - {"__init__"} == set(LAYER)
 
 

@@ -1,4 +1,5 @@
-"""The code passes ruff's lint (the rules in pyproject.toml); skipped where ruff is not installed."""
+"""The code passes ruff's lint (the rules in pyproject.toml) and is as ruff formats it; skipped where ruff
+is not installed."""
 
 from __future__ import annotations
 
@@ -16,6 +17,7 @@ def test_ruff_is_clean() -> None:
     ruff = shutil.which("ruff") or str(Path(sys.executable).with_name("ruff"))
     if not Path(ruff).is_file():
         pytest.skip("ruff is not installed (pip install -e '.[test]')")
-    done = subprocess.run([ruff, "check", "src", "tests", "benchmarks", "tools"], cwd=ROOT, capture_output=True,
-                          text=True)
+    done = subprocess.run(
+        [ruff, "check", "src", "tests", "benchmarks", "tools"], cwd=ROOT, capture_output=True, text=True
+    )
     assert done.returncode == 0, done.stdout

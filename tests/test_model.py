@@ -22,7 +22,9 @@ def dh_flange(q: np.ndarray) -> np.ndarray:
     t = np.diag([-1.0, -1.0, 1.0, 1.0])
     for qi, d, a, alpha in zip(q, DH_D, DH_A, DH_ALPHA):
         ct, st, ca, sa = np.cos(qi), np.sin(qi), np.cos(alpha), np.sin(alpha)
-        t = t @ np.array([[ct, -st * ca, st * sa, a * ct], [st, ct * ca, -ct * sa, a * st], [0, sa, ca, d], [0, 0, 0, 1]])
+        t = t @ np.array(
+            [[ct, -st * ca, st * sa, a * ct], [st, ct * ca, -ct * sa, a * st], [0, sa, ca, d], [0, 0, 0, 1]]
+        )
     return t
 
 
@@ -122,7 +124,7 @@ def test_a_rolling_ball_or_can_comes_to_rest_on_the_table(shape: str, size: tupl
     cell = WorkCell(single_object(shape, size, xy=(0.40, 0.0)))
     if shape == "cylinder":  # lying on its side, its axis along y, so that it rolls along x
         q = cell.object_qpos_adr[0]
-        cell.data.qpos[q + 2], cell.data.qpos[q + 3:q + 7] = 0.03, [np.sqrt(0.5), np.sqrt(0.5), 0.0, 0.0]
+        cell.data.qpos[q + 2], cell.data.qpos[q + 3 : q + 7] = 0.03, [np.sqrt(0.5), np.sqrt(0.5), 0.0, 0.0]
     cell.data.qvel[cell.object_dof_adr[0]] = 0.1
     start = cell.object_pos(0)
     cell.run_for(2.0)

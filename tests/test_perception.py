@@ -45,8 +45,15 @@ def _covered(fraction: float) -> Scenario:
     """The target under a floating lid that hides ``fraction`` of it (a perception-only scene)."""
     base = single_object(xy=(0.45, 0.0))
     lid_x = 0.45 - 0.025 - 0.05 + 0.05 * fraction
-    lid = ObjectSpec(name="lid", shape="box", size=(0.05, 0.05, 0.005), mass=0.1, friction=0.5,
-                     rgba=(0.8, 0.2, 0.2, 1.0), pos=(lid_x, 0.0, 0.08))
+    lid = ObjectSpec(
+        name="lid",
+        shape="box",
+        size=(0.05, 0.05, 0.005),
+        mass=0.1,
+        friction=0.5,
+        rgba=(0.8, 0.2, 0.2, 1.0),
+        pos=(lid_x, 0.0, 0.08),
+    )
     return Scenario(objects=[*base.objects, lid], target="target")
 
 
@@ -86,7 +93,10 @@ def test_no_depth_at_all_reports_no_target() -> None:
         (lambda f: dataclasses.replace(f, depth=f.depth[:, :-1]), "rgb: expected uint8 of shape"),
         (lambda f: dataclasses.replace(f, depth=(f.depth * 1000).astype(np.uint16)), "depth: expected a 2-D float"),
         (lambda f: dataclasses.replace(f, rgb=f.rgb.astype(np.float32)), "rgb: expected uint8"),
-        (lambda f: dataclasses.replace(f, intrinsics=dataclasses.replace(f.intrinsics, width=640)), "intrinsics are for"),
+        (
+            lambda f: dataclasses.replace(f, intrinsics=dataclasses.replace(f.intrinsics, width=640)),
+            "intrinsics are for",
+        ),
         (lambda f: dataclasses.replace(f, world_from_camera=np.eye(3)), "world_from_camera"),
         (lambda f: dataclasses.replace(f, world_from_camera=f.world_from_camera * 2), "orthonormal"),
     ],

@@ -158,7 +158,9 @@ def test_a_push_stopped_at_a_wall_lifts_clear_before_going_home(cube_skills: Pri
     home starts at table height and sweeps through the scene."""
     heights = []
     go_home = cube_skills.go_home
-    monkeypatch.setattr(cube_skills, "go_home", lambda: (heights.append(cube_skills.cell.tcp_pose()[0][2]), go_home())[1])
+    monkeypatch.setattr(
+        cube_skills, "go_home", lambda: (heights.append(cube_skills.cell.tcp_pose()[0][2]), go_home())[1]
+    )
     result = cube_skills.push([0.56, 0.1, 0.025], 0.0, 0.15)  # into the far wall (x = 0.65)
     assert result.reason is Failure.COLLISION
     assert heights and heights[0] > cube_skills.cfg.min_travel_height - 0.01

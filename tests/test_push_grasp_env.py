@@ -25,8 +25,14 @@ def _env(**kwargs) -> PushGraspEnv:
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("config", [{"state": "paper", "action": "paper"}, {"state": "crop", "action": "target"},
-                                    {"state": "crop", "action": "residual"}])
+@pytest.mark.parametrize(
+    "config",
+    [
+        {"state": "paper", "action": "paper"},
+        {"state": "crop", "action": "target"},
+        {"state": "crop", "action": "residual"},
+    ],
+)
 def test_env_passes_gymnasium_and_sb3_checks(config: dict) -> None:
     from gymnasium.utils.env_checker import check_env
     from stable_baselines3.common.env_checker import check_env as sb3_check_env
@@ -146,8 +152,9 @@ def test_residual_zero_action_is_the_rules_push() -> None:
     push = env.push_from_action(np.zeros(4))
     np.testing.assert_array_equal(push.start, point)
     assert (push.direction, push.length, push.drag) == pytest.approx((direction, length, rule.drag))
-    np.testing.assert_allclose(obs[-5:], [*(point[:2] - env.view.anchor[:2]), math.cos(direction),
-                                          math.sin(direction), length], atol=1e-6)
+    np.testing.assert_allclose(
+        obs[-5:], [*(point[:2] - env.view.anchor[:2]), math.cos(direction), math.sin(direction), length], atol=1e-6
+    )
     np.testing.assert_array_equal(HeuristicPush(env)(obs), np.zeros(4, np.float32))
     push = env.push_from_action(np.ones(4))  # full-scale corrections: 1.5 cm, 22.5 deg, 2 cm
     np.testing.assert_allclose(push.start[:2] - point[:2], [0.015, 0.015], atol=1e-9)
@@ -279,13 +286,24 @@ def test_a_training_runs_model_is_evaluated_in_the_env_it_was_trained_in(tmp_pat
     shutil.copy(configs / "push_sac-residual-mixed.yaml", tmp_path / "config.yaml")
     (tmp_path / "checkpoint").mkdir()
     for model in (tmp_path / "model.zip", tmp_path / "checkpoint" / "model.zip"):
-        assert policy_env_config("sac", model) == {"state": "crop", "action": "residual", "jaw_check": True,
-                                                   "grasp_threshold": CLEAR_GRASP_THRESHOLD}
+        assert policy_env_config("sac", model) == {
+            "state": "crop",
+            "action": "residual",
+            "jaw_check": True,
+            "grasp_threshold": CLEAR_GRASP_THRESHOLD,
+        }
     assert policy_env_config("sac", tmp_path / "elsewhere" / "x" / "model.zip") == {
-        **DEFAULT_ENV, "grasp_threshold": CLEAR_GRASP_THRESHOLD}
+        **DEFAULT_ENV,
+        "grasp_threshold": CLEAR_GRASP_THRESHOLD,
+    }
     shutil.copy(configs / "push_sac.yaml", tmp_path / "config.yaml")  # trained in the fast simulator
-    assert policy_env_config("sac", tmp_path / "model.zip") == {"state": "paper", "action": "paper", "jaw_check": True,
-                                                                "grasp_threshold": 0.1, "beta": "network"}  # on the arm
+    assert policy_env_config("sac", tmp_path / "model.zip") == {
+        "state": "paper",
+        "action": "paper",
+        "jaw_check": True,
+        "grasp_threshold": 0.1,
+        "beta": "network",
+    }  # on the arm
 
 
 def test_jaw_checked_evaluations_grasp_at_the_calibrated_threshold_unless_the_policy_names_one(tmp_path) -> None:
@@ -336,10 +354,15 @@ def test_a_learned_residual_corrects_the_rules_pushes_only_while_the_target_is_f
 
     env = SimpleNamespace(view=None, action_space=SimpleNamespace(shape=(4,)))
     policy = VisibleTargetResidual(lambda obs: np.full(4, 0.5, np.float32), env)
-    for visible, visibility, drag, expected in ((True, 1.0, False, 0.5), (True, 0.6, False, 0.0),
-                                                (False, 0.0, False, 0.0), (True, 1.0, True, 0.0)):
-        env.view = SimpleNamespace(target=SimpleNamespace(visible=visible, visibility=visibility),
-                                   proposal=SimpleNamespace(drag=drag))
+    for visible, visibility, drag, expected in (
+        (True, 1.0, False, 0.5),
+        (True, 0.6, False, 0.0),
+        (False, 0.0, False, 0.0),
+        (True, 1.0, True, 0.0),
+    ):
+        env.view = SimpleNamespace(
+            target=SimpleNamespace(visible=visible, visibility=visibility), proposal=SimpleNamespace(drag=drag)
+        )
         assert (policy(np.zeros(3)) == expected).all()
     residual_env = _env(state="crop", action="residual")
     assert isinstance(make_push_policy("sac", residual_env), VisibleTargetResidual)
@@ -357,7 +380,7 @@ def test_a_push_that_changes_nothing_is_remembered_as_futile_for_the_episode() -
     env.reset(seed=0, options={"scenario": tee})
     hm = env.view.heightmap
     corner = hm.grid.to_cell(np.array([[0.28, -0.17], [0.36, -0.13]]))
-    assert not (hm.height[corner[0, 0]:corner[1, 0], corner[0, 1]:corner[1, 1]] > 0.005).any()  # empty there
+    assert not (hm.height[corner[0, 0] : corner[1, 0], corner[0, 1] : corner[1, 1]] > 0.005).any()  # empty there
     empty = env.action_from_push(Push(np.array([0.30, -0.15, 0.025]), 0.0, 0.04))
     env.step(empty)
     assert len(env.futile) == 1 and env.view.futile == (env.executed,)
@@ -411,8 +434,9 @@ def test_a_drag_that_leaves_the_target_where_it_was_or_a_sweep_that_uncovers_not
 def test_network_beta_tracks_the_networks_target_quality_under_the_jaw_check() -> None:
     """beta="network": the state's quality numbers and the reward follow the network's best target
     quality, as the paper's beta, while the grasp decision stays jaw-checked."""
-    grasp_beta, network_beta = (PushGraspEnv(jaw_check=True, grasp_threshold=0.1, beta=b, sim="fast")
-                                for b in ("grasp", "network"))  # the shipped network
+    grasp_beta, network_beta = (
+        PushGraspEnv(jaw_check=True, grasp_threshold=0.1, beta=b, sim="fast") for b in ("grasp", "network")
+    )  # the shipped network
     obs_grasp, _ = grasp_beta.reset(seed=1_000_000)
     obs_network, _ = network_beta.reset(seed=1_000_000)
     assert network_beta.view.quality == grasp_beta.view.quality <= 0.1  # the same decision quantity

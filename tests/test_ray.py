@@ -32,8 +32,9 @@ def test_task2_on_ray_gives_the_plain_records(local_ray, tmp_path) -> None:
 
     plain = evaluate_task2(["kernel"], 6, 0, out_dir=tmp_path / "plain")
     on_ray = evaluate_task2(["kernel"], 6, 0, out_dir=tmp_path / "ray", ray=local_ray)
-    assert (tmp_path / "plain" / "task2_kernel_seed0.jsonl").read_text() == \
-        (tmp_path / "ray" / "task2_kernel_seed0.jsonl").read_text()
+    assert (tmp_path / "plain" / "task2_kernel_seed0.jsonl").read_text() == (
+        tmp_path / "ray" / "task2_kernel_seed0.jsonl"
+    ).read_text()
     assert plain["results"][0]["success_rate"] == on_ray["results"][0]["success_rate"]
 
 
@@ -59,8 +60,9 @@ def test_a_chunk_whose_worker_dies_is_retried(local_ray, tmp_path) -> None:
     from pushgraspthrow.eval.parallel import map_chunks
 
     marker = tmp_path / "died"
-    assert map_chunks(partial(_dies_once, marker), list(range(25)), progress=False, ray=local_ray) == \
-        [2 * x for x in range(25)]
+    assert map_chunks(partial(_dies_once, marker), list(range(25)), progress=False, ray=local_ray) == [
+        2 * x for x in range(25)
+    ]
     assert marker.exists()
 
 
@@ -80,13 +82,30 @@ def test_a_two_seed_sweep_runs_on_ray_and_resumes(local_ray, tmp_path) -> None:
     from pushgraspthrow.cli import main
     from pushgraspthrow.rl.config import TrainConfig
 
-    tiny = TrainConfig.default("throw", "ddpg").replace(learning_starts=10, batch_size=16, eval_every=30,
-                                                         eval_episodes=2, checkpoint_every=30, net_arch=[16, 16])
+    tiny = TrainConfig.default("throw", "ddpg").replace(
+        learning_starts=10, batch_size=16, eval_every=30, eval_episodes=2, checkpoint_every=30, net_arch=[16, 16]
+    )
     (tmp_path / "tiny.yaml").write_text(yaml.safe_dump(tiny.to_dict()))
 
     def sweep(steps: int) -> list[dict]:
-        assert main(["train", "throw", "--config", str(tmp_path / "tiny.yaml"), "--steps", str(steps), "--seeds", "0,1",
-                     "--ray", "--out", str(tmp_path)]) == 0
+        assert (
+            main(
+                [
+                    "train",
+                    "throw",
+                    "--config",
+                    str(tmp_path / "tiny.yaml"),
+                    "--steps",
+                    str(steps),
+                    "--seeds",
+                    "0,1",
+                    "--ray",
+                    "--out",
+                    str(tmp_path),
+                ]
+            )
+            == 0
+        )
         return [json.loads((tmp_path / f"throw_ddpg_seed{s}" / "meta.json").read_text()) for s in (0, 1)]
 
     first = sweep(30)

@@ -23,8 +23,10 @@ def _fake_pgt(tmp_path: Path, fail_on: str = "") -> tuple[dict, Path]:
     fake = tmp_path / "bin"
     fake.mkdir()
     fail = f'case "$*" in *"{fail_on}"*) exit 3;; esac\n' if fail_on else ""
-    train = ('if [ "$1" = train ]; then while [ $# -gt 0 ]; do [ "$1" = --out ] && mkdir -p "$2" && '
-             'touch "$2/model.zip"; shift; done; fi\n')  # a training run leaves its model behind
+    train = (
+        'if [ "$1" = train ]; then while [ $# -gt 0 ]; do [ "$1" = --out ] && mkdir -p "$2" && '
+        'touch "$2/model.zip"; shift; done; fi\n'
+    )  # a training run leaves its model behind
     (fake / "pgt").write_text(f'#!/bin/sh\necho "$@" >> "$PGT_CALLS"\n{fail}{train}')
     (fake / "pgt").chmod(0o755)
     calls = tmp_path / "calls.txt"
@@ -38,7 +40,7 @@ def test_the_remeasure_script_runs_valid_pgt_commands_on_existing_policies_once(
     subprocess.run(script, cwd=tmp_path, env=env, check=True, capture_output=True)
     commands = [shlex.split(line) for line in calls.read_text().splitlines()]
     subprocess.run(script, cwd=tmp_path, env=env, check=True, capture_output=True)  # resumed: all done
-    assert calls.read_text().splitlines()[len(commands):] == ["report"]
+    assert calls.read_text().splitlines()[len(commands) :] == ["report"]
     assert commands[-1] == ["report"]
     suites, trained = set(), set()
     for argv in commands[:-1]:

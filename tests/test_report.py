@@ -15,13 +15,22 @@ def _episode(row: str, success: bool, pushes: int, failure: str | None = None) -
 
 def test_report_rebuilds_the_blocks_and_keeps_the_prose(tmp_path) -> None:
     results = tmp_path / "results"
-    write_jsonl(results / "task1" / "task1_sac_seed0.jsonl",
-                [_episode("task1-01", True, 1), _episode("task1-01", False, 5, "push_budget_exhausted"),
-                 _episode("task1-02", True, 2)])
-    write_jsonl(results / "task1" / "task1_random_seed0.jsonl",
-                [_episode("task1-01", False, 5, "push_budget_exhausted")] * 2 + [_episode("task1-02", True, 3)])
-    write_jsonl(results / "task3" / "task3_sac_seed0.jsonl",
-                [_episode("task3", True, 1), _episode("task3", False, 1, "throw_miss")])
+    write_jsonl(
+        results / "task1" / "task1_sac_seed0.jsonl",
+        [
+            _episode("task1-01", True, 1),
+            _episode("task1-01", False, 5, "push_budget_exhausted"),
+            _episode("task1-02", True, 2),
+        ],
+    )
+    write_jsonl(
+        results / "task1" / "task1_random_seed0.jsonl",
+        [_episode("task1-01", False, 5, "push_budget_exhausted")] * 2 + [_episode("task1-02", True, 3)],
+    )
+    write_jsonl(
+        results / "task3" / "task3_sac_seed0.jsonl",
+        [_episode("task3", True, 1), _episode("task3", False, 1, "throw_miss")],
+    )
     md = tmp_path / "RESULTS.md"
     md.write_text(f"# Results\n\nprose before\n\n{BEGIN.format('task1')}\nstale table\n{END}\n\nprose after\n")
     tables, plots = report(results, md)
@@ -63,13 +72,18 @@ def test_seeds_table_gives_each_training_seed_and_their_mean_and_std(tmp_path) -
     results = tmp_path / "results"
     for seed, wins in ((0, 1), (1, 2)):  # task1: 1 of 2, then 2 of 2; piles: one fully visible pile each
         folder = f"sac-residual_seed{seed}"
-        write_jsonl(results / "task1" / "seeds" / folder / "task1_sac_seed0.jsonl",
-                    [_episode("task1-01", True, 1), _episode("task1-01", wins == 2, 2 if wins == 2 else 5)])
+        write_jsonl(
+            results / "task1" / "seeds" / folder / "task1_sac_seed0.jsonl",
+            [_episode("task1-01", True, 1), _episode("task1-01", wins == 2, 2 if wins == 2 else 5)],
+        )
         write_jsonl(results / "piles" / "seeds" / folder / "piles_sac_seed0.jsonl", [_episode("full", True, seed)])
     table = build_tables(results)["push_seeds"]
     assert "| sac-residual | 0 | 50.0%, 4.00 | 100.0%, 1.00 | - | - |" in table
     assert "| sac-residual | 1 | 100.0%, 2.50 | 100.0%, 2.00 | - | - |" in table
-    assert "| **sac-residual: mean +- std** | 2 seeds | 75.0% +- 25.0, 3.25 +- 0.75 | 100.0% +- 0.0, 1.50 +- 0.50 | - | - |" in table
+    assert (
+        "| **sac-residual: mean +- std** | 2 seeds | 75.0% +- 25.0, 3.25 +- 0.75 | 100.0% +- 0.0, 1.50 +- 0.50 | - | - |"
+        in table
+    )
     assert "task1" not in build_tables(results)  # per-seed records stay out of the shipped policies' tables
 
     from pushgraspthrow.files import write_json
@@ -78,7 +92,11 @@ def test_seeds_table_gives_each_training_seed_and_their_mean_and_std(tmp_path) -
     run = results / "task1" / "training_seeds" / "push_sac-residual_seed1"
     run.mkdir(parents=True)
     write_json(run / "meta.json", {"seed": 1, "threshold": 0.9, "env_steps": 2000, "wall_s": 600.0})
-    (run / "curve.csv").write_text("env_steps,wall_s,success_rate,mean_return\n1000,300.0,0.93,0.9\n2000,600.0,1.0,1.0\n")
-    assert "| push_sac-residual_seed1 | 1 | 90.0% | 1,000 | 5.0 min | 2,000 | 10.0 min |" in build_tables(results)[
-        "push_training_seeds"]
+    (run / "curve.csv").write_text(
+        "env_steps,wall_s,success_rate,mean_return\n1000,300.0,0.93,0.9\n2000,600.0,1.0,1.0\n"
+    )
+    assert (
+        "| push_sac-residual_seed1 | 1 | 90.0% | 1,000 | 5.0 min | 2,000 | 10.0 min |"
+        in build_tables(results)["push_training_seeds"]
+    )
     assert plot_training(results, tmp_path).is_file()  # run folders are drawn too

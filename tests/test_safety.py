@@ -58,4 +58,4 @@ def test_a_ball_rolled_off_the_table_stops_in_the_room() -> None:
     cell.run_for(6.0)  # no SimulationError
     pos = cell.object_pos(0)
     assert pos[2] < -0.6 and abs(pos[1]) < 3.4  # on the floor, inside the room
-    assert np.linalg.norm(cell.data.qvel[dof:dof + 3]) < 0.05  # and at rest
+    assert np.linalg.norm(cell.data.qvel[dof : dof + 3]) < 0.05  # and at rest

@@ -31,8 +31,12 @@ def test_shipped_push_policy_loads_with_its_env_and_acts(algo: str) -> None:
     assert meta["algo"] == algo and meta["env_id"] == "pushgraspthrow/PushGrasp-v0" and meta["git"]
     assert meta["env_steps"] > 0 and meta["wall_s"] > 0 and meta["curve"]
     config = policy_env_config(algo)
-    assert config == {"state": "crop", "action": "residual", "jaw_check": True,  # from the provenance
-                      "grasp_threshold": CLEAR_GRASP_THRESHOLD}  # the evaluations' calibrated one
+    assert config == {
+        "state": "crop",
+        "action": "residual",
+        "jaw_check": True,  # from the provenance
+        "grasp_threshold": CLEAR_GRASP_THRESHOLD,
+    }  # the evaluations' calibrated one
     env = PushGraspEnv(**config)
     obs, _ = env.reset(seed=1)
     action = make_push_policy(algo, env, residual_scope="all")(obs)  # the correction even of a drag
@@ -52,6 +56,7 @@ def test_the_shipped_sac_push_policy_is_the_training_seed_results_md_reports() -
     seed_run = Path(__file__).resolve().parents[1] / "results/task1/training_seeds/push_sac-residual-mixed_seed0"
     shipped = shipped_path("push", "sac")
     assert json.loads(shipped.with_suffix(".json").read_text())["config"] == yaml.safe_load(
-        (seed_run / "config.yaml").read_text())
+        (seed_run / "config.yaml").read_text()
+    )
     assert policy_sha256(shipped) == json.loads((seed_run / "meta.json").read_text())["policy_sha256"]
     assert policy_sha256(shipped) != policy_sha256(shipped_path("push", "ddpg"))

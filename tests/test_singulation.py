@@ -87,7 +87,9 @@ def _view(cubes: list[tuple[float, float]], target: int = 0):
     centre = np.array([*cubes[target], 0.05])
     detection = TargetDetection(visible=True, mask=masks[target], position=centre, visibility=1.0)
     zeros = np.zeros(grid.shape, np.float32)
-    return View(hm, detection, GraspMaps(zeros, zeros, zeros, grid), 0.0, centre), grid.to_world(np.argwhere(masks[target]))
+    return View(hm, detection, GraspMaps(zeros, zeros, zeros, grid), 0.0, centre), grid.to_world(
+        np.argwhere(masks[target])
+    )
 
 
 def _swept(start: np.ndarray, direction: float, length: float, cells: np.ndarray) -> np.ndarray:
@@ -228,8 +230,12 @@ def test_a_hidden_target_gets_a_push_that_passes_over_it_and_carries_off_what_li
     assert 0.03 < push.start[2] - FINGERTIP_BELOW_TCP < 0.05
     on_top = hm.grid.to_world(np.argwhere(hm.height > 0.05))
     assert _swept(push.start, push.direction, push.length, on_top).any()
-    assert _free(push.start[:2], u, hm.grid.to_world(np.argwhere(hm.height > push.start[2] - FINGERTIP_BELOW_TCP)),
-                 np.empty((0, 2)))
+    assert _free(
+        push.start[:2],
+        u,
+        hm.grid.to_world(np.argwhere(hm.height > push.start[2] - FINGERTIP_BELOW_TCP)),
+        np.empty((0, 2)),
+    )
 
 
 def test_a_target_against_a_wall_is_dragged_off_it_carrying_the_cube_in_front() -> None:
@@ -411,7 +417,7 @@ def test_a_tall_neighbour_under_the_palm_blocks_a_jaw_axis_that_the_fingers_clea
 
     centre, axis, none = np.array([0.45, 0.0]), np.array([0.0, 1.0]), np.empty((0, 2))
     assert not _blocked_axes(centre, [(axis, 0.025)], none, under_palm=none)
-    (_, blocker, perp), = _blocked_axes(centre, [(axis, 0.025)], none, under_palm=np.array([[0.48, 0.06]]))
+    ((_, blocker, perp),) = _blocked_axes(centre, [(axis, 0.025)], none, under_palm=np.array([[0.48, 0.06]]))
     assert blocker == pytest.approx([0.48, 0.06]) and abs(perp[0]) == pytest.approx(1.0)
     assert not _blocked_axes(centre, [(axis, 0.025)], none, under_palm=np.array([[0.49, 0.06]]))  # 4 cm off
 
@@ -440,8 +446,17 @@ def test_a_blocker_off_the_axis_line_is_pushed_further_off_it() -> None:
     hm = view.heightmap
     occupied = hm.grid.to_world(np.argwhere(hm.height > 0.01))
     target_near = hm.grid.to_world(np.argwhere(view.target.mask))
-    push = next(_blocker_push(np.array([0.46, 0.065]), np.array([-1.0, 0.0]), occupied, np.empty((0, 2)),
-                              target_near, centre=np.array([0.45, 0.0])), None)
+    push = next(
+        _blocker_push(
+            np.array([0.46, 0.065]),
+            np.array([-1.0, 0.0]),
+            occupied,
+            np.empty((0, 2)),
+            target_near,
+            centre=np.array([0.45, 0.0]),
+        ),
+        None,
+    )
     assert push is not None and math.cos(push.direction) == pytest.approx(1.0)
 
 
@@ -460,8 +475,10 @@ def test_a_blocker_that_no_push_reaches_is_dragged_off_the_axis_by_its_top() -> 
     view, _ = _view([(0.56, 0.0), (0.57, 0.065)])  # the blocker 5.5 cm from the far wall (x = 0.65)
     hm = view.heightmap
     others = hm.grid.to_world(np.argwhere((hm.height > 0.01) & ~view.target.mask))
-    assert next(_blocker_drag(hm, np.array([0.57, 0.065]), np.array([-1.0, 0.0]), np.array([0.56, 0.0]), others),
-                None) is None
+    assert (
+        next(_blocker_drag(hm, np.array([0.57, 0.065]), np.array([-1.0, 0.0]), np.array([0.56, 0.0]), others), None)
+        is None
+    )
 
 
 def test_a_drag_out_is_the_first_whose_predicted_scene_perception_rates_graspable() -> None:

@@ -24,7 +24,9 @@ def test_task3_suite_puts_the_basket_beyond_reach() -> None:
 
 
 def test_a_grasped_target_is_thrown_and_the_outcome_recorded() -> None:
-    env = gym.make("pushgraspthrow/PushGraspThrow-v0", state="crop", action="residual", grasp_net=JawFitScorer()).unwrapped
+    env = gym.make(
+        "pushgraspthrow/PushGraspThrow-v0", state="crop", action="residual", grasp_net=JawFitScorer()
+    ).unwrapped
     scenario = single_object(basket=sample_basket(np.random.default_rng(1), "far"))
     record = run_episode(env, HeuristicPush(env), scenario, seed=4)
     assert record["pushes"] == 0 and record["grasps"] == 1  # a lone cube is grasped at once
@@ -75,8 +77,9 @@ def test_grasp_and_throw_records_do_not_depend_on_the_number_of_workers() -> Non
     one = evaluate_grasping("grasp-isolated", ["analytic"], 2, 3, progress=False)
     two = evaluate_grasping("grasp-isolated", ["analytic"], 2, 3, progress=False, workers=2)
     assert one[1] == two[1] and one[0]["results"][0]["success_rate"] == two[0]["results"][0]["success_rate"]
-    throws = [evaluate_task2(["kernel"], 3, 11, workers=w, out_dir=None)["results"][0]["landing_error_mean"]
-              for w in (1, 2)]
+    throws = [
+        evaluate_task2(["kernel"], 3, 11, workers=w, out_dir=None)["results"][0]["landing_error_mean"] for w in (1, 2)
+    ]
     assert throws[0] == throws[1]
 
 

@@ -118,8 +118,10 @@ def test_registrations_declare_the_envs_time_limits() -> None:
     from pushgraspthrow.envs.push_grasp import PushGraspEnv
 
     max_pushes = inspect.signature(PushGraspEnv).parameters["max_pushes"].default
-    limits = {env_id: gym.spec(f"pushgraspthrow/{env_id}").max_episode_steps
-              for env_id in ("Throw-v0", "PushGrasp-v0", "PushGraspThrow-v0")}
+    limits = {
+        env_id: gym.spec(f"pushgraspthrow/{env_id}").max_episode_steps
+        for env_id in ("Throw-v0", "PushGrasp-v0", "PushGraspThrow-v0")
+    }
     assert limits == {"Throw-v0": 1, "PushGrasp-v0": max_pushes, "PushGraspThrow-v0": 5}
 
 

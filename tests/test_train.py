@@ -14,17 +14,31 @@ from pushgraspthrow.rl.train import Run
 
 
 def _tiny(algo: str, steps: int) -> TrainConfig:
-    return TrainConfig.default("throw", algo).replace(total_timesteps=steps, learning_starts=40, batch_size=32,
-                                                       eval_every=60, eval_episodes=3, checkpoint_every=60,
-                                                       net_arch=[32, 32])
+    return TrainConfig.default("throw", algo).replace(
+        total_timesteps=steps,
+        learning_starts=40,
+        batch_size=32,
+        eval_every=60,
+        eval_episodes=3,
+        checkpoint_every=60,
+        net_arch=[32, 32],
+    )
 
 
 def test_train_checkpoint_and_resume(tmp_path) -> None:
     out = tmp_path / "run"
     model = Run(_tiny("sac", 60), out).train(progress_bar=False)
     assert len(model.ep_success_buffer) > 0  # the training envs are monitored: rollout/success_rate is logged
-    for name in ("config.yaml", "meta.json", "curve.csv", "curve.png", "model.zip", "checkpoint/model.zip",
-                 "checkpoint/replay_buffer.pkl", "checkpoint/state.pkl"):
+    for name in (
+        "config.yaml",
+        "meta.json",
+        "curve.csv",
+        "curve.png",
+        "model.zip",
+        "checkpoint/model.zip",
+        "checkpoint/replay_buffer.pkl",
+        "checkpoint/state.pkl",
+    ):
         assert (out / name).is_file(), name
     with open(out / "checkpoint/replay_buffer.pkl", "rb") as f:
         assert pickle.load(f).size() == 60
@@ -73,8 +87,13 @@ def test_corrupt_checkpoint_is_a_clear_error(tmp_path) -> None:
 
 @pytest.mark.parametrize(
     ("change", "match"),
-    [({"algo": "ppo"}, "algo"), ({"batch_size": 0}, "batch_size"), ({"learning_rate": -1}, "learning_rate"),
-     ({"nonsense": 1}, "unknown setting"), ({"bootstrap_truncation": "no"}, "bootstrap_truncation")],
+    [
+        ({"algo": "ppo"}, "algo"),
+        ({"batch_size": 0}, "batch_size"),
+        ({"learning_rate": -1}, "learning_rate"),
+        ({"nonsense": 1}, "unknown setting"),
+        ({"bootstrap_truncation": "no"}, "bootstrap_truncation"),
+    ],
 )
 def test_bad_configs(change, match: str) -> None:
     with pytest.raises(ConfigError, match=match):
@@ -96,7 +115,12 @@ def test_push_configs_build_the_paper_env(name: str, obs_dim: int) -> None:
     task, algo = name.split("_")
     config = TrainConfig.default(task, algo)
     assert (config.learning_rate, config.batch_size, config.gamma, config.tau, config.net_arch) == (
-        3e-4, 256, 0.99, 0.005, [256, 256])  # the paper's hyperparameters
+        3e-4,
+        256,
+        0.99,
+        0.005,
+        [256, 256],
+    )  # the paper's hyperparameters
     env = gym.make(config.env_id, **config.env_kwargs)
     assert env.observation_space.shape == (obs_dim,)
 
@@ -166,8 +190,15 @@ def test_sped_up_gradient_steps_make_sb3s_updates(algo: str) -> None:
 
     def trained(fast: bool) -> list[torch.Tensor]:
         np.random.seed(0)
-        model = {"sac": SAC, "ddpg": DDPG}[algo]("MlpPolicy", env, learning_starts=0, batch_size=16, seed=0,
-                                                 policy_kwargs={"net_arch": [16, 16]}, device="cpu")
+        model = {"sac": SAC, "ddpg": DDPG}[algo](
+            "MlpPolicy",
+            env,
+            learning_starts=0,
+            batch_size=16,
+            seed=0,
+            policy_kwargs={"net_arch": [16, 16]},
+            device="cpu",
+        )
         if fast:
             speed_up_updates(model)
         initial[fast] = [p.detach().clone() for p in model.critic.parameters()]
@@ -195,10 +226,25 @@ def test_a_stopped_background_run_saves_its_checkpoint(stop: str, tmp_path) -> N
     config = tmp_path / "tiny.yaml"
     config.write_text(yaml.safe_dump(_tiny("ddpg", 100_000).to_dict()))
     out = tmp_path / "run"
-    argv = [sys.executable, "-m", "pushgraspthrow.cli", "train", "throw", "--config", str(config), "--out", str(out),
-            "--no-progress"]
-    proc = subprocess.Popen(argv, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
-                            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_IGN))  # as a background job
+    argv = [
+        sys.executable,
+        "-m",
+        "pushgraspthrow.cli",
+        "train",
+        "throw",
+        "--config",
+        str(config),
+        "--out",
+        str(out),
+        "--no-progress",
+    ]
+    proc = subprocess.Popen(
+        argv,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.STDOUT,
+        text=True,
+        preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_IGN),
+    )  # as a background job
     deadline = time.time() + 300
     while not (out / "checkpoint" / "state.pkl").exists() and time.time() < deadline:
         time.sleep(0.5)

@@ -29,8 +29,9 @@ def play(suite: str, row: str, seed: int, algo: str, policy_file: str | None) ->
     env = make_env(suite, policy_env_config(algo, policy_file))
     policy = make_push_policy(algo, env, policy_file=policy_file)
     looks = []
-    record = run_episode(env, policy, suite_scenario(suite, row, seed), seed,
-                         on_step=lambda view, push: looks.append((view, push)))
+    record = run_episode(
+        env, policy, suite_scenario(suite, row, seed), seed, on_step=lambda view, push: looks.append((view, push))
+    )
     looks.append((env.view, None))
     return looks, record, env.grasp_threshold
 

@@ -21,7 +21,7 @@ def main() -> None:
     args = parser.parse_args()
     reader = imageio.get_reader(args.video)
     step = max(1, round(reader.get_meta_data().get("fps", 20) / args.fps))
-    frames = [np.asarray(f)[::args.scale, ::args.scale] for i, f in enumerate(reader) if i % step == 0]
+    frames = [np.asarray(f)[:: args.scale, :: args.scale] for i, f in enumerate(reader) if i % step == 0]
     imageio.mimsave(args.out, frames, duration=1000 / args.fps, loop=0)
     print(f"wrote {args.out}: {len(frames)} frames at {args.fps} fps from {args.video}")
 

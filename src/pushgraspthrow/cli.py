@@ -58,8 +58,9 @@ def _demo(args: argparse.Namespace) -> int:
 
     def attach(cell: WorkCell) -> None:
         if not args.no_video:
-            recorders.append(VideoRecorder(cell, camera="throw_side" if throws else "closeup",
-                                           backend=args.render, overlay=True))
+            recorders.append(
+                VideoRecorder(cell, camera="throw_side" if throws else "closeup", backend=args.render, overlay=True)
+            )
             cell.recorder = recorders[-1]
 
     def show_grasp(view) -> None:
@@ -80,15 +81,19 @@ def _demo(args: argparse.Namespace) -> int:
     env.on_look = show_grasp
 
     how = f"throw ({args.throw_policy})" if throws else "place"
-    print(f"pgt demo: {len(scenario.objects)} objects, target {scenario.target!r}, basket "
-          f"{scenario.basket.distance:.2f} m away -> perception + grasp network, pushes by {push_name}, grasp when "
-          f"the target's grasp quality > {env.grasp_threshold}, {how}")
+    print(
+        f"pgt demo: {len(scenario.objects)} objects, target {scenario.target!r}, basket "
+        f"{scenario.basket.distance:.2f} m away -> perception + grasp network, pushes by {push_name}, grasp when "
+        f"the target's grasp quality > {env.grasp_threshold}, {how}"
+    )
     log = run_pipeline(env, scenario, decide, seed=args.seed, on_start=attach)
     for i, p in enumerate(log.pushes, 1):
-        print(f"  target grasp quality {p.quality_before:.2f} -> {'drag' if p.drag else 'push'} {i}: "
-              f"from ({p.point[0]:.3f}, {p.point[1]:.3f}) m, "
-              f"direction {np.degrees(p.direction):.0f} deg, length {p.length:.2f} m -> {p.result}; "
-              f"quality now {p.quality_after:.2f}")
+        print(
+            f"  target grasp quality {p.quality_before:.2f} -> {'drag' if p.drag else 'push'} {i}: "
+            f"from ({p.point[0]:.3f}, {p.point[1]:.3f}) m, "
+            f"direction {np.degrees(p.direction):.0f} deg, length {p.length:.2f} m -> {p.result}; "
+            f"quality now {p.quality_after:.2f}"
+        )
     if log.grasp is not None:
         print(f"  target grasp quality {log.grasp_quality:.2f} > {env.grasp_threshold} -> grasp: {log.grasp}")
     if log.delivery is not None and not throws:
@@ -96,10 +101,12 @@ def _demo(args: argparse.Namespace) -> int:
     elif log.delivery is not None:
         j_i, j_f, tau, t_r = log.delivery.info.get("params", (np.nan,) * 4)
         rest = log.delivery.info.get("rest_pos", [np.nan] * 3)
-        print(f"  throw: j_i={j_i:.2f} rad, j_f={j_f:.2f} rad, tau={tau:.2f} s, t_r={t_r:.2f} s, release latency "
-              f"{log.latency * 1000:.0f} ms -> {log.delivery} "
-              f"(came to rest {log.delivery.info.get('error', np.nan) * 100:.0f} cm from the basket centre at "
-              f"({rest[0]:.2f}, {rest[1]:.2f}))")
+        print(
+            f"  throw: j_i={j_i:.2f} rad, j_f={j_f:.2f} rad, tau={tau:.2f} s, t_r={t_r:.2f} s, release latency "
+            f"{log.latency * 1000:.0f} ms -> {log.delivery} "
+            f"(came to rest {log.delivery.info.get('error', np.nan) * 100:.0f} cm from the basket centre at "
+            f"({rest[0]:.2f}, {rest[1]:.2f}))"
+        )
     written = [topdown]
     if recorders:
         written.append(recorders[-1].save(out / ("demo.gif" if args.gif else "demo.mp4")))
@@ -108,9 +115,11 @@ def _demo(args: argparse.Namespace) -> int:
     drags = sum(record.drag for record in log.pushes)
     pushes = len(log.pushes) - drags
     moves = " and ".join([f"{pushes} push(es)"] * bool(pushes or not drags) + [f"{drags} drag(s)"] * bool(drags))
-    print(f"{outcome}: {moves}, grasp {'ok' if log.grasp and log.grasp.ok else 'failed'}, "
-          f"{last} {'ok' if log.success else 'missed' if log.delivery else 'not done'}; {env.cell.time:.1f} s "
-          f"simulated in {time.perf_counter() - wall0:.1f} s wall; wrote {', '.join(str(p) for p in written)}")
+    print(
+        f"{outcome}: {moves}, grasp {'ok' if log.grasp and log.grasp.ok else 'failed'}, "
+        f"{last} {'ok' if log.success else 'missed' if log.delivery else 'not done'}; {env.cell.time:.1f} s "
+        f"simulated in {time.perf_counter() - wall0:.1f} s wall; wrote {', '.join(str(p) for p in written)}"
+    )
     return 0  # the demo ran; its outcome is printed above
 
 
@@ -149,10 +158,14 @@ def _scenario_check(args: argparse.Namespace) -> int:
     moved = np.linalg.norm(cell.object_positions() - np.array([o.pos for o in scenario.objects]), axis=1)
     moving = [f"{o.name} ({m * 1000:.0f} mm)" for o, m in zip(scenario.objects, moved) if m > SETTLING_TOLERANCE]
     if moving:
-        raise ScenarioError(f"{args.file}: objects overlap or float, they moved while settling 1 s: {', '.join(moving)}")
-    print(f"{args.file}: valid, {len(scenario.objects)} objects, target {scenario.target!r}, "
-          f"basket {'none' if scenario.basket is None else f'{scenario.basket.distance:.2f} m'}; "
-          f"largest settling motion in 1 s: {moved.max() * 1000:.1f} mm")
+        raise ScenarioError(
+            f"{args.file}: objects overlap or float, they moved while settling 1 s: {', '.join(moving)}"
+        )
+    print(
+        f"{args.file}: valid, {len(scenario.objects)} objects, target {scenario.target!r}, "
+        f"basket {'none' if scenario.basket is None else f'{scenario.basket.distance:.2f} m'}; "
+        f"largest settling motion in 1 s: {moved.max() * 1000:.1f} mm"
+    )
     return 0
 
 
@@ -179,7 +192,9 @@ def _train_sweep(args: argparse.Namespace, config) -> int:
         return 130
     for folder in folders:
         meta = json.loads((folder / "meta.json").read_text())
-        print(f"{folder}: {meta['env_steps']} env steps, final eval success {meta['final_eval']['success_rate'] * 100:.0f}%")
+        print(
+            f"{folder}: {meta['env_steps']} env steps, final eval success {meta['final_eval']['success_rate'] * 100:.0f}%"
+        )
     return 0
 
 
@@ -190,8 +205,9 @@ def _train(args: argparse.Namespace) -> int:
     from pushgraspthrow.rl.train import Run
 
     config = TrainConfig.load(args.config) if args.config else TrainConfig.default(args.task, args.algo or "sac")
-    changes = {k: v for k, v in (("seed", args.seed), ("total_timesteps", args.steps), ("algo", args.algo))
-               if v is not None}
+    changes = {
+        k: v for k, v in (("seed", args.seed), ("total_timesteps", args.steps), ("algo", args.algo)) if v is not None
+    }
     config = config.replace(**changes) if changes else config
     if args.seeds is not None or args.ray is not None:
         return _train_sweep(args, config)
@@ -203,28 +219,44 @@ def _train(args: argparse.Namespace) -> int:
     except KeyboardInterrupt:
         return 130
     meta = json.loads((out / "meta.json").read_text())
-    print(f"done: {meta['env_steps']} env steps in {meta['wall_s']:.0f} s; final eval success "
-          f"{meta['final_eval']['success_rate'] * 100:.0f}%; steps to {meta['threshold'] * 100:.0f}%: "
-          f"{meta['steps_to_threshold']}; curve: {out / 'curve.png'}")
+    print(
+        f"done: {meta['env_steps']} env steps in {meta['wall_s']:.0f} s; final eval success "
+        f"{meta['final_eval']['success_rate'] * 100:.0f}%; steps to {meta['threshold'] * 100:.0f}%: "
+        f"{meta['steps_to_threshold']}; curve: {out / 'curve.png'}"
+    )
     return 0
 
 
 def _train_grasp(args: argparse.Namespace) -> int:
     from pushgraspthrow.grasping.train import GraspRun, GraspTrainConfig
 
-    config = GraspTrainConfig(**{k: v for k, v in (("scenes", args.scenes), ("round2_scenes", args.round2_scenes),
-                                                    ("epochs", args.epochs),
-                                                    ("seed", args.seed), ("workers", args.workers)) if v is not None})
+    config = GraspTrainConfig(
+        **{
+            k: v
+            for k, v in (
+                ("scenes", args.scenes),
+                ("round2_scenes", args.round2_scenes),
+                ("epochs", args.epochs),
+                ("seed", args.seed),
+                ("workers", args.workers),
+            )
+            if v is not None
+        }
+    )
     out = Path(args.out or f"runs/grasp_seed{config.seed}")
-    print(f"grasp network: {config.scenes} + {config.round2_scenes} scenes of grasp trials, {config.epochs} epochs "
-          f"per round -> {out}")
+    print(
+        f"grasp network: {config.scenes} + {config.round2_scenes} scenes of grasp trials, {config.epochs} epochs "
+        f"per round -> {out}"
+    )
     try:
         net = GraspRun(config, out).run(resume=args.resume, progress=not args.no_progress)
     except KeyboardInterrupt:
         return 130
     final = net.meta["final"]
-    print(f"done: {net.meta['trials']} trials ({net.meta['trial_success_rate'] * 100:.0f}% succeeded); validation "
-          f"accuracy {final.get('val_accuracy', float('nan')) * 100:.1f}%; weights {out / 'graspnet.pt'}")
+    print(
+        f"done: {net.meta['trials']} trials ({net.meta['trial_success_rate'] * 100:.0f}% succeeded); validation "
+        f"accuracy {final.get('val_accuracy', float('nan')) * 100:.1f}%; weights {out / 'graspnet.pt'}"
+    )
     return 0
 
 
@@ -236,16 +268,23 @@ def _teach(args: argparse.Namespace) -> int:
     else:
         kernel = teach_headless(start=args.start, end=args.end, duration=args.duration, release_at=args.release_at)
     kernel.save(args.out)
-    print(f"wrote {args.out}: j_i={kernel.j_i:.3f} rad, j_f={kernel.j_f:.3f} rad, tau={kernel.tau:.3f} s, "
-          f"t_r={kernel.t_r:.3f} s (peak shoulder speed {np.degrees(kernel.peak_speed):.0f} deg/s)")
+    print(
+        f"wrote {args.out}: j_i={kernel.j_i:.3f} rad, j_f={kernel.j_f:.3f} rad, tau={kernel.tau:.3f} s, "
+        f"t_r={kernel.t_r:.3f} s (peak shoulder speed {np.degrees(kernel.peak_speed):.0f} deg/s)"
+    )
     return 0
 
 
 #: Policies evaluated when --algo is not given.
-DEFAULT_EVAL_ALGOS = {"task2": "sac,ddpg,kernel,ballistic", "grasp-isolated": "network,analytic",
-                      "grasp-clutter": "network,analytic", "cubic": "sac,ddpg,random,heuristic",
-                      "task1": "sac,ddpg,random,heuristic", "piles": "sac,ddpg,random,heuristic",
-                      "task3": "sac,ddpg,random,heuristic"}
+DEFAULT_EVAL_ALGOS = {
+    "task2": "sac,ddpg,kernel,ballistic",
+    "grasp-isolated": "network,analytic",
+    "grasp-clutter": "network,analytic",
+    "cubic": "sac,ddpg,random,heuristic",
+    "task1": "sac,ddpg,random,heuristic",
+    "piles": "sac,ddpg,random,heuristic",
+    "task3": "sac,ddpg,random,heuristic",
+}
 
 
 def _eval_grasping(args: argparse.Namespace) -> int:
@@ -254,8 +293,9 @@ def _eval_grasping(args: argparse.Namespace) -> int:
 
     algos = _algo_list(args.algo, GRASPERS)
     scenarios = [Scenario.load(args.scenarios)] if args.scenarios else None
-    report, records = evaluate_grasping(args.suite, algos, args.episodes, args.seed, scenarios, weights=args.weights,
-                                        workers=args.workers, ray=args.ray)
+    report, records = evaluate_grasping(
+        args.suite, algos, args.episodes, args.seed, scenarios, weights=args.weights, workers=args.workers, ray=args.ray
+    )
     out = Path(args.out or f"results/{args.suite}")
     for algo, recs in records.items():
         write_jsonl(out / f"{args.suite}_{algo}_seed{args.seed}.jsonl", recs)
@@ -276,23 +316,38 @@ def _eval_push(args: argparse.Namespace) -> int:
 
     algos = _algo_list(args.algo, POLICIES)
     scenarios = [Scenario.load(args.scenarios)] if args.scenarios else None
-    report, records = evaluate_push(args.suite, algos, args.episodes, args.seed, scenarios,
-                                    policy_files=_policy_files(args.policy, LEARNED, algos), workers=args.workers, ray=args.ray,
-                                    residual_scope=args.residual_scope, grasp_threshold=args.grasp_threshold)
+    report, records = evaluate_push(
+        args.suite,
+        algos,
+        args.episodes,
+        args.seed,
+        scenarios,
+        policy_files=_policy_files(args.policy, LEARNED, algos),
+        workers=args.workers,
+        ray=args.ray,
+        residual_scope=args.residual_scope,
+        grasp_threshold=args.grasp_threshold,
+    )
     out = Path(args.out or f"results/{args.suite}")
     for algo, recs in records.items():
         write_jsonl(out / f"{args.suite}_{algo}_seed{args.seed}.jsonl", recs)
     plots = plot_push(records if args.suite == "task1" else {}, {args.suite: records}, out)
-    print(f"{args.suite}: {args.episodes} episodes per row, seed {args.seed}; records and plots "
-          f"({', '.join(p.name for p in plots)}) in {out}")
-    print("| policy | row | success | actions | pushes | out of workspace | inaccurate grasp | push budget | throw miss |")
+    print(
+        f"{args.suite}: {args.episodes} episodes per row, seed {args.seed}; records and plots "
+        f"({', '.join(p.name for p in plots)}) in {out}"
+    )
+    print(
+        "| policy | row | success | actions | pushes | out of workspace | inaccurate grasp | push budget | throw miss |"
+    )
     print("|---|---|---|---|---|---|---|---|---|")
     for r in report["results"]:
         for row, t in {**r["rows"], "all": r}.items():
             f = t["failures"]
-            print(f"| {r['algo']} | {row} | {t['success_rate'] * 100:.1f}% | {t['avg_actions']:.2f} | "
-                  f"{t['avg_pushes']:.2f} | {f['target_out_of_workspace']} | {f['inaccurate_grasp']} | "
-                  f"{f['push_budget_exhausted']} | {f['throw_miss']} |")
+            print(
+                f"| {r['algo']} | {row} | {t['success_rate'] * 100:.1f}% | {t['avg_actions']:.2f} | "
+                f"{t['avg_pushes']:.2f} | {f['target_out_of_workspace']} | {f['inaccurate_grasp']} | "
+                f"{f['push_budget_exhausted']} | {f['throw_miss']} |"
+            )
     if args.json:
         _write_summary(args.json, report["results"][0] if len(algos) == 1 else report)
     return 0
@@ -343,14 +398,25 @@ def _eval(args: argparse.Namespace) -> int:
     files = _policy_files(args.policy, LEARNED, algos)
     baskets = load_baskets(args.scenarios) if args.scenarios else None
     out = Path(args.out or f"results/{args.suite}")
-    report = evaluate_task2(algos, args.episodes, args.seed, latency=not args.no_latency, baskets=baskets,
-                            policy_files=files, out_dir=out, workers=args.workers, progress=True,
-                            ray=args.ray)
+    report = evaluate_task2(
+        algos,
+        args.episodes,
+        args.seed,
+        latency=not args.no_latency,
+        baskets=baskets,
+        policy_files=files,
+        out_dir=out,
+        workers=args.workers,
+        progress=True,
+        ray=args.ray,
+    )
     print(f"{report['suite']}: {args.episodes} throws per policy, seed {args.seed}")
     print("| policy | success | landing error (median) | wall s |")
     print("|---|---|---|---|")
     for r in report["results"]:
-        print(f"| {r['algo']} | {r['success_rate'] * 100:.1f}% | {r['landing_error_median'] * 100:.1f} cm | {r['wall_s']:.0f} |")
+        print(
+            f"| {r['algo']} | {r['success_rate'] * 100:.1f}% | {r['landing_error_median'] * 100:.1f} cm | {r['wall_s']:.0f} |"
+        )
     payload = report["results"][0] if len(report["results"]) == 1 else report
     if args.json:
         _write_summary(args.json, payload)
@@ -363,8 +429,10 @@ def _report(args: argparse.Namespace) -> int:
 
     t0 = time.perf_counter()
     tables, plots = report(args.results, args.markdown)
-    print(f"rebuilt {len(tables)} tables ({', '.join(tables)}) in {args.markdown} and {len(plots)} plots in "
-          f"{Path(args.results) / 'plots'} from the records in {args.results} ({time.perf_counter() - t0:.1f} s)")
+    print(
+        f"rebuilt {len(tables)} tables ({', '.join(tables)}) in {args.markdown} and {len(plots)} plots in "
+        f"{Path(args.results) / 'plots'} from the records in {args.results} ({time.perf_counter() - t0:.1f} s)"
+    )
     return 0
 
 
@@ -385,131 +453,221 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--version", action="version", version=f"pushgraspthrow {__version__}")
     sub = parser.add_subparsers(dest="command", required=True)
 
-    demo = sub.add_parser("demo", help="run one episode and write a video and a top-down picture",
-                          description="The whole pipeline on a sampled cubic scenario: the top-down RGB-D camera "
-                          "and the grasp network rate the target; until it has a clear grasp (open jaws free of other "
-                          "objects) rated above 0.1, the pipeline's calibrated threshold, the push policy pushes "
-                          "(shipped SAC by default), then the robot grasps it and throws it into a "
-                          "basket beyond reach with the shipped throw policy (or places it into a near basket). "
-                          "Prints every decision and writes a video and a top-down picture; exits 0 whenever the "
-                          "episode ran, whatever its outcome.")
-    demo.add_argument("--push-policy", choices=["sac", "ddpg", "heuristic", "random"],
-                      help="push policy (default: the shipped SAC policy, else the heuristic baseline)")
-    demo.add_argument("--basket", choices=["near", "far"], default="far",
-                      help="far (default): beyond reach, thrown into; near: reachable, placed into")
-    demo.add_argument("--throw-policy", choices=["sac", "ddpg", "ballistic", "kernel"], default="sac",
-                      help="throw policy for a far basket (default: the shipped SAC policy)")
-    demo.add_argument("--seed", type=_seed, default=3, help="scenario seed (default 3: a scene that needs a push; "
-                      "success rates over many scenes are in RESULTS.md)")
+    demo = sub.add_parser(
+        "demo",
+        help="run one episode and write a video and a top-down picture",
+        description="The whole pipeline on a sampled cubic scenario: the top-down RGB-D camera "
+        "and the grasp network rate the target; until it has a clear grasp (open jaws free of other "
+        "objects) rated above 0.1, the pipeline's calibrated threshold, the push policy pushes "
+        "(shipped SAC by default), then the robot grasps it and throws it into a "
+        "basket beyond reach with the shipped throw policy (or places it into a near basket). "
+        "Prints every decision and writes a video and a top-down picture; exits 0 whenever the "
+        "episode ran, whatever its outcome.",
+    )
+    demo.add_argument(
+        "--push-policy",
+        choices=["sac", "ddpg", "heuristic", "random"],
+        help="push policy (default: the shipped SAC policy, else the heuristic baseline)",
+    )
+    demo.add_argument(
+        "--basket",
+        choices=["near", "far"],
+        default="far",
+        help="far (default): beyond reach, thrown into; near: reachable, placed into",
+    )
+    demo.add_argument(
+        "--throw-policy",
+        choices=["sac", "ddpg", "ballistic", "kernel"],
+        default="sac",
+        help="throw policy for a far basket (default: the shipped SAC policy)",
+    )
+    demo.add_argument(
+        "--seed",
+        type=_seed,
+        default=3,
+        help="scenario seed (default 3: a scene that needs a push; success rates over many scenes are in RESULTS.md)",
+    )
     demo.add_argument("--scenario", metavar="FILE", help="scenario JSON file instead of a sampled one")
     demo.add_argument("--out", default="out/demo", help="output folder (default out/demo)")
     demo.add_argument("--no-video", action="store_true", help="skip the video")
     demo.add_argument("--gif", action="store_true", help="write a GIF instead of an MP4")
-    demo.add_argument("--render", choices=["auto", "gl", "raycast"], default="auto",
-                      help="video renderer: OpenGL (EGL) when available, or ray casting (no GL needed)")
+    demo.add_argument(
+        "--render",
+        choices=["auto", "gl", "raycast"],
+        default="auto",
+        help="video renderer: OpenGL (EGL) when available, or ray casting (no GL needed)",
+    )
     demo.set_defaults(func=_demo)
 
-    scen = sub.add_parser("scenario", help="sample or check scenario files",
-                          description="Scenario JSON files (format: see pushgraspthrow.sim.scenario).")
+    scen = sub.add_parser(
+        "scenario",
+        help="sample or check scenario files",
+        description="Scenario JSON files (format: see pushgraspthrow.sim.scenario).",
+    )
     scen_sub = scen.add_subparsers(dest="scenario_command", required=True)
-    sample = scen_sub.add_parser("sample", help="write a sampled scenario as JSON",
-                                 description="Sample a scenario and print it (or write it with --out).")
+    sample = scen_sub.add_parser(
+        "sample",
+        help="write a sampled scenario as JSON",
+        description="Sample a scenario and print it (or write it with --out).",
+    )
     sample.add_argument("kind", choices=["cubic", "single"], help="cubic: boxed-in target; single: one cube")
     sample.add_argument("--basket", choices=["near", "far", "none"], default="near", help="basket placement")
     sample.add_argument("--seed", type=_seed, default=0, help="sampler seed")
     sample.add_argument("--out", metavar="FILE", help="output file (default: print)")
     sample.set_defaults(func=_scenario_sample)
-    check = scen_sub.add_parser("check", help="validate a scenario file and settle it in simulation",
-                                description="Validate a scenario file, build it and simulate 1 s.")
+    check = scen_sub.add_parser(
+        "check",
+        help="validate a scenario file and settle it in simulation",
+        description="Validate a scenario file, build it and simulate 1 s.",
+    )
     check.add_argument("file", help="scenario JSON file")
     check.set_defaults(func=_scenario_check)
 
-    train = sub.add_parser("train", help="train a policy with SB3 (SAC or DDPG)",
-                           description="Train a policy; checkpoints, TensorBoard logs and a training curve go to "
-                           "the run folder, and --resume continues an interrupted run.")
-    train.add_argument("task", choices=["push", "throw", "grasp"],
-                       help="push: the Task 1 push policy (PushGrasp-v0); throw: the Task 2 throw policy "
-                       "(Throw-v0); grasp: generate grasp-trial data and train the grasp network")
-    train.add_argument("--algo", choices=["sac", "ddpg"], help="push/throw: algorithm (default: the config's, else sac)")
+    train = sub.add_parser(
+        "train",
+        help="train a policy with SB3 (SAC or DDPG)",
+        description="Train a policy; checkpoints, TensorBoard logs and a training curve go to "
+        "the run folder, and --resume continues an interrupted run.",
+    )
+    train.add_argument(
+        "task",
+        choices=["push", "throw", "grasp"],
+        help="push: the Task 1 push policy (PushGrasp-v0); throw: the Task 2 throw policy "
+        "(Throw-v0); grasp: generate grasp-trial data and train the grasp network",
+    )
+    train.add_argument(
+        "--algo", choices=["sac", "ddpg"], help="push/throw: algorithm (default: the config's, else sac)"
+    )
     train.add_argument("--config", metavar="FILE", help="push/throw: YAML config (default: the shipped paper config)")
     train.add_argument("--seed", type=_seed, help="override the config's seed")
     train.add_argument("--steps", type=int, help="push/throw: override the config's total env steps")
-    train.add_argument("--scenes", type=int, help="grasp: round-1 scenes of grasp trials (default 1000, 16 trials each)")
-    train.add_argument("--round2-scenes", type=int, help="grasp: round-2 scenes labelling the round-1 network's own "
-                       "proposals (default 600; 0: one round)")
+    train.add_argument(
+        "--scenes", type=int, help="grasp: round-1 scenes of grasp trials (default 1000, 16 trials each)"
+    )
+    train.add_argument(
+        "--round2-scenes",
+        type=int,
+        help="grasp: round-2 scenes labelling the round-1 network's own proposals (default 600; 0: one round)",
+    )
     train.add_argument("--epochs", type=int, help="grasp: training epochs per round (default 20)")
     train.add_argument("--workers", type=int, help="grasp: processes generating data (default 2)")
-    train.add_argument("--out", metavar="DIR", help="run folder (default runs/<task>_<algo>_seed<seed>, "
-                       "runs/grasp_seed<seed>)")
+    train.add_argument(
+        "--out", metavar="DIR", help="run folder (default runs/<task>_<algo>_seed<seed>, runs/grasp_seed<seed>)"
+    )
     train.add_argument("--resume", action="store_true", help="continue the run in --out from its checkpoint")
-    train.add_argument("--seeds", type=_seed_list, metavar="S,S,...",
-                       help="push/throw: one run per seed, in --out (default runs/)/<task>_<algo>_seed<S>; a run with a "
-                       "checkpoint there continues from it")
-    train.add_argument("--ray", nargs="?", const="local", metavar="ADDRESS",
-                       help="push/throw: run the seeds as Ray tasks, one core each, on a Ray started here (no ADDRESS) "
-                       "or a running cluster (auto, ray://HEAD:10001); a task whose worker dies resumes from its "
-                       "checkpoint")
+    train.add_argument(
+        "--seeds",
+        type=_seed_list,
+        metavar="S,S,...",
+        help="push/throw: one run per seed, in --out (default runs/)/<task>_<algo>_seed<S>; a run with a "
+        "checkpoint there continues from it",
+    )
+    train.add_argument(
+        "--ray",
+        nargs="?",
+        const="local",
+        metavar="ADDRESS",
+        help="push/throw: run the seeds as Ray tasks, one core each, on a Ray started here (no ADDRESS) "
+        "or a running cluster (auto, ray://HEAD:10001); a task whose worker dies resumes from its "
+        "checkpoint",
+    )
     train.add_argument("--no-progress", action="store_true", help="no progress bar")
     train.set_defaults(func=_train)
 
-    ev = sub.add_parser("eval", help="evaluate policies on a task suite",
-                        description="Evaluate policies on a suite; all policies see the same episodes (episode i "
-                        "uses seed SEED + i). Writes per-episode records (JSONL) and plots to --out, and a JSON "
-                        "summary to --json: one object for one policy, or {suite, seed, episodes, results: [...]} "
-                        "for several.")
-    ev.add_argument("suite", choices=["cubic", "task1", "piles", "task2", "task3", "grasp-isolated", "grasp-clutter"],
-                    help="cubic / task1 / piles: push until the target is graspable and grasp it (PushGrasp-v0; "
-                    "cubic: the training distribution, task1: ten fixed cubic scenes, piles: 10 household objects "
-                    "with the target fully / partially visible / hidden; --episodes per scene or class); "
-                    "task3: the same, then throw the target into a basket beyond reach (PushGraspThrow-v0, shipped "
-                    "SAC throw policy); "
-                    "task2: throw into a randomly placed basket (Throw-v0); grasp-isolated / grasp-clutter: "
-                    "execute the top-ranked grasp on one / six household-like objects")
-    ev.add_argument("--algo", help="cubic/task1/piles/task3: comma-separated push policies: sac, ddpg (shipped or "
-                    "--policy), random, heuristic (default all four); "
-                    "task2: comma-separated policies: sac, ddpg (shipped or --policy), "
-                    "kernel, ballistic (default sac,ddpg,kernel,ballistic); grasp suites: network (the grasp network, "
-                    "shipped or --weights), analytic (the jaw-fit scorer) (default network,analytic)")
+    ev = sub.add_parser(
+        "eval",
+        help="evaluate policies on a task suite",
+        description="Evaluate policies on a suite; all policies see the same episodes (episode i "
+        "uses seed SEED + i). Writes per-episode records (JSONL) and plots to --out, and a JSON "
+        "summary to --json: one object for one policy, or {suite, seed, episodes, results: [...]} "
+        "for several.",
+    )
+    ev.add_argument(
+        "suite",
+        choices=["cubic", "task1", "piles", "task2", "task3", "grasp-isolated", "grasp-clutter"],
+        help="cubic / task1 / piles: push until the target is graspable and grasp it (PushGrasp-v0; "
+        "cubic: the training distribution, task1: ten fixed cubic scenes, piles: 10 household objects "
+        "with the target fully / partially visible / hidden; --episodes per scene or class); "
+        "task3: the same, then throw the target into a basket beyond reach (PushGraspThrow-v0, shipped "
+        "SAC throw policy); "
+        "task2: throw into a randomly placed basket (Throw-v0); grasp-isolated / grasp-clutter: "
+        "execute the top-ranked grasp on one / six household-like objects",
+    )
+    ev.add_argument(
+        "--algo",
+        help="cubic/task1/piles/task3: comma-separated push policies: sac, ddpg (shipped or "
+        "--policy), random, heuristic (default all four); "
+        "task2: comma-separated policies: sac, ddpg (shipped or --policy), "
+        "kernel, ballistic (default sac,ddpg,kernel,ballistic); grasp suites: network (the grasp network, "
+        "shipped or --weights), analytic (the jaw-fit scorer) (default network,analytic)",
+    )
     ev.add_argument("--episodes", type=int, default=100, help="episodes per policy (default 100)")
     ev.add_argument("--seed", type=_seed, default=0, help="first episode seed (default 0)")
     ev.add_argument("--json", metavar="FILE", help="write the summary JSON here")
-    ev.add_argument("--scenarios", metavar="FILE",
-                    help='task2: basket positions {"baskets": [{"pos": [x, y]}, ...]}; other suites: a scenario file')
+    ev.add_argument(
+        "--scenarios",
+        metavar="FILE",
+        help='task2: basket positions {"baskets": [{"pos": [x, y]}, ...]}; other suites: a scenario file',
+    )
     ev.add_argument("--policy", action="append", metavar="ALGO=FILE", help="evaluate this SB3 model file instead")
-    ev.add_argument("--weights", metavar="FILE", help="grasp suites: grasp network weights to use instead of the "
-                    "shipped ones")
-    ev.add_argument("--workers", type=int, default=1, help="processes (default 1; 2 uses both cores of a 2-core "
-                    "machine; the records do not depend on it)")
-    ev.add_argument("--ray", nargs="?", const="local", metavar="ADDRESS",
-                    help="run the episodes as Ray tasks: on a Ray started here (no ADDRESS), or on a running "
-                    "cluster (auto, or ray://HEAD:10001); needs pip install -e '.[ray]'; the records do not depend "
-                    "on it")
+    ev.add_argument(
+        "--weights", metavar="FILE", help="grasp suites: grasp network weights to use instead of the shipped ones"
+    )
+    ev.add_argument(
+        "--workers",
+        type=int,
+        default=1,
+        help="processes (default 1; 2 uses both cores of a 2-core machine; the records do not depend on it)",
+    )
+    ev.add_argument(
+        "--ray",
+        nargs="?",
+        const="local",
+        metavar="ADDRESS",
+        help="run the episodes as Ray tasks: on a Ray started here (no ADDRESS), or on a running "
+        "cluster (auto, or ray://HEAD:10001); needs pip install -e '.[ray]'; the records do not depend "
+        "on it",
+    )
     ev.add_argument("--no-latency", action="store_true", help="no gripper-release latency")
-    ev.add_argument("--residual-scope", choices=["visible", "all"], default="visible",
-                    help="push suites: where a learned residual policy corrects the rule's push: only while the "
-                         "target is fully visible and the rule pushes straight (default, as every result in "
-                         "RESULTS.md was measured), or everywhere")
-    ev.add_argument("--grasp-threshold", type=float, metavar="Q",
-                    help="push suites: grasp once the target's clear grasp is rated above Q (default: the policy "
-                         "configuration's; with the jaw check 0.1, calibrated in RESULTS.md; 0.7 is the paper's)")
+    ev.add_argument(
+        "--residual-scope",
+        choices=["visible", "all"],
+        default="visible",
+        help="push suites: where a learned residual policy corrects the rule's push: only while the "
+        "target is fully visible and the rule pushes straight (default, as every result in "
+        "RESULTS.md was measured), or everywhere",
+    )
+    ev.add_argument(
+        "--grasp-threshold",
+        type=float,
+        metavar="Q",
+        help="push suites: grasp once the target's clear grasp is rated above Q (default: the policy "
+        "configuration's; with the jaw check 0.1, calibrated in RESULTS.md; 0.7 is the paper's)",
+    )
     ev.add_argument("--out", help="folder for records and plots (default results/<suite>)")
     ev.set_defaults(func=_eval)
 
-    rep = sub.add_parser("report", help="rebuild the result tables and plots from saved records",
-                         description="Rebuild the paper's tables (Task 1 per scenario, piles by visibility, Task 2, "
-                         "Task 3, grasping) with the paper's numbers beside ours, from the per-episode records that "
-                         "`pgt eval` and the benchmarks/ scripts save under results/. Tables replace the blocks "
-                         "between '<!-- pgt report: NAME -->' and '<!-- pgt report end -->' in the markdown file "
-                         "(missing blocks are appended); plots go to results/plots/.")
+    rep = sub.add_parser(
+        "report",
+        help="rebuild the result tables and plots from saved records",
+        description="Rebuild the paper's tables (Task 1 per scenario, piles by visibility, Task 2, "
+        "Task 3, grasping) with the paper's numbers beside ours, from the per-episode records that "
+        "`pgt eval` and the benchmarks/ scripts save under results/. Tables replace the blocks "
+        "between '<!-- pgt report: NAME -->' and '<!-- pgt report end -->' in the markdown file "
+        "(missing blocks are appended); plots go to results/plots/.",
+    )
     rep.add_argument("--results", default="results", help="records folder (default results)")
     rep.add_argument("--markdown", default="RESULTS.md", help="markdown file to update (default RESULTS.md)")
     rep.set_defaults(func=_report)
 
-    teach = sub.add_parser("teach", help="record a throwing kernel by kinesthetic teaching",
-                           description="Kinesthetic teaching of the throwing kernel: the shoulder is put in "
-                           "freedrive and a demonstration is recorded and fitted. Headless by default (a scripted "
-                           "demonstrator); --interactive opens the MuJoCo viewer (needs a display): drag the arm "
-                           "with Ctrl + right mouse button, press Space to release, close the window to finish.")
+    teach = sub.add_parser(
+        "teach",
+        help="record a throwing kernel by kinesthetic teaching",
+        description="Kinesthetic teaching of the throwing kernel: the shoulder is put in "
+        "freedrive and a demonstration is recorded and fitted. Headless by default (a scripted "
+        "demonstrator); --interactive opens the MuJoCo viewer (needs a display): drag the arm "
+        "with Ctrl + right mouse button, press Space to release, close the window to finish.",
+    )
     mode = teach.add_mutually_exclusive_group()
     mode.add_argument("--headless", action="store_true", help="scripted demonstrator, no display (default)")
     mode.add_argument("--interactive", action="store_true", help="demonstrate in the MuJoCo viewer")

@@ -52,8 +52,13 @@ class PipelineLog:
         return self.delivery is not None and self.delivery.ok
 
 
-def run_pipeline(env: PushGraspThrowEnv, scenario: Scenario, push_policy: Policy, seed: int | None = None,
-                 on_start: Callable[[WorkCell], Any] | None = None) -> PipelineLog:
+def run_pipeline(
+    env: PushGraspThrowEnv,
+    scenario: Scenario,
+    push_policy: Policy,
+    seed: int | None = None,
+    on_start: Callable[[WorkCell], Any] | None = None,
+) -> PipelineLog:
     """Singulate, grasp and deliver the target of ``scenario`` (see the module docstring).
 
     ``seed`` seeds the episode (the release latency); ``on_start`` is called with the freshly
@@ -69,8 +74,17 @@ def run_pipeline(env: PushGraspThrowEnv, scenario: Scenario, push_policy: Policy
         done = terminated or truncated
         if info.get("push") is not None:
             push = env.executed  # what the env executed (clipped action)
-            log.pushes.append(PushRecord(before, np.asarray(push.start, float), float(push.direction), float(push.length),
-                                         info["push"], env.q_after, push.drag))
+            log.pushes.append(
+                PushRecord(
+                    before,
+                    np.asarray(push.start, float),
+                    float(push.direction),
+                    float(push.length),
+                    info["push"],
+                    env.q_after,
+                    push.drag,
+                )
+            )
         if info.get("grasp") is not None:
             log.grasp_quality = env.q_after if info.get("push") is not None else before
             log.grasp = info["grasp"]

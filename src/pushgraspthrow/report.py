@@ -87,16 +87,19 @@ def task1_table(records: dict[str, list[dict[str, Any]]]) -> str:
             cells.append(f"{_pct(ok)} | {actions:.2f}")
         name = "**all** (" + ", ".join(f"{a}: {len(records[a])}" for a in algos) + " episodes)" if row == "all" else row
         lines.append(f"| {name} | " + " | ".join(cells) + " |")
-    paper = [f"{_pct(PAPER['task1'][a][0])} | {PAPER['task1'][a][1]:.2f}" if a in PAPER["task1"] else "- | -"
-             for a in algos]
+    paper = [
+        f"{_pct(PAPER['task1'][a][0])} | {PAPER['task1'][a][1]:.2f}" if a in PAPER["task1"] else "- | -" for a in algos
+    ]
     lines.append("| paper (real robot) | " + " | ".join(paper) + " |")
     return "\n".join(lines)
 
 
 def piles_table(records: dict[str, list[dict[str, Any]]]) -> str:
     """Paper Table III: success and actions per visibility class and policy."""
-    lines = ["| policy | fully visible | partially visible | hidden | paper (sim): fully / partially / hidden |",
-             "|---|---|---|---|---|"]
+    lines = [
+        "| policy | fully visible | partially visible | hidden | paper (sim): fully / partially / hidden |",
+        "|---|---|---|---|---|",
+    ]
     for a, recs in records.items():
         cells = []
         for v in ("full", "partial", "hidden"):
@@ -104,8 +107,13 @@ def piles_table(records: dict[str, list[dict[str, Any]]]) -> str:
             ok, actions = _rate(sub) if sub else (np.nan, np.nan)
             cells.append(f"{_pct(ok)}, {actions:.2f} actions ({len(sub)})")
         paper = PAPER["piles"].get(a)
-        ref = " / ".join(_pct(paper[v][0]) + (f", {paper[v][1]}" if paper[v][1] else "")
-                         for v in ("full", "partial", "hidden")) if paper else "-"
+        ref = (
+            " / ".join(
+                _pct(paper[v][0]) + (f", {paper[v][1]}" if paper[v][1] else "") for v in ("full", "partial", "hidden")
+            )
+            if paper
+            else "-"
+        )
         lines.append(f"| {a} | " + " | ".join(cells) + f" | {ref} |")
     return "\n".join(lines)
 
@@ -113,8 +121,11 @@ def piles_table(records: dict[str, list[dict[str, Any]]]) -> str:
 def seeds_table(records: dict[str, dict[int, dict[str, list[dict[str, Any]]]]]) -> str:
     """Task 1 and piles per training seed of each push configuration, then mean +- std over its seeds."""
     columns = [("task1", None), ("piles", "full"), ("piles", "partial"), ("piles", "hidden")]
-    lines = ["| configuration | training seed | task1 success, actions | piles fully visible | piles partially visible "
-             "| piles hidden |", "|---|---|---|---|---|---|"]
+    lines = [
+        "| configuration | training seed | task1 success, actions | piles fully visible | piles partially visible "
+        "| piles hidden |",
+        "|---|---|---|---|---|---|",
+    ]
 
     def rate(recs: list[dict[str, Any]], row: str | None) -> tuple[float, float] | None:
         sub = [r for r in recs if row is None or r["row"] == row]
@@ -123,27 +134,39 @@ def seeds_table(records: dict[str, dict[int, dict[str, list[dict[str, Any]]]]]) 
     for config, seeds in records.items():
         rates = {seed: [rate(runs.get(suite, []), row) for suite, row in columns] for seed, runs in seeds.items()}
         for seed, cells in rates.items():
-            lines.append(f"| {config} | {seed} | " + " | ".join(
-                "-" if c is None else f"{_pct(c[0])}, {c[1]:.2f}" for c in cells) + " |")
+            lines.append(
+                f"| {config} | {seed} | "
+                + " | ".join("-" if c is None else f"{_pct(c[0])}, {c[1]:.2f}" for c in cells)
+                + " |"
+            )
         summary = []
         for k in range(len(columns)):
             got = [cells[k] for cells in rates.values() if cells[k] is not None]
             ok, actions = np.array([g[0] for g in got]), np.array([g[1] for g in got])
-            summary.append("-" if not got else f"{_pct(ok.mean())} +- {100 * ok.std():.1f}, "
-                                               f"{actions.mean():.2f} +- {actions.std():.2f}")
+            summary.append(
+                "-"
+                if not got
+                else f"{_pct(ok.mean())} +- {100 * ok.std():.1f}, {actions.mean():.2f} +- {actions.std():.2f}"
+            )
         lines.append(f"| **{config}: mean +- std** | {len(rates)} seeds | " + " | ".join(summary) + " |")
     return "\n".join(lines)
 
 
 def suite_table(records: dict[str, list[dict[str, Any]]], paper: dict[str, tuple[float, float]]) -> str:
     """One row per policy: success, pushes, actions and failure classes (Task 3, cubic)."""
-    lines = ["| push policy | episodes | success | pushes / episode | actions | " + " | ".join(FAILURES)
-             + " | paper (sim): success, pushes |", "|---|---|---|---|---|" + "---|" * len(FAILURES) + "---|"]
+    lines = [
+        "| push policy | episodes | success | pushes / episode | actions | "
+        + " | ".join(FAILURES)
+        + " | paper (sim): success, pushes |",
+        "|---|---|---|---|---|" + "---|" * len(FAILURES) + "---|",
+    ]
     for a, recs in records.items():
         t = summarize(recs)
         ref = f"{_pct(paper[a][0])}, {paper[a][1]}" if a in paper else "-"
-        lines.append(f"| {a} | {t['episodes']} | {_pct(t['success_rate'])} | {t['avg_pushes']:.2f} | "
-                     f"{t['avg_actions']:.2f} | " + " | ".join(str(t["failures"][f]) for f in FAILURES) + f" | {ref} |")
+        lines.append(
+            f"| {a} | {t['episodes']} | {_pct(t['success_rate'])} | {t['avg_pushes']:.2f} | "
+            f"{t['avg_actions']:.2f} | " + " | ".join(str(t["failures"][f]) for f in FAILURES) + f" | {ref} |"
+        )
     return "\n".join(lines)
 
 
@@ -164,19 +187,25 @@ def task2_records(results: Path) -> dict[str, dict[str, list[list[dict[str, Any]
 
 def task2_table(records: dict[str, dict[str, list[list[dict[str, Any]]]]]) -> str:
     """Task 2: success with and without release latency (mean +- std over training seeds)."""
+
     def cell(runs: list[list[dict[str, Any]]]) -> str:
         rates = [np.mean([r["success"] for r in recs]) for recs in runs]
         return _pct(float(np.mean(rates))) + (f" +- {100 * np.std(rates):.1f}" if len(rates) > 1 else "")
 
-    lines = ["| policy | training seeds | throws per seed | success, latency 0-50 ms | success, no latency | "
-             "median landing error | paper (sim) |", "|---|---|---|---|---|---|---|"]
+    lines = [
+        "| policy | training seeds | throws per seed | success, latency 0-50 ms | success, no latency | "
+        "median landing error | paper (sim) |",
+        "|---|---|---|---|---|---|---|",
+    ]
     for a, by in records.items():
         runs = by.get("latency", [])
         errors = [r["error"] for recs in runs for r in recs if r.get("error") is not None]
         paper = PAPER["task2"].get(a)
-        lines.append(f"| {a} | {len(runs)} | {len(runs[0]) if runs else 0} | {cell(runs) if runs else '-'} | "
-                     f"{cell(by['no-latency']) if by.get('no-latency') else '-'} | "
-                     f"{100 * np.median(errors):.1f} cm | {_pct(paper) if paper else '-'} |")
+        lines.append(
+            f"| {a} | {len(runs)} | {len(runs[0]) if runs else 0} | {cell(runs) if runs else '-'} | "
+            f"{cell(by['no-latency']) if by.get('no-latency') else '-'} | "
+            f"{100 * np.median(errors):.1f} cm | {_pct(paper) if paper else '-'} |"
+        )
     return "\n".join(lines)
 
 
@@ -184,17 +213,28 @@ def grasp_table(summary: dict[str, Any]) -> str:
     """Grasping: top-grasp success of each grasper (mean +- std over seed blocks) and calibration."""
     suites = summary["suites"]
     graspers = list(next(iter(suites.values())))
-    lines = ["| grasper | " + " | ".join(f"{s} ({summary['episodes'] * len(summary['seeds'])} trials)" for s in suites)
-             + " |", "|---|" + "---|" * len(suites)]
+    lines = [
+        "| grasper | "
+        + " | ".join(f"{s} ({summary['episodes'] * len(summary['seeds'])} trials)" for s in suites)
+        + " |",
+        "|---|" + "---|" * len(suites),
+    ]
     for g in graspers:
-        lines.append(f"| {g} | " + " | ".join(f"{_pct(suites[s][g]['mean'])} +- {100 * suites[s][g]['std']:.1f}"
-                                               for s in suites) + " |")
+        lines.append(
+            f"| {g} | "
+            + " | ".join(f"{_pct(suites[s][g]['mean'])} +- {100 * suites[s][g]['std']:.1f}" for s in suites)
+            + " |"
+        )
     cal = summary["calibration"]
-    lines.append(f"\nCalibration: of {cal['n_q_gt_0.7']} grasps with predicted quality > 0.7 (of {cal['trials']} "
-                 f"drawn across the quality deciles), {_pct(cal['success_if_q_gt_0.7'])} succeeded")
+    lines.append(
+        f"\nCalibration: of {cal['n_q_gt_0.7']} grasps with predicted quality > 0.7 (of {cal['trials']} "
+        f"drawn across the quality deciles), {_pct(cal['success_if_q_gt_0.7'])} succeeded"
+    )
     if "n_q_gt_0.7_and_jaws_clear" in cal:  # what PushGrasp-v0 executes: q > 0.7 and the jaws come down clear
-        lines[-1] += (f"; of the {cal['n_q_gt_0.7_and_jaws_clear']} of them whose jaws come down on free table "
-                      f"(the check PushGrasp-v0 makes), {_pct(cal['success_if_q_gt_0.7_and_jaws_clear'])}")
+        lines[-1] += (
+            f"; of the {cal['n_q_gt_0.7_and_jaws_clear']} of them whose jaws come down on free table "
+            f"(the check PushGrasp-v0 makes), {_pct(cal['success_if_q_gt_0.7_and_jaws_clear'])}"
+        )
     lines[-1] += "."
     return "\n".join(lines)
 
@@ -202,16 +242,23 @@ def grasp_table(summary: dict[str, Any]) -> str:
 def training_table(runs: list[Path]) -> str:
     """Training cost per run folder (its ``meta.json`` and ``curve.csv``): env steps and wall clock
     to the run's success threshold (the first evaluation at or above it), and in all."""
-    lines = ["| run | seed | threshold | env steps to threshold | wall clock to threshold | env steps | wall clock |",
-             "|---|---|---|---|---|---|---|"]
+    lines = [
+        "| run | seed | threshold | env steps to threshold | wall clock to threshold | env steps | wall clock |",
+        "|---|---|---|---|---|---|---|",
+    ]
     for run in runs:
         meta = read_json(run / "meta.json", "training meta", ConfigError)
         with open(run / "curve.csv") as f:
             reached = next((r for r in csv.DictReader(f) if float(r["success_rate"]) >= meta["threshold"]), None)
-        to = ("not reached", "-") if reached is None else (f"{int(float(reached['env_steps'])):,}",
-                                                          f"{float(reached['wall_s']) / 60:.1f} min")
-        lines.append(f"| {run.name} | {meta['seed']} | {_pct(meta['threshold'])} | {to[0]} | {to[1]} | "
-                     f"{meta['env_steps']:,} | {meta['wall_s'] / 60:.1f} min |")
+        to = (
+            ("not reached", "-")
+            if reached is None
+            else (f"{int(float(reached['env_steps'])):,}", f"{float(reached['wall_s']) / 60:.1f} min")
+        )
+        lines.append(
+            f"| {run.name} | {meta['seed']} | {_pct(meta['threshold'])} | {to[0]} | {to[1]} | "
+            f"{meta['env_steps']:,} | {meta['wall_s'] / 60:.1f} min |"
+        )
     return "\n".join(lines)
 
 
@@ -220,8 +267,9 @@ def _runs(folder: Path) -> list[Path]:
 
 
 # ---------------------------------------------------------------------------------------------- plots
-def plot_push(task1: dict[str, list[dict[str, Any]]], suites: dict[str, dict[str, list[dict[str, Any]]]],
-              out: Path) -> list[Path]:
+def plot_push(
+    task1: dict[str, list[dict[str, Any]]], suites: dict[str, dict[str, list[dict[str, Any]]]], out: Path
+) -> list[Path]:
     """Success per task1 scenario, the actions histogram, and failure classes per suite."""
     import matplotlib
 
@@ -236,8 +284,13 @@ def plot_push(task1: dict[str, list[dict[str, Any]]], suites: dict[str, dict[str
         for k, (a, recs) in enumerate(task1.items()):
             ok = [np.mean([r["success"] for r in recs if r["row"] == row]) * 100 for row in rows]
             ax.bar(np.arange(len(rows)) + k * width, ok, width, label=a)
-        ax.set_xticks(np.arange(len(rows)) + 0.4 - width / 2, [r.replace("task1-", "#") for r in rows], rotation=30,
-                      ha="right", fontsize=8)
+        ax.set_xticks(
+            np.arange(len(rows)) + 0.4 - width / 2,
+            [r.replace("task1-", "#") for r in rows],
+            rotation=30,
+            ha="right",
+            fontsize=8,
+        )
         ax.set_ylabel("success [%]")
         ax.set_ylim(0, 105)
         ax.legend(fontsize=8, ncol=len(task1))
@@ -259,8 +312,9 @@ def plot_push(task1: dict[str, list[dict[str, Any]]], suites: dict[str, dict[str
 
     present = {s: r for s, r in suites.items() if r}
     if present:
-        fig, axes = plt.subplots(1, len(present), figsize=(4 * len(present), 3.5), constrained_layout=True,
-                                 squeeze=False)
+        fig, axes = plt.subplots(
+            1, len(present), figsize=(4 * len(present), 3.5), constrained_layout=True, squeeze=False
+        )
         for ax, (suite, records) in zip(axes[0], present.items()):
             bottom = np.zeros(len(records))
             for f in FAILURES:
@@ -297,7 +351,8 @@ def plot_training(results: Path, out: Path) -> Path | None:
 
     # flat files of earlier attempts (<run>_curve.csv) and run folders (training_seeds/<run>/curve.csv)
     curves = sorted((results / "task1").glob("training*/*curve.csv")) + sorted(
-        (results / "task1").glob("training*/*/curve.csv"))
+        (results / "task1").glob("training*/*/curve.csv")
+    )
     if not curves:
         return None
     fig, ax = plt.subplots(figsize=(8, 4), constrained_layout=True)
@@ -305,11 +360,19 @@ def plot_training(results: Path, out: Path) -> Path | None:
     for path in curves:
         with open(path) as f:
             rows = list(csv.DictReader(f))
-        folder, run = ((path.parent.parent.name, path.parent.name) if path.stem == "curve"
-                       else (path.parent.name, path.stem.removesuffix("_curve")))
+        folder, run = (
+            (path.parent.parent.name, path.parent.name)
+            if path.stem == "curve"
+            else (path.parent.name, path.stem.removesuffix("_curve"))
+        )
         label = f"{folder}: {run}"
-        ax.plot([float(r["env_steps"]) for r in rows], [100 * float(r["success_rate"]) for r in rows], marker="o",
-                ms=3, label=label.replace("training_", "").replace("training: ", "shipped: "))
+        ax.plot(
+            [float(r["env_steps"]) for r in rows],
+            [100 * float(r["success_rate"]) for r in rows],
+            marker="o",
+            ms=3,
+            label=label.replace("training_", "").replace("training: ", "shipped: "),
+        )
     ax.set_xlabel("env steps")
     ax.set_ylabel("eval success on cubic [%] (30 episodes)")
     ax.set_ylim(-2, 102)
@@ -326,21 +389,21 @@ def plot_training(results: Path, out: Path) -> Path | None:
 def build_tables(results: Path) -> dict[str, str]:
     """Every table the records allow, by block name."""
     tables = {}
-    if (task1 := push_records(results, "task1")):
+    if task1 := push_records(results, "task1"):
         tables["task1"] = task1_table(task1)
-    if (piles := push_records(results, "piles")):
+    if piles := push_records(results, "piles"):
         tables["piles"] = piles_table(piles)
-    if (seeds := seed_records(results)):
+    if seeds := seed_records(results):
         tables["push_seeds"] = seeds_table(seeds)
-    if (runs := _runs(results / "task1" / "training_seeds")):
+    if runs := _runs(results / "task1" / "training_seeds"):
         tables["push_training_seeds"] = training_table(runs)
-    if (cubic := push_records(results, "cubic")):
+    if cubic := push_records(results, "cubic"):
         tables["cubic"] = suite_table(cubic, {})
-    if (task2 := task2_records(results)):
+    if task2 := task2_records(results):
         tables["task2"] = task2_table(task2)
-    if (runs := _runs(results / "task2" / "training")):
+    if runs := _runs(results / "task2" / "training"):
         tables["task2_training"] = training_table(runs)
-    if (task3 := push_records(results, "task3")):
+    if task3 := push_records(results, "task3"):
         tables["task3"] = suite_table(task3, PAPER["task3"])
     if (results / "grasp_summary.json").is_file():
         tables["grasping"] = grasp_table(read_json(results / "grasp_summary.json", "grasp summary", ConfigError))

@@ -23,8 +23,12 @@ from pushgraspthrow.sim.scenario import BasketSpec, Scenario, draw_cubic, drop_p
 MAX_CUBIC_DRAWS = 100
 
 
-def sample_cubic(rng: np.random.Generator, basket: BasketSpec | None = None, n_distractors: int | None = None,
-                 ungraspable: bool = True) -> Scenario:
+def sample_cubic(
+    rng: np.random.Generator,
+    basket: BasketSpec | None = None,
+    n_distractors: int | None = None,
+    ungraspable: bool = True,
+) -> Scenario:
     """The paper's cubic training scenario (:func:`~pushgraspthrow.sim.scenario.draw_cubic`),
     initially ungraspable: with ``ungraspable`` (default) a scene whose target is
     graspable at the robot's first look by the paper's or the pipeline's criterion
@@ -68,7 +72,9 @@ def sample_pile(rng: np.random.Generator, visibility: str, max_tries: int = 200)
         heightmap = topdown_heightmap(cell.model, cell.data)
         target = scenario.objects[scenario.target_index]
         seen = detect_target(heightmap, TargetModel.for_object(target))
-        got = "hidden" if not seen.visible or seen.visibility < 0.15 else "full" if seen.visibility >= 0.9 else "partial"
+        got = (
+            "hidden" if not seen.visible or seen.visibility < 0.15 else "full" if seen.visibility >= 0.9 else "partial"
+        )
         if got == visibility:
             pile = settled_scenario(scenario, cell, f"pile-{visibility}")
             if not _graspable_at_first_look(pile):  # a pile that needs no push is drawn again

@@ -31,8 +31,14 @@ class FrameRenderer:
         backend: "auto" (GL, falling back to ray casting), "gl" or "raycast".
     """
 
-    def __init__(self, model: mujoco.MjModel, camera: str = "overview", width: int = 480, height: int = 360,
-                 backend: str = "auto") -> None:
+    def __init__(
+        self,
+        model: mujoco.MjModel,
+        camera: str = "overview",
+        width: int = 480,
+        height: int = 360,
+        backend: str = "auto",
+    ) -> None:
         if backend not in ("auto", "gl", "raycast"):
             raise ValueError(f"backend: expected 'auto', 'gl' or 'raycast', got {backend!r}")
         self.camera = camera
@@ -66,8 +72,16 @@ class VideoRecorder:
     With ``overlay=True`` every frame gets a perception panel on its right (``self.panel``, set
     with :func:`perception_panel` at each decision; blank until the first)."""
 
-    def __init__(self, cell: WorkCell, camera: str = "overview", width: int = 480, height: int = 360,
-                 fps: float = 12.5, backend: str = "auto", overlay: bool = False) -> None:
+    def __init__(
+        self,
+        cell: WorkCell,
+        camera: str = "overview",
+        width: int = 480,
+        height: int = 360,
+        fps: float = 12.5,
+        backend: str = "auto",
+        overlay: bool = False,
+    ) -> None:
         self.renderer = FrameRenderer(cell.model, camera, width, height, backend)
         self.fps = fps
         self.frames: list[np.ndarray] = []
@@ -111,8 +125,7 @@ class SlowMotionThrows:
             cell.record_fps = fps
 
 
-def perception_panel(view, push=None, grasp=None, height: int = 360,
-                     threshold: float = 0.7) -> np.ndarray:
+def perception_panel(view, push=None, grasp=None, height: int = 360, threshold: float = 0.7) -> np.ndarray:
     """What the robot saw and decided, as an (height, 2 height, 3) image like the paper's perception
     figure: the top-down colour heightmap with the target's outline, and the grasp-quality map with
     the push arrow (red; a drag's is orange) or the chosen grasp's jaws (green). ``view`` is a
@@ -128,15 +141,18 @@ def perception_panel(view, push=None, grasp=None, height: int = 360,
         ax.set_xticks([])
         ax.set_yticks([])
     axes[0].set_title("target" + ("" if view.target.visible else " hidden: push the pile"), fontsize=9)
-    axes[1].set_title(f"grasp quality: target {view.quality:.2f} "
-                      f"{'>' if view.quality > threshold else '<='} {threshold}", fontsize=9)
+    axes[1].set_title(
+        f"grasp quality: target {view.quality:.2f} {'>' if view.quality > threshold else '<='} {threshold}", fontsize=9
+    )
     if push is not None:
         point, direction, length = push.start, push.direction, push.length
         r, c = (np.asarray(point[:2]) - (hm.grid.bounds[0], hm.grid.bounds[2])) / size - 0.5  # pixel centres
         dr, dc = np.cos(direction) * length / size, np.sin(direction) * length / size
         color = "orange" if push.drag else "red"
         for ax in axes:
-            ax.annotate("", xy=(c + dc, r + dr), xytext=(c, r), arrowprops={"arrowstyle": "-|>", "color": color, "lw": 2})
+            ax.annotate(
+                "", xy=(c + dc, r + dr), xytext=(c, r), arrowprops={"arrowstyle": "-|>", "color": color, "lw": 2}
+            )
     if grasp is not None:
         r, c = (np.array([grasp.x, grasp.y]) - (hm.grid.bounds[0], hm.grid.bounds[2])) / size - 0.5
         half = grasp.width / 2 / size

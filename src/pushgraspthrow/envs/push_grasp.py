@@ -143,8 +143,6 @@ RESIDUAL = np.array([0.015, 0.015, math.pi / 8, 0.02])  #: full-scale correction
 Sampler = Callable[[np.random.Generator], Scenario]
 
 
-
-
 def improvement_reward(beta: float) -> float:
     """The paper's reward for a push that improved the target's grasp quality to ``beta``."""
     d = 1.0 - beta
@@ -156,12 +154,25 @@ class PushGraspEnv(gym.Env):
 
     metadata = {"render_modes": ["rgb_array"], "render_fps": 4}
 
-    def __init__(self, *, state: str = "paper", action: str = "paper", scenarios: list[Scenario] | None = None,
-                 scenes: str = "cubic", sampler: Sampler | None = None, grasp_net: Callable[..., GraspMaps] | None = None,
-                 max_pushes: int = 5, grasp_threshold: float = GRASP_THRESHOLD, action_penalty: float = 0.0,
-                 jaw_check: bool = False, grasp_core: float = CORE_FRACTION,
-                 primitive_config: PrimitiveConfig | None = None, sim: str = "full", beta: str = "grasp",
-                 render_mode: str | None = None) -> None:
+    def __init__(
+        self,
+        *,
+        state: str = "paper",
+        action: str = "paper",
+        scenarios: list[Scenario] | None = None,
+        scenes: str = "cubic",
+        sampler: Sampler | None = None,
+        grasp_net: Callable[..., GraspMaps] | None = None,
+        max_pushes: int = 5,
+        grasp_threshold: float = GRASP_THRESHOLD,
+        action_penalty: float = 0.0,
+        jaw_check: bool = False,
+        grasp_core: float = CORE_FRACTION,
+        primitive_config: PrimitiveConfig | None = None,
+        sim: str = "full",
+        beta: str = "grasp",
+        render_mode: str | None = None,
+    ) -> None:
         if sim not in SIMS:
             raise ConfigError(f"sim: expected one of {SIMS}, got {sim!r}")
         if beta not in BETAS:
@@ -171,7 +182,9 @@ class PushGraspEnv(gym.Env):
         if action not in ACTIONS:
             raise ConfigError(f"action: expected one of {ACTIONS}, got {action!r}")
         if max_pushes < 1 or not 0.0 < grasp_threshold < 1.0:
-            raise ConfigError(f"max_pushes >= 1 and 0 < grasp_threshold < 1 expected, got {max_pushes}, {grasp_threshold}")
+            raise ConfigError(
+                f"max_pushes >= 1 and 0 < grasp_threshold < 1 expected, got {max_pushes}, {grasp_threshold}"
+            )
         if not 0.0 <= action_penalty <= 1.0:
             raise ConfigError(f"action_penalty: expected a number in [0, 1], got {action_penalty}")
         if not 0.0 < grasp_core <= 1.0:
@@ -192,7 +205,9 @@ class PushGraspEnv(gym.Env):
         n_quality = 2500 if state == "paper" else CROP * CROP
         n_height = 0 if state == "paper" else CROP * CROP
         low = np.concatenate([np.zeros(n_quality + n_height), [-1, -1, 0, -math.pi, 0, -1, -1, 0, 0, 0, -1]])
-        high = np.concatenate([np.ones(n_quality), np.full(n_height, 3.0), [1, 1, 0.5, math.pi, 0.3, 1, 1, 0.5, 1, 1, 1]])
+        high = np.concatenate(
+            [np.ones(n_quality), np.full(n_height, 3.0), [1, 1, 0.5, math.pi, 0.3, 1, 1, 0.5, 1, 1, 1]]
+        )
         if action == "residual":
             low, high = np.concatenate([low, [-0.5, -0.5, -1, -1, 0]]), np.concatenate([high, [0.5, 0.5, 1, 1, 0.3]])
         low, high = low.astype(np.float32), high.astype(np.float32)
@@ -220,8 +235,11 @@ class PushGraspEnv(gym.Env):
         self.cell.run_for(SETTLE_S)
         self.skills = (FreeGripperPrimitives if fast else Primitives)(self.cell, self.primitive_config)
         # the free gripper waits out of view, so its sim ray-casts only the table and the objects
-        self.camera = (SceneCachedCamera(self.cell.model, "topdown", geom_groups=(0, 2)) if fast
-                       else RayCastCamera(self.cell.model, "topdown"))
+        self.camera = (
+            SceneCachedCamera(self.cell.model, "topdown", geom_groups=(0, 2))
+            if fast
+            else RayCastCamera(self.cell.model, "topdown")
+        )
         if self.builder is None or self.builder.k != self.camera.intrinsics:
             self.builder = HeightmapBuilder(self.camera.intrinsics)
         self.target_model = TargetModel.for_object(scenario.objects[scenario.target_index])
@@ -239,8 +257,9 @@ class PushGraspEnv(gym.Env):
         try:
             obs, reward, terminated, truncated, info = self._act(a)
         except SimulationError as err:  # documented: the episode ends, the next reset builds a fresh cell
-            obs, reward, terminated, truncated, info = self._end("unstable_simulation", -0.1, terminated=True,
-                                                                 failure="unstable_simulation", error=str(err))
+            obs, reward, terminated, truncated, info = self._end(
+                "unstable_simulation", -0.1, terminated=True, failure="unstable_simulation", error=str(err)
+            )
         return obs, reward, terminated, truncated, outcome_info(info, clipped)
 
     def _act(self, a: np.ndarray) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
@@ -263,8 +282,9 @@ class PushGraspEnv(gym.Env):
         self.view = self._propose(view)
         self.q_after = self._beta(self.view)
         if not self._target_in_workspace():
-            return self._end("target_out_of_workspace", -0.1, terminated=True, failure="target_out_of_workspace",
-                             push=result)
+            return self._end(
+                "target_out_of_workspace", -0.1, terminated=True, failure="target_out_of_workspace", push=result
+            )
         if self.view.quality > self.grasp_threshold:
             return self._grasp_step(push=result)
         reward = improvement_reward(self.q_after) if self.q_after > self.q_before + 1e-6 else -0.1
@@ -329,13 +349,24 @@ class PushGraspEnv(gym.Env):
             anchor = target.position
         else:
             seen = np.argwhere(heightmap.height > 0.01)
-            xy = heightmap.grid.to_world(seen.mean(axis=0)) if len(seen) else np.array(
-                [(WORKSPACE[0] + WORKSPACE[1]) / 2, (WORKSPACE[2] + WORKSPACE[3]) / 2])
+            xy = (
+                heightmap.grid.to_world(seen.mean(axis=0))
+                if len(seen)
+                else np.array([(WORKSPACE[0] + WORKSPACE[1]) / 2, (WORKSPACE[2] + WORKSPACE[3]) / 2])
+            )
             anchor = np.array([xy[0], xy[1], 0.0])
         grasp = self._target_grasp(maps, heightmap, target.mask) if target.visible else None
         quality = 0.0 if grasp is None else grasp.quality
-        return View(heightmap, target, maps, quality, np.asarray(anchor, float), grasp, graspable=self._graspable,
-                    network_quality=self._network_quality(maps, target, quality))
+        return View(
+            heightmap,
+            target,
+            maps,
+            quality,
+            np.asarray(anchor, float),
+            grasp,
+            graspable=self._graspable,
+            network_quality=self._network_quality(maps, target, quality),
+        )
 
     def _propose(self, view: View) -> View:
         """``view`` with the rule's proposal (residual action), shown to ``on_look``."""
@@ -369,17 +400,28 @@ class PushGraspEnv(gym.Env):
         point, direction, length = push.start, push.direction, push.length
         if self.action_kind == "paper":
             x0, x1, y0, y1 = WORKSPACE
-            a = [2 * (point[0] - x0) / (x1 - x0) - 1, 2 * (point[1] - y0) / (y1 - y0) - 1, direction / math.pi,
-                 length / 0.1 - 1]
+            a = [
+                2 * (point[0] - x0) / (x1 - x0) - 1,
+                2 * (point[1] - y0) / (y1 - y0) - 1,
+                direction / math.pi,
+                length / 0.1 - 1,
+            ]
         elif self.action_kind == "residual":
             base = self.view.proposal
-            a = [*((np.asarray(point[:2]) - base.start[:2]) / RESIDUAL[:2]),
-                 math.remainder(direction - base.direction, 2 * math.pi) / RESIDUAL[2], (length - base.length) / RESIDUAL[3]]
+            a = [
+                *((np.asarray(point[:2]) - base.start[:2]) / RESIDUAL[:2]),
+                math.remainder(direction - base.direction, 2 * math.pi) / RESIDUAL[2],
+                (length - base.length) / RESIDUAL[3],
+            ]
         else:
             rel = np.asarray(point[:2]) - self.view.anchor[:2]
             phi = math.atan2(rel[1], rel[0])
-            a = [phi / math.pi, (np.linalg.norm(rel) - 0.03) / 0.09 * 2 - 1,
-                 math.remainder(direction - phi - math.pi, 2 * math.pi) / math.pi, (length - 0.02) / 0.13 * 2 - 1]
+            a = [
+                phi / math.pi,
+                (np.linalg.norm(rel) - 0.03) / 0.09 * 2 - 1,
+                math.remainder(direction - phi - math.pi, 2 * math.pi) / math.pi,
+                (length - 0.02) / 0.13 * 2 - 1,
+            ]
         return np.clip(np.array(a, dtype=np.float32), -1.0, 1.0)
 
     @property
@@ -401,15 +443,33 @@ class PushGraspEnv(gym.Env):
     def _grasp_step(self, push: Any = None) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
         grasp = self.target_grasp()
         result, ok = self.execute_grasp(grasp)
-        return self._end("grasp", 1.0 if ok else -0.1, terminated=True, failure=None if ok else "inaccurate_grasp",
-                         push=push, grasp=result, target_grasp=grasp, grasped=ok, success=ok)
+        return self._end(
+            "grasp",
+            1.0 if ok else -0.1,
+            terminated=True,
+            failure=None if ok else "inaccurate_grasp",
+            push=push,
+            grasp=result,
+            target_grasp=grasp,
+            grasped=ok,
+            success=ok,
+        )
 
     def _terms(self, term: str, value: float) -> dict[str, float]:
         """The step's reward by term (``info["reward_terms"]``): they sum to the reward."""
         return {term: float(value), "action_penalty": -self._penalty}
 
-    def _end(self, term: str, value: float, *, terminated: bool = False, truncated: bool = False,
-             failure: str | None, success: bool = False, **extra: Any) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
+    def _end(
+        self,
+        term: str,
+        value: float,
+        *,
+        terminated: bool = False,
+        truncated: bool = False,
+        failure: str | None,
+        success: bool = False,
+        **extra: Any,
+    ) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
         info = self._info(**extra)
         info.update(success=success, failure=failure, reward_terms=self._terms(term, value))
         return self._observation(), float(value) - self._penalty, terminated, truncated, info
@@ -419,8 +479,14 @@ class PushGraspEnv(gym.Env):
         return bool(in_workspace(pos[:2]) and pos[2] > -0.01)
 
     def _info(self, **extra: Any) -> dict[str, Any]:
-        return {"pushes": self.pushes, "target_quality": self.view.quality, "target_visible": self.view.target.visible,
-                "visibility": self.view.target.visibility, "success": False, **extra}
+        return {
+            "pushes": self.pushes,
+            "target_quality": self.view.quality,
+            "target_visible": self.view.target.visible,
+            "visibility": self.view.target.visibility,
+            "success": False,
+            **extra,
+        }
 
     def _observation(self) -> np.ndarray:
         v = self.view
@@ -428,16 +494,22 @@ class PushGraspEnv(gym.Env):
         if self.state_kind == "paper":
             image = qualities.reshape(-1)
         else:
-            image = np.concatenate([_crop(qualities, v.anchor, v.heightmap).reshape(-1),
-                                    _crop(max_pool(v.heightmap.height), v.anchor, v.heightmap).reshape(-1) * 10])
-        numbers = np.concatenate([self.last_push, v.anchor, [self.q_before, self.q_after, self.q_after - self.q_before]])
+            image = np.concatenate(
+                [
+                    _crop(qualities, v.anchor, v.heightmap).reshape(-1),
+                    _crop(max_pool(v.heightmap.height), v.anchor, v.heightmap).reshape(-1) * 10,
+                ]
+            )
+        numbers = np.concatenate(
+            [self.last_push, v.anchor, [self.q_before, self.q_after, self.q_after - self.q_before]]
+        )
         if v.proposal is not None:
             p = v.proposal
-            numbers = np.concatenate([numbers, p.start[:2] - v.anchor[:2], [math.cos(p.direction), math.sin(p.direction), p.length]])
+            numbers = np.concatenate(
+                [numbers, p.start[:2] - v.anchor[:2], [math.cos(p.direction), math.sin(p.direction), p.length]]
+            )
         obs = np.concatenate([image, numbers]).astype(np.float32)
         return np.clip(obs, self.observation_space.low, self.observation_space.high)
-
-
 
 
 def _crop(image: np.ndarray, centre: np.ndarray, heightmap: Heightmap) -> np.ndarray:
@@ -445,4 +517,4 @@ def _crop(image: np.ndarray, centre: np.ndarray, heightmap: Heightmap) -> np.nda
     cell = heightmap.grid.to_cell(np.asarray(centre)[:2]) // (heightmap.height.shape[0] // 50)
     padded = np.pad(image, CROP)
     r, c = int(cell[0]) + CROP - CROP // 2, int(cell[1]) + CROP - CROP // 2
-    return padded[r:r + CROP, c:c + CROP]
+    return padded[r : r + CROP, c : c + CROP]

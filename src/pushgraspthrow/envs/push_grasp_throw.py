@@ -51,8 +51,9 @@ def shipped_thrower() -> ThrowController:
 class PushGraspThrowEnv(PushGraspEnv):
     """Singulate, grasp and throw (see the module docstring); keyword arguments as PushGraspEnv."""
 
-    def __init__(self, *, thrower: ThrowController | None = None, latency: tuple[float, float] = (0.0, 0.05),
-                 **kwargs: Any) -> None:
+    def __init__(
+        self, *, thrower: ThrowController | None = None, latency: tuple[float, float] = (0.0, 0.05), **kwargs: Any
+    ) -> None:
         if kwargs.get("sim", "full") != "full":
             raise ConfigError("PushGraspThrow-v0: sim: only 'full' (the fast simulator's free gripper cannot throw)")
         if not 0.0 <= latency[0] <= latency[1] <= 0.5:

@@ -60,10 +60,17 @@ class ThrowEnv(gym.Env):
 
     metadata = {"render_modes": ["rgb_array"], "render_fps": 25}
 
-    def __init__(self, kernel: ThrowKernel | str | None = None, *, basket_distance: tuple[float, float] = (1.0, 1.6),
-                 basket_azimuth_deg: tuple[float, float] = (-25.0, 25.0), latency: tuple[float, float] = (0.0, 0.05),
-                 residual_scale: tuple[float, float, float, float] = RESIDUAL_SCALE,
-                 baskets: list[BasketSpec] | None = None, render_mode: str | None = None) -> None:
+    def __init__(
+        self,
+        kernel: ThrowKernel | str | None = None,
+        *,
+        basket_distance: tuple[float, float] = (1.0, 1.6),
+        basket_azimuth_deg: tuple[float, float] = (-25.0, 25.0),
+        latency: tuple[float, float] = (0.0, 0.05),
+        residual_scale: tuple[float, float, float, float] = RESIDUAL_SCALE,
+        baskets: list[BasketSpec] | None = None,
+        render_mode: str | None = None,
+    ) -> None:
         use_one_thread()
         self.kernel = kernel if isinstance(kernel, ThrowKernel) else ThrowKernel.load(kernel)
         if not (0.0 <= latency[0] <= latency[1] <= 0.5):
@@ -119,9 +126,21 @@ class ThrowEnv(gym.Env):
         rest = np.array(result.info.get("rest_pos", cell.object_pos(0)))
         success = bool(result.ok)
         reward = 1.0 if success else -float(math.hypot(rest[0] - self.basket.pos[0], rest[1] - self.basket.pos[1]))
-        info = {"success": success, "params": (j_i, j_f, tau, t_r), "latency": self.latency, "basket": self.basket,
-                "reason": None if result.reason is None else result.reason.value, **result.info}
-        return throw_observation((j_i, j_f, tau, t_r), self.basket, rest), reward, True, False, outcome_info(info, clipped)
+        info = {
+            "success": success,
+            "params": (j_i, j_f, tau, t_r),
+            "latency": self.latency,
+            "basket": self.basket,
+            "reason": None if result.reason is None else result.reason.value,
+            **result.info,
+        }
+        return (
+            throw_observation((j_i, j_f, tau, t_r), self.basket, rest),
+            reward,
+            True,
+            False,
+            outcome_info(info, clipped),
+        )
 
     def render(self) -> np.ndarray | None:
         if self.render_mode != "rgb_array":

@@ -56,9 +56,13 @@ def _settled(scenario: Scenario) -> tuple[WorkCell, Heightmap]:
 
 def _execute(cell: WorkCell, grasp: Grasp) -> dict[str, Any]:
     result = Primitives(cell).grasp(grasp.x, grasp.y, grasp.angle, grasp.width)
-    return {"success": bool(result.ok), "quality": round(grasp.quality, 4),
-            "grasp": [round(grasp.x, 4), round(grasp.y, 4), round(grasp.angle, 4), round(grasp.width, 4)],
-            "held": result.info.get("held"), "reason": None if result.reason is None else result.reason.value}
+    return {
+        "success": bool(result.ok),
+        "quality": round(grasp.quality, 4),
+        "grasp": [round(grasp.x, 4), round(grasp.y, 4), round(grasp.angle, 4), round(grasp.width, 4)],
+        "held": result.info.get("held"),
+        "reason": None if result.reason is None else result.reason.value,
+    }
 
 
 def grasp_trial(scenario: Scenario, grasper: Grasper) -> dict[str, Any]:
@@ -70,19 +74,32 @@ def grasp_trial(scenario: Scenario, grasper: Grasper) -> dict[str, Any]:
     return _execute(cell, grasp)
 
 
-def _trials(suite: str, algo: str, weights: str | Path | None, scenarios: list[Scenario] | None, seed: int,
-            indices: list[int]) -> list[dict[str, Any]]:
+def _trials(
+    suite: str, algo: str, weights: str | Path | None, scenarios: list[Scenario] | None, seed: int, indices: list[int]
+) -> list[dict[str, Any]]:
     """Grasp trials ``indices`` of one grasper (in a worker process or in this one)."""
     grasper = make_grasper(algo, weights)
-    return [{"episode": i, "seed": seed + i,
-             **grasp_trial(scenarios[i % len(scenarios)] if scenarios else suite_scenario(suite, seed + i), grasper)}
-            for i in indices]
+    return [
+        {
+            "episode": i,
+            "seed": seed + i,
+            **grasp_trial(scenarios[i % len(scenarios)] if scenarios else suite_scenario(suite, seed + i), grasper),
+        }
+        for i in indices
+    ]
 
 
-def evaluate_grasping(suite: str, algos: list[str], episodes: int, seed: int,
-                      scenarios: list[Scenario] | None = None, weights: str | Path | None = None,
-                      progress: bool = True, workers: int = 1,
-                      ray: str | None = None) -> tuple[dict[str, Any], dict[str, list[dict[str, Any]]]]:
+def evaluate_grasping(
+    suite: str,
+    algos: list[str],
+    episodes: int,
+    seed: int,
+    scenarios: list[Scenario] | None = None,
+    weights: str | Path | None = None,
+    progress: bool = True,
+    workers: int = 1,
+    ray: str | None = None,
+) -> tuple[dict[str, Any], dict[str, list[dict[str, Any]]]]:
     """Success rate of each grasper's top-ranked grasp on the same scenes (records do not depend
     on ``workers``).
 
@@ -98,16 +115,31 @@ def evaluate_grasping(suite: str, algos: list[str], episodes: int, seed: int,
     results, all_records = [], {}
     for algo in algos:
         t0 = time.perf_counter()
-        records = map_chunks(partial(_trials, suite, algo, weights, scenarios, seed), list(range(episodes)), workers,
-                             f"{suite} {algo}", progress, unit="grasp", ray=ray)
+        records = map_chunks(
+            partial(_trials, suite, algo, weights, scenarios, seed),
+            list(range(episodes)),
+            workers,
+            f"{suite} {algo}",
+            progress,
+            unit="grasp",
+            ray=ray,
+        )
         success = np.array([r["success"] for r in records])
         quality = np.array([r["quality"] for r in records])
         confident = quality > 0.7
-        results.append({
-            "suite": suite, "algo": algo, "episodes": episodes, "success_rate": float(success.mean()),
-            "avg_actions": 1.0, "avg_pushes": 0.0, "failures": {"inaccurate_grasp": int((~success).sum())},
-            "success_if_q_gt_0.7": float(success[confident].mean()) if confident.any() else None,
-            "wall_s": round(time.perf_counter() - t0, 2)})
+        results.append(
+            {
+                "suite": suite,
+                "algo": algo,
+                "episodes": episodes,
+                "success_rate": float(success.mean()),
+                "avg_actions": 1.0,
+                "avg_pushes": 0.0,
+                "failures": {"inaccurate_grasp": int((~success).sum())},
+                "success_if_q_gt_0.7": float(success[confident].mean()) if confident.any() else None,
+                "wall_s": round(time.perf_counter() - t0, 2),
+            }
+        )
         all_records[algo] = records
     return {"suite": suite, "seed": seed, "episodes": episodes, "results": results}, all_records
 
@@ -145,12 +177,20 @@ def reliability(records: list[dict[str, Any]], bins: int = 10) -> list[dict[str,
     rows = []
     for lo, hi in zip(edges[:-1], edges[1:]):
         sel = (q >= lo) & ((q < hi) if hi < 1 else (q <= hi))
-        rows.append({"lo": float(lo), "hi": float(hi), "n": int(sel.sum()),
-                     "success": float(ok[sel].mean()) if sel.any() else None})
+        rows.append(
+            {
+                "lo": float(lo),
+                "hi": float(hi),
+                "n": int(sel.sum()),
+                "success": float(ok[sel].mean()) if sel.any() else None,
+            }
+        )
     return rows
 
 
-def plot_reliability(rows: list[dict[str, Any]], path: Path, title: str, thresholds: tuple[float, ...] = (0.7,)) -> None:
+def plot_reliability(
+    rows: list[dict[str, Any]], path: Path, title: str, thresholds: tuple[float, ...] = (0.7,)
+) -> None:
     """Reliability diagram: observed success vs predicted quality, with trial counts and the
     grasp ``thresholds`` marked."""
     import matplotlib

@@ -42,8 +42,15 @@ def _single_threaded_torch() -> Iterator[None]:
         torch.set_num_threads(threads)
 
 
-def map_chunks(work: Callable[[Sequence[T]], list[Any]], items: Sequence[T], workers: int = 1, desc: str = "",
-               progress: bool = True, unit: str = "episode", ray: str | None = None) -> list[Any]:
+def map_chunks(
+    work: Callable[[Sequence[T]], list[Any]],
+    items: Sequence[T],
+    workers: int = 1,
+    desc: str = "",
+    progress: bool = True,
+    unit: str = "episode",
+    ray: str | None = None,
+) -> list[Any]:
     """``work`` applied to consecutive chunks of ``items`` on ``workers`` processes, or as Ray tasks
     with ``ray`` ("local", or a cluster address such as "auto" or "ray://head:10001"); ``work`` must
     be picklable (a module-level function or a ``functools.partial`` of one); results in order."""
@@ -52,14 +59,15 @@ def map_chunks(work: Callable[[Sequence[T]], list[Any]], items: Sequence[T], wor
     if not isinstance(workers, int) or workers < 1:
         raise ConfigError(f"--workers: expected a positive number, got {workers!r}")
     size = max(1, min(CHUNK, -(-len(items) // workers)))
-    chunks = [items[k:k + size] for k in range(0, len(items), size)]
+    chunks = [items[k : k + size] for k in range(0, len(items), size)]
     out: list[Any] = []
     with tqdm(total=len(items), desc=desc, unit=unit, disable=not progress) as bar:
         if ray is not None:
             return _on_ray(work, chunks, ray, bar)
-        with (get_context("spawn").Pool(workers, initializer=_init_worker) if workers > 1
-              else _single_threaded_torch()) as pool:
-            for part in (pool.imap(work, chunks) if pool else map(work, chunks)):
+        with (
+            get_context("spawn").Pool(workers, initializer=_init_worker) if workers > 1 else _single_threaded_torch()
+        ) as pool:
+            for part in pool.imap(work, chunks) if pool else map(work, chunks):
                 out.extend(part)
                 bar.update(len(part))
     return out

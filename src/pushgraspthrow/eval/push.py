@@ -101,8 +101,9 @@ def policy_env_config(algo: str, policy_file: str | Path | None = None) -> dict[
         meta = read_json(path.with_suffix(".json"), "policy provenance", ConfigError)
         env_kwargs = meta.get("config", {}).get("env_kwargs", {})
     else:
-        run_config = next((f / "config.yaml" for f in (path.parent, path.parent.parent) if (f / "config.yaml").is_file()),
-                          None)
+        run_config = next(
+            (f / "config.yaml" for f in (path.parent, path.parent.parent) if (f / "config.yaml").is_file()), None
+        )
         if run_config is None:
             return _with_threshold(DEFAULT_ENV)
         env_kwargs = TrainConfig.load(run_config).env_kwargs
@@ -118,8 +119,9 @@ def _with_threshold(config: dict[str, Any]) -> dict[str, Any]:
     return dict(config)
 
 
-def make_push_policy(name: str, env: PushGraspEnv, policy_file: str | Path | None = None,
-                     residual_scope: str = "visible") -> Policy:
+def make_push_policy(
+    name: str, env: PushGraspEnv, policy_file: str | Path | None = None, residual_scope: str = "visible"
+) -> Policy:
     """The ``obs -> action`` callable for a push policy name (``random`` draws from the env's
     generator); a learned policy in the residual action corrects the rule within ``residual_scope``."""
     from pushgraspthrow.eval.push_baselines import HeuristicPush, RandomPush
@@ -145,8 +147,13 @@ def make_env(suite: str, config: dict[str, Any]) -> PushGraspEnv:
     return PushGraspThrowEnv(**config) if suite == "task3" else PushGraspEnv(**config)
 
 
-def run_episode(env: PushGraspEnv, policy: Policy, scenario: Scenario, seed: int | None = None,
-                on_step: Callable[[View, Push | None], None] | None = None) -> dict[str, Any]:
+def run_episode(
+    env: PushGraspEnv,
+    policy: Policy,
+    scenario: Scenario,
+    seed: int | None = None,
+    on_step: Callable[[View, Push | None], None] | None = None,
+) -> dict[str, Any]:
     """One episode on ``scenario``: pushes until the env grasps, truncates or loses the target.
     Its record: success, pushes, grasps, actions, failure class, how much of the target was seen
     at the start, and, where it grasped, what the grasp was (:func:`_grasp_record`).
@@ -162,15 +169,23 @@ def run_episode(env: PushGraspEnv, policy: Policy, scenario: Scenario, seed: int
             on_step(view, env.executed if env.executed is not before else None)
         done = terminated or truncated
     grasps = int(info.get("grasp") is not None)
-    record = {"success": bool(info["success"]), "pushes": int(info["pushes"]), "grasps": grasps,
-              "actions": int(info["pushes"]) + grasps, "failure": info.get("failure"),
-              "start_visibility": round(float(start_visibility), 3)}
+    record = {
+        "success": bool(info["success"]),
+        "pushes": int(info["pushes"]),
+        "grasps": grasps,
+        "actions": int(info["pushes"]) + grasps,
+        "failure": info.get("failure"),
+        "start_visibility": round(float(start_visibility), 3),
+    }
     if grasps:
         record.update(_grasp_record(info))
     delivery = info.get("delivery")
     if delivery is not None:
-        record.update(basket_distance=round(scenario.basket.distance, 4), latency=round(info["latency"], 4),
-                      throw_error=round(float(delivery.info.get("error", np.nan)), 4))
+        record.update(
+            basket_distance=round(scenario.basket.distance, 4),
+            latency=round(info["latency"], 4),
+            throw_error=round(float(delivery.info.get("error", np.nan)), 4),
+        )
     return record
 
 
@@ -187,24 +202,46 @@ def _grasp_record(info: dict[str, Any]) -> dict[str, Any]:
     its rating, how far the jaws turned from the network's angle [rad], its opening [m], and why it
     failed (the grasp primitive's reason, or ``other_object`` where it held something else)."""
     grasp, why = info["target_grasp"], grasp_failure(info["grasp"], info["grasped"])
-    return {"grasp_visibility": round(float(info["visibility"]), 3), "grasp_quality": round(grasp.quality, 4),
-            "grasp_turn": round(grasp.turn, 4), "grasp_width": round(grasp.width, 4), "grasp_failure": why}
+    return {
+        "grasp_visibility": round(float(info["visibility"]), 3),
+        "grasp_quality": round(grasp.quality, 4),
+        "grasp_turn": round(grasp.turn, 4),
+        "grasp_width": round(grasp.width, 4),
+        "grasp_failure": why,
+    }
 
 
-def _run_chunk(suite: str, algo: str, config: dict[str, Any], policy_file: str | None, residual_scope: str,
-               episodes: list[tuple[int, str, int, Scenario]]) -> list[dict[str, Any]]:
+def _run_chunk(
+    suite: str,
+    algo: str,
+    config: dict[str, Any],
+    policy_file: str | None,
+    residual_scope: str,
+    episodes: list[tuple[int, str, int, Scenario]],
+) -> list[dict[str, Any]]:
     """Episodes of one policy in a fresh env (in a worker process or in this one)."""
     env = make_env(suite, config)
     policy = make_push_policy(algo, env, policy_file=policy_file, residual_scope=residual_scope)
-    return [{"episode": i, "row": row, "seed": seed, **run_episode(env, policy, scenario, seed)}
-            for i, row, seed, scenario in episodes]
+    return [
+        {"episode": i, "row": row, "seed": seed, **run_episode(env, policy, scenario, seed)}
+        for i, row, seed, scenario in episodes
+    ]
 
 
-def evaluate_push(suite: str, algos: list[str], episodes: int, seed: int, scenarios: list[Scenario] | None = None,
-                  policy_files: dict[str, str] | None = None, env_config: dict[str, Any] | None = None,
-                  progress: bool = True, workers: int = 1, residual_scope: str = "visible",
-                  grasp_threshold: float | None = None,
-                  ray: str | None = None) -> tuple[dict[str, Any], dict[str, list[dict[str, Any]]]]:
+def evaluate_push(
+    suite: str,
+    algos: list[str],
+    episodes: int,
+    seed: int,
+    scenarios: list[Scenario] | None = None,
+    policy_files: dict[str, str] | None = None,
+    env_config: dict[str, Any] | None = None,
+    progress: bool = True,
+    workers: int = 1,
+    residual_scope: str = "visible",
+    grasp_threshold: float | None = None,
+    ray: str | None = None,
+) -> tuple[dict[str, Any], dict[str, list[dict[str, Any]]]]:
     """Evaluate push policies on a suite (``episodes`` per row: per scenario for task1, per
     visibility class for piles). Returns the report and the per-episode records per algo.
     ``residual_scope``: where a learned residual's correction is used (``RESIDUAL_SCOPES``);
@@ -217,9 +254,19 @@ def evaluate_push(suite: str, algos: list[str], episodes: int, seed: int, scenar
     if grasp_threshold is not None and not 0.0 < grasp_threshold < 1.0:
         raise ConfigError(f"--grasp-threshold: expected a number between 0 and 1, got {grasp_threshold}")
     threshold = {} if grasp_threshold is None else {"grasp_threshold": float(grasp_threshold)}
-    plan = ([(s.name or f"scenario-{i}", seed + k, s) for i, s in enumerate(scenarios) for k in range(episodes)]
-            if scenarios else map_chunks(partial(suite_scenes, suite), suite_plan(suite, episodes, seed), workers,
-                                         f"{suite} scenes", progress, unit="scene", ray=ray))
+    plan = (
+        [(s.name or f"scenario-{i}", seed + k, s) for i, s in enumerate(scenarios) for k in range(episodes)]
+        if scenarios
+        else map_chunks(
+            partial(suite_scenes, suite),
+            suite_plan(suite, episodes, seed),
+            workers,
+            f"{suite} scenes",
+            progress,
+            unit="scene",
+            ray=ray,
+        )
+    )
     numbered = [(i, row, s, scenario) for i, (row, s, scenario) in enumerate(plan)]
     files = policy_files or {}
     results, all_records = [], {}
@@ -228,13 +275,31 @@ def evaluate_push(suite: str, algos: list[str], episodes: int, seed: int, scenar
         if algo in LEARNED:  # a missing, corrupt or wrong-kind policy file fails here, before any work starts
             load_sb3(files.get(algo) or shipped_path("push", algo), algo, make_env(suite, config))
         t0 = time.perf_counter()
-        records = map_chunks(partial(_run_chunk, suite, algo, config, files.get(algo), residual_scope), numbered, workers,
-                             f"{suite} {algo}", progress, ray=ray)
-        rows = {row: summarize([r for r in records if r["row"] == row]) for row in dict.fromkeys(r["row"] for r in records)}
+        records = map_chunks(
+            partial(_run_chunk, suite, algo, config, files.get(algo), residual_scope),
+            numbered,
+            workers,
+            f"{suite} {algo}",
+            progress,
+            ray=ray,
+        )
+        rows = {
+            row: summarize([r for r in records if r["row"] == row]) for row in dict.fromkeys(r["row"] for r in records)
+        }
         scope = {"residual_scope": residual_scope} if algo in LEARNED and config.get("action") == "residual" else {}
-        results.append({"suite": suite, "algo": algo, **summarize(records), "rows": rows, "env": config, **scope,
-                        "wall_s": round(time.perf_counter() - t0, 2), "workers": workers,
-                        **({"ray": ray} if ray else {})})
+        results.append(
+            {
+                "suite": suite,
+                "algo": algo,
+                **summarize(records),
+                "rows": rows,
+                "env": config,
+                **scope,
+                "wall_s": round(time.perf_counter() - t0, 2),
+                "workers": workers,
+                **({"ray": ray} if ray else {}),
+            }
+        )
         all_records[algo] = records
     return {"suite": suite, "seed": seed, "episodes": episodes, "results": results}, all_records
 
@@ -243,7 +308,10 @@ def summarize(records: list[dict[str, Any]]) -> dict[str, Any]:
     """Success rate, average actions and pushes, and failure counts of a set of episodes."""
     ok = np.array([r["success"] for r in records])
     counts = Counter(r["failure"] for r in records if r["failure"])
-    return {"episodes": len(records), "success_rate": float(ok.mean()),
-            "avg_actions": float(np.mean([r["actions"] for r in records])),
-            "avg_pushes": float(np.mean([r["pushes"] for r in records])),
-            "failures": {f: int(counts.get(f, 0)) for f in FAILURES}}
+    return {
+        "episodes": len(records),
+        "success_rate": float(ok.mean()),
+        "avg_actions": float(np.mean([r["actions"] for r in records])),
+        "avg_pushes": float(np.mean([r["pushes"] for r in records])),
+        "failures": {f: int(counts.get(f, 0)) for f in FAILURES},
+    }

@@ -32,7 +32,9 @@ class HeuristicPush:
 
     def __init__(self, env: PushGraspEnv) -> None:
         if env.action_kind != "residual":
-            raise ConfigError(f"the heuristic push policy acts through action='residual', got action={env.action_kind!r}")
+            raise ConfigError(
+                f"the heuristic push policy acts through action='residual', got action={env.action_kind!r}"
+            )
         self.env = env
 
     def __call__(self, obs: np.ndarray) -> np.ndarray:

@@ -30,8 +30,15 @@ from pushgraspthrow.sim.scenario import CUBE_HALF, DISTRACTOR_RGBAS, TARGET_RGBA
 PUSH_SUITES = ("cubic", "task1", "piles", "task3")
 
 
-def _cubes(cells: list[tuple[float, float]], origin: tuple[float, float], yaw: float, half: float = CUBE_HALF,
-           gap: float = 0.004, target: int = 0, name: str = "") -> Scenario:
+def _cubes(
+    cells: list[tuple[float, float]],
+    origin: tuple[float, float],
+    yaw: float,
+    half: float = CUBE_HALF,
+    gap: float = 0.004,
+    target: int = 0,
+    name: str = "",
+) -> Scenario:
     """Cubes on a grid (cell units of one cube plus ``gap``), turned by ``yaw`` about ``origin``."""
     c, s = math.cos(yaw), math.sin(yaw)
     step = 2 * half + gap
@@ -39,8 +46,18 @@ def _cubes(cells: list[tuple[float, float]], origin: tuple[float, float], yaw: f
     for i, (u, v) in enumerate(cells):
         x, y = origin[0] + step * (c * u - s * v), origin[1] + step * (s * u + c * v)
         rgba = TARGET_RGBA if i == target else DISTRACTOR_RGBAS[len(objects) % len(DISTRACTOR_RGBAS)]
-        objects.append(ObjectSpec(name="target" if i == target else f"cube{i}", shape="box", size=(half,) * 3,
-                                  mass=0.08, friction=0.65, rgba=rgba, pos=(x, y, half), quat=yaw_quat(yaw)))
+        objects.append(
+            ObjectSpec(
+                name="target" if i == target else f"cube{i}",
+                shape="box",
+                size=(half,) * 3,
+                mass=0.08,
+                friction=0.65,
+                rgba=rgba,
+                pos=(x, y, half),
+                quat=yaw_quat(yaw),
+            )
+        )
     return Scenario(objects=objects, target="target", name=name)
 
 
@@ -53,16 +70,36 @@ def task1_scenarios() -> list[Scenario]:
         _cubes([(0, 0), (1, 0), (0, 1), (0, -1), (1, 1), (1, -1)], (0.45, 0.0), 0.3, name="task1-02-tee"),
         _cubes([(0, 0), (-1, 0), (0, -1), (0, 1)], (wall_x, 0.02), 0.0, name="task1-03-against-wall"),
         _cubes([(0, 0), (-1, 0), (0, -1)], (wall_x, 0.2 - CUBE_HALF - 0.003), 0.0, name="task1-04-corner"),
-        _cubes([(u, v) for u in (-1, 0, 1) for v in (-1, 0, 1)], (0.45, 0.0), 0.5, target=4, gap=0.002,
-               name="task1-05-tight-3x3"),
-        _cubes([(1, 0), (0, 0), (2, 0), (3, 0), (0, 1), (1, 1), (2, 1), (3, 1)], (0.38, -0.08), -0.4,
-               name="task1-06-two-rows"),
+        _cubes(
+            [(u, v) for u in (-1, 0, 1) for v in (-1, 0, 1)],
+            (0.45, 0.0),
+            0.5,
+            target=4,
+            gap=0.002,
+            name="task1-05-tight-3x3",
+        ),
+        _cubes(
+            [(1, 0), (0, 0), (2, 0), (3, 0), (0, 1), (1, 1), (2, 1), (3, 1)],
+            (0.38, -0.08),
+            -0.4,
+            name="task1-06-two-rows",
+        ),
         _cubes([(0, 0), (1, 0), (0, 1), (-1, 0), (0, -1)], (0.45, 0.05), 0.8, half=0.02, name="task1-07-small-cubes"),
-        _cubes([(0, 0), (1, 0), (0, -1), (-1, 0), (0, 1)], (0.46, -0.02), 0.2, half=0.03, gap=0.003,
-               name="task1-08-large-cubes-cross"),
+        _cubes(
+            [(0, 0), (1, 0), (0, -1), (-1, 0), (0, 1)],
+            (0.46, -0.02),
+            0.2,
+            half=0.03,
+            gap=0.003,
+            name="task1-08-large-cubes-cross",
+        ),
         _cubes([(0, 0), (1, 0), (1, 1), (0, 1), (-1, 1), (-1, 0)], (0.4, 0.06), -0.9, name="task1-09-pack-of-six"),
-        _cubes([(0, 0), (0, 1), (0, -1), (1, 1), (1, -1), (-1, 0), (-1, 1), (-1, -1)], (0.5, -0.06), 1.2,
-               name="task1-10-eight-neighbours"),
+        _cubes(
+            [(0, 0), (0, 1), (0, -1), (1, 1), (1, -1), (-1, 0), (-1, 1), (-1, -1)],
+            (0.5, -0.06),
+            1.2,
+            name="task1-10-eight-neighbours",
+        ),
     ]
 
 

@@ -40,7 +40,7 @@ def load_baskets(path: str | Path) -> list[BasketSpec]:
             raise ConfigError(f"{path}: the scenario has no basket")
         return [scenario.basket]
     if not isinstance(data, dict) or not isinstance(data.get("baskets"), list) or not data["baskets"]:
-        raise ConfigError(f"{path}: expected {{\"baskets\": [{{\"pos\": [x, y]}}, ...]}} or a scenario file")
+        raise ConfigError(f'{path}: expected {{"baskets": [{{"pos": [x, y]}}, ...]}} or a scenario file')
     return [_parse_basket(b, f"{path}.baskets[{i}]") for i, b in enumerate(data["baskets"])]
 
 
@@ -61,18 +61,27 @@ def run_episodes(policy: Policy, env: ThrowEnv, episodes: int | list[int], seed:
     """One record per throw (episodes ``0 .. episodes - 1``, or the listed ones): basket, latency,
     executed parameters, outcome. Episode i uses seed + i and the i-th of the env's fixed baskets."""
     records = []
-    for i in (range(episodes) if isinstance(episodes, int) else episodes):
+    for i in range(episodes) if isinstance(episodes, int) else episodes:
         env._episode = i  # a fixed basket list is indexed by the episode
         obs, _ = env.reset(seed=seed + i)
         _, reward, _, _, info = env.step(policy(obs))
         b = info["basket"]
         rest = info.get("rest_pos")
-        records.append({
-            "episode": i, "seed": seed + i, "basket": list(b.pos), "basket_distance": round(b.distance, 4),
-            "latency": round(info["latency"], 4), "params": [round(p, 5) for p in info["params"]],
-            "success": info["success"], "reward": round(float(reward), 5), "error": round(info.get("error", math.nan), 5),
-            "landing_pos": info.get("landing_pos"), "rest_pos": rest,
-        })
+        records.append(
+            {
+                "episode": i,
+                "seed": seed + i,
+                "basket": list(b.pos),
+                "basket_distance": round(b.distance, 4),
+                "latency": round(info["latency"], 4),
+                "params": [round(p, 5) for p in info["params"]],
+                "success": info["success"],
+                "reward": round(float(reward), 5),
+                "error": round(info.get("error", math.nan), 5),
+                "landing_pos": info.get("landing_pos"),
+                "rest_pos": rest,
+            }
+        )
     return records
 
 
@@ -81,15 +90,22 @@ def summarize(records: list[dict[str, Any]], algo: str, suite: str, wall_s: floa
     success = np.array([r["success"] for r in records])
     errors = np.array([r["error"] for r in records])
     return {
-        "suite": suite, "algo": algo, "episodes": len(records), "success_rate": float(success.mean()),
-        "avg_actions": 1.0, "avg_pushes": 0.0, "failures": {"throw_miss": int((~success).sum())},
-        "landing_error_mean": float(np.nanmean(errors)), "landing_error_median": float(np.nanmedian(errors)),
+        "suite": suite,
+        "algo": algo,
+        "episodes": len(records),
+        "success_rate": float(success.mean()),
+        "avg_actions": 1.0,
+        "avg_pushes": 0.0,
+        "failures": {"throw_miss": int((~success).sum())},
+        "landing_error_mean": float(np.nanmean(errors)),
+        "landing_error_median": float(np.nanmedian(errors)),
         "wall_s": round(wall_s, 2),
     }
 
 
-def _throws(algo: str, policy_file: str | None, env_kwargs: dict[str, Any], seed: int,
-            indices: list[int]) -> list[dict[str, Any]]:
+def _throws(
+    algo: str, policy_file: str | None, env_kwargs: dict[str, Any], seed: int, indices: list[int]
+) -> list[dict[str, Any]]:
     """Throws ``indices`` of one policy in a fresh env (in a worker process or in this one)."""
     env: ThrowEnv = gym.make("pushgraspthrow/Throw-v0", **env_kwargs).unwrapped
     records = run_episodes(make_policy(algo, env, policy_file), env, indices, seed)
@@ -97,10 +113,18 @@ def _throws(algo: str, policy_file: str | None, env_kwargs: dict[str, Any], seed
     return records
 
 
-def evaluate_task2(algos: list[str], episodes: int, seed: int, latency: bool = True,
-                   baskets: list[BasketSpec] | None = None, policy_files: dict[str, str] | None = None,
-                   out_dir: str | Path | None = None, workers: int = 1, progress: bool = False,
-                   ray: str | None = None) -> dict[str, Any]:
+def evaluate_task2(
+    algos: list[str],
+    episodes: int,
+    seed: int,
+    latency: bool = True,
+    baskets: list[BasketSpec] | None = None,
+    policy_files: dict[str, str] | None = None,
+    out_dir: str | Path | None = None,
+    workers: int = 1,
+    progress: bool = False,
+    ray: str | None = None,
+) -> dict[str, Any]:
     """Evaluate each policy on the same throws; write records and plots to ``out_dir`` (records
     do not depend on ``workers``)."""
     env_kwargs: dict[str, Any] = {"baskets": baskets, **({} if latency else {"latency": (0.0, 0.0)})}
@@ -112,8 +136,15 @@ def evaluate_task2(algos: list[str], episodes: int, seed: int, latency: bool = T
     results, all_records = [], {}
     for algo in algos:
         t0 = time.perf_counter()
-        records = map_chunks(partial(_throws, algo, files.get(algo), env_kwargs, seed), list(range(episodes)),
-                             workers, f"{suite} {algo}", progress, unit="throw", ray=ray)
+        records = map_chunks(
+            partial(_throws, algo, files.get(algo), env_kwargs, seed),
+            list(range(episodes)),
+            workers,
+            f"{suite} {algo}",
+            progress,
+            unit="throw",
+            ray=ray,
+        )
         results.append(summarize(records, algo, suite, time.perf_counter() - t0))
         all_records[algo] = records
     if out_dir is not None:

@@ -73,9 +73,15 @@ class JawFitScorer:
             map's 4 mm rounding and the jaws' footprint approximations).
     """
 
-    def __init__(self, n_angles: int = 16, min_height: float = 0.01, jaw_margin: float = 0.02,
-                 finger_thickness: float = FINGER_THICKNESS, finger_width: float = FINGER_WIDTH,
-                 wall_clearance: float = 0.008) -> None:
+    def __init__(
+        self,
+        n_angles: int = 16,
+        min_height: float = 0.01,
+        jaw_margin: float = 0.02,
+        finger_thickness: float = FINGER_THICKNESS,
+        finger_width: float = FINGER_WIDTH,
+        wall_clearance: float = 0.008,
+    ) -> None:
         self.angles = np.arange(n_angles) * math.pi / n_angles
         self.min_height, self.jaw_margin, self.finger_width = min_height, jaw_margin, finger_width
         self.wall_clearance = wall_clearance
@@ -105,11 +111,13 @@ class JawFitScorer:
         qs *= _centrality(occ if target_mask is None else occ & ~target_mask, target_mask)
         best = qs.argmax(axis=0)
         pick = lambda a: np.take_along_axis(a, best[None], axis=0)[0].astype(np.float32)  # noqa: E731
-        return GraspMaps(quality=pick(qs), angle=self.angles[best].astype(np.float32), width=pick(widths),
-                         grid=heightmap.grid)
+        return GraspMaps(
+            quality=pick(qs), angle=self.angles[best].astype(np.float32), width=pick(widths), grid=heightmap.grid
+        )
 
-    def _score_rotated(self, occ: np.ndarray, theta: float, cell: float,
-                       target_mask: np.ndarray | None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    def _score_rotated(
+        self, occ: np.ndarray, theta: float, cell: float, target_mask: np.ndarray | None
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         # Grid rows run along world x and columns along world y (a mirrored view of the xy plane),
         # so image columns are world yaw pi/2 and ndimage's rotation by (pi/2 - theta) puts a
         # closing axis of world yaw theta along them (checked against turned boxes in the tests).
@@ -132,7 +140,8 @@ class JawFitScorer:
         cols = np.arange(rot.shape[1])[None, :]
         along = (cols - (start + end) / 2) / np.maximum((end - start + 1) / 2, 1)  # jaws centred on the slice
         q = np.where(ok, np.clip(1 - along**2, 0, 1), 0.0)
-        unrotate = lambda a: ndimage.rotate(a.astype(np.float32), -deg, reshape=False, order=0,  # noqa: E731
-                                            mode="constant", cval=0)
-        return unrotate(q), unrotate(np.where(ok, need, 0)), unrotate(
-            np.where(ok, length, 0))
+
+        def unrotate(a: np.ndarray) -> np.ndarray:
+            return ndimage.rotate(a.astype(np.float32), -deg, reshape=False, order=0, mode="constant", cval=0)
+
+        return unrotate(q), unrotate(np.where(ok, need, 0)), unrotate(np.where(ok, length, 0))

@@ -68,8 +68,9 @@ def _object_under(cell: WorkCell, x: float, y: float) -> int:
     return int(hits[0]) if len(hits) else -1
 
 
-def propose(heightmap: Heightmap, rng: np.random.Generator, plan: TrialPlan = TrialPlan(),
-            scorer: JawFitScorer | None = None) -> list[tuple[int, int, float, float, float]]:
+def propose(
+    heightmap: Heightmap, rng: np.random.Generator, plan: TrialPlan = TrialPlan(), scorer: JawFitScorer | None = None
+) -> list[tuple[int, int, float, float, float]]:
     """Candidate grasps ``(row, col, angle, width, analytic_quality)`` on a heightmap."""
     maps = (scorer or JawFitScorer())(heightmap)
     out = []
@@ -89,8 +90,9 @@ def propose(heightmap: Heightmap, rng: np.random.Generator, plan: TrialPlan = Tr
     return out
 
 
-def propose_network(heightmap: Heightmap, rng: np.random.Generator, grasper: Callable[[Heightmap], GraspMaps],
-                    n: int) -> list[tuple[int, int, float, float, float]]:
+def propose_network(
+    heightmap: Heightmap, rng: np.random.Generator, grasper: Callable[[Heightmap], GraspMaps], n: int
+) -> list[tuple[int, int, float, float, float]]:
     """``n`` candidates of a grasp network on object cells, one per quality decile (its angle and
     opening): a second round labels what the network itself would execute."""
     maps = grasper(heightmap)
@@ -105,8 +107,9 @@ def propose_network(heightmap: Heightmap, rng: np.random.Generator, grasper: Cal
     return out
 
 
-def scene_trials(seed: int, plan: TrialPlan = TrialPlan(),
-                 grasper: Callable[[Heightmap], GraspMaps] | None = None) -> tuple[np.ndarray, list[dict]] | None:
+def scene_trials(
+    seed: int, plan: TrialPlan = TrialPlan(), grasper: Callable[[Heightmap], GraspMaps] | None = None
+) -> tuple[np.ndarray, list[dict]] | None:
     """Sample scene ``seed``, perceive it, and execute every candidate from the same state.
 
     Returns the heightmap and the trial records, or None if the scene's physics failed.
@@ -178,11 +181,14 @@ def load_shards(folder: Path, count: int) -> dict[str, np.ndarray]:
     files = [shard_path(folder, i) for i in range(count)]
     missing = [f.name for f in files if not f.exists()]
     if missing:
-        raise ConfigError(f"{folder}: grasp data shards missing ({', '.join(missing[:3])}...); "
-                          "generate them with `pgt train grasp`")
+        raise ConfigError(
+            f"{folder}: grasp data shards missing ({', '.join(missing[:3])}...); generate them with `pgt train grasp`"
+        )
     parts = [dict(np.load(f)) for f in files]
     offset = np.cumsum([0] + [len(p["heights"]) for p in parts[:-1]])
-    out = {k: np.concatenate([p[k] for p in parts]) for k in ("heights", "cell", "angle", "width", "analytic", "success")}
+    out = {
+        k: np.concatenate([p[k] for p in parts]) for k in ("heights", "cell", "angle", "width", "analytic", "success")
+    }
     out["scene"] = np.concatenate([p["scene"] + o for p, o in zip(parts, offset)])
     return out
 
@@ -197,8 +203,15 @@ def _write_indexed(args: tuple[str, int, int, TrialPlan, str | None]) -> int:
     return write_shard(shard_path(Path(folder), index), shard_seeds(index, base), plan, proposer)
 
 
-def generate(folder: str | Path, scenes: int, workers: int = 1, base_seed: int = DATA_SEED_BASE,
-             progress: bool = True, plan: TrialPlan = TrialPlan(), proposer: str | None = None) -> int:
+def generate(
+    folder: str | Path,
+    scenes: int,
+    workers: int = 1,
+    base_seed: int = DATA_SEED_BASE,
+    progress: bool = True,
+    plan: TrialPlan = TrialPlan(),
+    proposer: str | None = None,
+) -> int:
     """Make sure ``folder`` holds the shards of the first ``scenes`` scenes (missing shards are
     generated, ``workers`` processes in parallel); returns the number of new trials."""
     from multiprocessing import get_context
@@ -207,8 +220,11 @@ def generate(folder: str | Path, scenes: int, workers: int = 1, base_seed: int =
 
     folder = Path(folder)
     folder.mkdir(parents=True, exist_ok=True)
-    todo = [(str(folder), i, base_seed, plan, proposer) for i in range(math.ceil(scenes / SHARD_SCENES))
-            if not shard_path(folder, i).exists()]
+    todo = [
+        (str(folder), i, base_seed, plan, proposer)
+        for i in range(math.ceil(scenes / SHARD_SCENES))
+        if not shard_path(folder, i).exists()
+    ]
     bar = tqdm(total=len(todo), desc="grasp data shards", unit="shard", disable=not progress or not todo)
     new = 0
     if workers > 1 and len(todo) > 1:

@@ -67,15 +67,21 @@ class FirstLook:
         return self.paper_graspable or self.clear_graspable
 
 
-def first_look(scenario: Scenario, grasp_net: Callable[..., GraspMaps] | None = None,
-               core_fraction: float = CORE_FRACTION, robot: str = "arm") -> FirstLook:
+def first_look(
+    scenario: Scenario,
+    grasp_net: Callable[..., GraspMaps] | None = None,
+    core_fraction: float = CORE_FRACTION,
+    robot: str = "arm",
+) -> FirstLook:
     """What the robot's first look at ``scenario`` rates the target's grasps (module docstring).
     ``robot="gripper"`` looks in the fast simulator's cell (the robot waits out of view in both)."""
     if grasp_net is None:
         grasp_net = _shipped_net()
     cell = WorkCell(scenario, robot=robot)
     cell.run_for(SETTLE_S)
-    camera = RayCastCamera(cell.model, "topdown") if robot == "arm" else SceneCachedCamera(cell.model, geom_groups=(0, 2))
+    camera = (
+        RayCastCamera(cell.model, "topdown") if robot == "arm" else SceneCachedCamera(cell.model, geom_groups=(0, 2))
+    )
     builder = _builder(camera.intrinsics)
     heightmap = builder.build(camera.render(cell.data, builder.pixels(camera.world_from_camera(cell.data))))
     target = detect_target(heightmap, TargetModel.for_object(scenario.objects[scenario.target_index]))

@@ -116,9 +116,17 @@ def palm_underside(top: float | np.ndarray) -> float | np.ndarray:
     return grasp_height(top, PrimitiveConfig.grasp_depth) + PALM_ABOVE_TCP
 
 
-def jaws_clear(heightmap: Heightmap, x: np.ndarray, y: np.ndarray, angle: np.ndarray, width: np.ndarray,
-               margin: float = 0.002, target_mask: np.ndarray | None = None, squeeze: bool = False,
-               others: np.ndarray | None = None) -> np.ndarray:
+def jaws_clear(
+    heightmap: Heightmap,
+    x: np.ndarray,
+    y: np.ndarray,
+    angle: np.ndarray,
+    width: np.ndarray,
+    margin: float = 0.002,
+    target_mask: np.ndarray | None = None,
+    squeeze: bool = False,
+    others: np.ndarray | None = None,
+) -> np.ndarray:
     """Whether the open jaws of each grasp (arrays of centres, closing angles and openings) come
     down on free table: no seen cell higher than ``FINGER_STOP_HEIGHT`` under either finger
     (grown by ``margin``), both fingers inside the walled workspace, and nothing under the palm
@@ -144,21 +152,26 @@ def jaws_clear(heightmap: Heightmap, x: np.ndarray, y: np.ndarray, angle: np.nda
     under = (along >= inner - grow) & (along <= inner + FINGER_THICKNESS + grow) & (across <= FINGER_WIDTH / 2 + grow)
     rows, cols = heightmap.grid.clipped_cell(np.stack([x, y], axis=-1)).T
     palm = palm_underside(heightmap.height[rows, cols])  # over the surface the TCP goes down into
-    under |= ((along <= PALM_HALF_LENGTH + grow) & (across <= PALM_HALF_WIDTH + grow)
-              & (height[None, :] > palm[:, None] - margin))
+    under |= (
+        (along <= PALM_HALF_LENGTH + grow)
+        & (across <= PALM_HALF_WIDTH + grow)
+        & (height[None, :] > palm[:, None] - margin)
+    )
     spanned = np.zeros(len(x), bool)
     if target_mask is not None:
         on_target = target_mask[tuple(cells.T)]
         band = across <= FINGER_WIDTH / 2 + grow  # the cells a pad sweeps over as it closes
         if others is None:
             others = _other_objects(heightmap, target_mask)
-        spanned = _spans_target(signed, band & (along < inner - grow), on_target, others[tuple(cells.T)],
-                                heightmap.grid.size)
+        spanned = _spans_target(
+            signed, band & (along < inner - grow), on_target, others[tuple(cells.T)], heightmap.grid.size
+        )
         if squeeze:
             under |= band & _squeezed_in(signed, band, on_target, inner - grow, heightmap.grid.size)
     # the fingers' outer corners must stay inside the walls
-    inside = rectangle_in_workspace(x, y, np.cos(angle), np.sin(angle),
-                                    width / 2 + FINGER_THICKNESS + margin, FINGER_WIDTH / 2 + margin)
+    inside = rectangle_in_workspace(
+        x, y, np.cos(angle), np.sin(angle), width / 2 + FINGER_THICKNESS + margin, FINGER_WIDTH / 2 + margin
+    )
     return ~under.any(axis=1) & ~spanned & inside
 
 
@@ -171,7 +184,7 @@ def _within_reach(heightmap: Heightmap, x: np.ndarray, y: np.ndarray, width: np.
     reach = math.hypot(along, max(FINGER_WIDTH / 2, PALM_HALF_WIDTH) + grow)
     lo = heightmap.grid.clipped_cell(np.array([x.min(initial=np.inf) - reach, y.min(initial=np.inf) - reach]))
     hi = heightmap.grid.clipped_cell(np.array([x.max(initial=-np.inf) + reach, y.max(initial=-np.inf) + reach]))
-    window = heightmap.height[lo[0]:hi[0] + 1, lo[1]:hi[1] + 1] > FINGER_STOP_HEIGHT
+    window = heightmap.height[lo[0] : hi[0] + 1, lo[1] : hi[1] + 1] > FINGER_STOP_HEIGHT
     return np.argwhere(window) + lo
 
 
@@ -183,8 +196,9 @@ def _other_objects(heightmap: Heightmap, target_mask: np.ndarray) -> np.ndarray:
     return ndimage.label(others)[0]
 
 
-def _spans_target(signed: np.ndarray, between: np.ndarray, on_target: np.ndarray, label: np.ndarray,
-                  cell: float) -> np.ndarray:
+def _spans_target(
+    signed: np.ndarray, between: np.ndarray, on_target: np.ndarray, label: np.ndarray, cell: float
+) -> np.ndarray:
     """(n grasps,): whether some other object (``label``, per occupied cell) reaches, among the
     cells ``between`` the pads and in their band, as far along the closing axis as the target's
     cells there on both sides, to within a cell: side by side with the target (a turned target
@@ -201,8 +215,9 @@ def _spans_target(signed: np.ndarray, between: np.ndarray, on_target: np.ndarray
     return ((other_low <= low + cell) & (other_high >= high - cell)).any(axis=1)
 
 
-def _squeezed_in(signed: np.ndarray, band: np.ndarray, on_target: np.ndarray, pad: np.ndarray,
-                 cell: float) -> np.ndarray:
+def _squeezed_in(
+    signed: np.ndarray, band: np.ndarray, on_target: np.ndarray, pad: np.ndarray, cell: float
+) -> np.ndarray:
     """(n grasps, m cells): which occupied cells (``signed``: their distance along each grasp's
     closing axis, :func:`_jaw_frame`; ``band``: whether they lie across it within the pads' width;
     ``on_target``: the target's) lie between the target and a pad (``pad`` from the grasp centre),
@@ -236,8 +251,9 @@ def snug_opening(target_xy: np.ndarray, x: np.ndarray, y: np.ndarray, angle: np.
 TURN_STEP = math.pi / 16
 
 
-def target_grasp(maps: GraspMaps, target_mask: np.ndarray, heightmap: Heightmap | None = None,
-                 core_fraction: float = CORE_FRACTION) -> Grasp | None:
+def target_grasp(
+    maps: GraspMaps, target_mask: np.ndarray, heightmap: Heightmap | None = None, core_fraction: float = CORE_FRACTION
+) -> Grasp | None:
     """The best grasp centred in the target's grasp region (:func:`grasp_region` with
     ``core_fraction``), or None (target not visible).
 
@@ -270,15 +286,15 @@ def target_grasp(maps: GraspMaps, target_mask: np.ndarray, heightmap: Heightmap 
     others = _other_objects(heightmap, target_mask)
     ok = jaws_clear(heightmap, x, y, angle, width, target_mask=target_mask, others=others)
     todo = _rated_above_clear(ok, quality)  # the network's angle, opened snug
-    snug, clear = _snug_and_clear(heightmap, target_mask, target_xy, x[todo], y[todo], angle[todo], width[todo],
-                                  others)
+    snug, clear = _snug_and_clear(heightmap, target_mask, target_xy, x[todo], y[todo], angle[todo], width[todo], others)
     width[todo[clear]], ok[todo[clear]] = snug[clear], True
     turn = np.zeros(len(cells))
     for squeeze in _squeeze_angles(target_xy):  # the jaws turned to a squeeze angle, narrowest first
         todo = _rated_above_clear(ok, quality)
         squeezed = np.full(len(todo), squeeze)
-        snug, clear = _snug_and_clear(heightmap, target_mask, target_xy, x[todo], y[todo], squeezed, MAX_OPENING,
-                                      others)
+        snug, clear = _snug_and_clear(
+            heightmap, target_mask, target_xy, x[todo], y[todo], squeezed, MAX_OPENING, others
+        )
         idx = todo[clear]
         turn[idx] = (squeeze - angle[idx] + math.pi / 2) % math.pi - math.pi / 2
         angle[idx], width[idx], ok[idx] = squeeze, snug[clear], True
@@ -307,17 +323,25 @@ def _squeeze_angles(target_xy: np.ndarray) -> np.ndarray:
     return angles[local][np.argsort(width[local], kind="stable")]
 
 
-def _snug_and_clear(heightmap: Heightmap, target_mask: np.ndarray, target_xy: np.ndarray, x: np.ndarray,
-                    y: np.ndarray, angle: np.ndarray, limit: float | np.ndarray,
-                    others: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
+def _snug_and_clear(
+    heightmap: Heightmap,
+    target_mask: np.ndarray,
+    target_xy: np.ndarray,
+    x: np.ndarray,
+    y: np.ndarray,
+    angle: np.ndarray,
+    limit: float | np.ndarray,
+    others: np.ndarray | None = None,
+) -> tuple[np.ndarray, np.ndarray]:
     """The snug opening of each grasp, and whether it is narrower than ``limit`` with jaws clear
     and nothing else between the target and a pad: an opening this rule chose (unlike the
     network's) may take in what lies beside the target, on the near side of an off-middle cell."""
     # cells are centres: the target reaches half a cell further on either side
     snug = snug_opening(target_xy, x, y, angle) + heightmap.grid.size  # target_xy: the mask's cells, world (x, y)
     clear = snug < limit
-    clear[clear] = jaws_clear(heightmap, x[clear], y[clear], angle[clear], snug[clear], target_mask=target_mask,
-                              squeeze=True, others=others)
+    clear[clear] = jaws_clear(
+        heightmap, x[clear], y[clear], angle[clear], snug[clear], target_mask=target_mask, squeeze=True, others=others
+    )
     return snug, clear
 
 

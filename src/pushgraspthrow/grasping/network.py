@@ -42,12 +42,17 @@ class GGCNN(nn.Module):
         super().__init__()
         w = width
         self.encoder = nn.Sequential(
-            _conv(1, w, 5), _conv(w, 2 * w, 3, stride=2), _conv(2 * w, 2 * w, 3, stride=2),
-            _conv(2 * w, 2 * w, 3, dilation=2), _conv(2 * w, 2 * w, 3, dilation=4),
+            _conv(1, w, 5),
+            _conv(w, 2 * w, 3, stride=2),
+            _conv(2 * w, 2 * w, 3, stride=2),
+            _conv(2 * w, 2 * w, 3, dilation=2),
+            _conv(2 * w, 2 * w, 3, dilation=4),
         )
         self.decoder = nn.Sequential(
-            nn.ConvTranspose2d(2 * w, w, 4, stride=2, padding=1), nn.ReLU(),
-            nn.ConvTranspose2d(w, w, 4, stride=2, padding=1), nn.ReLU(),
+            nn.ConvTranspose2d(2 * w, w, 4, stride=2, padding=1),
+            nn.ReLU(),
+            nn.ConvTranspose2d(w, w, 4, stride=2, padding=1),
+            nn.ReLU(),
         )
         self.heads = nn.Conv2d(w + 1, 4, 3, padding=1)  # sees the input again: sharp object edges
 
@@ -94,15 +99,24 @@ class GraspNet:
         if h.ndim != 2 or h.shape[0] % 4 or h.shape[1] % 4:
             raise ConfigError(f"heightmap: expected a 2-D map with sides divisible by 4, got shape {h.shape}")
         if not np.isfinite(h).all():
-            raise ConfigError("heightmap: contains NaN or inf heights (build it with HeightmapBuilder, which fills holes)")
+            raise ConfigError(
+                "heightmap: contains NaN or inf heights (build it with HeightmapBuilder, which fills holes)"
+            )
         with torch.inference_mode():
             q, a, w = decode(self.model(network_input(h).contiguous(memory_format=torch.channels_last)))
         return GraspMaps(quality=q[0], angle=a[0].astype(np.float32), width=w[0], grid=heightmap.grid)
 
     def save(self, path: str | Path) -> None:
         """Write the weights and their provenance (``meta``) to one file."""
-        torch.save({"format": "pushgraspthrow-graspnet", "width": self.model.encoder[0][0].out_channels,
-                    "state_dict": self.model.state_dict(), "meta": self.meta}, Path(path))
+        torch.save(
+            {
+                "format": "pushgraspthrow-graspnet",
+                "width": self.model.encoder[0][0].out_channels,
+                "state_dict": self.model.state_dict(),
+                "meta": self.meta,
+            },
+            Path(path),
+        )
 
     @classmethod
     def load(cls, path: str | Path) -> GraspNet:

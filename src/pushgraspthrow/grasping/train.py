@@ -65,8 +65,9 @@ def label_maps(data: dict[str, np.ndarray], background_weight: float) -> dict[st
         q_n[k][patch] += 1
         if ok:
             t = 2 * float(data["angle"][i])
-            ang[k, :, patch[0], patch[1]] += np.array([math.cos(t), math.sin(t), data["width"][i] / MAX_OPENING],
-                                                      np.float32)[:, None, None]
+            ang[k, :, patch[0], patch[1]] += np.array(
+                [math.cos(t), math.sin(t), data["width"][i] / MAX_OPENING], np.float32
+            )[:, None, None]
             a_n[k][patch] += 1
     quality = np.divide(q_sum, q_n, out=np.zeros_like(q_sum), where=q_n > 0)
     weight = (q_n > 0).astype(np.float32)
@@ -135,9 +136,11 @@ def validation_metrics(model: GGCNN, data: dict[str, np.ndarray], scenes: np.nda
     cells = data["cell"][trials]
     pred, truth = q[rows, cells[:, 0], cells[:, 1]], data["success"][trials]
     high = pred > 0.7
-    return {"val_accuracy": float(((pred > 0.5) == truth).mean()),
-            "val_success_if_q_gt_0.7": float(truth[high].mean()) if high.any() else float("nan"),
-            "val_trials": int(trials.sum())}
+    return {
+        "val_accuracy": float(((pred > 0.5) == truth).mean()),
+        "val_success_if_q_gt_0.7": float(truth[high].mean()) if high.any() else float("nan"),
+        "val_trials": int(trials.sum()),
+    }
 
 
 class GraspRun:
@@ -162,23 +165,38 @@ class GraspRun:
         if cfg.round2_scenes:
             first = self.folder / "graspnet_round1.pt"
             GraspNet(model.eval()).save(first)
-            generate(self.folder / "round2", cfg.round2_scenes, workers=cfg.workers, base_seed=ROUND2_SEED_BASE,
-                     progress=progress, plan=ROUND2_PLAN, proposer=str(first))
+            generate(
+                self.folder / "round2",
+                cfg.round2_scenes,
+                workers=cfg.workers,
+                base_seed=ROUND2_SEED_BASE,
+                progress=progress,
+                plan=ROUND2_PLAN,
+                proposer=str(first),
+            )
             data = join(data, load_shards(self.folder / "round2", math.ceil(cfg.round2_scenes / SHARD_SCENES)))
             model, curve = self._fit(data, "round2", resume, progress)
-        meta = {"config": asdict(cfg), "git": git, "pushgraspthrow": pushgraspthrow.__version__,
-                "torch": str(torch.__version__), "scenes": int(len(data["heights"])),
-                "trials": int(len(data["success"])), "trial_success_rate": float(data["success"].mean()),
-                "final": curve[-1] if curve else {}, "wall_s": round(time.perf_counter() - t0, 1),
-                "command": f"pgt train grasp --scenes {cfg.scenes} --round2-scenes {cfg.round2_scenes} "
-                           f"--epochs {cfg.epochs} --seed {cfg.seed}"}
+        meta = {
+            "config": asdict(cfg),
+            "git": git,
+            "pushgraspthrow": pushgraspthrow.__version__,
+            "torch": str(torch.__version__),
+            "scenes": int(len(data["heights"])),
+            "trials": int(len(data["success"])),
+            "trial_success_rate": float(data["success"].mean()),
+            "final": curve[-1] if curve else {},
+            "wall_s": round(time.perf_counter() - t0, 1),
+            "command": f"pgt train grasp --scenes {cfg.scenes} --round2-scenes {cfg.round2_scenes} "
+            f"--epochs {cfg.epochs} --seed {cfg.seed}",
+        }
         net = GraspNet(model.eval(), meta)
         net.save(self.folder / "graspnet.pt")
         write_json(self.folder / "graspnet.json", meta)
         return net
 
-    def _fit(self, data: dict[str, np.ndarray], stage: str, resume: bool,
-             progress: bool) -> tuple[GGCNN, list[dict[str, Any]]]:
+    def _fit(
+        self, data: dict[str, np.ndarray], stage: str, resume: bool, progress: bool
+    ) -> tuple[GGCNN, list[dict[str, Any]]]:
         """Train a fresh network on ``data`` (the last ``val_fraction`` of its scenes held out),
         checkpointing every epoch to ``checkpoint_<stage>.pt``."""
         cfg, t0 = self.cfg, time.perf_counter()
@@ -205,19 +223,33 @@ class GraspRun:
             order = rng.permutation(train_idx)
             sums: dict[str, float] = {}
             for b in range(0, len(order), cfg.batch_size):
-                batch = augment(_tensors(data, labels, order[b:b + cfg.batch_size]), int(rng.integers(8)))
+                batch = augment(_tensors(data, labels, order[b : b + cfg.batch_size]), int(rng.integers(8)))
                 loss, parts = losses(model, batch)
                 opt.zero_grad()
                 loss.backward()
                 opt.step()
                 for key, value in parts.items():
                     sums[key] = sums.get(key, 0.0) + value * len(batch["input"])
-            row = {"stage": stage, "epoch": epoch + 1, **{f"train_{k}": v / len(order) for k, v in sums.items()},
-                   **validation_metrics(model, data, val_idx), "wall_s": wall0 + time.perf_counter() - t0}
+            row = {
+                "stage": stage,
+                "epoch": epoch + 1,
+                **{f"train_{k}": v / len(order) for k, v in sums.items()},
+                **validation_metrics(model, data, val_idx),
+                "wall_s": wall0 + time.perf_counter() - t0,
+            }
             curve.append(row)
             bar.set_postfix(loss=f"{row['train_quality']:.3f}", val_acc=f"{row.get('val_accuracy', 0):.3f}")
-            torch.save({"model": model.state_dict(), "optimizer": opt.state_dict(), "epoch": epoch + 1,
-                        "torch_rng": torch.get_rng_state(), "numpy_rng": rng.bit_generator.state, "curve": curve,
-                        "wall_s": row["wall_s"]}, ckpt)
+            torch.save(
+                {
+                    "model": model.state_dict(),
+                    "optimizer": opt.state_dict(),
+                    "epoch": epoch + 1,
+                    "torch_rng": torch.get_rng_state(),
+                    "numpy_rng": rng.bit_generator.state,
+                    "curve": curve,
+                    "wall_s": row["wall_s"],
+                },
+                ckpt,
+            )
             write_json(self.folder / f"curve_{stage}.json", curve)
         return model, curve

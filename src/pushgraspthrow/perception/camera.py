@@ -69,8 +69,14 @@ class RayCastCamera:
         geom_groups: geom groups that are visible (default: 0 static, 1 robot, 2 objects).
     """
 
-    def __init__(self, model: mujoco.MjModel, camera: str = "topdown", width: int = 320, height: int = 240,
-                 geom_groups: tuple[int, ...] = (0, 1, 2)) -> None:
+    def __init__(
+        self,
+        model: mujoco.MjModel,
+        camera: str = "topdown",
+        width: int = 320,
+        height: int = 240,
+        geom_groups: tuple[int, ...] = (0, 1, 2),
+    ) -> None:
         try:
             self.cam_id = model.camera(camera).id
         except KeyError:
@@ -112,13 +118,15 @@ class RayCastCamera:
         index = np.arange(k.width * k.height) if pixels is None else np.asarray(pixels, dtype=np.int64)
         rays = self._rays_cv[index] @ pose[:3, :3].T
         n = len(rays)
-        geomid, dist, normal = self._geomid[:n], self._dist[:n], self._normal[:3 * n]
-        mujoco.mj_multiRay(self.model, data, pose[:3, 3], rays.reshape(-1), self._groups, 1, -1,
-                           geomid, dist, normal, n, 50.0)
+        geomid, dist, normal = self._geomid[:n], self._dist[:n], self._normal[: 3 * n]
+        mujoco.mj_multiRay(
+            self.model, data, pose[:3, 3], rays.reshape(-1), self._groups, 1, -1, geomid, dist, normal, n, 50.0
+        )
         return self._frame(pose, index, geomid, dist, normal)
 
-    def _frame(self, pose: np.ndarray, index: np.ndarray, geomid: np.ndarray, dist: np.ndarray,
-               normal: np.ndarray) -> RGBDFrame:
+    def _frame(
+        self, pose: np.ndarray, index: np.ndarray, geomid: np.ndarray, dist: np.ndarray, normal: np.ndarray
+    ) -> RGBDFrame:
         """The RGB-D frame of the hits of the rays through pixels ``index``."""
         k = self.intrinsics
         hit = geomid >= 0
@@ -127,8 +135,12 @@ class RayCastCamera:
         shade = 0.35 + 0.65 * np.clip(normal.reshape(-1, 3)[hit] @ _LIGHT_DIR, 0.0, 1.0)
         rgb = np.zeros((k.width * k.height, 3), np.uint8)
         rgb[index[hit]] = (np.clip(self._geom_rgb[geomid[hit]] * shade[:, None], 0, 1) * 255).astype(np.uint8)
-        return RGBDFrame(rgb=rgb.reshape(k.height, k.width, 3), depth=depth.reshape(k.height, k.width), intrinsics=k,
-                         world_from_camera=pose)
+        return RGBDFrame(
+            rgb=rgb.reshape(k.height, k.width, 3),
+            depth=depth.reshape(k.height, k.width),
+            intrinsics=k,
+            world_from_camera=pose,
+        )
 
 
 _STATIC_FRAMES: dict[bytes, RGBDFrame] = {}
@@ -145,8 +157,15 @@ class SceneCachedCamera(RayCastCamera):
     (the fast training simulator) this casts a few thousand rays a frame instead of ~55,000.
     """
 
-    def __init__(self, model: mujoco.MjModel, camera: str = "topdown", width: int = 320, height: int = 240,
-                 geom_groups: tuple[int, ...] = (0, 1, 2), static_groups: tuple[int, ...] = (0,)) -> None:
+    def __init__(
+        self,
+        model: mujoco.MjModel,
+        camera: str = "topdown",
+        width: int = 320,
+        height: int = 240,
+        geom_groups: tuple[int, ...] = (0, 1, 2),
+        static_groups: tuple[int, ...] = (0,),
+    ) -> None:
         super().__init__(model, camera, width, height, geom_groups)
         visible = self._groups.astype(bool)
         static = np.zeros(6, bool)
@@ -168,8 +187,9 @@ class SceneCachedCamera(RayCastCamera):
             m = len(near)
             rays = self._rays_cv[near] @ pose[:3, :3].T
             gid, dst, nrm = np.zeros(m, np.int32), np.zeros(m), np.zeros(3 * m)
-            mujoco.mj_multiRay(self.model, data, pose[:3, 3], rays.reshape(-1), self._moving_groups, 1, -1,
-                               gid, dst, nrm, m, 50.0)
+            mujoco.mj_multiRay(
+                self.model, data, pose[:3, 3], rays.reshape(-1), self._moving_groups, 1, -1, gid, dst, nrm, m, 50.0
+            )
             flat_depth = depth.reshape(-1)
             nearer = (gid >= 0) & ((flat_depth[near] == 0) | (dst < flat_depth[near]))
             pix = near[nearer]
@@ -183,15 +203,26 @@ class SceneCachedCamera(RayCastCamera):
         """The frame of the static groups alone at these pixels: cast once per pose and static
         scene (shared by the cameras of every cell with the same static geoms, e.g. episodes)."""
         m, g = self.model, self._static_geoms
-        key = b"".join(a.tobytes() for a in (pose, index, m.geom_type[g], m.geom_size[g], data.geom_xpos[g],
-                                              data.geom_xmat[g], self._geom_rgb[g]))
+        key = b"".join(
+            a.tobytes()
+            for a in (
+                pose,
+                index,
+                m.geom_type[g],
+                m.geom_size[g],
+                data.geom_xpos[g],
+                data.geom_xmat[g],
+                self._geom_rgb[g],
+            )
+        )
         frame = _STATIC_FRAMES.get(key)
         if frame is None:
             n = len(index)
             gid, dst, nrm = np.zeros(n, np.int32), np.zeros(n), np.zeros(3 * n)
             rays = self._rays_cv[index] @ pose[:3, :3].T
-            mujoco.mj_multiRay(m, data, pose[:3, 3], rays.reshape(-1), self._static_groups, 1, -1,
-                               gid, dst, nrm, n, 50.0)
+            mujoco.mj_multiRay(
+                m, data, pose[:3, 3], rays.reshape(-1), self._static_groups, 1, -1, gid, dst, nrm, n, 50.0
+            )
             frame = self._frame(pose, index, gid, dst, nrm)
             _STATIC_FRAMES.clear()  # one static scene at a time is what a training process sees
             _STATIC_FRAMES[key] = frame
@@ -215,7 +246,7 @@ class SceneCachedCamera(RayCastCamera):
             hi_v = np.clip(np.ceil(v.max(axis=1)) + 1, 0, k.height).astype(int)
             for i in range(len(g)):
                 if ahead[i]:
-                    mask[lo_v[i]:hi_v[i], lo_u[i]:hi_u[i]] = True
+                    mask[lo_v[i] : hi_v[i], lo_u[i] : hi_u[i]] = True
                 else:  # reaches behind the camera: any ray may meet it
                     mask[:] = True
         return mask.reshape(-1)

@@ -66,9 +66,13 @@ def validate_frame(frame: RGBDFrame) -> None:
     if depth.ndim != 2 or not np.issubdtype(depth.dtype, np.floating):
         raise ConfigError(f"depth: expected a 2-D float array in metres, got shape {depth.shape} dtype {depth.dtype}")
     if rgb.shape != depth.shape + (3,) or rgb.dtype != np.uint8:
-        raise ConfigError(f"rgb: expected uint8 of shape {depth.shape + (3,)} to match depth, got {rgb.shape} {rgb.dtype}")
+        raise ConfigError(
+            f"rgb: expected uint8 of shape {depth.shape + (3,)} to match depth, got {rgb.shape} {rgb.dtype}"
+        )
     if (k.height, k.width) != depth.shape:
-        raise ConfigError(f"intrinsics are for {k.width}x{k.height} images, but depth is {depth.shape[1]}x{depth.shape[0]}")
+        raise ConfigError(
+            f"intrinsics are for {k.width}x{k.height} images, but depth is {depth.shape[1]}x{depth.shape[0]}"
+        )
     if not (k.fx > 0 and k.fy > 0 and np.isfinite([k.fx, k.fy, k.cx, k.cy]).all()):
         raise ConfigError(f"intrinsics: expected positive finite focal lengths, got fx={k.fx}, fy={k.fy}")
     pose = np.asarray(frame.world_from_camera)
@@ -85,7 +89,9 @@ class HeightmapBuilder:
     def __init__(self, intrinsics: CameraIntrinsics, grid: Grid = Grid()) -> None:
         self.grid, self.k = grid, intrinsics
         u, v = np.meshgrid(np.arange(intrinsics.width) + 0.5, np.arange(intrinsics.height) + 0.5)
-        self._rays = np.stack([(u - intrinsics.cx) / intrinsics.fx, (v - intrinsics.cy) / intrinsics.fy], -1).reshape(-1, 2)
+        self._rays = np.stack([(u - intrinsics.cx) / intrinsics.fx, (v - intrinsics.cy) / intrinsics.fy], -1).reshape(
+            -1, 2
+        )
         self._roi_key: bytes | None = None
         self._roi_index, self._roi_dirs = np.zeros(0, np.int64), np.zeros((0, 3))
 

@@ -86,9 +86,10 @@ def detect_target(heightmap: Heightmap, model: TargetModel = TargetModel()) -> T
     candidate = (dh < model.hue_tolerance) & (hsv[..., 1] > model.min_saturation) & (hsv[..., 2] > model.min_value)
     candidate &= ~heightmap.filled  # filled-in cells were not seen
     labels, n = ndimage.label(candidate)
-    cell_area = heightmap.grid.size ** 2
-    empty = TargetDetection(visible=False, visibility=0.0, mask=np.zeros_like(candidate), position=None,
-                            height=model.height)
+    cell_area = heightmap.grid.size**2
+    empty = TargetDetection(
+        visible=False, visibility=0.0, mask=np.zeros_like(candidate), position=None, height=model.height
+    )
     if n == 0:
         return empty
     areas = ndimage.sum_labels(candidate, labels, index=np.arange(1, n + 1)) * cell_area
@@ -101,5 +102,6 @@ def detect_target(heightmap: Heightmap, model: TargetModel = TargetModel()) -> T
     xy = heightmap.grid.to_world(cells.mean(axis=0))
     z = float(heightmap.height[mask].max())
     visibility = float(min(1.0, areas[best - 1] / model.top_area))
-    return TargetDetection(visible=True, visibility=visibility, mask=mask, position=np.array([xy[0], xy[1], z]),
-                           height=model.height)
+    return TargetDetection(
+        visible=True, visibility=visibility, mask=mask, position=np.array([xy[0], xy[1], z]), height=model.height
+    )

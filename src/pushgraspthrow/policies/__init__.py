@@ -63,8 +63,10 @@ def _check_spaces(path: Path, model: Any, env: Any) -> None:
     want = (env.observation_space.shape, env.action_space.shape)
     if got != want:
         name = getattr(getattr(env, "spec", None), "id", None) or type(env).__name__
-        raise ConfigError(f"{path}: a model for observations {got[0]} and actions {got[1]}; {name} "
-                          f"(this configuration) has observations {want[0]} and actions {want[1]}")
+        raise ConfigError(
+            f"{path}: a model for observations {got[0]} and actions {got[1]}; {name} "
+            f"(this configuration) has observations {want[0]} and actions {want[1]}"
+        )
 
 
 def as_policy(model: Any) -> Policy:

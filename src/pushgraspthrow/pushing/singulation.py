@@ -92,8 +92,6 @@ DRAG_OUTS = (0.06, 0.08, 0.10, 0.12)  #: how far a drag may pull a blocked targe
 ALIKE_LINE, ALIKE_TURN = 0.025, math.radians(25)
 
 
-
-
 def heuristic_push(view: View) -> Push:
     """The rule's push (or drag) for ``view``: the first it would make that is unlike the pushes
     of ``view.futile`` (they changed nothing, or the robot could not finish them), or its first
@@ -113,7 +111,9 @@ def _alike(a: Push, b: Push) -> bool:
     turn = abs(math.remainder(a.direction - b.direction, 2 * math.pi))
     u = np.array([math.cos(b.direction), math.sin(b.direction)])
     _, across = _along_across(a.start[None, :2], b.start[:2], u)
-    return bool(a.drag == b.drag and turn < ALIKE_TURN and abs(a.start[2] - b.start[2]) < 0.01 and across[0] < ALIKE_LINE)
+    return bool(
+        a.drag == b.drag and turn < ALIKE_TURN and abs(a.start[2] - b.start[2]) < 0.01 and across[0] < ALIKE_LINE
+    )
 
 
 def _candidates(view: View) -> Iterator[Push]:
@@ -143,8 +143,9 @@ def _candidates(view: View) -> Iterator[Push]:
         yield from _drag_cover_off(view, covers)
     # a free top: pull the target out of the way, where perception rates the scene after it
     # graspable (without that rating, only where no jaw axis is free)
-    if view.target.visibility >= PARTLY_HIDDEN and (view.graspable is not None or
-                                                    not _free_axis(centre, target_cells, inside, under_palm)):
+    if view.target.visibility >= PARTLY_HIDDEN and (
+        view.graspable is not None or not _free_axis(centre, target_cells, inside, under_palm)
+    ):
         yield from _drag_out(view, centre, target_cells, inside, under_palm, mask)
     for _, blocker, perp in blocked:
         yield from _blocker_push(blocker, perp, occupied, tall, target_near, centre)
@@ -195,8 +196,9 @@ def _drag_cover_off(view: View, covers: list[tuple[np.ndarray, np.ndarray, float
             yield drag
 
 
-def _sweep_off(view: View, xy: np.ndarray, centre: np.ndarray,
-               covers: list[tuple[np.ndarray, np.ndarray, float]]) -> Iterator[Push]:
+def _sweep_off(
+    view: View, xy: np.ndarray, centre: np.ndarray, covers: list[tuple[np.ndarray, np.ndarray, float]]
+) -> Iterator[Push]:
     """Pushes just above the target's top, from over its visible part toward what stands higher
     beside it (``covers``: :func:`_toward_covers`, what covers the rest of it), to carry that off;
     none where nothing covers it."""
@@ -225,8 +227,9 @@ def _jaw_axes(centre: np.ndarray, target_cells: np.ndarray) -> list[tuple[np.nda
     return axes
 
 
-def _blocked_axes(centre: np.ndarray, axes: list[tuple[np.ndarray, float]], others: np.ndarray,
-                  under_palm: np.ndarray) -> list[tuple[int, np.ndarray, np.ndarray]]:
+def _blocked_axes(
+    centre: np.ndarray, axes: list[tuple[np.ndarray, float]], others: np.ndarray, under_palm: np.ndarray
+) -> list[tuple[int, np.ndarray, np.ndarray]]:
     """The ``axes`` that something blocks, least blocked first: (cost, where a blocker is, the
     axis' normal). A blocker stands in a finger's room on either side (``others``) or under the
     palm (``under_palm``: cells the palm would come down on); all of them count towards the cost."""
@@ -251,8 +254,14 @@ def _under_palm(view: View, xy: np.ndarray, near_target: np.ndarray) -> np.ndarr
     return xy[((view.heightmap.height > palm - 0.002) & ~near_target).reshape(-1)]
 
 
-def _blocker_push(blocker: np.ndarray, perp: np.ndarray, occupied: np.ndarray, tall: np.ndarray,
-                  target_near: np.ndarray, centre: np.ndarray) -> Iterator[Push]:
+def _blocker_push(
+    blocker: np.ndarray,
+    perp: np.ndarray,
+    occupied: np.ndarray,
+    tall: np.ndarray,
+    target_near: np.ndarray,
+    centre: np.ndarray,
+) -> Iterator[Push]:
     """Pushes that carry ``blocker`` sideways out of the jaws' corridor (along ``perp``, from
     where the closed jaws come down on free table; away from the axis through ``centre`` first)."""
     away = 1 if (blocker - centre) @ perp >= 0 else -1
@@ -264,15 +273,19 @@ def _blocker_push(blocker: np.ndarray, perp: np.ndarray, occupied: np.ndarray, t
             # the jaws must carry the blocker a little way (a solid hit, not a graze, and not into
             # a wall) and pass the target by
             contact = _first_contact(start, direction, occupied, -0.004)
-            if (length >= MIN_PUSH and _free(start, direction, occupied, tall)
-                    and contact <= length + PUSHER_REACH - MIN_CARRY
-                    and _room_ahead(start, direction, occupied, contact) >= MIN_CARRY
-                    and _first_contact(start, direction, target_near, 0.005) > length + PUSHER_REACH):
+            if (
+                length >= MIN_PUSH
+                and _free(start, direction, occupied, tall)
+                and contact <= length + PUSHER_REACH - MIN_CARRY
+                and _room_ahead(start, direction, occupied, contact) >= MIN_CARRY
+                and _first_contact(start, direction, target_near, 0.005) > length + PUSHER_REACH
+            ):
                 yield Push(np.array([start[0], start[1], PUSH_Z]), math.atan2(direction[1], direction[0]), length)
 
 
-def _blocker_drag(hm: Heightmap, blocker: np.ndarray, perp: np.ndarray, centre: np.ndarray,
-                  others: np.ndarray) -> Iterator[Push]:
+def _blocker_drag(
+    hm: Heightmap, blocker: np.ndarray, perp: np.ndarray, centre: np.ndarray, others: np.ndarray
+) -> Iterator[Push]:
     """A drag that pulls a blocker sideways (along ``perp``, away from the axis through ``centre``)
     out of the jaws' corridor, the closed jaws pressing on its top at the cell of ``others`` nearest
     to ``blocker`` (where it blocks the axis): in a dense pile no free table may be left beside it
@@ -286,8 +299,15 @@ def _blocker_drag(hm: Heightmap, blocker: np.ndarray, perp: np.ndarray, centre: 
         yield drag
 
 
-def _drag_from_walls(view: View, centre: np.ndarray, target_cells: np.ndarray, others: np.ndarray,
-                     occupied: np.ndarray, tall: np.ndarray, target_near: np.ndarray) -> Iterator[Push]:
+def _drag_from_walls(
+    view: View,
+    centre: np.ndarray,
+    target_cells: np.ndarray,
+    others: np.ndarray,
+    occupied: np.ndarray,
+    tall: np.ndarray,
+    target_near: np.ndarray,
+) -> Iterator[Push]:
     """For a target within a finger's room of a wall: drags that pull it straight away from the
     wall, or first pushes (or drags) that clear what stands in its way; none if it has room."""
     hm = view.heightmap
@@ -313,8 +333,14 @@ def _drag_from_walls(view: View, centre: np.ndarray, target_cells: np.ndarray, o
             yield drag
 
 
-def _drag_out(view: View, centre: np.ndarray, target_cells: np.ndarray, others: np.ndarray,
-              under_palm: np.ndarray, near_target: np.ndarray) -> Iterator[Push]:
+def _drag_out(
+    view: View,
+    centre: np.ndarray,
+    target_cells: np.ndarray,
+    others: np.ndarray,
+    under_palm: np.ndarray,
+    near_target: np.ndarray,
+) -> Iterator[Push]:
     """The drags (of ``DRAG_OUTS``, along 16 directions) after which the target is graspable, by a
     rigid prediction: the target moves along, what lies straight ahead of it is carried ahead
     (:func:`_carried`), the rest stays. Drags that carry nothing come first, then the shortest,
@@ -344,8 +370,9 @@ def _drag_out(view: View, centre: np.ndarray, target_cells: np.ndarray, others: 
             yield drag
 
 
-def _predicted(view: View, near_target: np.ndarray, move: np.ndarray, others: np.ndarray,
-               after: np.ndarray) -> tuple[Heightmap, np.ndarray]:
+def _predicted(
+    view: View, near_target: np.ndarray, move: np.ndarray, others: np.ndarray, after: np.ndarray
+) -> tuple[Heightmap, np.ndarray]:
     """The heightmap and target mask after the target (what is seen in ``near_target``, the mask
     round it that ``others`` leaves out) moves by ``move`` (world x, y) and the cells of
     ``others`` that differ in ``after`` move there (one carried block, one shift)."""
@@ -366,8 +393,9 @@ def _shifted(image: np.ndarray, move: np.ndarray, hm: Heightmap) -> np.ndarray:
     return ndimage.shift(image, move / hm.grid.size, order=0)
 
 
-def _carried(centre: np.ndarray, u: np.ndarray, d: float, target_cells: np.ndarray,
-             others: np.ndarray, overshoot: float = 0.0) -> tuple[np.ndarray, int] | None:
+def _carried(
+    centre: np.ndarray, u: np.ndarray, d: float, target_cells: np.ndarray, others: np.ndarray, overshoot: float = 0.0
+) -> tuple[np.ndarray, int] | None:
     """``others`` after the target moves ``d`` along ``u``, and how many cells it carried: the cells
     straight ahead of it (within its width) that it reaches, and those in line behind them, move
     on as one block. None if that block would meet a wall or is longer than two cubes."""
@@ -385,8 +413,10 @@ def _carried(centre: np.ndarray, u: np.ndarray, d: float, target_cells: np.ndarr
     while n < len(ahead) and along[ahead[n]] < along[ahead[n - 1]] + 0.01 + shift:  # touching, or reached
         n += 1
     block = ahead[:n]
-    if along[block[-1]] - along[block[0]] > 4 * CUBE_HALF + 0.01 or \
-            along[block[-1]] + shift + overshoot > _room_to_wall(centre, u) - WALL_GAP:
+    if (
+        along[block[-1]] - along[block[0]] > 4 * CUBE_HALF + 0.01
+        or along[block[-1]] + shift + overshoot > _room_to_wall(centre, u) - WALL_GAP
+    ):
         return None
     after = others.copy()
     after[block] += u * shift
@@ -443,8 +473,9 @@ def _obstacles(height: np.ndarray, xy: np.ndarray, z: float) -> tuple[np.ndarray
     return occupied, xy[(height > z + PALM_ABOVE_TCP - 0.01).reshape(-1)]
 
 
-def _through(centre: np.ndarray, height: np.ndarray, xy: np.ndarray,
-             target_cells: np.ndarray | None = None, lowest: float = 0.0) -> Iterator[Push]:
+def _through(
+    centre: np.ndarray, height: np.ndarray, xy: np.ndarray, target_cells: np.ndarray | None = None, lowest: float = 0.0
+) -> Iterator[Push]:
     """Pushes through ``centre`` from a free start behind it, along the freest of 16 directions first.
 
     With the target's cells, the push stops before it brings the target within a finger's room
@@ -464,8 +495,14 @@ def _through(centre: np.ndarray, height: np.ndarray, xy: np.ndarray,
     yield Push(np.array([centre[0] - 0.08, centre[1], PUSH_Z]), 0.0, 0.1)
 
 
-def _through_at(centre: np.ndarray, occupied: np.ndarray, tall: np.ndarray, z: float,
-                target_cells: np.ndarray | None = None, wall_room: float = FINGER_ROOM) -> Iterator[Push]:
+def _through_at(
+    centre: np.ndarray,
+    occupied: np.ndarray,
+    tall: np.ndarray,
+    z: float,
+    target_cells: np.ndarray | None = None,
+    wall_room: float = FINGER_ROOM,
+) -> Iterator[Push]:
     """:func:`_through`'s pushes at TCP height ``z`` (``occupied``/``tall``: what it meets there), leaving
     the target (its cells) ``wall_room`` from the wall ahead."""
     for back in np.arange(0.0, 0.1, 0.015):  # boxed in all round: push the neighbours behind too
@@ -479,8 +516,11 @@ def _through_at(centre: np.ndarray, occupied: np.ndarray, tall: np.ndarray, z: f
                 # the pusher's front carries the target's near edge: its centre ends
                 # length + PUSHER_REACH + half ahead of the start
                 length = min(length, _room_to_wall(start, u) - PUSHER_REACH - 2 * half - wall_room)
-            if (length < MIN_PUSH or not _free(start, u, occupied, tall)
-                    or _first_contact(start, u, occupied, -0.004) > length + PUSHER_REACH - MIN_CARRY):
+            if (
+                length < MIN_PUSH
+                or not _free(start, u, occupied, tall)
+                or _first_contact(start, u, occupied, -0.004) > length + PUSHER_REACH - MIN_CARRY
+            ):
                 continue
             along, across = _along_across(occupied, centre, u)
             ahead = (along > 0.03) & (across < CORRIDOR)
@@ -489,13 +529,15 @@ def _through_at(centre: np.ndarray, occupied: np.ndarray, tall: np.ndarray, z: f
         yield from (push for *_, push in sorted(pushes, key=lambda p: p[:2]))
 
 
-def _free(start: np.ndarray, direction: np.ndarray, occupied: np.ndarray, tall: np.ndarray,
-          margin: float = 0.01) -> bool:
+def _free(
+    start: np.ndarray, direction: np.ndarray, occupied: np.ndarray, tall: np.ndarray, margin: float = 0.01
+) -> bool:
     """Whether the closed jaws (5.6 cm along the push, 2.5 cm across, plus ``margin``) can come
     down at ``start`` inside the walls without touching anything seen, and the palm above them clears the
     ``tall`` cells (as the jaws close along the push, the palm reaches 10 cm ahead and behind)."""
-    if not rectangle_in_workspace(start[0], start[1], direction[0], direction[1], PUSHER_REACH + margin,
-                                  FINGER_WIDTH / 2 + margin):  # the jaws would come down on a wall
+    if not rectangle_in_workspace(
+        start[0], start[1], direction[0], direction[1], PUSHER_REACH + margin, FINGER_WIDTH / 2 + margin
+    ):  # the jaws would come down on a wall
         return False
     if _under_jaws(start, direction, occupied, margin):
         return False
@@ -548,6 +590,13 @@ def _short_of_walls(start: np.ndarray, u: np.ndarray, length: float) -> float:
 
 def _room_to_wall(p: np.ndarray, u: np.ndarray) -> float:
     x0, x1, y0, y1 = WORKSPACE
-    ts = [t for t in ((x1 - p[0]) / u[0] if u[0] > 1e-9 else math.inf, (x0 - p[0]) / u[0] if u[0] < -1e-9 else math.inf,
-                      (y1 - p[1]) / u[1] if u[1] > 1e-9 else math.inf, (y0 - p[1]) / u[1] if u[1] < -1e-9 else math.inf)]
+    ts = [
+        t
+        for t in (
+            (x1 - p[0]) / u[0] if u[0] > 1e-9 else math.inf,
+            (x0 - p[0]) / u[0] if u[0] < -1e-9 else math.inf,
+            (y1 - p[1]) / u[1] if u[1] > 1e-9 else math.inf,
+            (y0 - p[1]) / u[1] if u[1] < -1e-9 else math.inf,
+        )
+    ]
     return float(min(ts))

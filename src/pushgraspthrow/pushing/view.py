@@ -51,14 +51,24 @@ def futile(push: Push, finished: bool, before: View, after: View) -> bool:
     everything), a drag pressed on the target moved it less than ``MIN_DRAG_MOVE`` (the jaws
     slipped on it), or a sweep over a partly covered target (or a drag pressed off it) uncovered
     less than ``MIN_UNCOVERED`` more of it (the cover stayed: the next sweep heads for another)."""
-    if not finished or int((np.abs(after.heightmap.height - before.heightmap.height) > 0.005).sum()) < MIN_CHANGED_CELLS:
+    if (
+        not finished
+        or int((np.abs(after.heightmap.height - before.heightmap.height) > 0.005).sum()) < MIN_CHANGED_CELLS
+    ):
         return True
     if not before.target.visible:
         return False
     pressed = push.drag and before.target.mask[tuple(before.heightmap.grid.clipped_cell(push.start[:2]))]
     over = push.start[2] - FINGERTIP_BELOW_TCP > before.target.position[2]
-    if (before.target.visibility < PARTLY_HIDDEN and (over or push.drag) and not pressed
-            and after.target.visibility < before.target.visibility + MIN_UNCOVERED):
+    if (
+        before.target.visibility < PARTLY_HIDDEN
+        and (over or push.drag)
+        and not pressed
+        and after.target.visibility < before.target.visibility + MIN_UNCOVERED
+    ):
         return True  # a sweep or drag of what covers the target that uncovered no more of it
-    return bool(pressed and after.target.visible
-                and np.linalg.norm(after.target.position[:2] - before.target.position[:2]) < MIN_DRAG_MOVE)
+    return bool(
+        pressed
+        and after.target.visible
+        and np.linalg.norm(after.target.position[:2] - before.target.position[:2]) < MIN_DRAG_MOVE
+    )

@@ -64,8 +64,17 @@ class TrainConfig:
     def __post_init__(self) -> None:
         if self.algo not in ALGOS:
             raise ConfigError(f"algo: expected one of {ALGOS}, got {self.algo!r}")
-        positive = ("total_timesteps", "batch_size", "buffer_size", "train_freq", "eval_every",
-                    "eval_episodes", "checkpoint_every", "torch_threads", "n_envs")
+        positive = (
+            "total_timesteps",
+            "batch_size",
+            "buffer_size",
+            "train_freq",
+            "eval_every",
+            "eval_episodes",
+            "checkpoint_every",
+            "torch_threads",
+            "n_envs",
+        )
         for name in positive:
             value = getattr(self, name)
             if not isinstance(value, int) or isinstance(value, bool) or value < 1:

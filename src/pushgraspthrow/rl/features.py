@@ -45,16 +45,22 @@ class PushStateFeatures(BaseFeaturesExtractor):
     def __init__(self, observation_space: gym.spaces.Box) -> None:
         expected = MAP_SIDE * MAP_SIDE + N_NUMBERS
         if observation_space.shape != (expected,):
-            raise ConfigError(f"features: push_cnn reads the paper's {expected}-number push state "
-                              f"(PushGrasp-v0 with state: paper, action: paper), got shape {observation_space.shape}")
+            raise ConfigError(
+                f"features: push_cnn reads the paper's {expected}-number push state "
+                f"(PushGrasp-v0 with state: paper, action: paper), got shape {observation_space.shape}"
+            )
         super().__init__(observation_space, CNN_FEATURES + N_NUMBERS)
         # the best grasp in each 16 mm cell first: a third of the cost of convolving 8 mm cells,
         # and as good a predictor of a push's grasp on the replay data (RESULTS.md, attempt 4)
         self.cnn = nn.Sequential(
             nn.MaxPool2d(2),  # 25 x 25
-            nn.Conv2d(1, 8, 3, stride=2, padding=1), nn.ReLU(),  # 13 x 13
-            nn.Conv2d(8, 16, 3, stride=2, padding=1), nn.ReLU(),  # 7 x 7
-            nn.Flatten(), nn.Linear(16 * 7 * 7, CNN_FEATURES), nn.ReLU(),
+            nn.Conv2d(1, 8, 3, stride=2, padding=1),
+            nn.ReLU(),  # 13 x 13
+            nn.Conv2d(8, 16, 3, stride=2, padding=1),
+            nn.ReLU(),  # 7 x 7
+            nn.Flatten(),
+            nn.Linear(16 * 7 * 7, CNN_FEATURES),
+            nn.ReLU(),
         )
         offset, scale = number_scaling()
         self.register_buffer("offset", torch.as_tensor(offset, dtype=torch.float32))

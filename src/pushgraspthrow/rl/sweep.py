@@ -17,8 +17,7 @@ def train_or_resume(config: TrainConfig, out: str | Path) -> str:
     return str(out)
 
 
-def sweep(config: TrainConfig, seeds: list[int], out_root: str | Path, name: str,
-          ray: str | None = None) -> list[Path]:
+def sweep(config: TrainConfig, seeds: list[int], out_root: str | Path, name: str, ray: str | None = None) -> list[Path]:
     """One run per seed in ``out_root/<name>_seed<S>`` (``ray``: as Ray tasks, one core each)."""
     jobs = [(config.replace(seed=seed), Path(out_root) / f"{name}_seed{seed}") for seed in seeds]
     if ray is None:

@@ -203,12 +203,20 @@ class Run:
     def _new_model(self, env: gym.Env) -> Any:
         cfg = self.config
         kwargs: dict[str, Any] = dict(
-            learning_rate=cfg.learning_rate, buffer_size=cfg.buffer_size, learning_starts=cfg.learning_starts,
-            batch_size=cfg.batch_size, tau=cfg.tau, gamma=cfg.gamma, train_freq=cfg.train_freq,
+            learning_rate=cfg.learning_rate,
+            buffer_size=cfg.buffer_size,
+            learning_starts=cfg.learning_starts,
+            batch_size=cfg.batch_size,
+            tau=cfg.tau,
+            gamma=cfg.gamma,
+            train_freq=cfg.train_freq,
             gradient_steps=cfg.gradient_steps,
             policy_kwargs=policy_kwargs(cfg),
             replay_buffer_kwargs={"handle_timeout_termination": cfg.bootstrap_truncation},
-            tensorboard_log=str(self.out / "tb"), seed=cfg.seed, device="cpu", verbose=0,
+            tensorboard_log=str(self.out / "tb"),
+            seed=cfg.seed,
+            device="cpu",
+            verbose=0,
         )
         if cfg.algo == "sac":
             kwargs["target_update_interval"] = cfg.target_update_interval
@@ -220,8 +228,9 @@ class Run:
 
     def _load_checkpoint(self, env: gym.Env) -> Any:
         try:
-            model = ALGO_CLASSES[self.config.algo].load(self.ckpt / "model.zip", env=env, device="cpu",
-                                                        tensorboard_log=str(self.out / "tb"))
+            model = ALGO_CLASSES[self.config.algo].load(
+                self.ckpt / "model.zip", env=env, device="cpu", tensorboard_log=str(self.out / "tb")
+            )
             speed_up_updates(model)
             model.load_replay_buffer(self.ckpt / "replay_buffer.pkl")
             with open(self.ckpt / "state.pkl", "rb") as f:
@@ -244,9 +253,15 @@ class Run:
         tmp.mkdir(parents=True)
         model.save(tmp / "model.zip")
         model.save_replay_buffer(tmp / "replay_buffer.pkl")
-        state = {"torch": torch.get_rng_state(), "numpy": np.random.get_state(), "random": random.getstate(),
-                 "env": env_rng_states(model.get_env()), "curve": self.curve,
-                 "wall_s": self.wall_s, "num_timesteps": model.num_timesteps}
+        state = {
+            "torch": torch.get_rng_state(),
+            "numpy": np.random.get_state(),
+            "random": random.getstate(),
+            "env": env_rng_states(model.get_env()),
+            "curve": self.curve,
+            "wall_s": self.wall_s,
+            "num_timesteps": model.num_timesteps,
+        }
         with open(tmp / "state.pkl", "wb") as f:
             pickle.dump(state, f)
         shutil.rmtree(self.ckpt, ignore_errors=True)
@@ -273,8 +288,11 @@ class Run:
             writer = csv.DictWriter(f, fieldnames=["env_steps", "wall_s", "success_rate", "mean_return"])
             writer.writeheader()
             writer.writerows(self.curve)
-        plot_curve(self.curve, self.out / "curve.png", f"{self.config.env_id} {self.config.algo.upper()} "
-                                                        f"(seed {self.config.seed})")
+        plot_curve(
+            self.curve,
+            self.out / "curve.png",
+            f"{self.config.env_id} {self.config.algo.upper()} (seed {self.config.seed})",
+        )
 
     def steps_to_threshold(self) -> int | None:
         """Env steps at which the evaluation success first reached the threshold (None: never)."""
@@ -311,8 +329,13 @@ class Run:
         try:
             with stop_signals_interrupt():
                 if remaining > 0:
-                    model.learn(remaining, callback=_Progress(self), reset_num_timesteps=not resume,
-                                progress_bar=progress_bar, tb_log_name="run")
+                    model.learn(
+                        remaining,
+                        callback=_Progress(self),
+                        reset_num_timesteps=not resume,
+                        progress_bar=progress_bar,
+                        tb_log_name="run",
+                    )
         except KeyboardInterrupt:
             self.save_checkpoint(model)
             print(f"\ninterrupted at {model.num_timesteps} steps; checkpoint saved, continue with --resume")
@@ -327,10 +350,16 @@ class Run:
 
     def _write_meta(self, model: Any, weights: str) -> None:
         meta = {  # the package versions are in "environment" (the shipped policies' older JSONs name three at the top)
-            "env_id": self.config.env_id, "algo": self.config.algo, "seed": self.config.seed,
-            "env_steps": int(model.num_timesteps), "wall_s": round(self.wall_s, 1),
-            "steps_to_threshold": self.steps_to_threshold(), "threshold": self.config.success_threshold,
-            "final_eval": self.curve[-1], "git": self._git, "date": time.strftime("%Y-%m-%d"),
+            "env_id": self.config.env_id,
+            "algo": self.config.algo,
+            "seed": self.config.seed,
+            "env_steps": int(model.num_timesteps),
+            "wall_s": round(self.wall_s, 1),
+            "steps_to_threshold": self.steps_to_threshold(),
+            "threshold": self.config.success_threshold,
+            "final_eval": self.curve[-1],
+            "git": self._git,
+            "date": time.strftime("%Y-%m-%d"),
             "policy_sha256": weights,  # provenance.policy_sha256: names the weights once model.zip is gone
             "environment": environment(),
         }
@@ -344,6 +373,7 @@ def stop_signals_interrupt() -> Iterator[None]:
     if threading.current_thread() is not threading.main_thread():
         yield
         return
+
     def stop(signum: int, frame: Any) -> None:
         raise KeyboardInterrupt(signal.Signals(signum).name)
 

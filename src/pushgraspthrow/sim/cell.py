@@ -30,9 +30,16 @@ JOINT_SPEED_LIMIT = math.pi
 MAX_OPENING = 0.14
 #: Observation pose: arm folded back beside the base, gripper pointing down, out of the top-down view.
 HOME_Q = np.array([-1.5708, -1.9, 1.9, -1.5708, -1.5708, 0.0])
-_INSTABILITY_WARNINGS = [int(w) for w in (
-    mujoco.mjtWarning.mjWARN_BADQACC, mujoco.mjtWarning.mjWARN_BADQVEL, mujoco.mjtWarning.mjWARN_BADQPOS,
-    mujoco.mjtWarning.mjWARN_CONTACTFULL, mujoco.mjtWarning.mjWARN_CNSTRFULL)]
+_INSTABILITY_WARNINGS = [
+    int(w)
+    for w in (
+        mujoco.mjtWarning.mjWARN_BADQACC,
+        mujoco.mjtWarning.mjWARN_BADQVEL,
+        mujoco.mjtWarning.mjWARN_BADQPOS,
+        mujoco.mjtWarning.mjWARN_CONTACTFULL,
+        mujoco.mjtWarning.mjWARN_CNSTRFULL,
+    )
+]
 #: Range of the gripper's force limit [N] (2F-140: 10..125 N).
 GRIP_FORCE_RANGE = (10.0, 125.0)
 
@@ -63,13 +70,23 @@ ROLLING_FRICTION = 3e-4
 def _add_object(body: mujoco.MjsBody, spec: ObjectSpec) -> None:
     obj = body.add_body(name=f"obj/{spec.name}", pos=list(spec.pos), quat=list(spec.quat))
     obj.add_freejoint(name=f"obj/{spec.name}")
-    shape = {"box": mujoco.mjtGeom.mjGEOM_BOX, "cylinder": mujoco.mjtGeom.mjGEOM_CYLINDER,
-             "sphere": mujoco.mjtGeom.mjGEOM_SPHERE}[spec.shape]
+    shape = {
+        "box": mujoco.mjtGeom.mjGEOM_BOX,
+        "cylinder": mujoco.mjtGeom.mjGEOM_CYLINDER,
+        "sphere": mujoco.mjtGeom.mjGEOM_SPHERE,
+    }[spec.shape]
     size = list(spec.size) + [0.0] * (3 - len(spec.size))
     rolls = spec.shape in ("sphere", "cylinder")  # a ball or a can lying down would roll on forever without it
-    obj.add_geom(name=f"obj/{spec.name}", type=shape, size=size, mass=spec.mass, rgba=list(spec.rgba),
-                 friction=[spec.friction, 0.005, ROLLING_FRICTION if rolls else 0.0001], condim=6 if rolls else 4,
-                 group=2)
+    obj.add_geom(
+        name=f"obj/{spec.name}",
+        type=shape,
+        size=size,
+        mass=spec.mass,
+        rgba=list(spec.rgba),
+        friction=[spec.friction, 0.005, ROLLING_FRICTION if rolls else 0.0001],
+        condim=6 if rolls else 4,
+        group=2,
+    )
 
 
 def _basket_pose(spec: BasketSpec) -> tuple[list[float], list[float]]:
@@ -85,8 +102,14 @@ def _add_basket(body: mujoco.MjsBody, spec: BasketSpec) -> None:
     rgba = [0.35, 0.25, 0.15, 1.0]
     kw = dict(type=mujoco.mjtGeom.mjGEOM_BOX, rgba=rgba, group=0, friction=[0.8, 0.005, 0.0001])
     basket.add_geom(name="basket_floor", size=[s + t, s + t, t / 2], pos=[0, 0, t / 2], **kw)
-    for i, (x, y, hx, hy) in enumerate([(s + t / 2, 0, t / 2, s + t), (-s - t / 2, 0, t / 2, s + t),
-                                        (0, s + t / 2, s, t / 2), (0, -s - t / 2, s, t / 2)]):
+    for i, (x, y, hx, hy) in enumerate(
+        [
+            (s + t / 2, 0, t / 2, s + t),
+            (-s - t / 2, 0, t / 2, s + t),
+            (0, s + t / 2, s, t / 2),
+            (0, -s - t / 2, s, t / 2),
+        ]
+    ):
         basket.add_geom(name=f"basket_wall{i}", size=[hx, hy, h / 2], pos=[x, y, h / 2], **kw)
 
 
@@ -105,15 +128,18 @@ FREE_GRIPPER_FORCE = 200.0  #: force limit of the slide servos [N] (the arm's jo
 def _add_free_gripper(spec: mujoco.MjSpec, gripper: mujoco.MjSpec) -> None:
     """The gripper pointing down on x, y, z slides and a yaw hinge, each position-servoed."""
     pusher = spec.worldbody.add_body(name=PUSHER, pos=[0, 0, 0], gravcomp=1)
-    pusher.add_geom(type=mujoco.mjtGeom.mjGEOM_SPHERE, size=[0.01, 0, 0], mass=0.2, contype=0, conaffinity=0,
-                    group=1)
+    pusher.add_geom(type=mujoco.mjtGeom.mjGEOM_SPHERE, size=[0.01, 0, 0], mass=0.2, contype=0, conaffinity=0, group=1)
     masses = (1.2, 1.2, 1.2, 0.004)  # what each servo moves: the gripper's mass, its yaw inertia
-    for name, axis, kind, kp, mass in zip(("x", "y", "z", "yaw"), ((1, 0, 0), (0, 1, 0), (0, 0, 1), (0, 0, 1)),
-                                          ("slide",) * 3 + ("hinge",), FREE_GRIPPER_KP, masses):
+    for name, axis, kind, kp, mass in zip(
+        ("x", "y", "z", "yaw"),
+        ((1, 0, 0), (0, 1, 0), (0, 0, 1), (0, 0, 1)),
+        ("slide",) * 3 + ("hinge",),
+        FREE_GRIPPER_KP,
+        masses,
+    ):
         jtype = mujoco.mjtJoint.mjJNT_SLIDE if kind == "slide" else mujoco.mjtJoint.mjJNT_HINGE
         pusher.add_joint(name=f"{PUSHER}_{name}", type=jtype, axis=list(axis), armature=0.01)
-        act = spec.add_actuator(name=f"{PUSHER}_{name}", target=f"{PUSHER}_{name}",
-                                trntype=mujoco.mjtTrn.mjTRN_JOINT)
+        act = spec.add_actuator(name=f"{PUSHER}_{name}", target=f"{PUSHER}_{name}", trntype=mujoco.mjtTrn.mjTRN_JOINT)
         act.set_to_position(kp=kp, kv=2 * math.sqrt(kp * mass))
         limit = FREE_GRIPPER_FORCE if kind == "slide" else 20.0
         act.forcelimited, act.forcerange = True, [-limit, limit]
@@ -160,8 +186,13 @@ class WorkCell:
             mocap body, parked out of view: :mod:`pushgraspthrow.sim.free_gripper` moves it).
     """
 
-    def __init__(self, scenario: Scenario | None = None, config: CellConfig | None = None, robot: str = "arm",
-                 timestep: float | None = None) -> None:
+    def __init__(
+        self,
+        scenario: Scenario | None = None,
+        config: CellConfig | None = None,
+        robot: str = "arm",
+        timestep: float | None = None,
+    ) -> None:
         self.scenario = scenario
         self.config = config or CellConfig()
         self.robot = robot
@@ -183,15 +214,18 @@ class WorkCell:
         pusher = [m.joint(f"{PUSHER}_{n}").id for n in ("x", "y", "z", "yaw")] if robot == "gripper" else []
         self._pusher_qpos = np.array([m.jnt_qposadr[j] for j in pusher], dtype=int)
         self._pusher_dof = np.array([m.jnt_dofadr[j] for j in pusher], dtype=int)
-        self._pusher_act = np.array([m.actuator(f"{PUSHER}_{n}").id for n in ("x", "y", "z", "yaw")]
-                                    if robot == "gripper" else [], dtype=int)
+        self._pusher_act = np.array(
+            [m.actuator(f"{PUSHER}_{n}").id for n in ("x", "y", "z", "yaw")] if robot == "gripper" else [], dtype=int
+        )
         #: TCP below the free gripper's carrier [m] (it points straight down)
         self._tcp_drop = float(m.site_pos[m.site(grip + "tcp").id][2]) if robot == "gripper" else 0.0
         self.arm_qpos_adr = np.array([m.jnt_qposadr[j] for j in jid], dtype=int)
         self.arm_dof_adr = np.array([m.jnt_dofadr[j] for j in jid], dtype=int)
         self.arm_range = m.jnt_range[jid].copy()
-        self._servo_gains = [(float(m.actuator_gainprm[p, 0]), float(m.actuator_gainprm[v, 0]))
-                             for p, v in zip(self._pos_act, self._vel_act)]
+        self._servo_gains = [
+            (float(m.actuator_gainprm[p, 0]), float(m.actuator_gainprm[v, 0]))
+            for p, v in zip(self._pos_act, self._vel_act)
+        ]
         self._grip_act = m.actuator(grip + "gripper").id
         self._finger_qpos = m.jnt_qposadr[m.joint(grip + "left_finger_joint").id]
         fingers = [m.joint(grip + f"{side}_finger_joint").id for side in ("left", "right")]
@@ -211,8 +245,11 @@ class WorkCell:
         self.object_qpos_adr = np.array([m.jnt_qposadr[m.joint(f"obj/{n}").id] for n in names], dtype=int)
         self.object_dof_adr = np.array([m.jnt_dofadr[m.joint(f"obj/{n}").id] for n in names], dtype=int)
         self._robot_mask = np.isin(np.arange(m.ngeom), list(self.robot_geoms))
-        self._environment_mask = (m.geom_bodyid == 0) | np.isin(m.geom_bodyid, [m.body("workspace").id] + (
-            [m.body("basket").id] if scenario is not None and scenario.basket is not None else []))
+        self._environment_mask = (m.geom_bodyid == 0) | np.isin(
+            m.geom_bodyid,
+            [m.body("workspace").id]
+            + ([m.body("basket").id] if scenario is not None and scenario.basket is not None else []),
+        )
         self._gripper_mask = np.isin(np.arange(m.ngeom), list(self.gripper_geoms))
         self._object_index = np.full(m.ngeom, -1)
         self._object_index[self.object_geoms] = np.arange(len(self.object_geoms))
@@ -290,7 +327,7 @@ class WorkCell:
         if rel is not None:
             pos, quat = _compose(self.data, grip, *rel)
             adr = self.object_qpos_adr[held]
-            self.data.qpos[adr:adr + 3], self.data.qpos[adr + 3:adr + 7] = pos, quat
+            self.data.qpos[adr : adr + 3], self.data.qpos[adr + 3 : adr + 7] = pos, quat
         mujoco.mj_forward(self.model, self.data)
 
     def move_basket(self, basket: BasketSpec) -> None:
@@ -428,8 +465,9 @@ class WorkCell:
         """Linear speed [m/s] of each object's centre (its free joint's world-frame velocity)."""
         return np.linalg.norm(self.data.qvel[self.object_dof_adr[:, None] + np.arange(3)], axis=-1)
 
-    def settle(self, speed: float = 0.002, max_seconds: float = 2.0, every: float = 0.05,
-               objects: list[int] | None = None) -> float:
+    def settle(
+        self, speed: float = 0.002, max_seconds: float = 2.0, every: float = 0.05, objects: list[int] | None = None
+    ) -> float:
         """Step until no object (of ``objects``, indices; default all) moves faster than ``speed``
         [m/s] (what rolls after a push comes to rest before the camera looks), at most
         ``max_seconds``; returns the simulated time waited."""
@@ -467,7 +505,9 @@ class WorkCell:
             band = (p[:, 2] < TABLE_Z - MAX_PENETRATION) & (p[:, 2] > TABLE_Z - TABLE_THICKNESS - 0.15)
             sunk = band & (p[:, 0] > tx0) & (p[:, 0] < tx1) & (p[:, 1] > ty0) & (p[:, 1] < ty1)
             if sunk.any():
-                raise SimulationError(f"object {self.object_names[int(np.flatnonzero(sunk)[0])]!r} fell through the table")
+                raise SimulationError(
+                    f"object {self.object_names[int(np.flatnonzero(sunk)[0])]!r} fell through the table"
+                )
 
     # ------------------------------------------------------------------ contacts
     def contacts(self) -> np.ndarray:
@@ -507,7 +547,11 @@ class WorkCell:
     def restore(self, snap: CellSnapshot) -> None:
         """Return to a state saved by :meth:`snapshot` (same cell)."""
         mujoco.mj_setState(self.model, self.data, snap.state, mujoco.mjtState.mjSTATE_INTEGRATION)
-        self._grip_target, self._pending_grip, self._next_frame_time = snap.grip_target, snap.pending_grip, snap.next_frame
+        self._grip_target, self._pending_grip, self._next_frame_time = (
+            snap.grip_target,
+            snap.pending_grip,
+            snap.next_frame,
+        )
         self.grip_force = snap.grip_force
         mujoco.mj_forward(self.model, self.data)
         self._warnings0 = self._warning_count()

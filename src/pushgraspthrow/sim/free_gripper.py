@@ -86,24 +86,36 @@ class FreeGripperPrimitives(Primitives):
         """Lift straight up: the first ``SIMULATED_LIFT`` simulated, the rest at once."""
         pos, _ = self.cell.tcp_pose()
         if pos[2] < height - 0.005:
-            self._line(np.array([pos[0], pos[1], min(height, pos[2] + SIMULATED_LIFT)]), yaw,
-                       self.cfg.approach_speed, guarded=False)
+            self._line(
+                np.array([pos[0], pos[1], min(height, pos[2] + SIMULATED_LIFT)]),
+                yaw,
+                self.cfg.approach_speed,
+                guarded=False,
+            )
             if self.cell.held_object() is None:
                 now, _ = self.cell.tcp_pose()
                 self.cell.place_gripper(np.array([now[0], now[1], height]), yaw)
             else:  # carrying: lift it for real
                 self._line(np.array([pos[0], pos[1], height]), yaw, self.cfg.approach_speed, guarded=False)
 
-    def _line(self, goal: np.ndarray, yaw: float, speed: float, stop: Callable[[], bool] | None = None,
-              stop_reason: Failure = Failure.COLLISION, guarded: bool = True) -> Failure | None:
+    def _line(
+        self,
+        goal: np.ndarray,
+        yaw: float,
+        speed: float,
+        stop: Callable[[], bool] | None = None,
+        stop_reason: Failure = Failure.COLLISION,
+        guarded: bool = True,
+    ) -> Failure | None:
         """Straight tool line to ``goal``: a guarded descent kinematically, anything else simulated."""
         start, _ = self.cell.tcp_pose()
         if stop is not None and np.allclose(goal[:2], start[:2], atol=1e-6) and goal[2] < start[2]:
             return self._descend(goal, yaw, stop, stop_reason, guarded)
         return self._servo_line(start, np.asarray(goal, float), yaw, speed, stop, stop_reason, guarded)
 
-    def _descend(self, goal: np.ndarray, yaw: float, stop: Callable[[], bool], stop_reason: Failure,
-                 guarded: bool) -> Failure | None:
+    def _descend(
+        self, goal: np.ndarray, yaw: float, stop: Callable[[], bool], stop_reason: Failure, guarded: bool
+    ) -> Failure | None:
         """Down in ``COARSE_STEP`` steps until something is touched, then back up and down again
         in ``DESCENT_STEP`` steps: the first touch, found to within ``DESCENT_STEP``."""
         c = self.cell
@@ -130,8 +142,16 @@ class FreeGripperPrimitives(Primitives):
             z_hi = z + step  # the last height that touched nothing
         return None
 
-    def _servo_line(self, start: np.ndarray, goal: np.ndarray, yaw: float, speed: float,
-                    stop: Callable[[], bool] | None, stop_reason: Failure, guarded: bool) -> Failure | None:
+    def _servo_line(
+        self,
+        start: np.ndarray,
+        goal: np.ndarray,
+        yaw: float,
+        speed: float,
+        stop: Callable[[], bool] | None,
+        stop_reason: Failure,
+        guarded: bool,
+    ) -> Failure | None:
         c = self.cell
         duration = MIN_JERK_PEAK * float(np.linalg.norm(goal - start)) / speed
         k = max(1, int(round(SERVO_PERIOD / c.dt)))
@@ -163,8 +183,9 @@ class FreeGripperPrimitives(Primitives):
         while c.time - t_start < duration:
             t = c.time - t_start
             a = cfg.shake_amplitude * math.sin(w * t)
-            c.set_gripper_pose(centre + sideways * radius * a, yaw + a,
-                               sideways * radius * cfg.shake_amplitude * w * math.cos(w * t))
+            c.set_gripper_pose(
+                centre + sideways * radius * a, yaw + a, sideways * radius * cfg.shake_amplitude * w * math.cos(w * t)
+            )
             c.step()
         c.set_gripper_pose(centre, yaw)
         c.run_for(0.2)

@@ -39,8 +39,15 @@ class IKSolver:
         joint_range: (n, 2) joint limits [rad].
     """
 
-    def __init__(self, model: mujoco.MjModel, site: int, qpos_adr: np.ndarray, dof_adr: np.ndarray,
-                 joint_range: np.ndarray, seed: int = 0) -> None:
+    def __init__(
+        self,
+        model: mujoco.MjModel,
+        site: int,
+        qpos_adr: np.ndarray,
+        dof_adr: np.ndarray,
+        joint_range: np.ndarray,
+        seed: int = 0,
+    ) -> None:
         self.model, self.site = model, site
         self.qpos_adr, self.dof_adr, self.range = qpos_adr, dof_adr, joint_range
         self.data = mujoco.MjData(model)
@@ -67,8 +74,17 @@ class IKSolver:
             rotvec = axis / n * angle
         return np.concatenate([pos - p, rotvec])
 
-    def solve(self, pos: np.ndarray, rot: np.ndarray, q_seed: np.ndarray, *, pos_tol: float = 2e-4,
-              rot_tol: float = 2e-3, max_iters: int = 150, restarts: int = 12) -> IKResult:
+    def solve(
+        self,
+        pos: np.ndarray,
+        rot: np.ndarray,
+        q_seed: np.ndarray,
+        *,
+        pos_tol: float = 2e-4,
+        rot_tol: float = 2e-3,
+        max_iters: int = 150,
+        restarts: int = 12,
+    ) -> IKResult:
         """Joint configuration placing the site at ``pos`` with rotation ``rot``, near ``q_seed``."""
         best = None
         for attempt in range(restarts + 1):
@@ -86,8 +102,9 @@ class IKSolver:
         q = q_seed + self._rng.uniform(-spread, spread, size=len(q_seed))
         return np.clip(q, self.range[:, 0], self.range[:, 1])
 
-    def _solve_from(self, q: np.ndarray, pos: np.ndarray, rot: np.ndarray, pos_tol: float, rot_tol: float,
-                    max_iters: int) -> IKResult:
+    def _solve_from(
+        self, q: np.ndarray, pos: np.ndarray, rot: np.ndarray, pos_tol: float, rot_tol: float, max_iters: int
+    ) -> IKResult:
         damping = 1e-3
         for _ in range(max_iters):
             e = self._errors(q, pos, rot)

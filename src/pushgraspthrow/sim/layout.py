@@ -32,8 +32,9 @@ def in_workspace(xy: np.ndarray, margin: float = 0.0) -> bool:
     return bool(x0 + margin <= xy[0] <= x1 - margin and y0 + margin <= xy[1] <= y1 - margin)
 
 
-def rectangle_in_workspace(x: np.ndarray, y: np.ndarray, cos: np.ndarray, sin: np.ndarray,
-                           half_along: np.ndarray, half_across: np.ndarray) -> np.ndarray:
+def rectangle_in_workspace(
+    x: np.ndarray, y: np.ndarray, cos: np.ndarray, sin: np.ndarray, half_along: np.ndarray, half_across: np.ndarray
+) -> np.ndarray:
     """Whether rectangles seen from above (centres ``x``, ``y``; long axis along (``cos``, ``sin``);
     half extents along and across it) lie strictly inside the walls: all four corners (arrays
     broadcast). A gripper footprint outside them would come down on a wall."""

@@ -133,8 +133,13 @@ class Primitives:
         info: dict[str, Any] = {"clipped": clipped, "start": p.tolist(), "end": end.tolist()}
         travel, failure = self._closed_jaws_above(p[:2], end[:2], yaw)
         if failure is None:
-            failure = self._line(np.array([p[0], p[1], p[2]]), yaw, self.cfg.approach_speed,
-                                 stop=c.gripper_touches_objects, stop_reason=Failure.BLOCKED)
+            failure = self._line(
+                np.array([p[0], p[1], p[2]]),
+                yaw,
+                self.cfg.approach_speed,
+                stop=c.gripper_touches_objects,
+                stop_reason=Failure.BLOCKED,
+            )
         if failure is None:
             failure = self._line(end, yaw, self.cfg.push_speed)
         return self._stroke_done(travel, yaw, failure, before, t0, info)
@@ -163,8 +168,9 @@ class Primitives:
         info: dict[str, Any] = {"clipped": clipped}
         travel, failure = self._closed_jaws_above(floor[:2], floor[:2] + d[:2] * length, yaw)
         if failure is None:
-            contact = self._line(floor, yaw, self.cfg.approach_speed / 2, stop=c.gripper_touches_objects,
-                                 stop_reason=Failure.BLOCKED)
+            contact = self._line(
+                floor, yaw, self.cfg.approach_speed / 2, stop=c.gripper_touches_objects, stop_reason=Failure.BLOCKED
+            )
             failure = Failure.NOTHING_TOUCHED if contact is None else None if contact is Failure.BLOCKED else contact
         if failure is None:
             touch, _ = c.tcp_pose()
@@ -204,8 +210,13 @@ class Primitives:
             # the open jaws must come down around the object: landing on anything (a neighbour,
             # or the object itself when the opening is too small) stops the descent, as a
             # force-guarded approach on a real arm would
-            failure = self._line(np.array([x, y, z]), yaw, self.cfg.approach_speed / 2,
-                                 stop=c.gripper_touches_objects, stop_reason=Failure.BLOCKED)
+            failure = self._line(
+                np.array([x, y, z]),
+                yaw,
+                self.cfg.approach_speed / 2,
+                stop=c.gripper_touches_objects,
+                stop_reason=Failure.BLOCKED,
+            )
         if failure is not None:
             self._retreat(travel, yaw)
             return self._done(False, failure, _MESSAGES[failure], t0, **info)
@@ -242,11 +253,26 @@ class Primitives:
         c.settle(speed=0.01, max_seconds=1.5, objects=[held])
         rest = c.object_pos(held)
         ok = basket.contains(rest)
-        return self._done(ok, None if ok else Failure.MISSED, "" if ok else _MESSAGES[Failure.MISSED], t0,
-                          rest_pos=rest.tolist(), object=c.object_names[held])
+        return self._done(
+            ok,
+            None if ok else Failure.MISSED,
+            "" if ok else _MESSAGES[Failure.MISSED],
+            t0,
+            rest_pos=rest.tolist(),
+            object=c.object_names[held],
+        )
 
-    def throw(self, j_i: float, j_f: float, tau: float, t_r: float, *, latency: float = 0.0,
-              basket: BasketSpec | None = None, aim: bool = True) -> PrimitiveResult:
+    def throw(
+        self,
+        j_i: float,
+        j_f: float,
+        tau: float,
+        t_r: float,
+        *,
+        latency: float = 0.0,
+        basket: BasketSpec | None = None,
+        aim: bool = True,
+    ) -> PrimitiveResult:
         """The paper's throw: the shoulder swings from ``j_i`` to ``j_f`` [rad] in ``tau`` seconds.
 
         The other joints hold the throwing pose (arm straight, tool along the arm); with ``aim``
@@ -263,11 +289,17 @@ class Primitives:
         lo, hi = c.arm_range[SHOULDER]
         peak = MIN_JERK_PEAK * abs(j_f - j_i) / tau if tau > 0 else math.inf
         problem = (
-            f"tau={tau:.3f} s outside (0.1, 2]" if not 0.1 < tau <= 2.0 else
-            f"t_r={t_r:.3f} s not in [0, tau)" if not 0.0 <= t_r < tau else
-            f"latency={latency:.3f} s not in [0, 0.5]" if not 0.0 <= latency <= 0.5 else
-            f"shoulder angles outside [{lo:.2f}, {hi:.2f}]" if not (lo <= j_i <= hi and lo <= j_f <= hi) else
-            f"peak shoulder speed {math.degrees(peak):.0f} deg/s exceeds 180 deg/s" if peak > JOINT_SPEED_LIMIT else ""
+            f"tau={tau:.3f} s outside (0.1, 2]"
+            if not 0.1 < tau <= 2.0
+            else f"t_r={t_r:.3f} s not in [0, tau)"
+            if not 0.0 <= t_r < tau
+            else f"latency={latency:.3f} s not in [0, 0.5]"
+            if not 0.0 <= latency <= 0.5
+            else f"shoulder angles outside [{lo:.2f}, {hi:.2f}]"
+            if not (lo <= j_i <= hi and lo <= j_f <= hi)
+            else f"peak shoulder speed {math.degrees(peak):.0f} deg/s exceeds 180 deg/s"
+            if peak > JOINT_SPEED_LIMIT
+            else ""
         )
         if problem:
             return self._done(False, Failure.INFEASIBLE, problem, t0)
@@ -291,12 +323,19 @@ class Primitives:
             c.set_arm_command(q, qd)
             c.step()
             if not release and c.time - t_swing >= t_r + latency and i % 5 == 0 and c.held_object() is None:
-                release = {"release_pos": c.object_pos(held).tolist(), "release_vel": _body_vel(c, body).tolist(),
-                           "release_time": c.time - t_swing}
+                release = {
+                    "release_pos": c.object_pos(held).tolist(),
+                    "release_vel": _body_vel(c, body).tolist(),
+                    "release_time": c.time - t_swing,
+                }
         c.set_arm_command(end)
         landing, rest = self._flight(held, release_time=t_swing + t_r + latency)
-        info: dict[str, Any] = {**release, "landing_pos": None if landing is None else landing.tolist(),
-                                "rest_pos": rest.tolist(), "object": c.object_names[held]}
+        info: dict[str, Any] = {
+            **release,
+            "landing_pos": None if landing is None else landing.tolist(),
+            "rest_pos": rest.tolist(),
+            "object": c.object_names[held],
+        }
         if basket is None:
             return self._done(True, None, "", t0, **info)
         info["error"] = float(math.hypot(rest[0] - basket.pos[0], rest[1] - basket.pos[1]))
@@ -336,8 +375,9 @@ class Primitives:
         out = np.empty(len(xy))
         geomid = np.zeros(1, dtype=np.int32)
         for i, (x, y) in enumerate(xy):
-            dist = mujoco.mj_ray(c.model, c.data, np.array([x, y, 2.0]), np.array([0.0, 0.0, -1.0]),
-                                 self._surface_groups, 1, -1, geomid)
+            dist = mujoco.mj_ray(
+                c.model, c.data, np.array([x, y, 2.0]), np.array([0.0, 0.0, -1.0]), self._surface_groups, 1, -1, geomid
+            )
             out[i] = 2.0 - dist if dist >= 0 else TABLE_Z
         return out
 
@@ -381,8 +421,15 @@ class Primitives:
         self._follow(plan([c.arm_q(), sol.q], self._speed, c.arm_range), stop=c.robot_hits_environment)
         return None
 
-    def _line(self, goal: np.ndarray, yaw: float, speed: float, stop: Callable[[], bool] | None = None,
-              stop_reason: Failure = Failure.COLLISION, guarded: bool = True) -> Failure | None:
+    def _line(
+        self,
+        goal: np.ndarray,
+        yaw: float,
+        speed: float,
+        stop: Callable[[], bool] | None = None,
+        stop_reason: Failure = Failure.COLLISION,
+        guarded: bool = True,
+    ) -> Failure | None:
         """Straight tool line from the current TCP position to ``goal`` at ``speed`` [m/s]; it stops
         where the robot touches the environment (``guarded``) or ``stop()`` says so."""
         c = self.cell
@@ -421,8 +468,9 @@ class Primitives:
             self._wait_gripper(0.0)
         return travel, failure
 
-    def _stroke_done(self, travel: float, yaw: float, failure: Failure | None, before: np.ndarray, t0: float,
-                     info: dict[str, Any]) -> PrimitiveResult:
+    def _stroke_done(
+        self, travel: float, yaw: float, failure: Failure | None, before: np.ndarray, t0: float, info: dict[str, Any]
+    ) -> PrimitiveResult:
         """End a push or drag: lift to ``travel``, go home (also after a failure: the next look
         must not see the arm) and report, with how far each object moved."""
         self._retreat(travel, yaw)

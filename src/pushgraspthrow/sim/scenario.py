@@ -319,7 +319,9 @@ def _cube(name: str, xy: np.ndarray, yaw: float, rgba: tuple, rng: np.random.Gen
 MIN_CUBE_SPACING = 0.056
 
 
-def draw_cubic(rng: np.random.Generator, basket: BasketSpec | None = None, n_distractors: int | None = None) -> Scenario:
+def draw_cubic(
+    rng: np.random.Generator, basket: BasketSpec | None = None, n_distractors: int | None = None
+) -> Scenario:
     """One draw of the paper's cubic scene, graspable at the first look or not (the training
     scenes, :func:`pushgraspthrow.scenes.sample_cubic`, are the draws that are not).
 
@@ -335,10 +337,14 @@ def draw_cubic(rng: np.random.Generator, basket: BasketSpec | None = None, n_dis
     open_side = int(rng.integers(4)) if rng.random() < 0.5 else None  # three sides blocked, or all four
     objects = [_cube("target", centre, yaw, TARGET_RGBA, rng)]
     step = 2 * CUBE_HALF
-    places = [axes[k] * (step + rng.uniform(0.002, 0.008)) + axes[(k + 1) % 4] * rng.uniform(-0.008, 0.008)
-              for k in range(4) if k != open_side]
-    corners = [(axes[k] + axes[(k + 1) % 4]) * (step + rng.uniform(0.002, 0.008)) for k in range(4)
-               if rng.random() < 0.35]
+    places = [
+        axes[k] * (step + rng.uniform(0.002, 0.008)) + axes[(k + 1) % 4] * rng.uniform(-0.008, 0.008)
+        for k in range(4)
+        if k != open_side
+    ]
+    corners = [
+        (axes[k] + axes[(k + 1) % 4]) * (step + rng.uniform(0.002, 0.008)) for k in range(4) if rng.random() < 0.35
+    ]
     # a corner cube may not touch the side neighbours beside it (their tangent offset and turn)
     places += [p for p in corners if min(np.linalg.norm(p - q) for q in places) > MIN_CUBE_SPACING]
     for offset in places:
@@ -371,14 +377,26 @@ def sample_basket(rng: np.random.Generator, reach: str = "near") -> BasketSpec:
     return BasketSpec(pos=(float(r * math.cos(az)), float(r * math.sin(az))), yaw=float(az))
 
 
-def single_object(shape: str = "box", size: tuple[float, ...] = (CUBE_HALF,) * 3, xy: tuple[float, float] = (0.45, 0.0),
-                  mass: float = 0.08, friction: float = 0.7, basket: BasketSpec | None = None) -> Scenario:
+def single_object(
+    shape: str = "box",
+    size: tuple[float, ...] = (CUBE_HALF,) * 3,
+    xy: tuple[float, float] = (0.45, 0.0),
+    mass: float = 0.08,
+    friction: float = 0.7,
+    basket: BasketSpec | None = None,
+) -> Scenario:
     """One upright object (the target) standing at ``xy`` on the table."""
-    obj = ObjectSpec(name="target", shape=shape, size=tuple(size), mass=mass, friction=friction,
-                     rgba=TARGET_RGBA, pos=(xy[0], xy[1], 0.1))
+    obj = ObjectSpec(
+        name="target",
+        shape=shape,
+        size=tuple(size),
+        mass=mass,
+        friction=friction,
+        rgba=TARGET_RGBA,
+        pos=(xy[0], xy[1], 0.1),
+    )
     obj.pos = (xy[0], xy[1], obj.half_height)
     return Scenario(objects=[obj], target="target", basket=basket, name=f"single-{shape}")
-
 
 
 #: Household-like object classes: (shape, half-size ranges [m], mass range [kg]), upright.
@@ -393,15 +411,23 @@ HOUSEHOLD = {
 def _household(name: str, kind: str, xy: np.ndarray, rgba: tuple, rng: np.random.Generator) -> ObjectSpec:
     shape, ranges, (m0, m1) = HOUSEHOLD[kind]
     size = tuple(float(rng.uniform(lo, hi)) for lo, hi in ranges)
-    spec = ObjectSpec(name=name, shape=shape, size=size, mass=float(rng.uniform(m0, m1)),
-                      friction=float(rng.uniform(0.4, 1.0)), rgba=rgba, pos=(float(xy[0]), float(xy[1]), 0.1),
-                      quat=yaw_quat(float(rng.uniform(-math.pi, math.pi))))
+    spec = ObjectSpec(
+        name=name,
+        shape=shape,
+        size=size,
+        mass=float(rng.uniform(m0, m1)),
+        friction=float(rng.uniform(0.4, 1.0)),
+        rgba=rgba,
+        pos=(float(xy[0]), float(xy[1]), 0.1),
+        quat=yaw_quat(float(rng.uniform(-math.pi, math.pi))),
+    )
     spec.pos = (float(xy[0]), float(xy[1]), spec.half_height)
     return spec
 
 
-def sample_household(rng: np.random.Generator, n_objects: int = 1, basket: BasketSpec | None = None,
-                     spacing: float = 0.1) -> Scenario:
+def sample_household(
+    rng: np.random.Generator, n_objects: int = 1, basket: BasketSpec | None = None, spacing: float = 0.1
+) -> Scenario:
     """``n_objects`` household-like objects (sponges, blocks, cans, balls) standing at least
     ``spacing`` apart (centre to centre) in the workspace; the first is the (green) target.
     A spacing under 0.12 m may spawn the largest objects touching (the physics separates them)."""
@@ -441,6 +467,8 @@ def drop_pile(rng: np.random.Generator, visibility: str) -> Scenario:
 
 def settled_scenario(scenario: Scenario, cell, name: str) -> Scenario:
     """The scenario with the objects at their simulated rest poses."""
-    objects = [replace(o, pos=tuple(float(v) for v in cell.object_pos(i)),
-                       quat=tuple(float(v) for v in cell.object_quat(i))) for i, o in enumerate(scenario.objects)]
+    objects = [
+        replace(o, pos=tuple(float(v) for v in cell.object_pos(i)), quat=tuple(float(v) for v in cell.object_quat(i)))
+        for i, o in enumerate(scenario.objects)
+    ]
     return replace(scenario, objects=objects, name=name)

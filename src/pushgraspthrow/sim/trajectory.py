@@ -36,8 +36,9 @@ class JointPath:
         total = seg.sum()
         self._knots = np.concatenate([[0.0], np.cumsum(seg) / total]) if total > 0 else np.zeros(len(self.waypoints))
         span = np.diff(self._knots)[:, None]
-        self._slopes = np.divide(np.diff(self.waypoints, axis=0), span, out=np.zeros_like(span * self.waypoints[1:]),
-                                 where=span > 0)
+        self._slopes = np.divide(
+            np.diff(self.waypoints, axis=0), span, out=np.zeros_like(span * self.waypoints[1:]), where=span > 0
+        )
         self._still = len(self.waypoints) == 1 or self.duration <= 0 or total == 0
 
     def sample(self, t: float) -> tuple[np.ndarray, np.ndarray]:
@@ -58,8 +59,13 @@ class JointPath:
         return np.abs(self._slopes).max(axis=0) * MIN_JERK_PEAK / self.duration
 
 
-def plan(waypoints: np.ndarray, speed_limit: float | np.ndarray, joint_range: np.ndarray | None = None, *,
-         min_duration: float = 0.0) -> JointPath:
+def plan(
+    waypoints: np.ndarray,
+    speed_limit: float | np.ndarray,
+    joint_range: np.ndarray | None = None,
+    *,
+    min_duration: float = 0.0,
+) -> JointPath:
     """The fastest minimum-jerk path through ``waypoints`` under per-joint ``speed_limit`` [rad/s].
 
     Raises ActionError if a waypoint lies outside ``joint_range`` ((n, 2) limits).

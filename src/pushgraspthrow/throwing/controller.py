@@ -20,8 +20,12 @@ class ThrowController:
         scale: residual scale (Throw-v0's default).
     """
 
-    def __init__(self, policy: Policy, kernel: ThrowKernel | None = None,
-                 scale: tuple[float, float, float, float] = RESIDUAL_SCALE) -> None:
+    def __init__(
+        self,
+        policy: Policy,
+        kernel: ThrowKernel | None = None,
+        scale: tuple[float, float, float, float] = RESIDUAL_SCALE,
+    ) -> None:
         self.policy, self.kernel, self.scale = policy, kernel or ThrowKernel.load(), np.asarray(scale)
 
     def throw(self, skills: Primitives, basket: BasketSpec, latency: float = 0.0) -> PrimitiveResult:

@@ -94,8 +94,16 @@ class ThrowKernel:
         return np.clip((np.asarray(params, dtype=float) - self.params()) / scale, -1.0, 1.0).astype(np.float32)
 
     def to_dict(self) -> dict[str, Any]:
-        out: dict[str, Any] = {"format": FORMAT, "version": 1, "j_i": self.j_i, "j_f": self.j_f, "tau": self.tau,
-                               "t_r": self.t_r, "pose": list(self.pose), "source": self.source}
+        out: dict[str, Any] = {
+            "format": FORMAT,
+            "version": 1,
+            "j_i": self.j_i,
+            "j_f": self.j_f,
+            "tau": self.tau,
+            "t_r": self.t_r,
+            "pose": list(self.pose),
+            "source": self.source,
+        }
         if self.recording is not None:
             out["recording"] = self.recording
         return out
@@ -112,17 +120,29 @@ class ThrowKernel:
         if not isinstance(data, dict) or data.get("format") != FORMAT:
             raise ConfigError(f"{where}: not a throw kernel file (format must be {FORMAT!r})")
         try:
-            return cls(j_i=float(data["j_i"]), j_f=float(data["j_f"]), tau=float(data["tau"]), t_r=float(data["t_r"]),
-                       pose=tuple(float(p) for p in data.get("pose", (0.0, 0.0, math.pi / 2, 0.0))),
-                       source=str(data.get("source", "")), recording=data.get("recording"))
+            return cls(
+                j_i=float(data["j_i"]),
+                j_f=float(data["j_f"]),
+                tau=float(data["tau"]),
+                t_r=float(data["t_r"]),
+                pose=tuple(float(p) for p in data.get("pose", (0.0, 0.0, math.pi / 2, 0.0))),
+                source=str(data.get("source", "")),
+                recording=data.get("recording"),
+            )
         except KeyError as err:
             raise ConfigError(f"{where}: missing field {err.args[0]!r}") from None
         except (TypeError, ValueError) as err:
             raise ConfigError(f"{where}: {err}") from None
 
 
-def fit_kernel(times: np.ndarray, q: np.ndarray, release_time: float, shoulder: int = 1,
-               speed_threshold: float = 0.05, source: str = "") -> ThrowKernel:
+def fit_kernel(
+    times: np.ndarray,
+    q: np.ndarray,
+    release_time: float,
+    shoulder: int = 1,
+    speed_threshold: float = 0.05,
+    source: str = "",
+) -> ThrowKernel:
     """Fit kernel parameters to a recorded demonstration.
 
     Args:
@@ -154,6 +174,6 @@ def fit_kernel(times: np.ndarray, q: np.ndarray, release_time: float, shoulder: 
     if not 0.0 <= t_r < tau:
         raise ConfigError(f"recording: release at {t_r:.3f} s is outside the swing (0 .. {tau:.3f} s)")
     others = [i for i in range(6) if i not in (0, shoulder)]
-    pose = tuple(float(np.median(q[start:end + 1, i])) for i in others)
+    pose = tuple(float(np.median(q[start : end + 1, i])) for i in others)
     rec = {"t": np.round(times, 4).tolist(), "q": np.round(q, 5).tolist(), "release_time": round(release_time, 4)}
     return ThrowKernel(j_i=j_i, j_f=j_f, tau=tau, t_r=t_r, pose=pose, source=source, recording=rec)

@@ -40,8 +40,14 @@ def _ready_cell(start_shoulder: float) -> tuple[WorkCell, Primitives]:
     return cell, skills
 
 
-def teach_headless(start: float = -3.0, end: float = -1.2, duration: float = 1.25, release_at: float = 0.5,
-                   stiffness: float = 3000.0, damping: float = 150.0) -> ThrowKernel:
+def teach_headless(
+    start: float = -3.0,
+    end: float = -1.2,
+    duration: float = 1.25,
+    release_at: float = 0.5,
+    stiffness: float = 3000.0,
+    damping: float = 150.0,
+) -> ThrowKernel:
     """Record a scripted kinesthetic demonstration and fit a kernel to it.
 
     The demonstrator's hand follows a minimum-jerk swing of the shoulder from ``start`` to
@@ -76,8 +82,10 @@ def teach_headless(start: float = -3.0, end: float = -1.2, duration: float = 1.2
             next_sample += 1.0 / RECORD_HZ
         cell.step()
     cell.data.qfrc_applied[:] = 0.0
-    source = (f"pgt teach --headless --start {start} --end {end} --duration {duration} --release-at {release_at} "
-              f"(scripted kinesthetic demonstration, spring {stiffness} N/m, damper {damping} N s/m)")
+    source = (
+        f"pgt teach --headless --start {start} --end {end} --duration {duration} --release-at {release_at} "
+        f"(scripted kinesthetic demonstration, spring {stiffness} N/m, damper {damping} N s/m)"
+    )
     return fit_kernel(np.array(times), np.array(qs), release_time, source=source)
 
 
@@ -132,4 +140,3 @@ def teach_interactive(start: float = -2.6) -> ThrowKernel:
     if state["release"] is None:
         raise PgtError("no release was recorded: press Space during the swing")
     return fit_kernel(np.array(times), np.array(qs), state["release"], source="pgt teach --interactive")
-

@@ -20,10 +20,17 @@ TASKS = {"pushgraspthrow/Throw-v0": "throw", "pushgraspthrow/PushGrasp-v0": "pus
 def zoo_hyperparams(config: TrainConfig) -> dict[str, Any]:
     """One env's entry of an rl-zoo hyperparameter file, from a training config."""
     entry: dict[str, Any] = {
-        "n_timesteps": config.total_timesteps, "policy": "MlpPolicy", "learning_rate": config.learning_rate,
-        "buffer_size": config.buffer_size, "batch_size": config.batch_size, "gamma": config.gamma,
-        "tau": config.tau, "train_freq": config.train_freq, "gradient_steps": config.gradient_steps,
-        "learning_starts": config.learning_starts, "env_kwargs": dict(config.env_kwargs),
+        "n_timesteps": config.total_timesteps,
+        "policy": "MlpPolicy",
+        "learning_rate": config.learning_rate,
+        "buffer_size": config.buffer_size,
+        "batch_size": config.batch_size,
+        "gamma": config.gamma,
+        "tau": config.tau,
+        "train_freq": config.train_freq,
+        "gradient_steps": config.gradient_steps,
+        "learning_starts": config.learning_starts,
+        "env_kwargs": dict(config.env_kwargs),
         "policy_kwargs": {"net_arch": list(config.net_arch)},
         "replay_buffer_kwargs": {"handle_timeout_termination": config.bootstrap_truncation},
     }
