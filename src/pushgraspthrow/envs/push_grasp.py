@@ -45,6 +45,27 @@ quality the grasp decision uses, with ``jaw_check`` the clear grasp's (0 until t
 graspable); ``beta="network"``: the network's best target quality, the paper's beta, which a push
 can raise step by step (the same without the jaw check).
 
+## Arguments
+``gym.make("pushgraspthrow/PushGrasp-v0", **kwargs)``:
+
+| argument | default | meaning |
+|---|---|---|
+| ``state`` | ``"paper"`` | ``"paper"`` (2511 numbers) or ``"crop"`` (523): see Observation space |
+| ``action`` | ``"paper"`` | ``"paper"``, ``"target"`` or ``"residual"``: see Action space |
+| ``scenes`` | ``"cubic"`` | where episodes start: ``"cubic"``, ``"piles"`` or ``"mixed"`` (Starting state) |
+| ``scenarios`` | None | fixed scenarios, cycled (instead of ``scenes``) |
+| ``sampler`` | None | a ``Generator -> Scenario`` callable (instead of ``scenes``) |
+| ``max_pushes`` | 5 | push budget of an episode (the paper's 5) |
+| ``grasp_threshold`` | 0.7 | grasp when the target's quality exceeds it (the paper's 0.7; ``pgt eval``: 0.1 with ``jaw_check``) |
+| ``jaw_check`` | False | only grasps whose open jaws come down on free table count |
+| ``beta`` | ``"grasp"`` | the reward's and state's target quality: ``"grasp"`` (the decision's) or ``"network"`` |
+| ``grasp_core`` | ``CORE_FRACTION`` | share of the target's radius around its centroid where its grasps count |
+| ``action_penalty`` | 0.0 | subtracted ``x mean(a^2)`` on every push |
+| ``sim`` | ``"full"`` | ``"full"`` (the UR5e arm) or ``"fast"`` (the gripper alone, for training) |
+| ``grasp_net`` | the shipped network | a ``(heightmap, mask) -> GraspMaps`` callable |
+| ``primitive_config`` | None | the motion primitives' settings (``sim.primitives.PrimitiveConfig``) |
+| ``render_mode`` | None | ``"rgb_array"``: ``render()`` draws the overview camera |
+
 ## Action space
 ``Box(-1, 1, (4,), float32)``. ``paper``: push start x, y (mapped onto the workspace), push
 direction (a * pi), push length ((a + 1) / 2 * 0.2 m). ``target``: the start is the target

@@ -16,8 +16,15 @@ in Throw-v0).
 
 Grasp: as PushGrasp-v0, but centred within ``THROW_GRASP_CORE`` (0.35) of the target's equivalent
 radius of its middle by default, not PushGrasp-v0's 0.6: the throw policy learned to throw a cube
-held at its middle, and a cube held off it flies off course (with 0.6, 5 of 200 task3 throws to
-far baskets missed by 19-37 cm, each a cube grasped off its middle; none missed with 0.35).
+held at its middle, and a cube held off it flies off course (RESULTS.md, Task 3).
+
+Arguments: PushGrasp-v0's (its defaults, but ``sampler``: the Task 3 scenes above and ``grasp_core``:
+``THROW_GRASP_CORE``; ``sim`` must be ``"full"``), and
+
+| argument | default | meaning |
+|---|---|---|
+| ``thrower`` | ``shipped_thrower()`` | the ``ThrowController`` that throws (kernel and throw policy) |
+| ``latency`` | (0.0, 0.05) | range of the gripper's release latency [s] |
 
 Reward and episode end: as PushGrasp-v0, except that the final reward is 1.0 only when the
 object comes to rest in the basket; a grasp whose throw (or place) misses gives -0.1 and

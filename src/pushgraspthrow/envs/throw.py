@@ -2,6 +2,19 @@
 
 ``pushgraspthrow/Throw-v0``: one throw per episode, learned as residuals on a taught kernel.
 
+## Arguments
+``gym.make("pushgraspthrow/Throw-v0", **kwargs)``:
+
+| argument | default | meaning |
+|---|---|---|
+| ``kernel`` | the shipped kernel | a ``ThrowKernel`` or the path of its JSON file |
+| ``basket_distance`` | (1.0, 1.6) | range of the basket's distance from the base [m] |
+| ``basket_azimuth_deg`` | (-25, 25) | range of its azimuth [deg] |
+| ``latency`` | (0.0, 0.05) | range of the gripper's release latency [s], hidden from the policy |
+| ``residual_scale`` | (0.3, 0.3, 0.3, 0.3) | full-scale residuals on (j_i [rad], j_f [rad], tau [s], t_r [s]) |
+| ``baskets`` | None | fixed baskets, cycled (instead of the ranges) |
+| ``render_mode`` | None | ``"rgb_array"``: ``render()`` draws the throw |
+
 ## Action space
 ``Box(-1, 1, (4,), float32)``: residuals on the kernel's (j_i, j_f, tau, t_r), scaled by
 ``residual_scale`` (default 0.3 rad, 0.3 rad, 0.3 s, 0.3 s). Finite values outside [-1, 1] are
