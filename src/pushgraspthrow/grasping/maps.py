@@ -246,8 +246,7 @@ def snug_opening(target_xy: np.ndarray, x: np.ndarray, y: np.ndarray, angle: np.
 
 
 #: Where a cell's own jaw angle lands a finger on a neighbour even with the snug opening, the
-#: jaws may turn to one of the target's squeeze angles, searched in steps of this (along the
-#: rule's episodes on 400 fresh scenes, 102 of 103 turned grasps held the target; RESULTS.md).
+#: jaws may turn to one of the target's squeeze angles, searched in steps of this.
 TURN_STEP = math.pi / 16
 
 
