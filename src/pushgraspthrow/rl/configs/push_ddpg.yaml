@@ -33,7 +33,10 @@ target_update_interval: 1
 learning_starts: 5000
 net_arch: [256, 256]
 features: push_cnn
-action_noise_sigma: 0.1
+# Exploration noise 0.2 of the action range (4 cm of push start, 36 deg, 2 cm of length): with 0.1 the
+# critic saw only a narrow band around the actor's pushes, and the actor climbed into the critic's
+# over-estimates beyond it (Q 1.8 > the largest return, 30% -> 6% from 6k to 10k; RESULTS.md, attempt 4).
+action_noise_sigma: 0.2
 eval_every: 2000
 eval_episodes: 50
 success_threshold: 0.9
