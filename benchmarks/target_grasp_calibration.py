@@ -64,7 +64,7 @@ def _episodes(items: list[tuple[str, int]]) -> list[list[dict]]:
     for kind, seed in items:
         suite = "cubic" if kind == "cubic" else "piles"  # a kind is a row of its suite
         if suite not in envs:
-            env = make_env(suite, {**policy_env_config("heuristic"), "grasp_threshold": 0.7})
+            env = make_env(suite, policy_env_config("heuristic").replace(grasp_threshold=0.7))
             envs[suite] = env, make_push_policy("heuristic", env)
         env, policy = envs[suite]
         obs, _ = env.reset(seed=seed, options={"scenario": suite_scenario(suite, kind, seed)})

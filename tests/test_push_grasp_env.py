@@ -10,12 +10,14 @@ import numpy as np
 import pytest
 
 import pushgraspthrow  # registers the envs
+from pushgraspthrow.envs.config import preset
 from pushgraspthrow.envs.push_grasp import GRASP_THRESHOLD, PushGraspEnv, improvement_reward
 from pushgraspthrow.errors import ActionError, ConfigError
-from pushgraspthrow.eval.push import CLEAR_GRASP_THRESHOLD, DEFAULT_ENV, policy_env_config, run_episode, summarize
+from pushgraspthrow.eval.push import NO_PROVENANCE_ENV, policy_env_config, run_episode, summarize
 from pushgraspthrow.eval.push_baselines import HeuristicPush, RandomPush
 from pushgraspthrow.eval.suites import jitter, sample_pile, shipped_task1_dir, task1_scenarios
 from pushgraspthrow.grasping.analytic import JawFitScorer
+from pushgraspthrow.grasping.first_look import CLEAR_GRASP_THRESHOLD
 from pushgraspthrow.pushing.push import Push
 from pushgraspthrow.sim.scenario import Scenario
 
@@ -272,8 +274,8 @@ def test_unstable_physics_ends_the_episode_with_a_named_failure(monkeypatch) -> 
 def test_paper_configuration_grasps_on_the_network_alone_and_evaluations_check_the_jaws() -> None:
     from pushgraspthrow.eval.push import BASELINE_ENV
 
-    assert PushGraspEnv.__init__.__kwdefaults__["jaw_check"] is False  # the paper's rule
-    assert all(policy_env_config(a)["jaw_check"] for a in ("sac", "ddpg", *BASELINE_ENV))
+    assert PushGraspEnv().config == preset("paper") and not preset("paper").jaw_check  # the paper's rule
+    assert all(policy_env_config(a).jaw_check for a in ("sac", "ddpg", *BASELINE_ENV))
 
 
 def test_a_training_runs_model_is_evaluated_in_the_env_it_was_trained_in(tmp_path) -> None:
@@ -285,25 +287,15 @@ def test_a_training_runs_model_is_evaluated_in_the_env_it_was_trained_in(tmp_pat
     configs = Path(pushgraspthrow.__file__).parent / "rl" / "configs"
     shutil.copy(configs / "push_sac-residual-mixed.yaml", tmp_path / "config.yaml")
     (tmp_path / "checkpoint").mkdir()
+    evaluated = preset("evaluated")
     for model in (tmp_path / "model.zip", tmp_path / "checkpoint" / "model.zip"):
-        assert policy_env_config("sac", model) == {
-            "state": "crop",
-            "action": "residual",
-            "jaw_check": True,
-            "grasp_threshold": CLEAR_GRASP_THRESHOLD,
-        }
-    assert policy_env_config("sac", tmp_path / "elsewhere" / "x" / "model.zip") == {
-        **DEFAULT_ENV,
-        "grasp_threshold": CLEAR_GRASP_THRESHOLD,
-    }
+        assert policy_env_config("sac", model) == evaluated.replace(state="crop", action="residual")
+    assert policy_env_config("sac", tmp_path / "elsewhere" / "x" / "model.zip") == NO_PROVENANCE_ENV
+    assert NO_PROVENANCE_ENV.grasp_threshold == CLEAR_GRASP_THRESHOLD
     shutil.copy(configs / "push_sac.yaml", tmp_path / "config.yaml")  # trained in the fast simulator
-    assert policy_env_config("sac", tmp_path / "model.zip") == {
-        "state": "paper",
-        "action": "paper",
-        "jaw_check": True,
-        "grasp_threshold": 0.1,
-        "beta": "network",
-    }  # on the arm
+    assert policy_env_config("sac", tmp_path / "model.zip") == evaluated.replace(
+        state="paper", action="paper", beta="network"
+    )  # on the arm
 
 
 def test_jaw_checked_evaluations_grasp_at_the_calibrated_threshold_unless_the_policy_names_one(tmp_path) -> None:
@@ -315,12 +307,15 @@ def test_jaw_checked_evaluations_grasp_at_the_calibrated_threshold_unless_the_po
     from pushgraspthrow.rl.config import TrainConfig
 
     assert 0.0 < CLEAR_GRASP_THRESHOLD < GRASP_THRESHOLD
-    assert all(policy_env_config(a)["grasp_threshold"] == CLEAR_GRASP_THRESHOLD for a in ("sac", "heuristic"))
+    assert all(policy_env_config(a).grasp_threshold == CLEAR_GRASP_THRESHOLD for a in ("sac", "heuristic"))
     base = TrainConfig.default("push", "sac").to_dict()
-    for kwargs, expected in (({"jaw_check": True, "grasp_threshold": 0.5}, 0.5), ({"jaw_check": False}, None)):
+    for kwargs, expected in (
+        ({"jaw_check": True, "grasp_threshold": 0.5}, 0.5),
+        ({"jaw_check": False}, GRASP_THRESHOLD),
+    ):
         (tmp_path / "config.yaml").write_text(yaml.safe_dump({**base, "env_kwargs": kwargs}))
-        assert policy_env_config("sac", tmp_path / "model.zip").get("grasp_threshold") == expected
-    assert PushGraspEnv(**policy_env_config("heuristic")).grasp_threshold == CLEAR_GRASP_THRESHOLD
+        assert policy_env_config("sac", tmp_path / "model.zip").grasp_threshold == expected
+    assert PushGraspEnv(policy_env_config("heuristic")).grasp_threshold == CLEAR_GRASP_THRESHOLD
     report, _ = evaluate_push("cubic", ["heuristic"], 1, 0, progress=False, grasp_threshold=0.7)
     assert report["results"][0]["env"]["grasp_threshold"] == 0.7
     for bad in (0.0, 1.0, float("nan")):

@@ -24,20 +24,17 @@ def test_shipped_throw_policy_beats_the_kernel(algo: str) -> None:
 def test_shipped_push_policy_loads_with_its_env_and_acts(algo: str) -> None:
     import numpy as np
 
+    from pushgraspthrow.envs.config import preset
     from pushgraspthrow.envs.push_grasp import PushGraspEnv
-    from pushgraspthrow.eval.push import CLEAR_GRASP_THRESHOLD, make_push_policy, policy_env_config
+    from pushgraspthrow.eval.push import make_push_policy, policy_env_config
 
     meta = json.loads(shipped_path("push", algo).with_suffix(".json").read_text())
     assert meta["algo"] == algo and meta["env_id"] == "pushgraspthrow/PushGrasp-v0" and meta["git"]
     assert meta["env_steps"] > 0 and meta["wall_s"] > 0 and meta["curve"]
     config = policy_env_config(algo)
-    assert config == {
-        "state": "crop",
-        "action": "residual",
-        "jaw_check": True,  # from the provenance
-        "grasp_threshold": CLEAR_GRASP_THRESHOLD,
-    }  # the evaluations' calibrated one
-    env = PushGraspEnv(**config)
+    # crop, residual, jaw-checked from the provenance; the evaluations' calibrated threshold
+    assert config == preset("evaluated").replace(state="crop", action="residual")
+    env = PushGraspEnv(config)
     obs, _ = env.reset(seed=1)
     action = make_push_policy(algo, env, residual_scope="all")(obs)  # the correction even of a drag
     assert action.shape == (4,) and np.all(np.abs(action) <= 1) and np.isfinite(action).all()

@@ -263,3 +263,23 @@ def test_bootstrap_truncation_sets_how_the_replay_buffer_treats_time_limits(boot
     model = Run(_tiny("sac", 60).replace(bootstrap_truncation=bootstrap), tmp_path / "run").train(progress_bar=False)
     assert model.replay_buffer.handle_timeout_termination is bootstrap
     assert TrainConfig.default("push", "sac").bootstrap_truncation is False  # the paper configuration
+
+
+def test_evaluation_rebuilds_the_env_config_a_run_trained_in(tmp_path) -> None:
+    """The whole env config goes from the YAML to the env to the run's provenance, and evaluation reads
+    it back identical (on the full arm)."""
+    import gymnasium as gym
+
+    from pushgraspthrow.eval.push import policy_env_config
+
+    config = TrainConfig.default("push", "ddpg").replace(
+        total_timesteps=10, learning_starts=5, batch_size=4, eval_every=10, eval_episodes=1, checkpoint_every=10,
+        net_arch=[8, 8], buffer_size=20,
+        env_kwargs={**TrainConfig.default("push", "ddpg").env_kwargs, "grasp_threshold": 0.3, "max_pushes": 3},
+    )  # fmt: skip
+    out = tmp_path / "run"
+    Run(config, out).train(progress_bar=False)
+    trained = gym.make(config.env_id, **config.env_kwargs).unwrapped.config
+    assert json.loads((out / "meta.json").read_text())["env_config"] == trained.to_dict()
+    rebuilt = policy_env_config("ddpg", out / "model.zip")
+    assert rebuilt == trained.replace(sim="full") and rebuilt.grasp_threshold == 0.3 and rebuilt.max_pushes == 3

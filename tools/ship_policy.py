@@ -6,7 +6,8 @@ Usage:
 Writes ``src/pushgraspthrow/policies/<name>.zip`` (the SB3 model without its optimisers' moment
 estimates, which only training needs: continue a run from its folder's checkpoint, not from the
 shipped file) and ``<name>.json``: the run's meta.json (env steps, wall clock, git revision,
-versions, final evaluation), its resolved config, the command, and the whole training curve.
+versions, final evaluation, the env's whole configuration), its resolved config, the command, and
+the whole training curve.
 """
 
 from __future__ import annotations
@@ -37,6 +38,11 @@ def main() -> None:
     command = sys.argv[3] if len(sys.argv) > 3 else ""
     meta = json.loads((run / "meta.json").read_text())
     meta["config"] = yaml.safe_load((run / "config.yaml").read_text())
+    if "env_config" not in meta and meta["env_id"] == "pushgraspthrow/PushGrasp-v0":
+        # a run from before meta.json held it: the env its env_kwargs built (the paper preset's defaults)
+        from pushgraspthrow.envs.config import PushGraspConfig
+
+        meta["env_config"] = PushGraspConfig().replace(**meta["config"].get("env_kwargs", {})).to_dict()
     meta["command"] = command
     with open(run / "curve.csv") as f:
         meta["curve"] = [{k: float(v) for k, v in row.items()} for row in csv.DictReader(f)]

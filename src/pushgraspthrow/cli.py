@@ -48,7 +48,7 @@ def _demo(args: argparse.Namespace) -> int:
         thrower = SlowMotionThrows(thrower)  # the flight at a quarter speed in the video
     push_name = args.push_policy or ("sac" if shipped_path("push", "sac").is_file() else "heuristic")
     config = policy_env_config(push_name)
-    env = PushGraspThrowEnv(**config, thrower=thrower)
+    env = PushGraspThrowEnv(config, thrower=thrower)
     push_policy = make_push_policy(push_name, env)
     throws = not scenario.basket.reachable
     first_look = WorkCell(scenario)

@@ -20,7 +20,7 @@ and where that is blocked too, the snug jaws turned to one of the target's squee
 top view is narrowest locally: across a box's faces; the cell keeps the network's rating); a snug
 or turned opening must also leave nothing else between the target and either pad.
 Such a clear grasp on the target is more reliable than the network rates it, so every ``pgt eval``
-grasps at ``grasp_threshold=0.1`` (``eval.push.CLEAR_GRASP_THRESHOLD``, calibrated in RESULTS.md);
+grasps at ``grasp_threshold=0.1`` (the ``evaluated`` preset of ``envs.config``, calibrated in RESULTS.md);
 what the rule plans on a predicted heightmap (``View.graspable``) still needs the paper's 0.7.
 
 ## Configurations
@@ -50,6 +50,7 @@ can raise step by step (the same without the jaw check).
 
 | argument | default | meaning |
 |---|---|---|
+| ``config`` | ``"paper"`` | a ``PushGraspConfig`` (``envs.config``) or a preset name: ``"paper"``, ``"evaluated"`` |
 | ``state`` | ``"paper"`` | ``"paper"`` (2511 numbers) or ``"crop"`` (523): see Observation space |
 | ``action`` | ``"paper"`` | ``"paper"``, ``"target"`` or ``"residual"``: see Action space |
 | ``scenes`` | ``"cubic"`` | where episodes start: ``"cubic"``, ``"piles"`` or ``"mixed"`` (Starting state) |
@@ -130,9 +131,10 @@ import gymnasium as gym
 import numpy as np
 
 from pushgraspthrow.envs.actions import clip_action, outcome_info
+from pushgraspthrow.envs.config import PushGraspConfig, preset
 from pushgraspthrow.errors import ConfigError, SimulationError
-from pushgraspthrow.grasping.first_look import SETTLE_S
-from pushgraspthrow.grasping.maps import CORE_FRACTION, Grasp, GraspMaps, max_pool, target_grasp
+from pushgraspthrow.grasping.first_look import PAPER_GRASP_THRESHOLD, SETTLE_S
+from pushgraspthrow.grasping.maps import Grasp, GraspMaps, max_pool, target_grasp
 from pushgraspthrow.grasping.network import GraspNet
 from pushgraspthrow.perception.camera import RayCastCamera, SceneCachedCamera
 from pushgraspthrow.perception.heightmap import Heightmap, HeightmapBuilder
@@ -148,17 +150,10 @@ from pushgraspthrow.sim.primitives import PrimitiveConfig, PrimitiveResult, Prim
 from pushgraspthrow.sim.scenario import Scenario
 from pushgraspthrow.threads import use_one_thread
 
-GRASP_THRESHOLD = 0.7
-STATES = ("paper", "crop")
-#: What the reward's and the state's target quality (beta) is: "grasp", the quality the grasp
-#: decision uses (jaw-checked with ``jaw_check``); "network", the network's best target quality,
-#: as the paper's beta (the same without the jaw check).
-BETAS = ("grasp", "network")
-SIMS = ("full", "fast")
+GRASP_THRESHOLD = PAPER_GRASP_THRESHOLD
 #: Physics time step of the fast simulator [s] (the full cell's is 2 ms): checked against the full
 #: simulator by ``benchmarks/bench_training_sim.py``.
 FAST_TIMESTEP = 0.004
-ACTIONS = ("paper", "target", "residual")
 CROP = 16  #: crop side in policy-map cells (8 mm)
 RESIDUAL = np.array([0.015, 0.015, math.pi / 8, 0.02])  #: full-scale corrections of the residual action
 Sampler = Callable[[np.random.Generator], Scenario]
@@ -177,59 +172,38 @@ class PushGraspEnv(gym.Env):
 
     def __init__(
         self,
+        config: PushGraspConfig | str | None = None,
         *,
-        state: str = "paper",
-        action: str = "paper",
         scenarios: list[Scenario] | None = None,
-        scenes: str = "cubic",
         sampler: Sampler | None = None,
         grasp_net: Callable[..., GraspMaps] | None = None,
-        max_pushes: int = 5,
-        grasp_threshold: float = GRASP_THRESHOLD,
-        action_penalty: float = 0.0,
-        jaw_check: bool = False,
-        grasp_core: float = CORE_FRACTION,
         primitive_config: PrimitiveConfig | None = None,
-        sim: str = "full",
-        beta: str = "grasp",
         render_mode: str | None = None,
+        **settings: Any,
     ) -> None:
-        if sim not in SIMS:
-            raise ConfigError(f"sim: expected one of {SIMS}, got {sim!r}")
-        if beta not in BETAS:
-            raise ConfigError(f"beta: expected one of {BETAS}, got {beta!r}")
-        if state not in STATES:
-            raise ConfigError(f"state: expected one of {STATES}, got {state!r}")
-        if action not in ACTIONS:
-            raise ConfigError(f"action: expected one of {ACTIONS}, got {action!r}")
-        if max_pushes < 1 or not 0.0 < grasp_threshold < 1.0:
-            raise ConfigError(
-                f"max_pushes >= 1 and 0 < grasp_threshold < 1 expected, got {max_pushes}, {grasp_threshold}"
-            )
-        if not 0.0 <= action_penalty <= 1.0:
-            raise ConfigError(f"action_penalty: expected a number in [0, 1], got {action_penalty}")
-        if not 0.0 < grasp_core <= 1.0:
-            raise ConfigError(f"grasp_core: expected a fraction in (0, 1], got {grasp_core}")
+        """``config``: a :class:`~pushgraspthrow.envs.config.PushGraspConfig` or a preset's name
+        (default ``"paper"``); ``settings`` change some of its fields (``state="crop"``, ...)."""
+        base = preset(config or "paper") if not isinstance(config, PushGraspConfig) else config
+        self.config = base.replace(**settings) if settings else base
         if render_mode not in (None, "rgb_array"):
             raise ConfigError(f"render_mode: expected None or 'rgb_array', got {render_mode!r}")
         use_one_thread()
-        self.state_kind, self.action_kind = state, action
-        self.scenarios, self.sampler = scenarios, sampler or scene_sampler(scenes)
+        c = self.config
+        self.state_kind, self.action_kind = c.state, c.action
+        self.scenarios, self.sampler = scenarios, sampler or scene_sampler(c.scenes)
         self.grasp_net = grasp_net or GraspNet.shipped()
-        self.max_pushes, self.grasp_threshold, self.action_penalty = max_pushes, grasp_threshold, action_penalty
-        self.jaw_check, self.beta = bool(jaw_check), beta
-        self.grasp_core = float(grasp_core)
+        self.max_pushes, self.grasp_threshold, self.action_penalty = c.max_pushes, c.grasp_threshold, c.action_penalty
+        self.jaw_check, self.beta, self.grasp_core, self.sim = c.jaw_check, c.beta, float(c.grasp_core), c.sim
         self.primitive_config = primitive_config
-        self.sim = sim
         self.render_mode = render_mode
         self.action_space = gym.spaces.Box(-1.0, 1.0, (4,), np.float32)
-        n_quality = 2500 if state == "paper" else CROP * CROP
-        n_height = 0 if state == "paper" else CROP * CROP
+        n_quality = 2500 if c.state == "paper" else CROP * CROP
+        n_height = 0 if c.state == "paper" else CROP * CROP
         low = np.concatenate([np.zeros(n_quality + n_height), [-1, -1, 0, -math.pi, 0, -1, -1, 0, 0, 0, -1]])
         high = np.concatenate(
             [np.ones(n_quality), np.full(n_height, 3.0), [1, 1, 0.5, math.pi, 0.3, 1, 1, 0.5, 1, 1, 1]]
         )
-        if action == "residual":
+        if c.action == "residual":
             low, high = np.concatenate([low, [-0.5, -0.5, -1, -1, 0]]), np.concatenate([high, [0.5, 0.5, 1, 1, 0.3]])
         low, high = low.astype(np.float32), high.astype(np.float32)
         self.observation_space = gym.spaces.Box(low, high, dtype=np.float32)

@@ -37,6 +37,7 @@ from typing import Any
 
 import numpy as np
 
+from pushgraspthrow.envs.config import PushGraspConfig
 from pushgraspthrow.envs.push_grasp import PushGraspEnv
 from pushgraspthrow.errors import ConfigError
 from pushgraspthrow.scenes import sample_task3
@@ -59,17 +60,22 @@ class PushGraspThrowEnv(PushGraspEnv):
     """Singulate, grasp and throw (see the module docstring); keyword arguments as PushGraspEnv."""
 
     def __init__(
-        self, *, thrower: ThrowController | None = None, latency: tuple[float, float] = (0.0, 0.05), **kwargs: Any
+        self,
+        config: PushGraspConfig | str | None = None,
+        *,
+        thrower: ThrowController | None = None,
+        latency: tuple[float, float] = (0.0, 0.05),
+        **kwargs: Any,
     ) -> None:
-        if kwargs.get("sim", "full") != "full":
-            raise ConfigError("PushGraspThrow-v0: sim: only 'full' (the fast simulator's free gripper cannot throw)")
         if not 0.0 <= latency[0] <= latency[1] <= 0.5:
             raise ConfigError(f"latency: expected 0 <= low <= high <= 0.5 s, got {latency}")
         self.thrower = thrower or shipped_thrower()
         kwargs.setdefault("sampler", sample_task3)
         kwargs.setdefault("grasp_core", THROW_GRASP_CORE)
         kwargs.setdefault("primitive_config", PrimitiveConfig(throw_pose=self.thrower.kernel.pose))
-        super().__init__(**kwargs)
+        super().__init__(config, **kwargs)
+        if self.config.sim != "full":
+            raise ConfigError("PushGraspThrow-v0: sim: only 'full' (the fast simulator's free gripper cannot throw)")
         self.latency_range = latency
         self.latency = 0.0
 

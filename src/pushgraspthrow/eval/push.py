@@ -18,6 +18,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from pushgraspthrow.envs.config import PushGraspConfig, preset
 from pushgraspthrow.errors import ConfigError
 from pushgraspthrow.eval.parallel import map_chunks
 from pushgraspthrow.eval.suites import suite_plan, suite_scenes
@@ -34,20 +35,16 @@ if TYPE_CHECKING:  # the envs pull in the grasp network (torch); `pgt report` ne
 LEARNED = ("sac", "ddpg")
 POLICIES = (*LEARNED, "random", "heuristic")
 FAILURES = ("target_out_of_workspace", "inaccurate_grasp", "push_budget_exhausted", "throw_miss", "unstable_simulation")
-#: Every evaluation grasps only where the jaws come down clear (PushGrasp-v0's own default,
-#: ``jaw_check=False``, is the paper's rule alone); a policy's provenance may say otherwise.
-#: With the state and action, the env configuration a learned policy file without provenance is
-#: taken to use.
-DEFAULT_ENV = {"state": "crop", "action": "target", "jaw_check": True}
+#: Every evaluation grasps only where the jaws come down clear (the ``evaluated`` preset, with the
+#: clear grasp's threshold calibrated in RESULTS.md; PushGrasp-v0's own ``paper`` preset is the paper's
+#: rule alone). A learned policy acts in the configuration its provenance names.
+EVALUATED = preset("evaluated")
+#: Where a learned policy file without provenance is taken to act (the first runs' compact state
+#: and target-relative action).
+NO_PROVENANCE_ENV = EVALUATED.replace(state="crop", action="target")
 #: Where the baselines act: random pushes start 3-12 cm from the target; the rule acts through the
 #: residual action, whose zero action is exactly its push (the target action would clip it).
-BASELINE_ENV = {"random": DEFAULT_ENV, "heuristic": {"state": "crop", "action": "residual", "jaw_check": True}}
-#: The grasp threshold of a jaw-checked evaluation, unless the policy's configuration names one:
-#: the clear grasp on the target succeeds about as often at quality 0.1 as above the paper's 0.7
-#: (``benchmarks/target_grasp_calibration.py``, RESULTS.md), so pushing on below 0.7 only spends
-#: the push budget. Without the jaw check the paper's 0.7 (PushGrasp-v0's default) stands: there
-#: the network's quality is all there is, and it is calibrated.
-CLEAR_GRASP_THRESHOLD = 0.1
+BASELINE_ENV = {"random": NO_PROVENANCE_ENV, "heuristic": EVALUATED.replace(state="crop", action="residual")}
 #: Where a learned residual policy's correction is used: ``visible``, only while the target is
 #: fully visible and the rule proposes a straight push (elsewhere the zero correction, i.e. the
 #: rule's own push or drag: a drag out is the one the rule checked on its prediction, and the shipped
@@ -81,42 +78,46 @@ def check_residual_scope(residual_scope: str) -> None:
         raise ConfigError(f"residual scope: expected one of {RESIDUAL_SCOPES}, got {residual_scope!r}")
 
 
-#: What of a training run's env_kwargs an evaluation keeps besides DEFAULT_ENV's keys: what shapes
-#: the policy's observations and the grasp decision (not ``sim``: evaluations run on the full arm;
-#: not ``scenes``: the suite decides).
-POLICY_ENV_KEYS = ("grasp_threshold", "beta", "grasp_core")
-
-
-def policy_env_config(algo: str, policy_file: str | Path | None = None) -> dict[str, Any]:
-    """The env configuration a policy acts in: for a learned one, the one it was trained in (from
-    the provenance JSON beside a shipped file, or the ``config.yaml`` of the training run whose
-    folder, or checkpoint folder, holds the file); for a baseline, ``BASELINE_ENV``. With the
-    jaw check, and no threshold of its own, it grasps at ``CLEAR_GRASP_THRESHOLD``."""
-    from pushgraspthrow.rl.config import TrainConfig
-
+def policy_env_config(algo: str, policy_file: str | Path | None = None) -> PushGraspConfig:
+    """The env configuration a policy acts in: for a learned one, the one it was trained in, read
+    whole from its provenance (the JSON beside a shipped file, or the ``meta.json`` / ``config.yaml``
+    of the training run whose folder, or checkpoint folder, holds the file), on the full arm; for a
+    baseline, ``BASELINE_ENV``."""
     if algo in BASELINE_ENV:
-        return _with_threshold(BASELINE_ENV[algo])
+        return BASELINE_ENV[algo]
     path = Path(policy_file or shipped_path("push", algo))
     if path.with_suffix(".json").is_file():
         meta = read_json(path.with_suffix(".json"), "policy provenance", ConfigError)
-        env_kwargs = meta.get("config", {}).get("env_kwargs", {})
-    else:
-        run_config = next(
-            (f / "config.yaml" for f in (path.parent, path.parent.parent) if (f / "config.yaml").is_file()), None
-        )
-        if run_config is None:
-            return _with_threshold(DEFAULT_ENV)
-        env_kwargs = TrainConfig.load(run_config).env_kwargs
-    config = {k: env_kwargs.get(k, v) for k, v in DEFAULT_ENV.items()}
-    config.update({k: env_kwargs[k] for k in POLICY_ENV_KEYS if k in env_kwargs})
-    return _with_threshold(config)
+        return _trained_env_config(meta.get("env_config"), meta.get("config", {}).get("env_kwargs", {}), path)
+    run = next((f for f in (path.parent, path.parent.parent) if (f / "config.yaml").is_file()), None)
+    if run is None:
+        return NO_PROVENANCE_ENV
+    meta = read_json(run / "meta.json", "run meta", ConfigError) if (run / "meta.json").is_file() else {}
+    return _trained_env_config(meta.get("env_config"), _run_env_kwargs(run), path)
 
 
-def _with_threshold(config: dict[str, Any]) -> dict[str, Any]:
-    """``config`` with ``CLEAR_GRASP_THRESHOLD`` where it checks the jaws and names no threshold."""
-    if config.get("jaw_check") and "grasp_threshold" not in config:
-        return {**config, "grasp_threshold": CLEAR_GRASP_THRESHOLD}
-    return dict(config)
+def _run_env_kwargs(run: Path) -> dict[str, Any]:
+    from pushgraspthrow.rl.config import TrainConfig
+
+    return TrainConfig.load(run / "config.yaml").env_kwargs
+
+
+#: What of a training run's env_kwargs an evaluation keeps where the provenance predates the whole
+#: ``env_config``: what shapes the policy's observations and the grasp decision.
+LEGACY_ENV_KEYS = ("state", "action", "jaw_check", "grasp_threshold", "beta", "grasp_core")
+
+
+def _trained_env_config(whole: dict | None, env_kwargs: dict[str, Any], path: Path) -> PushGraspConfig:
+    """The whole config a run wrote (evaluated on the full arm), or, for older provenance that holds
+    only the settings it named, those over ``NO_PROVENANCE_ENV`` (and, jaw-checked with no threshold
+    named, the evaluated one)."""
+    if whole is not None:
+        return PushGraspConfig.from_dict(whole, f"{path}: env_config").replace(sim="full")
+    named = {k: env_kwargs[k] for k in LEGACY_ENV_KEYS if k in env_kwargs}
+    config = NO_PROVENANCE_ENV.replace(**{"grasp_threshold": PushGraspConfig().grasp_threshold, **named})
+    if config.jaw_check and "grasp_threshold" not in named:
+        config = config.replace(grasp_threshold=EVALUATED.grasp_threshold)
+    return config
 
 
 def make_push_policy(
@@ -139,12 +140,12 @@ def make_push_policy(
     raise ConfigError(f"push policy: expected one of {POLICIES}, got {name!r}")
 
 
-def make_env(suite: str, config: dict[str, Any]) -> PushGraspEnv:
+def make_env(suite: str, config: PushGraspConfig) -> PushGraspEnv:
     """PushGraspThrow-v0 for task3, PushGrasp-v0 for the other suites, in env configuration ``config``."""
     from pushgraspthrow.envs.push_grasp import PushGraspEnv
     from pushgraspthrow.envs.push_grasp_throw import PushGraspThrowEnv
 
-    return PushGraspThrowEnv(**config) if suite == "task3" else PushGraspEnv(**config)
+    return PushGraspThrowEnv(config) if suite == "task3" else PushGraspEnv(config)
 
 
 def run_episode(
@@ -214,7 +215,7 @@ def _grasp_record(info: dict[str, Any]) -> dict[str, Any]:
 def _run_chunk(
     suite: str,
     algo: str,
-    config: dict[str, Any],
+    config: PushGraspConfig,
     policy_file: str | None,
     residual_scope: str,
     episodes: list[tuple[int, str, int, Scenario]],
@@ -235,7 +236,7 @@ def evaluate_push(
     seed: int,
     scenarios: list[Scenario] | None = None,
     policy_files: dict[str, str] | None = None,
-    env_config: dict[str, Any] | None = None,
+    env_config: PushGraspConfig | None = None,
     progress: bool = True,
     workers: int = 1,
     residual_scope: str = "visible",
@@ -271,7 +272,7 @@ def evaluate_push(
     files = policy_files or {}
     results, all_records = [], {}
     for algo in algos:
-        config = {**(env_config or policy_env_config(algo, files.get(algo))), **threshold}
+        config = (env_config or policy_env_config(algo, files.get(algo))).replace(**threshold)
         if algo in LEARNED:  # a missing, corrupt or wrong-kind policy file fails here, before any work starts
             load_sb3(files.get(algo) or shipped_path("push", algo), algo, make_env(suite, config))
         t0 = time.perf_counter()
@@ -286,14 +287,14 @@ def evaluate_push(
         rows = {
             row: summarize([r for r in records if r["row"] == row]) for row in dict.fromkeys(r["row"] for r in records)
         }
-        scope = {"residual_scope": residual_scope} if algo in LEARNED and config.get("action") == "residual" else {}
+        scope = {"residual_scope": residual_scope} if algo in LEARNED and config.action == "residual" else {}
         results.append(
             {
                 "suite": suite,
                 "algo": algo,
                 **summarize(records),
                 "rows": rows,
-                "env": config,
+                "env": config.to_dict(),
                 **scope,
                 "wall_s": round(time.perf_counter() - t0, 2),
                 "workers": workers,

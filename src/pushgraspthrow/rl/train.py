@@ -361,9 +361,17 @@ class Run:
             "git": self._git,
             "date": time.strftime("%Y-%m-%d"),
             "policy_sha256": weights,  # provenance.policy_sha256: names the weights once model.zip is gone
+            **env_config_entry(self.eval_env),
             "environment": environment(),
         }
         (self.out / "meta.json").write_text(json.dumps(meta, indent=2) + "\n")
+
+
+def env_config_entry(env: gym.Env) -> dict[str, Any]:
+    """``{"env_config": ...}``: the whole resolved configuration of an env that has one (PushGrasp-v0's
+    ``envs.config.PushGraspConfig``), which evaluation reads back; ``{}`` for the others."""
+    config = getattr(env.unwrapped, "config", None)
+    return {"env_config": config.to_dict()} if config is not None else {}
 
 
 @contextmanager
