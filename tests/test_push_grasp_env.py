@@ -440,3 +440,30 @@ def test_network_beta_tracks_the_networks_target_quality_under_the_jaw_check() -
     assert network_beta.view.network_quality >= network_beta.view.quality
     with pytest.raises(ConfigError, match="beta"):
         _env(beta="jaws")
+
+
+def test_evaluate_reads_the_task_from_the_simulator() -> None:
+    env = PushGraspEnv(jaw_check=True, grasp_threshold=0.1)
+    env.reset(seed=3)
+    assert env.evaluate() == {"target_held": False, "target_in_workspace": True}
+    import mujoco
+
+    env.cell.data.qpos[env.cell.object_qpos_adr[env.cell.scenario.target_index]] = 0.9  # x beyond the workspace
+    mujoco.mj_forward(env.cell.model, env.cell.data)
+    assert env.evaluate()["target_in_workspace"] is False
+
+
+def test_a_recorded_task1_episode_replays_as_recorded() -> None:
+    """The first heuristic record of task1 (RESULTS.md) comes out the same today: what refactoring
+    may not change (``benchmarks/replay_records.py`` re-runs any sample of any record file)."""
+    import importlib.util
+    import json
+    from pathlib import Path
+
+    root = Path(__file__).resolve().parents[1]
+    spec = importlib.util.spec_from_file_location("replay_records", root / "benchmarks" / "replay_records.py")
+    replay_records = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(replay_records)
+    first = json.loads((root / "results" / "task1" / "task1_heuristic_seed0.jsonl").read_text().splitlines()[0])
+    assert replay_records.replay("task1", [first], "heuristic") == []
+    assert replay_records.replay("task1", [{**first, "pushes": first["pushes"] + 1}], "heuristic")  # it can fail

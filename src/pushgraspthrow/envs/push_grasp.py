@@ -109,6 +109,8 @@ step's reward by term (``push``, ``grasp``, ``target_out_of_workspace``, ``unsta
 drop and settle) or ``"mixed"`` (either, even odds). Then settled for 0.3 s, arm at home.
 
 ## Episode end
+Success and the workspace check come from :meth:`PushGraspEnv.evaluate` (the simulator's state: is the
+target in the jaws, is it in the workspace), the reward from those outcomes.
 ``terminated`` when a grasp was executed (``info["success"]``, and SB3's ``info["is_success"]``,
 say whether the target is held;
 ``info["target_grasp"]`` is the grasp, ``info["grasp"]`` the grasp primitive's result, and
@@ -276,7 +278,7 @@ class PushGraspEnv(gym.Env):
             self.futile.append(push)
         self.view = self._propose(view)
         self.q_after = self._beta(self.view)
-        if not self._target_in_workspace():
+        if not self.evaluate()["target_in_workspace"]:
             return self._end(
                 "target_out_of_workspace", -0.1, terminated=True, failure="target_out_of_workspace", push=result
             )
@@ -432,7 +434,18 @@ class PushGraspEnv(gym.Env):
     def execute_grasp(self, grasp: Grasp) -> tuple[PrimitiveResult, bool]:
         """Execute ``grasp`` with the grasp primitive: its result, and whether the target is held."""
         result = self.skills.grasp(grasp.x, grasp.y, grasp.angle, grasp.width)
-        return result, bool(result.ok and self.cell.held_object() == self.cell.scenario.target_index)
+        return result, bool(result.ok and self.evaluate()["target_held"])
+
+    def evaluate(self) -> dict[str, bool]:
+        """What the task counts, from the simulator's state (never the policy's observation): whether
+        the target is in the jaws (a grasp succeeded when its primitive finished and this holds) and
+        whether it is still in the workspace (an episode that loses it ends)."""
+        target = self.cell.scenario.target_index
+        pos = self.cell.object_pos(target)
+        return {
+            "target_held": self.cell.held_object() == target,
+            "target_in_workspace": bool(in_workspace(pos[:2]) and pos[2] > -0.01),
+        }
 
     # ------------------------------------------------------------------ internals
     def _grasp_step(self, push: Any = None) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
@@ -468,10 +481,6 @@ class PushGraspEnv(gym.Env):
         info = self._info(**extra)
         info.update(success=success, failure=failure, reward_terms=self._terms(term, value))
         return self._observation(), float(value) - self._penalty, terminated, truncated, info
-
-    def _target_in_workspace(self) -> bool:
-        pos = self.cell.object_pos(self.cell.scenario.target_index)
-        return bool(in_workspace(pos[:2]) and pos[2] > -0.01)
 
     def _info(self, **extra: Any) -> dict[str, Any]:
         return {
