@@ -199,3 +199,32 @@ def test_corrupt_grasp_weights_are_named_without_torchs_advice(tmp_path, capsys)
         ["eval", "grasp-isolated", "--weights", str(bad), "--episodes", "1", "--out", str(tmp_path)], capsys
     )
     assert "bad.pt: not pushgraspthrow grasp network weights" in line and "weights_only" not in line
+
+
+def test_robustness_writes_the_design_json_fields(tmp_path, capsys) -> None:
+    """``pgt eval robustness``: nominal_success_rate, per perturbation success_rate and drop, max_drop;
+    every run on the same episodes; bad perturbations and several policies refused."""
+    summary = tmp_path / "r.json"
+    argv = ["eval", "robustness", "--over", "cubic", "--algo", "heuristic", "--episodes", "2", "--out", str(tmp_path)]
+    assert main([*argv, "--perturb", "control,mass=3", "--json", str(summary)]) == 0
+    data = json.loads(summary.read_text())
+    assert data["suite"] == "robustness" and data["over"] == "cubic" and data["episodes"] == 2
+    assert set(data["perturbations"]) == {"control", "mass"} and data["perturbations"]["mass"]["levels"] == {
+        "mass": 3.0
+    }
+    drops = [row["drop"] for row in data["perturbations"].values()]
+    assert data["max_drop"] == max(drops)
+    assert all(
+        row["drop"] == data["nominal_success_rate"] - row["success_rate"] for row in data["perturbations"].values()
+    )
+    seeds = {
+        name: [json.loads(line)["seed"] for line in (tmp_path / f"cubic_heuristic_{name}_seed0.jsonl").open()]
+        for name in ("nominal", "control", "mass")
+    }
+    assert seeds["nominal"] == seeds["control"] == seeds["mass"] == [0, 1]
+    capsys.readouterr()
+    assert main([*argv, "--perturb", "fog"]) == 2 and "unknown perturbation" in capsys.readouterr().err
+    assert (
+        main(["eval", "robustness", "--algo", "heuristic,random"]) == 2 and "one push policy" in capsys.readouterr().err
+    )
+    assert main(["eval", "task2", "--perturb", "control"]) == 2 and "--perturb" in capsys.readouterr().err

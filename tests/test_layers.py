@@ -15,6 +15,7 @@ LAYERS = (
     {"perception"},
     {"grasping"},
     {"throwing", "pushing", "scenes", "viz"},
+    {"perturb"},
     {"envs"},
     {"rl"},
     {"eval"},
@@ -103,6 +104,6 @@ def test_no_module_imports_itself_round_a_cycle() -> None:
 
 
 def test_envs_hold_only_envs() -> None:
-    """``envs/`` defines the MDPs (and their shared action contract); no policy lives there."""
+    """``envs/`` defines the MDPs (their configuration and shared action contract); no policy lives there."""
     names = {p.stem for p in (SRC / "envs").glob("*.py")} - {"__init__"}
-    assert names == {"actions", "push_grasp", "push_grasp_throw", "throw"}
+    assert names == {"actions", "config", "push_grasp", "push_grasp_throw", "throw"}

@@ -284,6 +284,7 @@ DEFAULT_EVAL_ALGOS = {
     "task1": "sac,ddpg,random,heuristic",
     "piles": "sac,ddpg,random,heuristic",
     "task3": "sac,ddpg,random,heuristic",
+    "robustness": "heuristic",
 }
 
 
@@ -311,6 +312,7 @@ def _eval_grasping(args: argparse.Namespace) -> int:
 
 def _eval_push(args: argparse.Namespace) -> int:
     from pushgraspthrow.eval.push import LEARNED, POLICIES, evaluate_push
+    from pushgraspthrow.perturb import Perturbations
     from pushgraspthrow.report import plot_push
     from pushgraspthrow.sim.scenario import Scenario
 
@@ -327,6 +329,7 @@ def _eval_push(args: argparse.Namespace) -> int:
         ray=args.ray,
         residual_scope=args.residual_scope,
         grasp_threshold=args.grasp_threshold,
+        perturbations=Perturbations.parse(args.perturb) if args.perturb else None,
     )
     out = Path(args.out or f"results/{args.suite}")
     for algo, recs in records.items():
@@ -350,6 +353,41 @@ def _eval_push(args: argparse.Namespace) -> int:
             )
     if args.json:
         _write_summary(args.json, report["results"][0] if len(algos) == 1 else report)
+    return 0
+
+
+def _eval_robustness(args: argparse.Namespace) -> int:
+    from pushgraspthrow.eval.push import LEARNED, POLICIES
+    from pushgraspthrow.eval.robustness import evaluate_robustness
+    from pushgraspthrow.perturb import Perturbations
+
+    if len(_algo_list(args.algo, POLICIES)) != 1:
+        raise PgtError(f"robustness: --algo names one push policy of {list(POLICIES)}, got {args.algo!r}")
+    runs = [Perturbations.parse(item) for item in args.perturb.split(",")] if args.perturb else None
+    summary, records = evaluate_robustness(
+        args.over,
+        args.algo,
+        args.episodes,
+        args.seed,
+        runs,
+        policy_files=_policy_files(args.policy, LEARNED, [args.algo]),
+        workers=args.workers,
+        ray=args.ray,
+        grasp_threshold=args.grasp_threshold,
+        progress=True,
+    )
+    out = Path(args.out or "results/robustness")
+    for name, recs in records.items():
+        write_jsonl(out / f"{args.over}_{args.algo}_{name}_seed{args.seed}.jsonl", recs)
+    print(
+        f"robustness of {args.algo} on {args.over}: {summary['episodes']} episodes each, seed {args.seed}; records in {out}"
+    )
+    print("| run | success | drop |\n|---|---|---|")
+    print(f"| nominal | {summary['nominal_success_rate'] * 100:.1f}% | - |")
+    for name, row in summary["perturbations"].items():
+        print(f"| {name} | {row['success_rate'] * 100:.1f}% | {row['drop'] * 100:+.1f} |")
+    if args.json:
+        _write_summary(args.json, summary)
     return 0
 
 
@@ -393,6 +431,10 @@ def _eval(args: argparse.Namespace) -> int:
         return _eval_grasping(args)
     if args.suite in PUSH_SUITES:
         return _eval_push(args)
+    if args.suite == "robustness":
+        return _eval_robustness(args)
+    if args.perturb:
+        raise PgtError(f"--perturb: only for the push suites and robustness, not {args.suite}")
 
     algos = _algo_list(args.algo, POLICIES)
     files = _policy_files(args.policy, LEARNED, algos)
@@ -584,14 +626,16 @@ def build_parser() -> argparse.ArgumentParser:
     )
     ev.add_argument(
         "suite",
-        choices=["cubic", "task1", "piles", "task2", "task3", "grasp-isolated", "grasp-clutter"],
+        choices=["cubic", "task1", "piles", "task2", "task3", "grasp-isolated", "grasp-clutter", "robustness"],
         help="cubic / task1 / piles: push until the target is graspable and grasp it (PushGrasp-v0; "
         "cubic: the training distribution, task1: ten fixed cubic scenes, piles: 10 household objects "
         "with the target fully / partially visible / hidden; --episodes per scene or class); "
         "task3: the same, then throw the target into a basket beyond reach (PushGraspThrow-v0, shipped "
         "SAC throw policy); "
         "task2: throw into a randomly placed basket (Throw-v0); grasp-isolated / grasp-clutter: "
-        "execute the top-ranked grasp on one / six household-like objects",
+        "execute the top-ranked grasp on one / six household-like objects; robustness: one push policy "
+        "on the --over suite's episodes, nominally and under each --perturb perturbation alone (default: "
+        "each at its default level)",
     )
     ev.add_argument(
         "--algo",
@@ -643,6 +687,19 @@ def build_parser() -> argparse.ArgumentParser:
         metavar="Q",
         help="push suites: grasp once the target's clear grasp is rated above Q (default: the policy "
         "configuration's; with the jaw check 0.1, calibrated in RESULTS.md; 0.7 is the paper's)",
+    )
+    ev.add_argument(
+        "--perturb",
+        metavar="NAME[=LEVEL],...",
+        help="push suites: run every episode under these perturbations together; robustness: run each "
+        "alone (depth_noise, camera_pose, intrinsics, friction, mass, table_friction, control; "
+        "perturb/__init__.py lists the levels, their defaults and why)",
+    )
+    ev.add_argument(
+        "--over",
+        default="task1",
+        choices=["cubic", "task1", "piles", "task3"],
+        help="robustness: the suite (default task1)",
     )
     ev.add_argument("--out", help="folder for records and plots (default results/<suite>)")
     ev.set_defaults(func=_eval)

@@ -66,6 +66,7 @@ can raise step by step (the same without the jaw check).
 | ``grasp_net`` | the shipped network | a ``(heightmap, mask) -> GraspMaps`` callable |
 | ``primitive_config`` | None | the motion primitives' settings (``sim.primitives.PrimitiveConfig``) |
 | ``render_mode`` | None | ``"rgb_array"``: ``render()`` draws the overview camera |
+| ``perturbations`` | None | a ``perturb.Perturbations``: the camera's, the calibration's, the arm's and the physics' errors |
 
 ## Action space
 ``Box(-1, 1, (4,), float32)``. ``paper``: push start x, y (mapped onto the workspace), push
@@ -141,6 +142,7 @@ from pushgraspthrow.grasping.network import GraspNet
 from pushgraspthrow.perception.camera import RayCastCamera, SceneCachedCamera
 from pushgraspthrow.perception.heightmap import Heightmap, HeightmapBuilder
 from pushgraspthrow.perception.target import TargetDetection, TargetModel, detect_target
+from pushgraspthrow.perturb import EpisodePerturbation, Perturbations
 from pushgraspthrow.pushing.push import PUSH_Z, Push
 from pushgraspthrow.pushing.singulation import heuristic_push
 from pushgraspthrow.pushing.view import View, futile
@@ -156,6 +158,8 @@ GRASP_THRESHOLD = PAPER_GRASP_THRESHOLD
 #: Physics time step of the fast simulator [s] (the full cell's is 2 ms): checked against the full
 #: simulator by ``benchmarks/bench_training_sim.py``.
 FAST_TIMESTEP = 0.004
+#: The perturbations' random stream is seeded with (reset seed, this): the episode's own draws stay as nominal.
+PERTURBATION_STREAM = 0x5EED
 CROP = 16  #: crop side in policy-map cells (8 mm)
 RESIDUAL = np.array([0.015, 0.015, math.pi / 8, 0.02])  #: full-scale corrections of the residual action
 Sampler = Callable[[np.random.Generator], Scenario]
@@ -181,6 +185,7 @@ class PushGraspEnv(gym.Env):
         grasp_net: Callable[..., GraspMaps] | None = None,
         primitive_config: PrimitiveConfig | None = None,
         render_mode: str | None = None,
+        perturbations: Perturbations | None = None,
         **settings: Any,
     ) -> None:
         """``config``: a :class:`~pushgraspthrow.envs.config.PushGraspConfig` or a preset's name
@@ -198,6 +203,10 @@ class PushGraspEnv(gym.Env):
         self.jaw_check, self.beta, self.grasp_core, self.sim = c.jaw_check, c.beta, float(c.grasp_core), c.sim
         self.primitive_config = primitive_config
         self.render_mode = render_mode
+        if perturbations is not None and not isinstance(perturbations, Perturbations):
+            raise ConfigError(f"perturbations: expected a Perturbations, got {type(perturbations).__name__}")
+        self.perturbations = perturbations if perturbations is not None and perturbations.active else None
+        self.perturbation: EpisodePerturbation | None = None  #: this episode's (None: the nominal cell)
         self.action_space = gym.spaces.Box(-1.0, 1.0, (4,), np.float32)
         n_quality = 2500 if c.state == "paper" else CROP * CROP
         n_height = 0 if c.state == "paper" else CROP * CROP
@@ -227,8 +236,13 @@ class PushGraspEnv(gym.Env):
             scenario = self.sampler(self.np_random)
         self._episode += 1
         self.close_renderer()
+        p = self.perturbation = self._draw_perturbation(seed)
+        if p is not None:
+            scenario = p.scenario(scenario)
         fast = self.sim == "fast"
         self.cell = WorkCell(scenario, robot="gripper" if fast else "arm", timestep=FAST_TIMESTEP if fast else None)
+        if p is not None:
+            p.model(self.cell.model)
         self.cell.run_for(SETTLE_S)
         self.skills = (FreeGripperPrimitives if fast else Primitives)(self.cell, self.primitive_config)
         # the free gripper waits out of view, so its sim ray-casts only the table and the objects
@@ -237,8 +251,9 @@ class PushGraspEnv(gym.Env):
             if fast
             else RayCastCamera(self.cell.model, "topdown")
         )
-        if self.builder is None or self.builder.k != self.camera.intrinsics:
-            self.builder = HeightmapBuilder(self.camera.intrinsics)
+        k = self.camera.intrinsics if p is None else p.believed_intrinsics(self.camera.intrinsics)
+        if self.builder is None or self.builder.k != k:
+            self.builder = HeightmapBuilder(k)
         self.target_model = TargetModel.for_object(scenario.objects[scenario.target_index])
         self.pushes = 0
         self.executed: Push | None = None  #: the last push (or drag) made, after clipping
@@ -265,10 +280,11 @@ class PushGraspEnv(gym.Env):
             return self._grasp_step()
         self._penalty = self.action_penalty * float(np.mean(a * a))
         push = self.push_from_action(a)
-        if push.drag:
-            result = self.skills.drag(push.start[0], push.start[1], push.direction, push.length)
+        made = push if self.perturbation is None else self.perturbation.push(push)  # off by the control error
+        if made.drag:
+            result = self.skills.drag(made.start[0], made.start[1], made.direction, made.length)
         else:
-            result = self.skills.push(push.start, push.direction, push.length)
+            result = self.skills.push(made.start, made.direction, made.length)
         self.pushes += 1
         self.executed = push
         self.q_before = self._beta(self.view)
@@ -289,6 +305,13 @@ class PushGraspEnv(gym.Env):
             return self._end("push", reward, truncated=True, failure="push_budget_exhausted", push=result)
         info = self._info(push=result, reward_terms=self._terms("push", reward))
         return self._observation(), reward - self._penalty, False, False, info
+
+    def _draw_perturbation(self, seed: int | None) -> EpisodePerturbation | None:
+        """This episode's perturbation, from its own stream of the reset seed (a nominal episode draws nothing)."""
+        if self.perturbations is None:
+            return None
+        entropy = [seed, PERTURBATION_STREAM] if seed is not None else int(self.np_random.integers(2**63))
+        return EpisodePerturbation.draw(self.perturbations, np.random.default_rng(entropy))
 
     def render(self) -> np.ndarray | None:
         if self.render_mode != "rgb_array" or self.cell is None:
@@ -338,8 +361,14 @@ class PushGraspEnv(gym.Env):
         return self._propose(self._perceive())
 
     def _perceive(self) -> View:
-        pixels = self.builder.pixels(self.camera.world_from_camera(self.cell.data))
-        heightmap = self.builder.build(self.camera.render(self.cell.data, pixels))
+        pose = self.camera.world_from_camera(self.cell.data)
+        p = self.perturbation
+        if p is not None:
+            pose = p.believed_pose(pose)  # the robot's calibration: where it thinks the camera is
+        frame = self.camera.render(self.cell.data, self.builder.pixels(pose))
+        if p is not None:
+            frame = p.observe(frame, pose, self.builder.k)
+        heightmap = self.builder.build(frame)
         target = detect_target(heightmap, self.target_model)
         maps = self.grasp_net(heightmap, target.mask)
         if target.visible:
@@ -450,7 +479,7 @@ class PushGraspEnv(gym.Env):
     # ------------------------------------------------------------------ internals
     def _grasp_step(self, push: Any = None) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
         grasp = self.target_grasp()
-        result, ok = self.execute_grasp(grasp)
+        result, ok = self.execute_grasp(grasp if self.perturbation is None else self.perturbation.grasp(grasp))
         return self._end(
             "grasp",
             1.0 if ok else -0.1,

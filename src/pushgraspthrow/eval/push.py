@@ -28,6 +28,7 @@ from pushgraspthrow.sim.scenario import Scenario
 
 if TYPE_CHECKING:  # the envs pull in the grasp network (torch); `pgt report` needs only summarize
     from pushgraspthrow.envs.push_grasp import PushGraspEnv
+    from pushgraspthrow.perturb import Perturbations
     from pushgraspthrow.pushing.push import Push
     from pushgraspthrow.pushing.view import View
     from pushgraspthrow.sim.primitives import PrimitiveResult
@@ -140,12 +141,14 @@ def make_push_policy(
     raise ConfigError(f"push policy: expected one of {POLICIES}, got {name!r}")
 
 
-def make_env(suite: str, config: PushGraspConfig) -> PushGraspEnv:
-    """PushGraspThrow-v0 for task3, PushGrasp-v0 for the other suites, in env configuration ``config``."""
+def make_env(suite: str, config: PushGraspConfig, perturbations: Perturbations | None = None) -> PushGraspEnv:
+    """PushGraspThrow-v0 for task3, PushGrasp-v0 for the other suites, in env configuration ``config``
+    (under ``perturbations``, if given)."""
     from pushgraspthrow.envs.push_grasp import PushGraspEnv
     from pushgraspthrow.envs.push_grasp_throw import PushGraspThrowEnv
 
-    return PushGraspThrowEnv(config) if suite == "task3" else PushGraspEnv(config)
+    env_class = PushGraspThrowEnv if suite == "task3" else PushGraspEnv
+    return env_class(config, perturbations=perturbations)
 
 
 def run_episode(
@@ -218,10 +221,11 @@ def _run_chunk(
     config: PushGraspConfig,
     policy_file: str | None,
     residual_scope: str,
+    perturbations: Perturbations | None,
     episodes: list[tuple[int, str, int, Scenario]],
 ) -> list[dict[str, Any]]:
     """Episodes of one policy in a fresh env (in a worker process or in this one)."""
-    env = make_env(suite, config)
+    env = make_env(suite, config, perturbations)
     policy = make_push_policy(algo, env, policy_file=policy_file, residual_scope=residual_scope)
     return [
         {"episode": i, "row": row, "seed": seed, **run_episode(env, policy, scenario, seed)}
@@ -242,11 +246,13 @@ def evaluate_push(
     residual_scope: str = "visible",
     grasp_threshold: float | None = None,
     ray: str | None = None,
+    perturbations: Perturbations | None = None,
 ) -> tuple[dict[str, Any], dict[str, list[dict[str, Any]]]]:
     """Evaluate push policies on a suite (``episodes`` per row: per scenario for task1, per
     visibility class for piles). Returns the report and the per-episode records per algo.
     ``residual_scope``: where a learned residual's correction is used (``RESIDUAL_SCOPES``);
-    ``grasp_threshold``: grasp above this target quality instead of the policy configuration's.
+    ``grasp_threshold``: grasp above this target quality instead of the policy configuration's;
+    ``perturbations``: the cell's errors every episode runs under (``perturb``; the same episodes).
 
     Episode records are the same for any number of ``workers`` (each episode resets with its seed)."""
     if episodes < 1:
@@ -277,7 +283,7 @@ def evaluate_push(
             load_sb3(files.get(algo) or shipped_path("push", algo), algo, make_env(suite, config))
         t0 = time.perf_counter()
         records = map_chunks(
-            partial(_run_chunk, suite, algo, config, files.get(algo), residual_scope),
+            partial(_run_chunk, suite, algo, config, files.get(algo), residual_scope, perturbations),
             numbered,
             workers,
             f"{suite} {algo}",
@@ -295,6 +301,7 @@ def evaluate_push(
                 **summarize(records),
                 "rows": rows,
                 "env": config.to_dict(),
+                **({"perturbations": perturbations.levels()} if perturbations and perturbations.active else {}),
                 **scope,
                 "wall_s": round(time.perf_counter() - t0, 2),
                 "workers": workers,

@@ -1,0 +1,107 @@
+"""One episode's concrete perturbation: drawn once at reset, applied at every look, push and grasp."""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass
+
+import mujoco
+import numpy as np
+
+from pushgraspthrow.grasping.maps import Grasp
+from pushgraspthrow.perception.camera import CameraIntrinsics, RGBDFrame
+from pushgraspthrow.perturb.camera import StructuredLightNoise, pose_error
+from pushgraspthrow.perturb.levels import Perturbations
+from pushgraspthrow.pushing.push import Push
+from pushgraspthrow.sim.scenario import Scenario
+
+CALIBRATION_M, CALIBRATION_DEG = 0.01, 1.0  #: extrinsic error per axis at level 1
+FOCAL_ERROR, CENTRE_ERROR_PX = 0.01, 2.0  #: intrinsic error at level 1
+CONTROL_M, CONTROL_DEG = 0.003, 2.0  #: control error std at level 1
+
+
+def _log_uniform(rng: np.random.Generator, level: float) -> float:
+    return float(math.exp(rng.uniform(-1, 1) * math.log(level))) if level > 1 else 1.0
+
+
+@dataclass
+class EpisodePerturbation:
+    """What is off in this episode, and the generator its per-look and per-move errors come from."""
+
+    levels: Perturbations
+    rng: np.random.Generator
+    camera_error: np.ndarray  #: believed camera pose = true pose @ this (4x4)
+    depth_bias: float
+    friction_scale: float
+    mass_scale: float
+    table_friction_scale: float
+    focal_scale: np.ndarray  #: believed fx, fy = true x this
+    centre_shift: np.ndarray  #: believed cx, cy = true + this [px]
+
+    @classmethod
+    def draw(cls, levels: Perturbations, rng: np.random.Generator) -> EpisodePerturbation:
+        """This episode's perturbation at ``levels``: the per-episode draws are made here, in a fixed order."""
+        return cls(
+            levels=levels,
+            rng=rng,
+            camera_error=pose_error(rng, CALIBRATION_M * levels.camera_pose, CALIBRATION_DEG * levels.camera_pose),
+            depth_bias=StructuredLightNoise(levels.depth_noise).draw_bias(rng),
+            friction_scale=_log_uniform(rng, levels.friction),
+            mass_scale=_log_uniform(rng, levels.mass),
+            table_friction_scale=_log_uniform(rng, levels.table_friction),
+            focal_scale=1 + rng.uniform(-1, 1, 2) * FOCAL_ERROR * levels.intrinsics,
+            centre_shift=rng.uniform(-1, 1, 2) * CENTRE_ERROR_PX * levels.intrinsics,
+        )
+
+    # ---------------------------------------------------------------- the world
+    def scenario(self, scenario: Scenario) -> Scenario:
+        """``scenario`` with every object's friction and mass scaled."""
+        if self.friction_scale == 1.0 and self.mass_scale == 1.0:
+            return scenario
+        objects = [
+            dataclasses.replace(o, friction=o.friction * self.friction_scale, mass=o.mass * self.mass_scale)
+            for o in scenario.objects
+        ]
+        return dataclasses.replace(scenario, objects=objects)
+
+    def model(self, model: mujoco.MjModel) -> None:
+        """Scale the table's friction in a freshly built cell's model."""
+        if self.table_friction_scale != 1.0:
+            model.geom_friction[model.geom("table").id, 0] *= self.table_friction_scale
+
+    # ---------------------------------------------------------------- the camera
+    def believed_intrinsics(self, k: CameraIntrinsics) -> CameraIntrinsics:
+        """The intrinsics the robot's calibration holds for a camera whose true ones are ``k``."""
+        if self.levels.intrinsics == 0:
+            return k
+        fx, fy = k.fx * self.focal_scale[0], k.fy * self.focal_scale[1]
+        cx, cy = k.cx + self.centre_shift[0], k.cy + self.centre_shift[1]
+        return dataclasses.replace(k, fx=float(fx), fy=float(fy), cx=float(cx), cy=float(cy))
+
+    def believed_pose(self, true_pose: np.ndarray) -> np.ndarray:
+        """The camera pose the robot's calibration holds."""
+        return true_pose @ self.camera_error
+
+    def observe(self, frame: RGBDFrame, believed_pose: np.ndarray, believed_k: CameraIntrinsics) -> RGBDFrame:
+        """What the robot gets from an ideal ``frame``: the sensor's depth errors, and its calibration."""
+        noisy = StructuredLightNoise(self.levels.depth_noise).apply(frame, self.rng, self.depth_bias)
+        return dataclasses.replace(noisy, world_from_camera=believed_pose, intrinsics=believed_k)
+
+    # ---------------------------------------------------------------- the arm
+    def push(self, push: Push) -> Push:
+        """The push the arm makes when asked for ``push`` (start and direction off by the control error)."""
+        if self.levels.control == 0:
+            return push
+        xy = self.rng.normal(size=2) * CONTROL_M * self.levels.control
+        turn = math.radians(self.rng.normal() * CONTROL_DEG * self.levels.control)
+        start = np.array([push.start[0] + xy[0], push.start[1] + xy[1], push.start[2]])
+        return dataclasses.replace(push, start=start, direction=math.remainder(push.direction + turn, 2 * math.pi))
+
+    def grasp(self, grasp: Grasp) -> Grasp:
+        """The grasp the arm makes when asked for ``grasp``."""
+        if self.levels.control == 0:
+            return grasp
+        xy = self.rng.normal(size=2) * CONTROL_M * self.levels.control
+        turn = math.radians(self.rng.normal() * CONTROL_DEG * self.levels.control)
+        return dataclasses.replace(grasp, x=grasp.x + xy[0], y=grasp.y + xy[1], angle=grasp.angle + turn)
