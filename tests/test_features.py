@@ -9,7 +9,7 @@ import torch
 
 from pushgraspthrow.errors import ConfigError
 from pushgraspthrow.rl.config import TrainConfig
-from pushgraspthrow.rl.features import MAP_SIDE, PushStateFeatures, number_scaling
+from pushgraspthrow.rl.features import MAP_SIDE, NormReLU, PushStateFeatures, number_scaling
 
 
 def test_the_numbers_read_in_the_actions_units() -> None:
@@ -64,14 +64,17 @@ class _PushShapes(gym.Env):
         return obs, float(self.np_random.random()), bool(self.np_random.random() < 0.2), False, {}
 
 
-@pytest.mark.parametrize("algo", ["sac", "ddpg"])
-def test_cnn_features_train_saved_and_loaded(algo: str, tmp_path) -> None:
-    """With the CNN features the sped-up updates are SB3's own, and the saved policy acts the same."""
+@pytest.mark.parametrize(("algo", "layer_norm"), [("sac", True), ("sac", False), ("ddpg", False)])
+def test_cnn_features_train_saved_and_loaded(algo: str, layer_norm: bool, tmp_path) -> None:
+    """With the CNN features (and normalised hidden layers) the sped-up updates are SB3's own, and the
+    saved policy acts the same."""
     from stable_baselines3 import DDPG, SAC
 
+    from pushgraspthrow.rl.features import NormReLU
     from pushgraspthrow.rl.train import policy_kwargs, speed_up_updates
 
-    kwargs = policy_kwargs(TrainConfig.default("push", algo).replace(net_arch=[16, 16]))
+    kwargs = policy_kwargs(TrainConfig.default("push", algo).replace(net_arch=[16, 16], layer_norm=layer_norm))
+    assert (kwargs.get("activation_fn") is NormReLU) == layer_norm
     cls = {"sac": SAC, "ddpg": DDPG}[algo]
 
     def trained(fast: bool) -> object:
@@ -98,3 +101,10 @@ def test_cnn_features_train_saved_and_loaded(algo: str, tmp_path) -> None:
     loaded = cls.load(tmp_path / "m.zip", device="cpu")
     obs = _PushShapes().reset(seed=1)[0]
     np.testing.assert_array_equal(loaded.predict(obs, deterministic=True)[0], fast.predict(obs, deterministic=True)[0])
+
+
+def test_norm_relu_bounds_what_a_layer_hands_on() -> None:
+    x = torch.randn(5, 256) * 1000
+    out = NormReLU()(x)
+    assert out.shape == x.shape and (out >= 0).all() and out.pow(2).sum(dim=1).max() <= 256 + 1e-3
+    assert torch.allclose(NormReLU()(x * 7 + 3), out, atol=1e-4)  # the scale of the input is gone

@@ -16,9 +16,13 @@ def test_zoo_hyperparameters_are_the_training_configs() -> None:
     push_sac = TrainConfig.default("push", "sac")
     entry = sac.hyperparams["pushgraspthrow/PushGrasp-v0"]
     assert entry["env_kwargs"] == push_sac.env_kwargs and entry["buffer_size"] == push_sac.buffer_size == 100_000
-    from pushgraspthrow.rl.features import PushStateFeatures
+    from pushgraspthrow.rl.features import NormReLU, PushStateFeatures
 
-    assert entry["policy_kwargs"] == {"net_arch": [256, 256], "features_extractor_class": PushStateFeatures}
+    assert entry["policy_kwargs"] == {
+        "net_arch": [256, 256],
+        "features_extractor_class": PushStateFeatures,
+        "activation_fn": NormReLU,
+    }
     assert entry["batch_size"] == 256 and entry["learning_starts"] == push_sac.learning_starts
     assert entry["replay_buffer_kwargs"] == {"handle_timeout_termination": False}  # the paper's 5-push end
     assert (

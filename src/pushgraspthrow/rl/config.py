@@ -43,6 +43,8 @@ class TrainConfig:
     #: "flat" (SB3's flatten) or "push_cnn" (the paper's push state: a CNN on the grasp map, the
     #: 11 numbers in action units)
     features: str = "flat"
+    #: hidden layers as ReLU after a parameter-free layer norm (``rl.features.NormReLU``) instead of ReLU
+    layer_norm: bool = False
     action_noise_sigma: float = 0.1  #: DDPG exploration noise (Gaussian, in action units)
     ent_coef: str | float = "auto"  #: SAC entropy coefficient: "auto" (learned, the paper's SB3 default) or fixed
     #: "zero": the actor starts at the zero action (SAC: exploration std 0.2), so that a residual
@@ -92,6 +94,8 @@ class TrainConfig:
             raise ConfigError(f"actor_init: expected 'default' or 'zero', got {self.actor_init!r}")
         if not isinstance(self.actor_warmup, int) or isinstance(self.actor_warmup, bool) or self.actor_warmup < 0:
             raise ConfigError(f"actor_warmup: expected a non-negative integer, got {self.actor_warmup!r}")
+        if not isinstance(self.layer_norm, bool):
+            raise ConfigError(f"layer_norm: expected true or false, got {self.layer_norm!r}")
         if not isinstance(self.bootstrap_truncation, bool):
             raise ConfigError(f"bootstrap_truncation: expected true or false, got {self.bootstrap_truncation!r}")
         from pushgraspthrow.rl.features import FEATURES

@@ -73,5 +73,15 @@ class PushStateFeatures(BaseFeaturesExtractor):
         return torch.cat([self.cnn(grasp_map), numbers], dim=1)
 
 
+class NormReLU(nn.Module):
+    """ReLU after a layer normalisation without parameters: SB3's ``activation_fn`` for hidden layers
+    whose output scale the norm bounds. A critic built of these cannot extrapolate to values larger
+    than its last layer's weights allow (Ball et al. 2023, RLPD: layer norm against the critic's
+    divergence when an actor exploits its extrapolation; RESULTS.md, issue #33, attempt 4)."""
+
+    def forward(self, x: torch.Tensor) -> torch.Tensor:
+        return torch.relu(nn.functional.layer_norm(x, x.shape[-1:]))
+
+
 #: ``features`` setting of a training config -> SB3 features extractor (None: SB3's flatten)
 FEATURES = {"flat": None, "push_cnn": PushStateFeatures}

@@ -40,7 +40,7 @@ from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv, VecEnv
 from pushgraspthrow.errors import ConfigError
 from pushgraspthrow.provenance import environment, git_revision, policy_sha256
 from pushgraspthrow.rl.config import TrainConfig
-from pushgraspthrow.rl.features import FEATURES
+from pushgraspthrow.rl.features import FEATURES, NormReLU
 
 ALGO_CLASSES = {"sac": SAC, "ddpg": DDPG}
 
@@ -111,6 +111,8 @@ def policy_kwargs(cfg: TrainConfig) -> dict[str, Any]:
     extractor = FEATURES[cfg.features]
     if extractor is not None:
         kwargs["features_extractor_class"] = extractor
+    if cfg.layer_norm:
+        kwargs["activation_fn"] = NormReLU
     return kwargs
 
 

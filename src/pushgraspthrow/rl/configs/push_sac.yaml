@@ -33,6 +33,10 @@ target_update_interval: 1
 learning_starts: 5000
 net_arch: [256, 256]
 features: push_cnn
+# Hidden layers normalise before their ReLU (rl.features.NormReLU): without it the critic diverged once
+# the actor grew greedy (critic loss 0.8 -> 7, Q far above any return, at 12-14k steps; DDPG's at 8-10k;
+# RESULTS.md, issue #33, attempt 4).
+layer_norm: true
 action_noise_sigma: 0.1
 eval_every: 2000
 eval_episodes: 50

@@ -11,7 +11,7 @@ from __future__ import annotations
 from typing import Any
 
 from pushgraspthrow.rl.config import TrainConfig
-from pushgraspthrow.rl.features import FEATURES
+from pushgraspthrow.rl.features import FEATURES, NormReLU
 
 #: The env ids rl-zoo gets hyperparameters for, by the task whose shipped config they come from.
 TASKS = {"pushgraspthrow/Throw-v0": "throw", "pushgraspthrow/PushGrasp-v0": "push"}
@@ -37,6 +37,8 @@ def zoo_hyperparams(config: TrainConfig) -> dict[str, Any]:
     extractor = FEATURES[config.features]
     if extractor is not None:
         entry["policy_kwargs"]["features_extractor_class"] = extractor
+    if config.layer_norm:
+        entry["policy_kwargs"]["activation_fn"] = NormReLU
     if config.algo == "sac":
         entry.update(ent_coef=config.ent_coef, target_update_interval=config.target_update_interval)
     else:
