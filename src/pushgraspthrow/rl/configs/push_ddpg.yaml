@@ -33,6 +33,10 @@ target_update_interval: 1
 learning_starts: 5000
 net_arch: [256, 256]
 features: push_cnn
+# Hidden layers normalise before their ReLU (rl.features.NormReLU): without it the critic diverged once
+# the actor grew greedy, with exploration noise 0.1 (30% at 6k -> 6% at 10k) and 0.2 (60% at 6k -> 6% at
+# 8k; RESULTS.md, issue #33, attempts 4 and 5).
+layer_norm: true
 # Exploration noise 0.2 of the action range (4 cm of push start, 36 deg, 2 cm of length): with 0.1 the
 # critic saw only a narrow band around the actor's pushes, and the actor climbed into the critic's
 # over-estimates beyond it (Q 1.8 > the largest return, 30% -> 6% from 6k to 10k; RESULTS.md, attempt 4).
