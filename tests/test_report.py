@@ -100,3 +100,18 @@ def test_seeds_table_gives_each_training_seed_and_their_mean_and_std(tmp_path) -
         in build_tables(results)["push_training_seeds"]
     )
     assert plot_training(results, tmp_path).is_file()  # run folders are drawn too
+
+
+def test_robustness_table_gives_each_perturbations_success_and_drop(tmp_path) -> None:
+    results = tmp_path / "results"
+    ok, miss = _episode("task1-01", True, 1), _episode("task1-01", False, 5, "push_budget_exhausted")
+    write_jsonl(results / "robustness" / "task1_heuristic_nominal_seed0.jsonl", [ok] * 4)
+    write_jsonl(results / "robustness" / "task1_heuristic_depth_noise_seed0.jsonl", [ok] * 3 + [miss])
+    write_jsonl(results / "robustness" / "task1_heuristic_table_friction_seed0.jsonl", [ok] * 4)
+    tables, plots = report(results, tmp_path / "RESULTS.md")
+    assert (
+        tables["robustness"].splitlines()[2]
+        == "| heuristic | task1 | 4 | 100.0% | 75.0% (-25.0) | 100.0% (+0.0) | 25.0 |"
+    )
+    assert "depth_noise | table_friction | max drop" in tables["robustness"]
+    assert any(p.name == "robustness.png" for p in plots)

@@ -113,11 +113,9 @@ def test_the_physical_basket_moves_with_each_episode(env: ThrowEnv) -> None:
 
 
 def test_registrations_declare_the_envs_time_limits() -> None:
-    import inspect
+    from pushgraspthrow.envs.config import preset
 
-    from pushgraspthrow.envs.push_grasp import PushGraspEnv
-
-    max_pushes = inspect.signature(PushGraspEnv).parameters["max_pushes"].default
+    max_pushes = preset("paper").max_pushes
     limits = {
         env_id: gym.spec(f"pushgraspthrow/{env_id}").max_episode_steps
         for env_id in ("Throw-v0", "PushGrasp-v0", "PushGraspThrow-v0")

@@ -16,7 +16,9 @@ Record files read (``S`` the evaluation's first seed, ``T`` a training seed):
 - Task 2: ``results/task2/<algo>_seed<T>/task2[-no-latency]_<algo>_seed<S>.jsonl`` for the
   learned policies (one folder per configuration and training seed) and ``results/task2/task2[-no-latency]_<algo>_seed<S>.jsonl``
   for the baselines (``benchmarks/task2_results.py``);
-- grasping: ``results/grasp_summary.json`` (``benchmarks/grasp_results.py``).
+- grasping: ``results/grasp_summary.json`` (``benchmarks/grasp_results.py``);
+- robustness: ``results/robustness/<suite>_<algo>_<run>_seed<S>.jsonl``, ``run`` being ``nominal`` or a
+  perturbation's name (``pgt eval robustness``).
 """
 
 from __future__ import annotations
@@ -385,6 +387,81 @@ def plot_training(results: Path, out: Path) -> Path | None:
     return path
 
 
+# ---------------------------------------------------------------------------------------------- robustness
+def robustness_records(results: Path) -> dict[tuple[str, str], dict[str, list[dict[str, Any]]]]:
+    """``{(suite, algo): {run: records}}`` of the robustness suite (``nominal`` first)."""
+    from pushgraspthrow.eval.push import POLICIES
+    from pushgraspthrow.eval.suites import PUSH_SUITES
+
+    name = re.compile(rf"({'|'.join(PUSH_SUITES)})_({'|'.join(POLICIES)})_(.+)_seed\d+")
+    out: dict[tuple[str, str], dict[str, list[dict[str, Any]]]] = {}
+    for path in sorted((results / "robustness").glob("*_seed*.jsonl")):
+        match = name.fullmatch(path.stem)
+        if match:
+            suite, algo, run = match.groups()
+            out.setdefault((suite, algo), {}).setdefault(run, []).extend(read_jsonl(path, "records", ConfigError))
+    return {
+        key: dict(sorted(runs.items(), key=lambda kv: (kv[0] != "nominal", kv[0])))
+        for key, runs in sorted(out.items(), key=lambda kv: (kv[0][0], _algos([kv[0][1]])[0]))
+        if "nominal" in runs
+    }
+
+
+def _drops(runs: dict[str, list[dict[str, Any]]]) -> dict[str, float]:
+    nominal = _rate(runs["nominal"])[0]
+    return {run: nominal - _rate(records)[0] for run, records in runs.items() if run != "nominal"}
+
+
+def robustness_table(records: dict[tuple[str, str], dict[str, list[dict[str, Any]]]]) -> str:
+    """Success nominally and under each perturbation (its drop in points), and the largest drop."""
+    runs = sorted({run for r in records.values() for run in r if run != "nominal"})
+    lines = [
+        "| policy | suite | episodes | nominal | " + " | ".join(runs) + " | max drop |",
+        "|---|---|---|---|" + "---|" * len(runs) + "---|",
+    ]
+    for (suite, algo), by_run in records.items():
+        drops = _drops(by_run)
+        cells = [
+            f"{_pct(_rate(by_run[run])[0])} ({100 * (_rate(by_run[run])[0] - _rate(by_run['nominal'])[0]):+.1f})"
+            if run in by_run
+            else "-"
+            for run in runs
+        ]
+        lines.append(
+            f"| {algo} | {suite} | {len(by_run['nominal'])} | {_pct(_rate(by_run['nominal'])[0])} | "
+            + " | ".join(cells)
+            + f" | {100 * max(drops.values(), default=0.0):.1f} |"
+        )
+    return "\n".join(lines)
+
+
+def plot_robustness(records: dict[tuple[str, str], dict[str, list[dict[str, Any]]]], out: Path) -> Path | None:
+    """Bars: each policy's drop in success under each perturbation."""
+    if not records:
+        return None
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    runs = sorted({run for r in records.values() for run in r if run != "nominal"})
+    fig, ax = plt.subplots(figsize=(max(5, 0.9 * len(runs) * len(records)), 3.5), constrained_layout=True)
+    width = 0.8 / len(records)
+    for i, ((suite, algo), by_run) in enumerate(records.items()):
+        drops = _drops(by_run)
+        ax.bar(np.arange(len(runs)) + i * width, [100 * drops.get(run, np.nan) for run in runs], width,
+               label=f"{algo} ({suite})")  # fmt: skip
+    ax.axhline(3, color="grey", lw=0.8, ls="--")  # the issue's bar: at most 3 points
+    ax.set_xticks(np.arange(len(runs)) + width * (len(records) - 1) / 2, runs, rotation=20, fontsize=8)
+    ax.set_ylabel("drop in success [points]")
+    ax.set_title("Robustness: the same episodes, nominal minus perturbed")
+    ax.legend(fontsize=7)
+    path = out / "robustness.png"
+    fig.savefig(path, dpi=100)
+    plt.close(fig)
+    return path
+
+
 # ---------------------------------------------------------------------------------------------- main
 def build_tables(results: Path) -> dict[str, str]:
     """Every table the records allow, by block name."""
@@ -405,6 +482,8 @@ def build_tables(results: Path) -> dict[str, str]:
         tables["task2_training"] = training_table(runs)
     if task3 := push_records(results, "task3"):
         tables["task3"] = suite_table(task3, PAPER["task3"])
+    if robustness := robustness_records(results):
+        tables["robustness"] = robustness_table(robustness)
     if (results / "grasp_summary.json").is_file():
         tables["grasping"] = grasp_table(read_json(results / "grasp_summary.json", "grasp summary", ConfigError))
     return tables
@@ -438,5 +517,9 @@ def report(results: str | Path = "results", markdown: str | Path = "RESULTS.md")
     plots.mkdir(parents=True, exist_ok=True)
     suites = {s: push_records(results, s) for s in ("task1", "piles", "cubic", "task3")}
     written = plot_push(suites["task1"], suites, plots)
-    extra = [plot_landing(task2_records(results), plots), plot_training(results, plots)]
+    extra = [
+        plot_landing(task2_records(results), plots),
+        plot_training(results, plots),
+        plot_robustness(robustness_records(results), plots),
+    ]
     return tables, written + [p for p in extra if p]
