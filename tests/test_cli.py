@@ -227,4 +227,4 @@ def test_robustness_writes_the_design_json_fields(tmp_path, capsys) -> None:
     assert (
         main(["eval", "robustness", "--algo", "heuristic,random"]) == 2 and "one push policy" in capsys.readouterr().err
     )
-    assert main(["eval", "task2", "--perturb", "control"]) == 2 and "--perturb" in capsys.readouterr().err
+    assert main(["eval", "grasp-isolated", "--perturb", "control"]) == 2 and "--perturb" in capsys.readouterr().err

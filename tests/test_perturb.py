@@ -83,6 +83,7 @@ def test_each_episode_perturbation_changes_only_its_own_part() -> None:
             "depth_noise": p.depth_bias != 0.0,
             "table_friction": p.table_friction_scale != 1.0,
             "control": not np.array_equal(p.push(push).start, push.start) and p.grasp(grasp) != grasp,
+            "latency": p.release_latency is not None,
         }
         assert [n for n, c in changed.items() if c] == [name], name
         made = p.push(push)
@@ -112,3 +113,24 @@ def test_a_perturbed_episode_is_deterministic_and_a_nominal_one_untouched() -> N
     assert not np.array_equal(perturbed[0].reset(seed=12)[0], obs[2])
     with pytest.raises(ConfigError, match="perturbations"):
         PushGraspEnv(perturbations="depth_noise")
+
+
+def test_throws_take_the_cubes_mass_and_friction_and_a_longer_latency() -> None:
+    import gymnasium as gym
+
+    nominal = gym.make("pushgraspthrow/Throw-v0").unwrapped
+    env = gym.make(
+        "pushgraspthrow/Throw-v0", perturbations=Perturbations.parse("mass=3,friction=3,latency=2")
+    ).unwrapped
+    cube = env.cell.object_bodies[0]
+    base_mass = float(env.cell.model.body_mass[cube])
+    obs_nominal, info_nominal = nominal.reset(seed=4)
+    obs, info = env.reset(seed=4)
+    np.testing.assert_array_equal(obs, obs_nominal)  # the same basket, the same observation
+    p = env.perturbation
+    assert env.cell.model.body_mass[cube] == pytest.approx(base_mass * p.mass_scale) and p.mass_scale != 1.0
+    assert info["latency"] == p.release_latency and 0.0 <= p.release_latency <= 0.15
+    env.reset(seed=5)
+    assert env.cell.model.body_mass[cube] == pytest.approx(base_mass * env.perturbation.mass_scale)  # not compounded
+    latencies = [env.reset(seed=s)[1]["latency"] for s in range(40)]
+    assert max(latencies) > 0.05  # beyond the trained range

@@ -310,9 +310,14 @@ def _eval_grasping(args: argparse.Namespace) -> int:
     return 0
 
 
+def _perturbations(text: str | None):  # -> Perturbations | None (imported lazily: --help stays fast)
+    from pushgraspthrow.perturb import Perturbations
+
+    return Perturbations.parse(text) if text else None
+
+
 def _eval_push(args: argparse.Namespace) -> int:
     from pushgraspthrow.eval.push import LEARNED, POLICIES, evaluate_push
-    from pushgraspthrow.perturb import Perturbations
     from pushgraspthrow.report import plot_push
     from pushgraspthrow.sim.scenario import Scenario
 
@@ -329,7 +334,7 @@ def _eval_push(args: argparse.Namespace) -> int:
         ray=args.ray,
         residual_scope=args.residual_scope,
         grasp_threshold=args.grasp_threshold,
-        perturbations=Perturbations.parse(args.perturb) if args.perturb else None,
+        perturbations=_perturbations(args.perturb),
     )
     out = Path(args.out or f"results/{args.suite}")
     for algo, recs in records.items():
@@ -427,14 +432,14 @@ def _eval(args: argparse.Namespace) -> int:
         raise PgtError(f"--episodes: expected a positive number, got {args.episodes}")
     if args.algo is None:
         args.algo = DEFAULT_EVAL_ALGOS[args.suite]
+    if args.perturb and args.suite.startswith("grasp-"):
+        raise PgtError(f"--perturb: only for the push suites, task2 and robustness, not {args.suite}")
     if args.suite.startswith("grasp-"):
         return _eval_grasping(args)
     if args.suite in PUSH_SUITES:
         return _eval_push(args)
     if args.suite == "robustness":
         return _eval_robustness(args)
-    if args.perturb:
-        raise PgtError(f"--perturb: only for the push suites and robustness, not {args.suite}")
 
     algos = _algo_list(args.algo, POLICIES)
     files = _policy_files(args.policy, LEARNED, algos)
@@ -451,6 +456,7 @@ def _eval(args: argparse.Namespace) -> int:
         workers=args.workers,
         progress=True,
         ray=args.ray,
+        perturbations=_perturbations(args.perturb),
     )
     print(f"{report['suite']}: {args.episodes} throws per policy, seed {args.seed}")
     print("| policy | success | landing error (median) | wall s |")
@@ -691,7 +697,7 @@ def build_parser() -> argparse.ArgumentParser:
     ev.add_argument(
         "--perturb",
         metavar="NAME[=LEVEL],...",
-        help="push suites: run every episode under these perturbations together; robustness: run each "
+        help="push suites, task2: run every episode under these perturbations together; robustness: run each "
         "alone (depth_noise, camera_pose, intrinsics, friction, mass, table_friction, control; "
         "perturb/__init__.py lists the levels, their defaults and why)",
     )

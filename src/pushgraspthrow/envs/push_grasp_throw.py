@@ -84,6 +84,8 @@ class PushGraspThrowEnv(PushGraspEnv):
         if self.cell.scenario.basket is None:
             raise ConfigError("PushGraspThrow-v0: the scenario has no basket (add a 'basket' entry)")
         self.latency = float(self.np_random.uniform(*self.latency_range))
+        if self.perturbation is not None and self.perturbation.release_latency is not None:
+            self.latency = self.perturbation.release_latency
         return obs, {**info, "latency": self.latency}
 
     def _grasp_step(self, push: Any = None) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:

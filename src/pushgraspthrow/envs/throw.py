@@ -14,6 +14,7 @@
 | ``residual_scale`` | (0.3, 0.3, 0.3, 0.3) | full-scale residuals on (j_i [rad], j_f [rad], tau [s], t_r [s]) |
 | ``baskets`` | None | fixed baskets, cycled (instead of the ranges) |
 | ``render_mode`` | None | ``"rgb_array"``: ``render()`` draws the throw |
+| ``perturbations`` | None | a ``perturb.Perturbations``: the cube's ``mass`` and ``friction``, the release ``latency`` |
 
 ## Action space
 ``Box(-1, 1, (4,), float32)``: residuals on the kernel's (j_i, j_f, tau, t_r), scaled by
@@ -60,12 +61,16 @@ import numpy as np
 
 from pushgraspthrow.envs.actions import clip_action, outcome_info
 from pushgraspthrow.errors import ConfigError
+from pushgraspthrow.perturb import EpisodePerturbation, Perturbations
 from pushgraspthrow.sim.cell import WorkCell
 from pushgraspthrow.sim.primitives import PrimitiveConfig, Primitives
 from pushgraspthrow.sim.scenario import BasketSpec, single_object
 from pushgraspthrow.threads import use_one_thread
 from pushgraspthrow.throwing.kernel import ThrowKernel
 from pushgraspthrow.throwing.observation import OBS_HIGH, OBS_LOW, RESIDUAL_SCALE, throw_observation
+
+#: The perturbations' random stream is seeded with (reset seed, this), as PushGrasp-v0's.
+PERTURBATION_STREAM = 0x5EED
 
 
 class ThrowEnv(gym.Env):
@@ -83,6 +88,7 @@ class ThrowEnv(gym.Env):
         residual_scale: tuple[float, float, float, float] = RESIDUAL_SCALE,
         baskets: list[BasketSpec] | None = None,
         render_mode: str | None = None,
+        perturbations: Perturbations | None = None,
     ) -> None:
         use_one_thread()
         self.kernel = kernel if isinstance(kernel, ThrowKernel) else ThrowKernel.load(kernel)
@@ -97,6 +103,10 @@ class ThrowEnv(gym.Env):
         self.scale = np.asarray(residual_scale, dtype=float)
         self.fixed_baskets = baskets
         self.render_mode = render_mode
+        if perturbations is not None and not isinstance(perturbations, Perturbations):
+            raise ConfigError(f"perturbations: expected a Perturbations, got {type(perturbations).__name__}")
+        self.perturbations = perturbations if perturbations is not None and perturbations.active else None
+        self.perturbation: EpisodePerturbation | None = None
         self.action_space = gym.spaces.Box(-1.0, 1.0, (4,), np.float32)
         self.observation_space = gym.spaces.Box(OBS_LOW, OBS_HIGH, dtype=np.float32)
 
@@ -106,6 +116,13 @@ class ThrowEnv(gym.Env):
         if not self.skills.grasp(0.45, 0.0, 0.0, 0.1).ok:
             raise RuntimeError("Throw-v0 set-up: the cube could not be grasped")  # a model bug, not user input
         self._held = self.cell.snapshot()
+        m, cube = self.cell.model, self.cell.object_bodies[0]
+        self._cube_geoms = list(range(m.body_geomadr[cube], m.body_geomadr[cube] + m.body_geomnum[cube]))
+        self._cube_nominal = (
+            float(m.body_mass[cube]),
+            m.body_inertia[cube].copy(),
+            m.geom_friction[self._cube_geoms, 0].copy(),
+        )
         self._episode = 0
         self._renderer = None
         self.basket = start
@@ -123,6 +140,11 @@ class ThrowEnv(gym.Env):
         self.latency = float(rng.uniform(*self.latency_range))
         self._episode += 1
         self.cell.restore(self._held)
+        if self.perturbations is not None:  # its own stream of the seed: the basket and latency draws stay as nominal
+            entropy = [seed, PERTURBATION_STREAM] if seed is not None else int(rng.integers(2**63))
+            p = self.perturbation = EpisodePerturbation.draw(self.perturbations, np.random.default_rng(entropy))
+            p.body(self.cell.model, self.cell.object_bodies[0], self._cube_geoms, self._cube_nominal)
+            self.latency = self.latency if p.release_latency is None else p.release_latency
         self.cell.move_basket(self.basket)
         self.cell.set_arm_configuration(self.skills.throw_configuration(self.kernel.j_i, self.basket))
         k = self.kernel

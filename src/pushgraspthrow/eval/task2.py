@@ -21,6 +21,7 @@ from pushgraspthrow.envs.throw import ThrowEnv
 from pushgraspthrow.errors import ConfigError
 from pushgraspthrow.eval.parallel import map_chunks
 from pushgraspthrow.files import read_json, write_jsonl
+from pushgraspthrow.perturb import Perturbations
 from pushgraspthrow.policies import Policy, as_policy, load_sb3, shipped_path
 from pushgraspthrow.sim.scenario import BasketSpec
 
@@ -124,10 +125,13 @@ def evaluate_task2(
     workers: int = 1,
     progress: bool = False,
     ray: str | None = None,
+    perturbations: Perturbations | None = None,
 ) -> dict[str, Any]:
     """Evaluate each policy on the same throws; write records and plots to ``out_dir`` (records
-    do not depend on ``workers``)."""
+    do not depend on ``workers``); ``perturbations``: Throw-v0's (``perturb``) on every throw."""
     env_kwargs: dict[str, Any] = {"baskets": baskets, **({} if latency else {"latency": (0.0, 0.0)})}
+    if perturbations is not None and perturbations.active:
+        env_kwargs["perturbations"] = perturbations
     suite = "task2" if latency else "task2-no-latency"
     files = policy_files or {}
     for algo in algos:  # unknown names and unreadable files fail here, before any work starts
@@ -153,7 +157,8 @@ def evaluate_task2(
         for algo, records in all_records.items():
             write_jsonl(out / f"{suite}_{algo}_seed{seed}.jsonl", records)
         plot_task2(all_records, out, suite, seed)
-    return {"suite": suite, "seed": seed, "episodes": episodes, "latency": latency, "results": results}
+    perturbed = {"perturbations": perturbations.levels()} if perturbations is not None and perturbations.active else {}
+    return {"suite": suite, "seed": seed, "episodes": episodes, "latency": latency, **perturbed, "results": results}
 
 
 def plot_task2(all_records: dict[str, list[dict[str, Any]]], out: Path, suite: str, seed: int) -> None:

@@ -16,6 +16,7 @@ use them.
 | ``mass`` | every object's mass x s, log-uniform in [1/level, level] | 2 | unknown contents |
 | ``table_friction`` | the table's friction x s, log-uniform in [1/level, level] | 1.5 | another table top |
 | ``control`` | push start / grasp position error std level x 3 mm, direction / jaw angle level x 2 deg | 1 | arm calibration and tracking |
+| ``latency`` | the gripper's release latency uniform in 0 to (1 + level) x 50 ms (trained: 0-50 ms) | 1 | another gripper, a loaded controller |
 """
 
 from pushgraspthrow.perturb.episode import EpisodePerturbation

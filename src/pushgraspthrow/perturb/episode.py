@@ -19,6 +19,7 @@ from pushgraspthrow.sim.scenario import Scenario
 CALIBRATION_M, CALIBRATION_DEG = 0.01, 1.0  #: extrinsic error per axis at level 1
 FOCAL_ERROR, CENTRE_ERROR_PX = 0.01, 2.0  #: intrinsic error at level 1
 CONTROL_M, CONTROL_DEG = 0.003, 2.0  #: control error std at level 1
+NOMINAL_LATENCY = 0.05  #: the release latency's nominal (trained) upper end [s]
 
 
 def _log_uniform(rng: np.random.Generator, level: float) -> float:
@@ -38,6 +39,7 @@ class EpisodePerturbation:
     table_friction_scale: float
     focal_scale: np.ndarray  #: believed fx, fy = true x this
     centre_shift: np.ndarray  #: believed cx, cy = true + this [px]
+    release_latency: float | None  #: this episode's gripper release latency [s] (None: the nominal draw)
 
     @classmethod
     def draw(cls, levels: Perturbations, rng: np.random.Generator) -> EpisodePerturbation:
@@ -52,6 +54,7 @@ class EpisodePerturbation:
             table_friction_scale=_log_uniform(rng, levels.table_friction),
             focal_scale=1 + rng.uniform(-1, 1, 2) * FOCAL_ERROR * levels.intrinsics,
             centre_shift=rng.uniform(-1, 1, 2) * CENTRE_ERROR_PX * levels.intrinsics,
+            release_latency=float(rng.uniform(0, NOMINAL_LATENCY * (1 + levels.latency))) if levels.latency else None,
         )
 
     # ---------------------------------------------------------------- the world
@@ -69,6 +72,16 @@ class EpisodePerturbation:
         """Scale the table's friction in a freshly built cell's model."""
         if self.table_friction_scale != 1.0:
             model.geom_friction[model.geom("table").id, 0] *= self.table_friction_scale
+
+    def body(
+        self, model: mujoco.MjModel, body: int, geoms: list[int], nominal: tuple[float, np.ndarray, np.ndarray]
+    ) -> None:
+        """Set one object's mass (and inertia, alike) and friction to its ``nominal`` (mass, inertia, geom
+        frictions) scaled: for a cell that lives across episodes (Throw-v0's held cube)."""
+        mass, inertia, friction = nominal
+        model.body_mass[body] = mass * self.mass_scale
+        model.body_inertia[body] = inertia * self.mass_scale
+        model.geom_friction[geoms, 0] = friction * self.friction_scale
 
     # ---------------------------------------------------------------- the camera
     def believed_intrinsics(self, k: CameraIntrinsics) -> CameraIntrinsics:

@@ -16,6 +16,7 @@ DEFAULT_LEVELS = {
     "mass": 2.0,
     "table_friction": 1.5,
     "control": 1.0,
+    "latency": 1.0,
 }
 #: Levels above these are refused: past them the perturbation is no longer a real cell's.
 MAX_LEVELS = {
@@ -26,6 +27,7 @@ MAX_LEVELS = {
     "mass": 4,
     "table_friction": 4,
     "control": 5,
+    "latency": 5,
 }
 #: Scale perturbations are off at level 1 (x1), the others at 0.
 SCALES = ("friction", "mass", "table_friction")
@@ -42,6 +44,7 @@ class Perturbations:
     mass: float = 1.0
     table_friction: float = 1.0
     control: float = 0.0
+    latency: float = 0.0
 
     def __post_init__(self) -> None:
         for name, value in self.levels().items():
