@@ -108,3 +108,51 @@ def test_norm_relu_bounds_what_a_layer_hands_on() -> None:
     out = NormReLU()(x)
     assert out.shape == x.shape and (out >= 0).all() and out.pow(2).sum(dim=1).max() <= 256 + 1e-3
     assert torch.allclose(NormReLU()(x * 7 + 3), out, atol=1e-4)  # the scale of the input is gone
+
+
+class _TimedPushShapes(_PushShapes):
+    observation_space = gym.spaces.Box(-np.inf, np.inf, (MAP_SIDE * MAP_SIDE + 12,), np.float32)
+
+
+@pytest.mark.parametrize("algo", ["sac", "ddpg"])
+def test_the_paper_actor_is_blind_to_the_push_count_and_the_critic_is_not(algo: str, tmp_path) -> None:
+    from stable_baselines3 import DDPG, SAC
+
+    from pushgraspthrow.errors import ConfigError
+    from pushgraspthrow.policies import load_sb3
+    from pushgraspthrow.rl.policies import POLICIES
+    from pushgraspthrow.rl.train import policy_kwargs
+
+    config = TrainConfig.default("push", algo).replace(net_arch=[16, 16], policy="paper_actor")
+    cls = {"sac": SAC, "ddpg": DDPG}[algo]
+    model = cls(POLICIES["paper_actor"][algo], _TimedPushShapes(), buffer_size=10, seed=0, device="cpu",
+                policy_kwargs=policy_kwargs(config))  # fmt: skip
+    assert model.actor.features_extractor.features_dim + 1 == model.critic.features_extractor.features_dim
+    obs = torch.rand(4, MAP_SIDE * MAP_SIDE + 12)
+    later = obs.clone()
+    later[:, -1] = 0.8  # four pushes made
+    with torch.no_grad():
+        assert (
+            torch.equal(model.actor(obs), model.actor(later))
+            if algo == "ddpg"
+            else torch.equal(model.actor(obs, deterministic=True), model.actor(later, deterministic=True))
+        )
+        action = torch.zeros(4, 4)
+        assert not torch.allclose(model.critic(obs, action)[0], model.critic(later, action)[0])
+    model.save(tmp_path / "m.zip")
+    assert type(load_sb3(tmp_path / "m.zip", algo).policy) is POLICIES["paper_actor"][algo]
+    other = "ddpg" if algo == "sac" else "sac"
+    with pytest.raises(ConfigError, match=f"a {algo.upper()} model"):
+        load_sb3(tmp_path / "m.zip", other)
+    with pytest.raises(ConfigError, match="push_cnn"):
+        config.replace(features="flat")
+
+
+def test_time_in_state_ends_the_observation_with_the_pushes_made() -> None:
+    from pushgraspthrow.envs.push_grasp import PushGraspEnv
+
+    env = PushGraspEnv(jaw_check=True, grasp_threshold=0.1, sim="fast", time_in_state=True, beta="network")
+    obs, _ = env.reset(seed=2)
+    assert obs.shape == (2512,) and obs[-1] == 0.0 and env.observation_space.contains(obs)
+    obs, *_ = env.step(np.array([-0.9, -0.9, 0.0, -1.0], np.float32))  # a short push in a corner: no grasp yet
+    assert obs[-1] == pytest.approx(1 / 5)

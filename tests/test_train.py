@@ -108,8 +108,9 @@ def test_bad_config_file(tmp_path) -> None:
         TrainConfig.default("push", "td3")
 
 
-@pytest.mark.parametrize(("name", "obs_dim"), [("push_sac", 2511), ("push_ddpg", 2511)])
+@pytest.mark.parametrize(("name", "obs_dim"), [("push_sac", 2512), ("push_ddpg", 2512)])
 def test_push_configs_build_the_paper_env(name: str, obs_dim: int) -> None:
+    """The paper's state, plus the push count that only the critic reads (``policy: paper_actor``)."""
     import gymnasium as gym
 
     task, algo = name.split("_")
@@ -122,7 +123,7 @@ def test_push_configs_build_the_paper_env(name: str, obs_dim: int) -> None:
         [256, 256],
     )  # the paper's hyperparameters
     env = gym.make(config.env_id, **config.env_kwargs)
-    assert env.observation_space.shape == (obs_dim,)
+    assert env.observation_space.shape == (obs_dim,) and config.policy == "paper_actor"
 
 
 def test_named_crop_config_is_compact() -> None:

@@ -45,6 +45,7 @@ class PushGraspConfig:
     grasp_core: float = CORE_FRACTION
     action_penalty: float = 0.0
     sim: str = "full"
+    time_in_state: bool = False
 
     def __post_init__(self) -> None:
         for name, allowed in (
@@ -56,8 +57,9 @@ class PushGraspConfig:
         ):
             if getattr(self, name) not in allowed:
                 raise ConfigError(f"{name}: expected one of {allowed}, got {getattr(self, name)!r}")
-        if not isinstance(self.jaw_check, bool):
-            raise ConfigError(f"jaw_check: expected true or false, got {self.jaw_check!r}")
+        for name in ("jaw_check", "time_in_state"):
+            if not isinstance(getattr(self, name), bool):
+                raise ConfigError(f"{name}: expected true or false, got {getattr(self, name)!r}")
         if not isinstance(self.max_pushes, int) or isinstance(self.max_pushes, bool) or self.max_pushes < 1:
             raise ConfigError(f"max_pushes: expected a positive integer, got {self.max_pushes!r}")
         checks = (

@@ -65,6 +65,7 @@ can raise step by step (the same without the jaw check).
 | ``sim`` | ``"full"`` | ``"full"`` (the UR5e arm) or ``"fast"`` (the gripper alone, for training) |
 | ``grasp_net`` | the shipped network | a ``(heightmap, mask) -> GraspMaps`` callable |
 | ``primitive_config`` | None | the motion primitives' settings (``sim.primitives.PrimitiveConfig``) |
+| ``time_in_state`` | False | the observation ends with the pushes made over ``max_pushes`` |
 | ``render_mode`` | None | ``"rgb_array"``: ``render()`` draws the overview camera |
 | ``perturbations`` | None | a ``perturb.Perturbations``: the camera's, the calibration's, the arm's and the physics' errors |
 
@@ -91,7 +92,10 @@ numbers; ``crop``: 256 qualities + 256 heights [dm] + the same 11 numbers:
 | -3 .. -1 | target grasp quality before the last push, after it, and their difference | - |
 
 With ``action="residual"`` five more numbers follow: the proposed push's start relative to the
-target (x, y [m]), the cosine and sine of its direction and its length [m].
+target (x, y [m]), the cosine and sine of its direction and its length [m]. With ``time_in_state``
+one more ends the observation: the pushes made so far over ``max_pushes`` (the paper's state does not
+say how many pushes are left; a critic that cannot tell the last push, whose return ends, from the
+first diverges: RESULTS.md, issue #33; ``rl.policies`` keeps it from the paper-state actor).
 
 ## Reward
 1.0 for a successful grasp of the target. After a push: if the target's grasp quality
@@ -216,6 +220,8 @@ class PushGraspEnv(gym.Env):
         )
         if c.action == "residual":
             low, high = np.concatenate([low, [-0.5, -0.5, -1, -1, 0]]), np.concatenate([high, [0.5, 0.5, 1, 1, 0.3]])
+        if c.time_in_state:
+            low, high = np.append(low, 0.0), np.append(high, 1.0)
         low, high = low.astype(np.float32), high.astype(np.float32)
         self.observation_space = gym.spaces.Box(low, high, dtype=np.float32)
         self.cell: WorkCell | None = None
@@ -541,6 +547,8 @@ class PushGraspEnv(gym.Env):
             numbers = np.concatenate(
                 [numbers, p.start[:2] - v.anchor[:2], [math.cos(p.direction), math.sin(p.direction), p.length]]
             )
+        if self.config.time_in_state:
+            numbers = np.append(numbers, self.pushes / self.max_pushes)
         obs = np.concatenate([image, numbers]).astype(np.float32)
         return np.clip(obs, self.observation_space.low, self.observation_space.high)
 

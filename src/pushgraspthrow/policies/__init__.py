@@ -29,9 +29,12 @@ def _saved_algo(path: Path) -> str | None:
     """The algorithm a model file was saved by, from its ``data`` entry (None: cannot tell)."""
     try:
         with zipfile.ZipFile(path) as archive:
-            module = json.loads(archive.read("data"))["policy_class"]["__module__"]
+            policy_class = json.loads(archive.read("data"))["policy_class"]
+            module = policy_class["__module__"]
     except (zipfile.BadZipFile, KeyError, TypeError, ValueError, OSError):
         return None
+    if policy_class.get("algo") in _POLICY_MODULES:  # the package's own policies (rl.policies) name it
+        return policy_class["algo"]
     return next((algo for algo, name in _POLICY_MODULES.items() if name == module), module)
 
 

@@ -45,6 +45,9 @@ class TrainConfig:
     features: str = "flat"
     #: hidden layers as ReLU after a parameter-free layer norm (``rl.features.NormReLU``) instead of ReLU
     layer_norm: bool = False
+    #: "MlpPolicy" (SB3's) or "paper_actor" (``rl.policies``: with ``time_in_state`` only the critic reads
+    #: the push count; needs ``features: push_cnn``)
+    policy: str = "MlpPolicy"
     action_noise_sigma: float = 0.1  #: DDPG exploration noise (Gaussian, in action units)
     ent_coef: str | float = "auto"  #: SAC entropy coefficient: "auto" (learned, the paper's SB3 default) or fixed
     #: "zero": the actor starts at the zero action (SAC: exploration std 0.2), so that a residual
@@ -94,6 +97,12 @@ class TrainConfig:
             raise ConfigError(f"actor_init: expected 'default' or 'zero', got {self.actor_init!r}")
         if not isinstance(self.actor_warmup, int) or isinstance(self.actor_warmup, bool) or self.actor_warmup < 0:
             raise ConfigError(f"actor_warmup: expected a non-negative integer, got {self.actor_warmup!r}")
+        from pushgraspthrow.rl.policies import POLICIES
+
+        if self.policy not in POLICIES:
+            raise ConfigError(f"policy: expected one of {sorted(POLICIES)}, got {self.policy!r}")
+        if self.policy == "paper_actor" and self.features != "push_cnn":
+            raise ConfigError("policy: paper_actor needs features: push_cnn (its actor drops the push count there)")
         if not isinstance(self.layer_norm, bool):
             raise ConfigError(f"layer_norm: expected true or false, got {self.layer_norm!r}")
         if not isinstance(self.bootstrap_truncation, bool):

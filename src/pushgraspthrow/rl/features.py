@@ -40,16 +40,18 @@ def number_scaling() -> tuple[np.ndarray, np.ndarray]:
 
 
 class PushStateFeatures(BaseFeaturesExtractor):
-    """The paper's push state -> CNN features of the grasp map + the 11 numbers in action units."""
+    """The paper's push state -> CNN features of the grasp map + the 11 numbers in action units (+ the
+    push count of ``time_in_state``, where the observation has it and ``see_time``)."""
 
-    def __init__(self, observation_space: gym.spaces.Box) -> None:
-        expected = MAP_SIDE * MAP_SIDE + N_NUMBERS
-        if observation_space.shape != (expected,):
+    def __init__(self, observation_space: gym.spaces.Box, see_time: bool = True) -> None:
+        paper = MAP_SIDE * MAP_SIDE + N_NUMBERS
+        if observation_space.shape not in ((paper,), (paper + 1,)):
             raise ConfigError(
-                f"features: push_cnn reads the paper's {expected}-number push state "
-                f"(PushGrasp-v0 with state: paper, action: paper), got shape {observation_space.shape}"
+                f"features: push_cnn reads the paper's {paper}-number push state (PushGrasp-v0 with state: paper, "
+                f"action: paper; {paper + 1} with time_in_state), got shape {observation_space.shape}"
             )
-        super().__init__(observation_space, CNN_FEATURES + N_NUMBERS)
+        self.n_read = N_NUMBERS + int(see_time and observation_space.shape[0] == paper + 1)
+        super().__init__(observation_space, CNN_FEATURES + self.n_read)
         # the best grasp in each 16 mm cell first: a third of the cost of convolving 8 mm cells,
         # and as good a predictor of a push's grasp on the replay data (RESULTS.md, attempt 4)
         self.cnn = nn.Sequential(
@@ -63,13 +65,14 @@ class PushStateFeatures(BaseFeaturesExtractor):
             nn.ReLU(),
         )
         offset, scale = number_scaling()
+        offset, scale = np.append(offset, 0.0)[: self.n_read], np.append(scale, 1.0)[: self.n_read]
         self.register_buffer("offset", torch.as_tensor(offset, dtype=torch.float32))
         self.register_buffer("scale", torch.as_tensor(scale, dtype=torch.float32))
 
     def forward(self, observations: torch.Tensor) -> torch.Tensor:
         n_map = MAP_SIDE * MAP_SIDE
         grasp_map = observations[:, :n_map].reshape(-1, 1, MAP_SIDE, MAP_SIDE)
-        numbers = (observations[:, n_map:] - self.offset) / self.scale
+        numbers = (observations[:, n_map : n_map + self.n_read] - self.offset) / self.scale
         return torch.cat([self.cnn(grasp_map), numbers], dim=1)
 
 

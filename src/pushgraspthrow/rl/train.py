@@ -41,6 +41,7 @@ from pushgraspthrow.errors import ConfigError
 from pushgraspthrow.provenance import environment, git_revision, policy_sha256
 from pushgraspthrow.rl.config import TrainConfig
 from pushgraspthrow.rl.features import FEATURES, NormReLU
+from pushgraspthrow.rl.policies import POLICIES
 
 ALGO_CLASSES = {"sac": SAC, "ddpg": DDPG}
 
@@ -226,7 +227,7 @@ class Run:
         else:
             n = env.action_space.shape[0]
             kwargs["action_noise"] = NormalActionNoise(np.zeros(n), cfg.action_noise_sigma * np.ones(n))
-        return speed_up_updates(ALGO_CLASSES[cfg.algo]("MlpPolicy", env, **kwargs))
+        return speed_up_updates(ALGO_CLASSES[cfg.algo](POLICIES[cfg.policy][cfg.algo], env, **kwargs))
 
     def _load_checkpoint(self, env: gym.Env) -> Any:
         try:

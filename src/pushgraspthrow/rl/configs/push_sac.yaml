@@ -21,7 +21,14 @@ env_id: pushgraspthrow/PushGrasp-v0
 algo: sac
 total_timesteps: 100000
 seed: 0
-env_kwargs: {state: paper, action: paper, sim: fast, jaw_check: true, grasp_threshold: 0.1, beta: network}
+env_kwargs: {state: paper, action: paper, sim: fast, jaw_check: true, grasp_threshold: 0.1, beta: network,
+             time_in_state: true}
+# The critic also reads how many of the 5 pushes were made (time_in_state; policy: paper_actor keeps the
+# actor on the paper's 2511 numbers): the paper's state cannot tell the last push, whose return ends,
+# from the first, so the 5-push end could not anchor the critic's values, and the greedy max inflated
+# them (DDPG, attempt 4b: Q 1.2 on the buffer's own pushes whose returns average -0.09, at every push
+# alike; RESULTS.md, issue #33, attempt 6).
+policy: paper_actor
 learning_rate: 3.0e-4
 batch_size: 256
 gamma: 0.99

@@ -12,6 +12,7 @@ from typing import Any
 
 from pushgraspthrow.rl.config import TrainConfig
 from pushgraspthrow.rl.features import FEATURES, NormReLU
+from pushgraspthrow.rl.policies import POLICIES
 
 #: The env ids rl-zoo gets hyperparameters for, by the task whose shipped config they come from.
 TASKS = {"pushgraspthrow/Throw-v0": "throw", "pushgraspthrow/PushGrasp-v0": "push"}
@@ -21,7 +22,7 @@ def zoo_hyperparams(config: TrainConfig) -> dict[str, Any]:
     """One env's entry of an rl-zoo hyperparameter file, from a training config."""
     entry: dict[str, Any] = {
         "n_timesteps": config.total_timesteps,
-        "policy": "MlpPolicy",
+        "policy": POLICIES[config.policy][config.algo],
         "learning_rate": config.learning_rate,
         "buffer_size": config.buffer_size,
         "batch_size": config.batch_size,
