@@ -284,3 +284,20 @@ def test_evaluation_rebuilds_the_env_config_a_run_trained_in(tmp_path) -> None:
     assert json.loads((out / "meta.json").read_text())["env_config"] == trained.to_dict()
     rebuilt = policy_env_config("ddpg", out / "model.zip")
     assert rebuilt == trained.replace(sim="full") and rebuilt.grasp_threshold == 0.3 and rebuilt.max_pushes == 3
+
+
+def test_critic_probe_reads_each_pushs_return_and_index() -> None:
+    """``benchmarks/critic_vs_returns.py``: the discounted return after each transition, episode by episode."""
+    import importlib.util
+    from pathlib import Path
+
+    import numpy as np
+
+    path = Path(__file__).resolve().parents[1] / "benchmarks" / "critic_vs_returns.py"
+    spec = importlib.util.spec_from_file_location("critic_vs_returns", path)
+    probe = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(probe)
+    rewards, dones = np.array([-0.1, -0.1, 1.0, -0.1, 1.0]), np.array([0, 0, 1, 0, 1], bool)
+    returns, index = probe.episode_returns(rewards, dones, 0.5)
+    np.testing.assert_allclose(returns, [-0.1 - 0.05 + 0.25, -0.1 + 0.5, 1.0, -0.1 + 0.5, 1.0])
+    assert index.tolist() == [0, 1, 2, 0, 1]
