@@ -20,9 +20,9 @@ from pathlib import Path
 import numpy as np
 import torch
 
-from pushgraspthrow.policies import load_sb3
 from pushgraspthrow.rl.config import TrainConfig
 from pushgraspthrow.threads import use_one_thread
+from pushgraspthrow.weights import load_sb3
 
 
 def episode_returns(rewards: np.ndarray, dones: np.ndarray, gamma: float) -> tuple[np.ndarray, np.ndarray]:

@@ -18,8 +18,9 @@ from pathlib import Path
 
 import numpy as np
 
-from pushgraspthrow.eval.push import POLICIES, make_env, make_push_policy, policy_env_config, run_episode
+from pushgraspthrow.eval.push import make_env, policy_env_config, run_episode
 from pushgraspthrow.eval.suites import suite_scenario
+from pushgraspthrow.policies.push import POLICIES, make_push_policy
 from pushgraspthrow.threads import use_one_thread
 
 #: Fields that say which episode a record is, not how it went.

@@ -28,9 +28,10 @@ import numpy as np
 
 from pushgraspthrow.eval.grasping import plot_reliability, reliability
 from pushgraspthrow.eval.parallel import map_chunks
-from pushgraspthrow.eval.push import grasp_failure, make_env, make_push_policy, policy_env_config
+from pushgraspthrow.eval.push import grasp_failure, make_env, policy_env_config
 from pushgraspthrow.eval.suites import suite_scenario
 from pushgraspthrow.files import write_json, write_jsonl
+from pushgraspthrow.policies.push import make_push_policy
 from pushgraspthrow.provenance import git_revision
 from pushgraspthrow.pushing.view import View
 from pushgraspthrow.scenes import VISIBILITY_CLASSES

@@ -131,7 +131,7 @@ def test_bad_seeds_are_refused(argv, capsys) -> None:
 
 
 def test_wrong_kind_of_model_file_is_named(tmp_path, capsys) -> None:
-    from pushgraspthrow.policies import shipped_path
+    from pushgraspthrow.weights import shipped_path
 
     throw_sac, push_ddpg = str(shipped_path("throw", "sac")), str(shipped_path("push", "ddpg"))
     line = _refused(["eval", "task2", "--algo", "ddpg", "--policy", f"ddpg={throw_sac}", "--episodes", "1"], capsys)
@@ -149,7 +149,7 @@ def test_wrong_kind_of_model_file_is_named(tmp_path, capsys) -> None:
 
 
 def test_a_policy_file_for_an_algo_not_evaluated_is_refused(capsys) -> None:
-    from pushgraspthrow.policies import shipped_path
+    from pushgraspthrow.weights import shipped_path
 
     line = _refused(["eval", "task2", "--algo", "kernel", "--policy", f"sac={shipped_path('throw', 'sac')}"], capsys)
     assert "sac is not evaluated" in line

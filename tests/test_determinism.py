@@ -5,9 +5,9 @@ from __future__ import annotations
 import numpy as np
 
 from pushgraspthrow.envs.push_grasp_throw import PushGraspThrowEnv
-from pushgraspthrow.eval.push_baselines import HeuristicPush
 from pushgraspthrow.grasping.analytic import JawFitScorer
 from pushgraspthrow.pipeline import run_pipeline
+from pushgraspthrow.policies.push import HeuristicPush
 from pushgraspthrow.scenes import sample_cubic
 from pushgraspthrow.sim.scenario import sample_basket
 

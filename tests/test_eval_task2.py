@@ -8,7 +8,7 @@ import pytest
 
 from pushgraspthrow.errors import ConfigError, ScenarioError
 from pushgraspthrow.eval.task2 import evaluate_task2, load_baskets
-from pushgraspthrow.policies import load_sb3
+from pushgraspthrow.weights import load_sb3
 
 
 def test_baselines_report_the_design_fields(tmp_path) -> None:

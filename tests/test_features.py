@@ -119,9 +119,9 @@ def test_the_paper_actor_is_blind_to_the_push_count_and_the_critic_is_not(algo: 
     from stable_baselines3 import DDPG, SAC
 
     from pushgraspthrow.errors import ConfigError
-    from pushgraspthrow.policies import load_sb3
     from pushgraspthrow.rl.policies import POLICIES
     from pushgraspthrow.rl.train import policy_kwargs
+    from pushgraspthrow.weights import load_sb3
 
     config = TrainConfig.default("push", algo).replace(net_arch=[16, 16], policy="paper_actor")
     cls = {"sac": SAC, "ddpg": DDPG}[algo]

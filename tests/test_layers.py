@@ -10,13 +10,14 @@ SRC = Path(__file__).resolve().parents[1] / "src" / "pushgraspthrow"
 #: Lowest first. A module may import its own part and anything in a lower layer.
 LAYERS = (
     {"errors"},
-    {"files", "threads", "provenance", "paper", "policies", "cluster"},
+    {"files", "threads", "provenance", "paper", "weights", "cluster"},
     {"sim"},
     {"perception"},
     {"grasping"},
     {"throwing", "pushing", "scenes", "viz"},
     {"perturb"},
     {"envs"},
+    {"policies"},
     {"rl"},
     {"eval"},
     {"pipeline", "report"},

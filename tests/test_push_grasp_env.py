@@ -14,10 +14,10 @@ from pushgraspthrow.envs.config import preset
 from pushgraspthrow.envs.push_grasp import GRASP_THRESHOLD, PushGraspEnv, improvement_reward
 from pushgraspthrow.errors import ActionError, ConfigError
 from pushgraspthrow.eval.push import NO_PROVENANCE_ENV, policy_env_config, run_episode, summarize
-from pushgraspthrow.eval.push_baselines import HeuristicPush, RandomPush
 from pushgraspthrow.eval.suites import jitter, sample_pile, shipped_task1_dir, task1_scenarios
 from pushgraspthrow.grasping.analytic import JawFitScorer
 from pushgraspthrow.grasping.first_look import CLEAR_GRASP_THRESHOLD
+from pushgraspthrow.policies.push import HeuristicPush, RandomPush
 from pushgraspthrow.pushing.push import Push
 from pushgraspthrow.sim.scenario import Scenario
 
@@ -345,7 +345,7 @@ def test_a_learned_residual_corrects_the_rules_pushes_only_while_the_target_is_f
     one, and of a drag."""
     from types import SimpleNamespace
 
-    from pushgraspthrow.eval.push import VisibleTargetResidual, make_push_policy
+    from pushgraspthrow.policies.push import VisibleTargetResidual, make_push_policy
 
     env = SimpleNamespace(view=None, action_space=SimpleNamespace(shape=(4,)))
     policy = VisibleTargetResidual(lambda obs: np.full(4, 0.5, np.float32), env)

@@ -7,7 +7,7 @@ import json
 import pytest
 
 from pushgraspthrow.eval.task2 import evaluate_task2
-from pushgraspthrow.policies import shipped_path
+from pushgraspthrow.weights import shipped_path
 
 
 @pytest.mark.parametrize("algo", ["sac", "ddpg"])
@@ -26,7 +26,8 @@ def test_shipped_push_policy_loads_with_its_env_and_acts(algo: str) -> None:
 
     from pushgraspthrow.envs.config import preset
     from pushgraspthrow.envs.push_grasp import PushGraspEnv
-    from pushgraspthrow.eval.push import make_push_policy, policy_env_config
+    from pushgraspthrow.eval.push import policy_env_config
+    from pushgraspthrow.policies.push import make_push_policy
 
     meta = json.loads(shipped_path("push", algo).with_suffix(".json").read_text())
     assert meta["algo"] == algo and meta["env_id"] == "pushgraspthrow/PushGrasp-v0" and meta["git"]

@@ -10,9 +10,9 @@ import pushgraspthrow  # noqa: F401  (registers the envs)
 from pushgraspthrow.envs.push_grasp_throw import PushGraspThrowEnv
 from pushgraspthrow.errors import ConfigError
 from pushgraspthrow.eval.push import evaluate_push, run_episode
-from pushgraspthrow.eval.push_baselines import HeuristicPush
 from pushgraspthrow.eval.suites import suite_episodes
 from pushgraspthrow.grasping.analytic import JawFitScorer
+from pushgraspthrow.policies.push import HeuristicPush
 from pushgraspthrow.sim.scenario import sample_basket, single_object
 
 

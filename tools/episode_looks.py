@@ -18,8 +18,9 @@ import imageio.v2 as imageio
 import numpy as np
 import torch
 
-from pushgraspthrow.eval.push import make_env, make_push_policy, policy_env_config, run_episode
+from pushgraspthrow.eval.push import make_env, policy_env_config, run_episode
 from pushgraspthrow.eval.suites import suite_rows, suite_scenario
+from pushgraspthrow.policies.push import make_push_policy
 from pushgraspthrow.viz import perception_panel
 
 

@@ -19,17 +19,18 @@ def _demo(args: argparse.Namespace) -> int:
     import gymnasium as gym
 
     from pushgraspthrow.envs.push_grasp_throw import PushGraspThrowEnv
-    from pushgraspthrow.eval.push import make_push_policy, policy_env_config
+    from pushgraspthrow.eval.push import policy_env_config
     from pushgraspthrow.eval.task2 import make_policy
     from pushgraspthrow.perception.camera import RayCastCamera
     from pushgraspthrow.pipeline import run_pipeline
-    from pushgraspthrow.policies import shipped_path
+    from pushgraspthrow.policies.push import make_push_policy
     from pushgraspthrow.scenes import sample_cubic
     from pushgraspthrow.sim.cell import WorkCell
     from pushgraspthrow.sim.scenario import Scenario, sample_basket
     from pushgraspthrow.throwing.controller import ThrowController
     from pushgraspthrow.throwing.kernel import ThrowKernel
     from pushgraspthrow.viz import SlowMotionThrows, VideoRecorder, perception_panel, save_topdown
+    from pushgraspthrow.weights import shipped_path
 
     wall0 = time.perf_counter()
     rng = np.random.default_rng(args.seed)
@@ -317,7 +318,8 @@ def _perturbations(text: str | None):  # -> Perturbations | None (imported lazil
 
 
 def _eval_push(args: argparse.Namespace) -> int:
-    from pushgraspthrow.eval.push import LEARNED, POLICIES, evaluate_push
+    from pushgraspthrow.eval.push import evaluate_push
+    from pushgraspthrow.policies.push import LEARNED, POLICIES
     from pushgraspthrow.report import plot_push
     from pushgraspthrow.sim.scenario import Scenario
 
@@ -362,9 +364,9 @@ def _eval_push(args: argparse.Namespace) -> int:
 
 
 def _eval_robustness(args: argparse.Namespace) -> int:
-    from pushgraspthrow.eval.push import LEARNED, POLICIES
     from pushgraspthrow.eval.robustness import evaluate_robustness
     from pushgraspthrow.perturb import Perturbations
+    from pushgraspthrow.policies.push import LEARNED, POLICIES
 
     if len(_algo_list(args.algo, POLICIES)) != 1:
         raise PgtError(f"robustness: --algo names one push policy of {list(POLICIES)}, got {args.algo!r}")

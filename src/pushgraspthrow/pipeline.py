@@ -5,7 +5,7 @@ One episode of :class:`~pushgraspthrow.envs.push_grasp_throw.PushGraspThrowEnv` 
 perception, grasp network and push-or-grasp rule are those of Task 1's PushGrasp-v0, and its
 throw a :class:`~pushgraspthrow.throwing.controller.ThrowController`), logged decision by
 decision. The push policy is any ``obs -> action`` callable (a learned SB3 policy via
-:func:`~pushgraspthrow.policies.as_policy`, or a baseline).
+:func:`~pushgraspthrow.weights.as_policy`, or a baseline).
 """
 
 from __future__ import annotations
@@ -17,10 +17,10 @@ from typing import Any
 import numpy as np
 
 from pushgraspthrow.envs.push_grasp_throw import PushGraspThrowEnv
-from pushgraspthrow.policies import Policy
 from pushgraspthrow.sim.cell import WorkCell
 from pushgraspthrow.sim.primitives import PrimitiveResult
 from pushgraspthrow.sim.scenario import Scenario
+from pushgraspthrow.weights import Policy
 
 
 @dataclass

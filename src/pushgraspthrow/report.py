@@ -390,8 +390,8 @@ def plot_training(results: Path, out: Path) -> Path | None:
 # ---------------------------------------------------------------------------------------------- robustness
 def robustness_records(results: Path) -> dict[tuple[str, str], dict[str, list[dict[str, Any]]]]:
     """``{(suite, algo): {run: records}}`` of the robustness suite (``nominal`` first)."""
-    from pushgraspthrow.eval.push import POLICIES
     from pushgraspthrow.eval.suites import PUSH_SUITES
+    from pushgraspthrow.policies.push import POLICIES
 
     name = re.compile(rf"({'|'.join(PUSH_SUITES)})_({'|'.join(POLICIES)})_(.+)_seed\d+")
     out: dict[tuple[str, str], dict[str, list[dict[str, Any]]]] = {}

@@ -51,7 +51,7 @@ THROW_GRASP_CORE = 0.35
 
 def shipped_thrower() -> ThrowController:
     """The shipped SAC throw policy on the shipped kernel."""
-    from pushgraspthrow.policies import as_policy, load_sb3, shipped_path
+    from pushgraspthrow.weights import as_policy, load_sb3, shipped_path
 
     return ThrowController(as_policy(load_sb3(shipped_path("throw", "sac"), "sac")), ThrowKernel.load())
 

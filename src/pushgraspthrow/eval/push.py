@@ -2,7 +2,7 @@
 
 Push policies: ``sac`` / ``ddpg`` (shipped as ``policies/push_<algo>.zip`` with the env
 configuration they were trained in, or given files), ``random`` and ``heuristic`` (see
-:mod:`pushgraspthrow.eval.push_baselines`). Every policy sees the same episodes. Per-episode
+:mod:`pushgraspthrow.policies.push`). Every policy sees the same episodes. Per-episode
 records keep the row (scenario or visibility class), pushes, grasps, outcome and failure class,
 so the paper's Tables II/III can be rebuilt without rerunning.
 """
@@ -23,8 +23,9 @@ from pushgraspthrow.errors import ConfigError
 from pushgraspthrow.eval.parallel import map_chunks
 from pushgraspthrow.eval.suites import suite_plan, suite_scenes
 from pushgraspthrow.files import read_json
-from pushgraspthrow.policies import Policy, as_policy, load_sb3, shipped_path
+from pushgraspthrow.policies.push import LEARNED, check_residual_scope, make_push_policy
 from pushgraspthrow.sim.scenario import Scenario
+from pushgraspthrow.weights import Policy, load_sb3, shipped_path
 
 if TYPE_CHECKING:  # the envs pull in the grasp network (torch); `pgt report` needs only summarize
     from pushgraspthrow.envs.push_grasp import PushGraspEnv
@@ -33,8 +34,6 @@ if TYPE_CHECKING:  # the envs pull in the grasp network (torch); `pgt report` ne
     from pushgraspthrow.pushing.view import View
     from pushgraspthrow.sim.primitives import PrimitiveResult
 
-LEARNED = ("sac", "ddpg")
-POLICIES = (*LEARNED, "random", "heuristic")
 FAILURES = ("target_out_of_workspace", "inaccurate_grasp", "push_budget_exhausted", "throw_miss", "unstable_simulation")
 #: Every evaluation grasps only where the jaws come down clear (the ``evaluated`` preset, with the
 #: clear grasp's threshold calibrated in RESULTS.md; PushGrasp-v0's own ``paper`` preset is the paper's
@@ -46,37 +45,6 @@ NO_PROVENANCE_ENV = EVALUATED.replace(state="crop", action="target")
 #: Where the baselines act: random pushes start 3-12 cm from the target; the rule acts through the
 #: residual action, whose zero action is exactly its push (the target action would clip it).
 BASELINE_ENV = {"random": NO_PROVENANCE_ENV, "heuristic": EVALUATED.replace(state="crop", action="residual")}
-#: Where a learned residual policy's correction is used: ``visible``, only while the target is
-#: fully visible and the rule proposes a straight push (elsewhere the zero correction, i.e. the
-#: rule's own push or drag: a drag out is the one the rule checked on its prediction, and the shipped
-#: DDPG and the cubic-trained SAC seeds were trained on fully visible cubic targets, before the rule
-#: dragged; every result in RESULTS.md, the mixed-scene SAC's too, is measured in this scope), or
-#: ``all``, everywhere.
-RESIDUAL_SCOPES = ("visible", "all")
-
-
-class VisibleTargetResidual:
-    """A residual push policy whose correction applies only to the rule's straight pushes while the
-    target is fully visible (seen >= ``pushing.view.PARTLY_HIDDEN`` of its top); on a covered or
-    hidden target, and to a drag, it returns the zero correction, so the rule's move is made as it
-    stands."""
-
-    def __init__(self, policy: Policy, env: PushGraspEnv) -> None:
-        from pushgraspthrow.pushing.view import PARTLY_HIDDEN
-
-        self.policy, self.env, self.fully_visible = policy, env, PARTLY_HIDDEN
-
-    def __call__(self, obs: np.ndarray) -> np.ndarray:
-        target, proposal = self.env.view.target, self.env.view.proposal
-        if target.visible and target.visibility >= self.fully_visible and not proposal.drag:
-            return self.policy(obs)
-        return np.zeros(self.env.action_space.shape, np.float32)
-
-
-def check_residual_scope(residual_scope: str) -> None:
-    """Raise a ConfigError unless ``residual_scope`` is one of ``RESIDUAL_SCOPES``."""
-    if residual_scope not in RESIDUAL_SCOPES:
-        raise ConfigError(f"residual scope: expected one of {RESIDUAL_SCOPES}, got {residual_scope!r}")
 
 
 def policy_env_config(algo: str, policy_file: str | Path | None = None) -> PushGraspConfig:
@@ -119,26 +87,6 @@ def _trained_env_config(whole: dict | None, env_kwargs: dict[str, Any], path: Pa
     if config.jaw_check and "grasp_threshold" not in named:
         config = config.replace(grasp_threshold=EVALUATED.grasp_threshold)
     return config
-
-
-def make_push_policy(
-    name: str, env: PushGraspEnv, policy_file: str | Path | None = None, residual_scope: str = "visible"
-) -> Policy:
-    """The ``obs -> action`` callable for a push policy name (``random`` draws from the env's
-    generator); a learned policy in the residual action corrects the rule within ``residual_scope``."""
-    from pushgraspthrow.eval.push_baselines import HeuristicPush, RandomPush
-
-    if name == "random":
-        return RandomPush(env)
-    if name == "heuristic":
-        return HeuristicPush(env)
-    check_residual_scope(residual_scope)
-    if name in LEARNED:
-        policy = as_policy(load_sb3(policy_file or shipped_path("push", name), name, env))
-        if env.action_kind == "residual" and residual_scope == "visible":
-            return VisibleTargetResidual(policy, env)
-        return policy
-    raise ConfigError(f"push policy: expected one of {POLICIES}, got {name!r}")
 
 
 def make_env(suite: str, config: PushGraspConfig, perturbations: Perturbations | None = None) -> PushGraspEnv:

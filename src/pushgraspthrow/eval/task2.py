@@ -22,8 +22,8 @@ from pushgraspthrow.errors import ConfigError
 from pushgraspthrow.eval.parallel import map_chunks
 from pushgraspthrow.files import read_json, write_jsonl
 from pushgraspthrow.perturb import Perturbations
-from pushgraspthrow.policies import Policy, as_policy, load_sb3, shipped_path
 from pushgraspthrow.sim.scenario import BasketSpec
+from pushgraspthrow.weights import Policy, as_policy, load_sb3, shipped_path
 
 #: Policy names: learned (shipped as policies/throw_<name>.zip) and the two baselines.
 LEARNED = ("sac", "ddpg")

@@ -4,11 +4,11 @@ from __future__ import annotations
 
 import numpy as np
 
-from pushgraspthrow.policies import Policy
 from pushgraspthrow.sim.primitives import PrimitiveResult, Primitives
 from pushgraspthrow.sim.scenario import BasketSpec
 from pushgraspthrow.throwing.kernel import ThrowKernel
 from pushgraspthrow.throwing.observation import RESIDUAL_SCALE, throw_observation
+from pushgraspthrow.weights import Policy
 
 
 class ThrowController:
