@@ -64,13 +64,18 @@ class _PushShapes(gym.Env):
         return obs, float(self.np_random.random()), bool(self.np_random.random() < 0.2), False, {}
 
 
-@pytest.mark.parametrize(("algo", "layer_norm"), [("sac", True), ("sac", False), ("ddpg", False)])
-def test_cnn_features_train_saved_and_loaded(algo: str, layer_norm: bool, tmp_path) -> None:
+@pytest.mark.parametrize(
+    ("algo", "layer_norm", "policy"),
+    [("sac", True, "MlpPolicy"), ("sac", False, "MlpPolicy"), ("ddpg", False, "MlpPolicy"),
+     ("sac", True, "paper_actor_relative"), ("ddpg", True, "paper_actor_relative")],
+)  # fmt: skip
+def test_cnn_features_train_saved_and_loaded(algo: str, layer_norm: bool, policy: str, tmp_path) -> None:
     """With the CNN features (and normalised hidden layers) the sped-up updates are SB3's own, and the
     saved policy acts the same."""
     from stable_baselines3 import DDPG, SAC
 
     from pushgraspthrow.rl.features import NormReLU
+    from pushgraspthrow.rl.policies import POLICIES
     from pushgraspthrow.rl.train import policy_kwargs, speed_up_updates
 
     kwargs = policy_kwargs(TrainConfig.default("push", algo).replace(net_arch=[16, 16], layer_norm=layer_norm))
@@ -79,7 +84,7 @@ def test_cnn_features_train_saved_and_loaded(algo: str, layer_norm: bool, tmp_pa
 
     def trained(fast: bool) -> object:
         model = cls(
-            "MlpPolicy",
+            POLICIES[policy][algo],
             _PushShapes(),
             learning_starts=0,
             batch_size=8,
@@ -114,8 +119,16 @@ class _TimedPushShapes(_PushShapes):
     observation_space = gym.spaces.Box(-np.inf, np.inf, (MAP_SIDE * MAP_SIDE + 12,), np.float32)
 
 
-@pytest.mark.parametrize("algo", ["sac", "ddpg"])
-def test_the_paper_actor_is_blind_to_the_push_count_and_the_critic_is_not(algo: str, tmp_path) -> None:
+@pytest.mark.parametrize(
+    ("algo", "policy"),
+    [
+        ("sac", "paper_actor"),
+        ("ddpg", "paper_actor"),
+        ("sac", "paper_actor_relative"),
+        ("ddpg", "paper_actor_relative"),
+    ],
+)
+def test_the_paper_actor_is_blind_to_the_push_count_and_the_critic_is_not(algo: str, policy: str, tmp_path) -> None:
     from stable_baselines3 import DDPG, SAC
 
     from pushgraspthrow.errors import ConfigError
@@ -123,9 +136,9 @@ def test_the_paper_actor_is_blind_to_the_push_count_and_the_critic_is_not(algo: 
     from pushgraspthrow.rl.train import policy_kwargs
     from pushgraspthrow.weights import load_sb3
 
-    config = TrainConfig.default("push", algo).replace(net_arch=[16, 16], policy="paper_actor")
+    config = TrainConfig.default("push", algo).replace(net_arch=[16, 16], policy=policy)
     cls = {"sac": SAC, "ddpg": DDPG}[algo]
-    model = cls(POLICIES["paper_actor"][algo], _TimedPushShapes(), buffer_size=10, seed=0, device="cpu",
+    model = cls(POLICIES[policy][algo], _TimedPushShapes(), buffer_size=10, seed=0, device="cpu",
                 policy_kwargs=policy_kwargs(config))  # fmt: skip
     assert model.actor.features_extractor.features_dim + 1 == model.critic.features_extractor.features_dim
     obs = torch.rand(4, MAP_SIDE * MAP_SIDE + 12)
@@ -140,7 +153,7 @@ def test_the_paper_actor_is_blind_to_the_push_count_and_the_critic_is_not(algo: 
         action = torch.zeros(4, 4)
         assert not torch.allclose(model.critic(obs, action)[0], model.critic(later, action)[0])
     model.save(tmp_path / "m.zip")
-    assert type(load_sb3(tmp_path / "m.zip", algo).policy) is POLICIES["paper_actor"][algo]
+    assert type(load_sb3(tmp_path / "m.zip", algo).policy) is POLICIES[policy][algo]
     other = "ddpg" if algo == "sac" else "sac"
     with pytest.raises(ConfigError, match=f"a {algo.upper()} model"):
         load_sb3(tmp_path / "m.zip", other)
@@ -156,3 +169,18 @@ def test_time_in_state_ends_the_observation_with_the_pushes_made() -> None:
     assert obs.shape == (2512,) and obs[-1] == 0.0 and env.observation_space.contains(obs)
     obs, *_ = env.step(np.array([-0.9, -0.9, 0.0, -1.0], np.float32))  # a short push in a corner: no grasp yet
     assert obs[-1] == pytest.approx(1 / 5)
+
+
+def test_the_relative_critic_sees_the_push_from_the_target() -> None:
+    """A push that starts 10 cm behind the target (-x) heading at it reads offset (-0.5, 0) in action
+    units and turn 0; the same start heading away reads turn pi."""
+    from pushgraspthrow.rl.policies import target_relative
+
+    obs = torch.zeros(2, MAP_SIDE * MAP_SIDE + 11)
+    obs[:, MAP_SIDE * MAP_SIDE + 5 : MAP_SIDE * MAP_SIDE + 7] = torch.tensor([0.45, 0.05])  # the target
+    start = torch.tensor([(0.35 - 0.45) / 0.2, 0.05 / 0.2])  # 10 cm short of it along x
+    actions = torch.stack([torch.cat([start, torch.tensor([0.0, 0.0])]), torch.cat([start, torch.tensor([1.0, 0.0])])])
+    rel = target_relative(obs, actions)
+    assert torch.allclose(rel[:, :2], torch.tensor([[-0.5, 0.0], [-0.5, 0.0]]), atol=1e-6)
+    assert torch.allclose(rel[0, 2:], torch.tensor([1.0, 0.0]), atol=1e-6)
+    assert torch.allclose(rel[1, 2:], torch.tensor([-1.0, 0.0]), atol=1e-5)

@@ -115,3 +115,14 @@ def test_robustness_table_gives_each_perturbations_success_and_drop(tmp_path) ->
     )
     assert "depth_noise | table_friction | max drop" in tables["robustness"]
     assert any(p.name == "robustness.png" for p in plots)
+
+
+def test_paper_mdp_plot_reads_every_attempts_curve(tmp_path) -> None:
+    from pushgraspthrow.report import plot_paper_mdp
+
+    run = tmp_path / "results" / "task1" / "paper_mdp" / "attempt9_sac_seed0"
+    run.mkdir(parents=True)
+    (run / "curve.csv").write_text("env_steps,wall_s,success_rate,mean_return\n2000,300,0.1,-0.2\n4000,650,0.4,0.1\n")
+    (tmp_path / "plots").mkdir()
+    assert plot_paper_mdp(tmp_path / "results", tmp_path / "plots").is_file()
+    assert plot_paper_mdp(tmp_path / "nothing", tmp_path / "plots") is None

@@ -123,7 +123,7 @@ def test_push_configs_build_the_paper_env(name: str, obs_dim: int) -> None:
         [256, 256],
     )  # the paper's hyperparameters
     env = gym.make(config.env_id, **config.env_kwargs)
-    assert env.observation_space.shape == (obs_dim,) and config.policy == "paper_actor"
+    assert env.observation_space.shape == (obs_dim,) and config.policy == "paper_actor_relative"
 
 
 def test_named_crop_config_is_compact() -> None:

@@ -387,6 +387,48 @@ def plot_training(results: Path, out: Path) -> Path | None:
     return path
 
 
+def plot_paper_mdp(results: Path, out: Path) -> Path | None:
+    """The from-scratch paper-MDP runs (``results/task1/paper_mdp/<attempt>/curve.csv``): deterministic
+    success on the fixed training-distribution episodes against env steps and against wall clock, each
+    run's env steps/s in its label, random pushes' rate on the same episodes as a line."""
+    runs = sorted((results / "task1" / "paper_mdp").glob("*/curve.csv"))
+    if not runs:
+        return None
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(1, 2, figsize=(12, 4.5), constrained_layout=True)
+    for ax in axes:
+        ax.set_prop_cycle(color=plt.cm.tab20.colors)
+    for path in runs:
+        with open(path) as f:
+            rows = list(csv.DictReader(f))
+        steps = [float(r["env_steps"]) for r in rows]
+        hours = [float(r["wall_s"]) / 3600 for r in rows]
+        success = [100 * float(r["success_rate"]) for r in rows]
+        label = f"{path.parent.name} ({steps[-1] / max(hours[-1] * 3600, 1):.1f} steps/s)"
+        axes[0].plot(steps, success, marker="o", ms=3, label=label)
+        axes[1].plot(hours, success, marker="o", ms=3, label=label)
+    baseline = results / "task1" / "paper_mdp" / "random_baseline.json"
+    if baseline.is_file():
+        rate = 100 * read_json(baseline, "random baseline", ConfigError)["success_rate"]
+        for ax in axes:
+            ax.axhline(rate, color="k", lw=1, ls="--", label=f"random pushes ({rate:.0f}%)")
+    for ax, xlabel in zip(axes, ("env steps", "wall clock [h]")):
+        ax.set_xlabel(xlabel)
+        ax.set_ylabel("deterministic success [%] (50 training-distribution episodes)")
+        ax.set_ylim(-2, 102)
+        ax.grid(alpha=0.3)
+    axes[1].legend(fontsize=6)
+    fig.suptitle("SAC and DDPG from scratch in the paper's MDP (PushGrasp-v0, cubic scenes, fast simulator)")
+    path = out / "paper_mdp_training.png"
+    fig.savefig(path, dpi=100)
+    plt.close(fig)
+    return path
+
+
 # ---------------------------------------------------------------------------------------------- robustness
 def robustness_records(results: Path) -> dict[tuple[str, str], dict[str, list[dict[str, Any]]]]:
     """``{(suite, algo): {run: records}}`` of the robustness suite (``nominal`` first)."""
@@ -520,6 +562,7 @@ def report(results: str | Path = "results", markdown: str | Path = "RESULTS.md")
     extra = [
         plot_landing(task2_records(results), plots),
         plot_training(results, plots),
+        plot_paper_mdp(results, plots),
         plot_robustness(robustness_records(results), plots),
     ]
     return tables, written + [p for p in extra if p]

@@ -45,8 +45,9 @@ class TrainConfig:
     features: str = "flat"
     #: hidden layers as ReLU after a parameter-free layer norm (``rl.features.NormReLU``) instead of ReLU
     layer_norm: bool = False
-    #: "MlpPolicy" (SB3's) or "paper_actor" (``rl.policies``: with ``time_in_state`` only the critic reads
-    #: the push count; needs ``features: push_cnn``)
+    #: "MlpPolicy" (SB3's), "paper_actor" (``rl.policies``: with ``time_in_state`` only the critic reads
+    #: the push count; needs ``features: push_cnn``) or "paper_actor_relative" (its critic also reads the
+    #: push relative to the target)
     policy: str = "MlpPolicy"
     action_noise_sigma: float = 0.1  #: DDPG exploration noise (Gaussian, in action units)
     ent_coef: str | float = "auto"  #: SAC entropy coefficient: "auto" (learned, the paper's SB3 default) or fixed
@@ -101,8 +102,10 @@ class TrainConfig:
 
         if self.policy not in POLICIES:
             raise ConfigError(f"policy: expected one of {sorted(POLICIES)}, got {self.policy!r}")
-        if self.policy == "paper_actor" and self.features != "push_cnn":
-            raise ConfigError("policy: paper_actor needs features: push_cnn (its actor drops the push count there)")
+        if self.policy != "MlpPolicy" and self.features != "push_cnn":
+            raise ConfigError(f"policy: {self.policy} needs features: push_cnn (its actor drops the push count there)")
+        if self.policy == "paper_actor_relative" and self.env_kwargs.get("action", "paper") != "paper":
+            raise ConfigError("policy: paper_actor_relative reads the paper action (env_kwargs action: paper)")
         if not isinstance(self.layer_norm, bool):
             raise ConfigError(f"layer_norm: expected true or false, got {self.layer_norm!r}")
         if not isinstance(self.bootstrap_truncation, bool):

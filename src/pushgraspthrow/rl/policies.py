@@ -1,17 +1,68 @@
-"""SB3 policies whose actor reads the paper's push state while the critic also reads the push count.
+"""SB3 policies whose actor reads the paper's push state while the critic sees more.
 
-With ``time_in_state`` the observation ends with the pushes made so far (PushGrasp-v0); these
-policies give it to the critic alone (an asymmetric actor-critic): the critic needs it to tell a last
-push, after which the return ends, from a first, and the actor stays a policy of the paper's state.
+``paper_actor``: with ``time_in_state`` the observation ends with the pushes made so far (PushGrasp-v0);
+these policies give it to the critic alone (an asymmetric actor-critic): the critic needs it to tell a
+last push, after which the return ends, from a first, and the actor stays a policy of the paper's state.
+``paper_actor_relative``: the critic also reads the push relative to the target (:class:`TargetRelativeCritic`).
 """
 
 from __future__ import annotations
 
+import math
 from typing import Any
 
+import torch
+from stable_baselines3.common.policies import ContinuousCritic
 from stable_baselines3.common.torch_layers import BaseFeaturesExtractor
 from stable_baselines3.sac.policies import SACPolicy
 from stable_baselines3.td3.policies import TD3Policy
+
+from pushgraspthrow.rl.features import MAP_SIDE
+from pushgraspthrow.sim.layout import WORKSPACE
+
+N_RELATIVE = 4  #: what :func:`target_relative` adds to the critic's input
+_TARGET = MAP_SIDE * MAP_SIDE + 5  #: the target's x in the push state (y follows)
+
+
+def target_relative(obs: torch.Tensor, actions: torch.Tensor) -> torch.Tensor:
+    """The paper action's push seen from the target: its start minus the target's position (in the
+    action's units, [-1, 1] over the workspace) and the cosine and sine of its direction against the line
+    from the start to the target. A grasp follows pushes that start 6-15 cm from the target heading at
+    it; a critic given only absolute numbers has to learn that difference (RESULTS.md, attempt 7)."""
+    x0, x1, y0, y1 = WORKSPACE
+    half = torch.tensor([(x1 - x0) / 2, (y1 - y0) / 2], dtype=obs.dtype)
+    centre = torch.tensor([(x0 + x1) / 2, (y0 + y1) / 2], dtype=obs.dtype)
+    offset = actions[:, :2] - (obs[:, _TARGET : _TARGET + 2] - centre) / half
+    to_target = torch.atan2(-offset[:, 1] * half[1], -offset[:, 0] * half[0])
+    turn = actions[:, 2] * math.pi - to_target
+    return torch.cat([offset, torch.cos(turn)[:, None], torch.sin(turn)[:, None]], dim=1)
+
+
+class TargetRelativeCritic(ContinuousCritic):
+    """SB3's critic whose q-networks read, beside the features and the action, the action seen from
+    the target (:func:`target_relative`)."""
+
+    def __init__(self, *args: Any, features_dim: int, **kwargs: Any) -> None:
+        super().__init__(*args, features_dim=features_dim + N_RELATIVE, **kwargs)
+
+    def _inputs(self, features: torch.Tensor, obs: torch.Tensor, actions: torch.Tensor) -> torch.Tensor:
+        return torch.cat([features, target_relative(obs, actions), actions], dim=1)
+
+    def forward(self, obs: torch.Tensor, actions: torch.Tensor) -> tuple[torch.Tensor, ...]:
+        with torch.set_grad_enabled(not self.share_features_extractor):
+            features = self.extract_features(obs, self.features_extractor)
+        inputs = self._inputs(features, obs, actions)
+        return tuple(q_net(inputs) for q_net in self.q_networks)
+
+    def q1_forward(self, obs: torch.Tensor, actions: torch.Tensor) -> torch.Tensor:
+        with torch.no_grad():
+            features = self.extract_features(obs, self.features_extractor)
+        return self.q_networks[0](self._inputs(features, obs, actions))
+
+
+def _relative_critic(policy: Any, features_extractor: BaseFeaturesExtractor | None) -> TargetRelativeCritic:
+    kwargs = policy._update_features_extractor(policy.critic_kwargs, features_extractor)
+    return TargetRelativeCritic(**kwargs).to(policy.device)
 
 
 def _paper_features(policy: Any) -> BaseFeaturesExtractor:
@@ -38,8 +89,27 @@ class PaperActorTD3Policy(TD3Policy):
         return super().make_actor(features_extractor or _paper_features(self))
 
 
+class RelativeCriticSACPolicy(PaperActorSACPolicy):
+    """``paper_actor``'s SAC policy with a :class:`TargetRelativeCritic`."""
+
+    algo = "sac"  #: SB3 saves a class's own attributes only
+
+    def make_critic(self, features_extractor: BaseFeaturesExtractor | None = None) -> TargetRelativeCritic:
+        return _relative_critic(self, features_extractor)
+
+
+class RelativeCriticTD3Policy(PaperActorTD3Policy):
+    """``paper_actor``'s DDPG policy with a :class:`TargetRelativeCritic`."""
+
+    algo = "ddpg"
+
+    def make_critic(self, features_extractor: BaseFeaturesExtractor | None = None) -> TargetRelativeCritic:
+        return _relative_critic(self, features_extractor)
+
+
 #: ``policy`` setting of a training config -> the SB3 policy by algorithm
 POLICIES = {
     "MlpPolicy": {"sac": "MlpPolicy", "ddpg": "MlpPolicy"},
     "paper_actor": {"sac": PaperActorSACPolicy, "ddpg": PaperActorTD3Policy},
+    "paper_actor_relative": {"sac": RelativeCriticSACPolicy, "ddpg": RelativeCriticTD3Policy},
 }
