@@ -9,7 +9,8 @@ network (the paper's) with that front end learns to predict "the push's reward i
 from (state, action); the held-out ROC AUC and log-loss say how much of the signal it finds (AUC
 0.5 = none; log-loss above the base rate's = it over-fits). Front ends: ``flat`` (SB3's flatten of
 the 2511 numbers), ``numbers`` (the 11 numbers in action units alone, no map) and ``push_cnn``
-(``rl.features.PushStateFeatures``).
+(``rl.features.PushStateFeatures``); with ``_relative``, the network also reads the push seen from the
+target (``rl.policies.target_relative``, what ``policy: paper_actor_relative`` gives the critic).
 """
 
 from __future__ import annotations
@@ -27,6 +28,7 @@ from torch import nn
 
 from pushgraspthrow.provenance import environment
 from pushgraspthrow.rl.features import MAP_SIDE, N_NUMBERS, PushStateFeatures, number_scaling
+from pushgraspthrow.rl.policies import N_RELATIVE, target_relative
 from pushgraspthrow.threads import use_one_thread
 
 N_MAP = MAP_SIDE * MAP_SIDE
@@ -57,13 +59,14 @@ def _front_end(name: str) -> nn.Module:
 class _Probe(nn.Module):
     def __init__(self, front: str) -> None:
         super().__init__()
-        self.front = _front_end(front)
-        self.head = nn.Sequential(
-            nn.Linear(self.front.features_dim + 4, 256), nn.ReLU(), nn.Linear(256, 256), nn.ReLU(), nn.Linear(256, 1)
-        )
+        self.relative = front.endswith("_relative")
+        self.front = _front_end(front.removesuffix("_relative"))
+        width = self.front.features_dim + 4 + (N_RELATIVE if self.relative else 0)
+        self.head = nn.Sequential(nn.Linear(width, 256), nn.ReLU(), nn.Linear(256, 256), nn.ReLU(), nn.Linear(256, 1))
 
     def forward(self, obs: torch.Tensor, action: torch.Tensor) -> torch.Tensor:
-        return self.head(torch.cat([self.front(obs), action], dim=1)).squeeze(-1)
+        extra = [target_relative(obs, action)] if self.relative else []
+        return self.head(torch.cat([self.front(obs), *extra, action], dim=1)).squeeze(-1)
 
 
 def load_transitions(path: Path) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -120,7 +123,7 @@ def main() -> None:
         "date": date.today().isoformat(),
         "environment": environment(),
     }
-    for front in ("flat", "numbers", "push_cnn"):
+    for front in ("flat", "numbers", "push_cnn", "numbers_relative", "push_cnn_relative"):
         result[front] = probe(front, obs, actions, labels, args.epochs, args.seed)
         print(front, result[front], flush=True)
     if args.json:

@@ -30,7 +30,7 @@ env_kwargs: {state: paper, action: paper, sim: fast, jaw_check: true, grasp_thre
 # alike; RESULTS.md, issue #33, attempt 6).
 # policy: paper_actor_relative: its critic also reads the push seen from the target (start minus target,
 # direction against the line to it; rl/policies.py): on attempt 3's pushes that lifts the probe's AUC of
-# "this push ends in a grasp" from 0.861 to 0.965 (RESULTS.md, issue #33, attempt 7); attempt 6's DDPG
+# "this push ends in a grasp" from 0.833 to 0.961 (RESULTS.md, issue #33, attempt 7); attempt 6's DDPG
 # critic, without it, was nearly flat over a state's pushes and its actor ignored where the target was.
 policy: paper_actor_relative
 learning_rate: 3.0e-4
