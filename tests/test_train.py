@@ -42,7 +42,9 @@ def test_train_checkpoint_and_resume(tmp_path) -> None:
         assert (out / name).is_file(), name
     with open(out / "checkpoint/replay_buffer.pkl", "rb") as f:
         assert pickle.load(f).size() == 60
+    assert (out / "best_model.zip").is_file()  # the best evaluation's policy (here the only one)
     meta = json.loads((out / "meta.json").read_text())  # the run's provenance, each version named once
+    assert meta["best_eval"] == max(meta["final_eval"], meta["best_eval"], key=lambda r: r["success_rate"])
     assert meta["env_steps"] == 60 and meta["git"] and meta["environment"]["stable-baselines3"]
     assert meta["policy_sha256"] == policy_sha256(out / "model.zip")  # names the weights without the file
     assert meta["environment"]["torch"] and not {"torch", "stable_baselines3", "pushgraspthrow"} & set(meta)
@@ -54,6 +56,8 @@ def test_train_checkpoint_and_resume(tmp_path) -> None:
     assert model.num_timesteps == 120
     assert model.replay_buffer.size() == 120  # the first 60 transitions were kept
     assert [r["env_steps"] for r in run.curve] == [60, 120]
+    best = max(run.curve, key=lambda r: r["success_rate"])  # the earliest of equals, as best_model.zip's
+    assert json.loads((out / "meta.json").read_text())["best_eval"] == best
     from tensorboard.backend.event_processing.event_accumulator import EventAccumulator
 
     logged = EventAccumulator(str(out / "tb" / "run_1"))

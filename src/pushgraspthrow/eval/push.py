@@ -73,7 +73,16 @@ def _run_env_kwargs(run: Path) -> dict[str, Any]:
 
 #: What of a training run's env_kwargs an evaluation keeps where the provenance predates the whole
 #: ``env_config``: what shapes the policy's observations and the grasp decision.
-LEGACY_ENV_KEYS = ("state", "action", "jaw_check", "grasp_threshold", "beta", "grasp_core", "time_in_state", "max_pushes")
+LEGACY_ENV_KEYS = (
+    "state",
+    "action",
+    "jaw_check",
+    "grasp_threshold",
+    "beta",
+    "grasp_core",
+    "time_in_state",
+    "max_pushes",
+)
 
 
 def _trained_env_config(whole: dict | None, env_kwargs: dict[str, Any], path: Path) -> PushGraspConfig:

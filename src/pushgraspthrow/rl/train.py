@@ -6,7 +6,8 @@ A run folder holds:
 - ``checkpoint/`` (model with optimiser state, replay buffer, RNG states, step count; written
   atomically every ``checkpoint_every`` steps and at the end or on Ctrl-C),
 - ``curve.csv`` and ``curve.png`` (evaluation success rate vs env steps), ``tb/`` (TensorBoard),
-- ``model.zip`` (the final policy).
+- ``model.zip`` (the final policy) and ``best_model.zip`` (the policy at the curve's best evaluation so
+  far, the earliest of equals: the training-distribution episodes pick it, never the test seeds).
 
 ``resume=True`` continues from ``checkpoint/`` with nothing lost that it held.
 """
@@ -279,6 +280,8 @@ class Run:
         cfg = self.config
         result = evaluate(model, self.eval_env, cfg.eval_episodes, cfg.eval_seed)
         row = {"env_steps": int(model.num_timesteps), "wall_s": round(self.wall_s, 1), **result}
+        if all(row["success_rate"] > r["success_rate"] for r in self.curve):
+            model.save(self.out / "best_model.zip")
         self.curve.append(row)
         if logger is not None:
             logger.record("eval/success_rate", result["success_rate"])
@@ -361,6 +364,7 @@ class Run:
             "steps_to_threshold": self.steps_to_threshold(),
             "threshold": self.config.success_threshold,
             "final_eval": self.curve[-1],
+            "best_eval": max(self.curve, key=lambda r: r["success_rate"]),  # best_model.zip's (the earliest of equals)
             "git": self._git,
             "date": time.strftime("%Y-%m-%d"),
             "policy_sha256": weights,  # provenance.policy_sha256: names the weights once model.zip is gone
