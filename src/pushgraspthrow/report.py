@@ -418,11 +418,11 @@ def plot_paper_mdp(results: Path, out: Path) -> Path | None:
             ax.axhline(rate, color="k", lw=1, ls="--", label=f"random pushes ({rate:.0f}%)")
     for ax, xlabel in zip(axes, ("env steps", "wall clock [h]")):
         ax.set_xlabel(xlabel)
-        ax.set_ylabel("deterministic success [%] (50 training-distribution episodes)")
+        ax.set_ylabel("deterministic success [%]")
         ax.set_ylim(-2, 102)
         ax.grid(alpha=0.3)
     axes[1].legend(fontsize=6)
-    fig.suptitle("SAC and DDPG from scratch in the paper's MDP (PushGrasp-v0, cubic scenes, fast simulator)")
+    fig.suptitle("SAC and DDPG from scratch in the paper's MDP: success on 50 training-distribution episodes")
     path = out / "paper_mdp_training.png"
     fig.savefig(path, dpi=100)
     plt.close(fig)
