@@ -146,7 +146,7 @@ from pushgraspthrow.grasping.network import GraspNet
 from pushgraspthrow.perception.camera import RayCastCamera, SceneCachedCamera
 from pushgraspthrow.perception.heightmap import Heightmap, HeightmapBuilder
 from pushgraspthrow.perception.target import TargetDetection, TargetModel, detect_target
-from pushgraspthrow.perturb import EpisodePerturbation, Perturbations
+from pushgraspthrow.perturb import EpisodePerturbation, Perturbations, active_levels, draw_for_episode
 from pushgraspthrow.pushing.push import PUSH_Z, Push
 from pushgraspthrow.pushing.singulation import heuristic_push
 from pushgraspthrow.pushing.view import View, futile
@@ -162,8 +162,6 @@ GRASP_THRESHOLD = PAPER_GRASP_THRESHOLD
 #: Physics time step of the fast simulator [s] (the full cell's is 2 ms): checked against the full
 #: simulator by ``benchmarks/bench_training_sim.py``.
 FAST_TIMESTEP = 0.004
-#: The perturbations' random stream is seeded with (reset seed, this): the episode's own draws stay as nominal.
-PERTURBATION_STREAM = 0x5EED
 CROP = 16  #: crop side in policy-map cells (8 mm)
 RESIDUAL = np.array([0.015, 0.015, math.pi / 8, 0.02])  #: full-scale corrections of the residual action
 Sampler = Callable[[np.random.Generator], Scenario]
@@ -207,9 +205,7 @@ class PushGraspEnv(gym.Env):
         self.jaw_check, self.beta, self.grasp_core, self.sim = c.jaw_check, c.beta, float(c.grasp_core), c.sim
         self.primitive_config = primitive_config
         self.render_mode = render_mode
-        if perturbations is not None and not isinstance(perturbations, Perturbations):
-            raise ConfigError(f"perturbations: expected a Perturbations, got {type(perturbations).__name__}")
-        self.perturbations = perturbations if perturbations is not None and perturbations.active else None
+        self.perturbations = active_levels(perturbations)
         self.perturbation: EpisodePerturbation | None = None  #: this episode's (None: the nominal cell)
         self.action_space = gym.spaces.Box(-1.0, 1.0, (4,), np.float32)
         n_quality = 2500 if c.state == "paper" else CROP * CROP
@@ -242,7 +238,7 @@ class PushGraspEnv(gym.Env):
             scenario = self.sampler(self.np_random)
         self._episode += 1
         self.close_renderer()
-        p = self.perturbation = self._draw_perturbation(seed)
+        p = self.perturbation = draw_for_episode(self.perturbations, seed, self.np_random)
         if p is not None:
             scenario = p.scenario(scenario)
         fast = self.sim == "fast"
@@ -311,13 +307,6 @@ class PushGraspEnv(gym.Env):
             return self._end("push", reward, truncated=True, failure="push_budget_exhausted", push=result)
         info = self._info(push=result, reward_terms=self._terms("push", reward))
         return self._observation(), reward - self._penalty, False, False, info
-
-    def _draw_perturbation(self, seed: int | None) -> EpisodePerturbation | None:
-        """This episode's perturbation, from its own stream of the reset seed (a nominal episode draws nothing)."""
-        if self.perturbations is None:
-            return None
-        entropy = [seed, PERTURBATION_STREAM] if seed is not None else int(self.np_random.integers(2**63))
-        return EpisodePerturbation.draw(self.perturbations, np.random.default_rng(entropy))
 
     def render(self) -> np.ndarray | None:
         if self.render_mode != "rgb_array" or self.cell is None:

@@ -61,16 +61,13 @@ import numpy as np
 
 from pushgraspthrow.envs.actions import clip_action, outcome_info
 from pushgraspthrow.errors import ConfigError
-from pushgraspthrow.perturb import EpisodePerturbation, Perturbations
+from pushgraspthrow.perturb import EpisodePerturbation, Perturbations, active_levels, draw_for_episode
 from pushgraspthrow.sim.cell import WorkCell
 from pushgraspthrow.sim.primitives import PrimitiveConfig, Primitives
 from pushgraspthrow.sim.scenario import BasketSpec, single_object
 from pushgraspthrow.threads import use_one_thread
 from pushgraspthrow.throwing.kernel import ThrowKernel
 from pushgraspthrow.throwing.observation import OBS_HIGH, OBS_LOW, RESIDUAL_SCALE, throw_observation
-
-#: The perturbations' random stream is seeded with (reset seed, this), as PushGrasp-v0's.
-PERTURBATION_STREAM = 0x5EED
 
 
 class ThrowEnv(gym.Env):
@@ -103,9 +100,7 @@ class ThrowEnv(gym.Env):
         self.scale = np.asarray(residual_scale, dtype=float)
         self.fixed_baskets = baskets
         self.render_mode = render_mode
-        if perturbations is not None and not isinstance(perturbations, Perturbations):
-            raise ConfigError(f"perturbations: expected a Perturbations, got {type(perturbations).__name__}")
-        self.perturbations = perturbations if perturbations is not None and perturbations.active else None
+        self.perturbations = active_levels(perturbations)
         self.perturbation: EpisodePerturbation | None = None
         self.action_space = gym.spaces.Box(-1.0, 1.0, (4,), np.float32)
         self.observation_space = gym.spaces.Box(OBS_LOW, OBS_HIGH, dtype=np.float32)
@@ -140,9 +135,8 @@ class ThrowEnv(gym.Env):
         self.latency = float(rng.uniform(*self.latency_range))
         self._episode += 1
         self.cell.restore(self._held)
-        if self.perturbations is not None:  # its own stream of the seed: the basket and latency draws stay as nominal
-            entropy = [seed, PERTURBATION_STREAM] if seed is not None else int(rng.integers(2**63))
-            p = self.perturbation = EpisodePerturbation.draw(self.perturbations, np.random.default_rng(entropy))
+        p = self.perturbation = draw_for_episode(self.perturbations, seed, rng)  # own stream: basket, latency as nominal
+        if p is not None:
             p.body(self.cell.model, self.cell.object_bodies[0], self._cube_geoms, self._cube_nominal)
             self.latency = self.latency if p.release_latency is None else p.release_latency
         self.cell.move_basket(self.basket)

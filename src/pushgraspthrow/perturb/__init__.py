@@ -19,7 +19,7 @@ use them.
 | ``latency`` | the gripper's release latency uniform in 0 to (1 + level) x 50 ms (trained: 0-50 ms) | 1 | another gripper, a loaded controller |
 """
 
-from pushgraspthrow.perturb.episode import EpisodePerturbation
+from pushgraspthrow.perturb.episode import EpisodePerturbation, active_levels, draw_for_episode
 from pushgraspthrow.perturb.levels import DEFAULT_LEVELS, Perturbations
 
-__all__ = ["DEFAULT_LEVELS", "EpisodePerturbation", "Perturbations"]
+__all__ = ["DEFAULT_LEVELS", "EpisodePerturbation", "Perturbations", "active_levels", "draw_for_episode"]

@@ -9,6 +9,7 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
+from pushgraspthrow.errors import ConfigError
 from pushgraspthrow.grasping.maps import Grasp
 from pushgraspthrow.perception.camera import CameraIntrinsics, RGBDFrame
 from pushgraspthrow.perturb.camera import StructuredLightNoise, pose_error
@@ -20,6 +21,28 @@ CALIBRATION_M, CALIBRATION_DEG = 0.01, 1.0  #: extrinsic error per axis at level
 FOCAL_ERROR, CENTRE_ERROR_PX = 0.01, 2.0  #: intrinsic error at level 1
 CONTROL_M, CONTROL_DEG = 0.003, 2.0  #: control error std at level 1
 NOMINAL_LATENCY = 0.05  #: the release latency's nominal (trained) upper end [s]
+#: An episode's perturbation is drawn from (reset seed, this): the episode's own draws stay as nominal.
+PERTURBATION_STREAM = 0x5EED
+
+
+def active_levels(perturbations: object) -> Perturbations | None:
+    """An env's ``perturbations=`` argument: the levels if any is on, None for the nominal cell (or none
+    given); anything else is a ConfigError."""
+    if perturbations is None:
+        return None
+    if not isinstance(perturbations, Perturbations):
+        raise ConfigError(f"perturbations: expected a Perturbations, got {type(perturbations).__name__}")
+    return perturbations if perturbations.active else None
+
+
+def draw_for_episode(
+    levels: Perturbations | None, seed: int | None, env_rng: np.random.Generator
+) -> EpisodePerturbation | None:
+    """The perturbation of an episode reset with ``seed`` (unseeded: from ``env_rng``), None without levels."""
+    if levels is None:
+        return None
+    entropy = [seed, PERTURBATION_STREAM] if seed is not None else int(env_rng.integers(2**63))
+    return EpisodePerturbation.draw(levels, np.random.default_rng(entropy))
 
 
 def _log_uniform(rng: np.random.Generator, level: float) -> float:
@@ -102,12 +125,16 @@ class EpisodePerturbation:
         return dataclasses.replace(noisy, world_from_camera=believed_pose, intrinsics=believed_k)
 
     # ---------------------------------------------------------------- the arm
+    def _control_error(self) -> tuple[np.ndarray, float]:
+        """One move's position [m] and angle [rad] error."""
+        xy = self.rng.normal(size=2) * CONTROL_M * self.levels.control
+        return xy, math.radians(self.rng.normal() * CONTROL_DEG * self.levels.control)
+
     def push(self, push: Push) -> Push:
         """The push the arm makes when asked for ``push`` (start and direction off by the control error)."""
         if self.levels.control == 0:
             return push
-        xy = self.rng.normal(size=2) * CONTROL_M * self.levels.control
-        turn = math.radians(self.rng.normal() * CONTROL_DEG * self.levels.control)
+        xy, turn = self._control_error()
         start = np.array([push.start[0] + xy[0], push.start[1] + xy[1], push.start[2]])
         return dataclasses.replace(push, start=start, direction=math.remainder(push.direction + turn, 2 * math.pi))
 
@@ -115,6 +142,5 @@ class EpisodePerturbation:
         """The grasp the arm makes when asked for ``grasp``."""
         if self.levels.control == 0:
             return grasp
-        xy = self.rng.normal(size=2) * CONTROL_M * self.levels.control
-        turn = math.radians(self.rng.normal() * CONTROL_DEG * self.levels.control)
+        xy, turn = self._control_error()
         return dataclasses.replace(grasp, x=grasp.x + xy[0], y=grasp.y + xy[1], angle=grasp.angle + turn)
