@@ -135,7 +135,9 @@ class ThrowEnv(gym.Env):
         self.latency = float(rng.uniform(*self.latency_range))
         self._episode += 1
         self.cell.restore(self._held)
-        p = self.perturbation = draw_for_episode(self.perturbations, seed, rng)  # own stream: basket, latency as nominal
+        p = self.perturbation = draw_for_episode(
+            self.perturbations, seed, rng
+        )  # own stream: basket, latency as nominal
         if p is not None:
             p.body(self.cell.model, self.cell.object_bodies[0], self._cube_geoms, self._cube_nominal)
             self.latency = self.latency if p.release_latency is None else p.release_latency

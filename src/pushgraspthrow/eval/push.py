@@ -190,6 +190,32 @@ def _run_chunk(
     ]
 
 
+def check_evaluation(episodes: int, residual_scope: str = "visible", grasp_threshold: float | None = None) -> None:
+    """Raise a ConfigError for a bad episode count, residual scope or grasp threshold."""
+    if episodes < 1:
+        raise ConfigError(f"--episodes: expected a positive number, got {episodes}")
+    check_residual_scope(residual_scope)
+    if grasp_threshold is not None and not 0.0 < grasp_threshold < 1.0:
+        raise ConfigError(f"--grasp-threshold: expected a number between 0 and 1, got {grasp_threshold}")
+
+
+def episode_plan(
+    suite: str,
+    episodes: int,
+    seed: int,
+    scenarios: list[Scenario] | None = None,
+    workers: int = 1,
+    progress: bool = True,
+    ray: str | None = None,
+) -> list[tuple[str, int, Scenario]]:
+    """``(row, episode seed, scenario)`` of each episode: ``episodes`` per given scenario, or the suite's
+    (drawn over ``workers`` or Ray tasks: a pile takes a second to drop and settle)."""
+    if scenarios:
+        return [(s.name or f"scenario-{i}", seed + k, s) for i, s in enumerate(scenarios) for k in range(episodes)]
+    plan = suite_plan(suite, episodes, seed)
+    return map_chunks(partial(suite_scenes, suite), plan, workers, f"{suite} scenes", progress, unit="scene", ray=ray)
+
+
 def evaluate_push(
     suite: str,
     algos: list[str],
@@ -204,33 +230,20 @@ def evaluate_push(
     grasp_threshold: float | None = None,
     ray: str | None = None,
     perturbations: Perturbations | None = None,
+    plan: list[tuple[str, int, Scenario]] | None = None,
 ) -> tuple[dict[str, Any], dict[str, list[dict[str, Any]]]]:
     """Evaluate push policies on a suite (``episodes`` per row: per scenario for task1, per
     visibility class for piles). Returns the report and the per-episode records per algo.
     ``residual_scope``: where a learned residual's correction is used (``RESIDUAL_SCOPES``);
     ``grasp_threshold``: grasp above this target quality instead of the policy configuration's;
-    ``perturbations``: the cell's errors every episode runs under (``perturb``; the same episodes).
+    ``perturbations``: the cell's errors every episode runs under (``perturb``; the same episodes);
+    ``plan``: the episodes (:func:`episode_plan`), when already drawn.
 
     Episode records are the same for any number of ``workers`` (each episode resets with its seed)."""
-    if episodes < 1:
-        raise ConfigError(f"--episodes: expected a positive number, got {episodes}")
-    check_residual_scope(residual_scope)  # before any worker starts
-    if grasp_threshold is not None and not 0.0 < grasp_threshold < 1.0:
-        raise ConfigError(f"--grasp-threshold: expected a number between 0 and 1, got {grasp_threshold}")
+    check_evaluation(episodes, residual_scope, grasp_threshold)  # before any worker starts
     threshold = {} if grasp_threshold is None else {"grasp_threshold": float(grasp_threshold)}
-    plan = (
-        [(s.name or f"scenario-{i}", seed + k, s) for i, s in enumerate(scenarios) for k in range(episodes)]
-        if scenarios
-        else map_chunks(
-            partial(suite_scenes, suite),
-            suite_plan(suite, episodes, seed),
-            workers,
-            f"{suite} scenes",
-            progress,
-            unit="scene",
-            ray=ray,
-        )
-    )
+    if plan is None:
+        plan = episode_plan(suite, episodes, seed, scenarios, workers=workers, progress=progress, ray=ray)
     numbered = [(i, row, s, scenario) for i, (row, s, scenario) in enumerate(plan)]
     files = policy_files or {}
     results, all_records = [], {}

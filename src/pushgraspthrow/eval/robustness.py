@@ -9,7 +9,7 @@ from __future__ import annotations
 
 from typing import Any
 
-from pushgraspthrow.eval.push import evaluate_push
+from pushgraspthrow.eval.push import check_evaluation, episode_plan, evaluate_push
 from pushgraspthrow.perturb import DEFAULT_LEVELS, Perturbations
 
 
@@ -26,6 +26,9 @@ def evaluate_robustness(
     Returns the summary (``nominal_success_rate``, per perturbation ``success_rate`` and ``drop``,
     ``max_drop``) and the per-episode records by run (``nominal`` and each perturbation's name)."""
     runs = perturbations or [Perturbations.one(name) for name in DEFAULT_LEVELS]
+    check_evaluation(episodes, kwargs.get("residual_scope", "visible"), kwargs.get("grasp_threshold"))
+    drawing = {k: kwargs[k] for k in ("scenarios", "workers", "progress", "ray") if k in kwargs}
+    kwargs = {**kwargs, "plan": episode_plan(suite, episodes, seed, **drawing)}  # the scenes once, for every run
     nominal, records = evaluate_push(suite, [algo], episodes, seed, **kwargs)
     base = nominal["results"][0]
     all_records = {"nominal": records[algo]}
