@@ -17,8 +17,7 @@ from stable_baselines3.common.torch_layers import BaseFeaturesExtractor
 from stable_baselines3.sac.policies import SACPolicy
 from stable_baselines3.td3.policies import TD3Policy
 
-from pushgraspthrow.rl.features import MAP_SIDE
-from pushgraspthrow.sim.layout import WORKSPACE
+from pushgraspthrow.rl.features import MAP_SIDE, number_scaling
 
 N_RELATIVE = 4  #: what :func:`target_relative` adds to the critic's input
 _TARGET = MAP_SIDE * MAP_SIDE + 5  #: the target's x in the push state (y follows)
@@ -29,9 +28,7 @@ def target_relative(obs: torch.Tensor, actions: torch.Tensor) -> torch.Tensor:
     action's units, [-1, 1] over the workspace) and the cosine and sine of its direction against the line
     from the start to the target. A grasp follows pushes that start 6-15 cm from the target heading at
     it; a critic given only absolute numbers has to learn that difference (RESULTS.md, attempt 7)."""
-    x0, x1, y0, y1 = WORKSPACE
-    half = torch.tensor([(x1 - x0) / 2, (y1 - y0) / 2], dtype=obs.dtype)
-    centre = torch.tensor([(x0 + x1) / 2, (y0 + y1) / 2], dtype=obs.dtype)
+    centre, half = (torch.tensor(v[5:7], dtype=obs.dtype) for v in number_scaling())  # the target's x, y
     offset = actions[:, :2] - (obs[:, _TARGET : _TARGET + 2] - centre) / half
     to_target = torch.atan2(-offset[:, 1] * half[1], -offset[:, 0] * half[0])
     turn = actions[:, 2] * math.pi - to_target
@@ -60,51 +57,51 @@ class TargetRelativeCritic(ContinuousCritic):
         return self.q_networks[0](self._inputs(features, obs, actions))
 
 
-def _relative_critic(policy: Any, features_extractor: BaseFeaturesExtractor | None) -> TargetRelativeCritic:
-    kwargs = policy._update_features_extractor(policy.critic_kwargs, features_extractor)
-    return TargetRelativeCritic(**kwargs).to(policy.device)
-
-
 def _paper_features(policy: Any) -> BaseFeaturesExtractor:
     return policy.features_extractor_class(
         policy.observation_space, **{**policy.features_extractor_kwargs, "see_time": False}
     )
 
 
-class PaperActorSACPolicy(SACPolicy):
-    """SAC's policy, its actor blind to the push count (``rl.features.PushStateFeatures``)."""
-
-    algo = "sac"  #: saved in the model file: ``policies.load_sb3`` names the kind of a file by it
+class _PaperActor:
+    """Makes an SB3 policy's actor blind to the push count (``rl.features.PushStateFeatures``)."""
 
     def make_actor(self, features_extractor: BaseFeaturesExtractor | None = None) -> Any:
         return super().make_actor(features_extractor or _paper_features(self))
 
 
-class PaperActorTD3Policy(TD3Policy):
+class _RelativeCritic:
+    """Makes an SB3 policy's critic a :class:`TargetRelativeCritic`."""
+
+    def make_critic(self, features_extractor: BaseFeaturesExtractor | None = None) -> TargetRelativeCritic:
+        kwargs = self._update_features_extractor(self.critic_kwargs, features_extractor)
+        return TargetRelativeCritic(**kwargs).to(self.device)
+
+
+# ``algo``: saved in a model file (SB3 saves a class's own attributes only); ``weights.load_sb3`` names the
+# kind of a file by it
+class PaperActorSACPolicy(_PaperActor, SACPolicy):
+    """SAC's policy, its actor blind to the push count."""
+
+    algo = "sac"
+
+
+class PaperActorTD3Policy(_PaperActor, TD3Policy):
     """DDPG's (SB3's TD3) policy, its actor blind to the push count."""
 
     algo = "ddpg"
 
-    def make_actor(self, features_extractor: BaseFeaturesExtractor | None = None) -> Any:
-        return super().make_actor(features_extractor or _paper_features(self))
 
-
-class RelativeCriticSACPolicy(PaperActorSACPolicy):
+class RelativeCriticSACPolicy(_RelativeCritic, PaperActorSACPolicy):
     """``paper_actor``'s SAC policy with a :class:`TargetRelativeCritic`."""
 
-    algo = "sac"  #: SB3 saves a class's own attributes only
-
-    def make_critic(self, features_extractor: BaseFeaturesExtractor | None = None) -> TargetRelativeCritic:
-        return _relative_critic(self, features_extractor)
+    algo = "sac"
 
 
-class RelativeCriticTD3Policy(PaperActorTD3Policy):
+class RelativeCriticTD3Policy(_RelativeCritic, PaperActorTD3Policy):
     """``paper_actor``'s DDPG policy with a :class:`TargetRelativeCritic`."""
 
     algo = "ddpg"
-
-    def make_critic(self, features_extractor: BaseFeaturesExtractor | None = None) -> TargetRelativeCritic:
-        return _relative_critic(self, features_extractor)
 
 
 #: ``policy`` setting of a training config -> the SB3 policy by algorithm
