@@ -449,9 +449,9 @@ def robustness_records(results: Path) -> dict[tuple[str, str], dict[str, list[di
     }
 
 
-def _drops(runs: dict[str, list[dict[str, Any]]]) -> dict[str, float]:
-    nominal = _rate(runs["nominal"])[0]
-    return {run: nominal - _rate(records)[0] for run, records in runs.items() if run != "nominal"}
+def _drops(rates: dict[str, float]) -> dict[str, float]:
+    """Each perturbation's drop from the nominal success rate (``rates`` by run, ``nominal`` among them)."""
+    return {run: rates["nominal"] - rate for run, rate in rates.items() if run != "nominal"}
 
 
 def robustness_table(records: dict[tuple[str, str], dict[str, list[dict[str, Any]]]]) -> str:
@@ -462,17 +462,13 @@ def robustness_table(records: dict[tuple[str, str], dict[str, list[dict[str, Any
         "|---|---|---|---|" + "---|" * len(runs) + "---|",
     ]
     for (suite, algo), by_run in records.items():
-        drops = _drops(by_run)
-        cells = [
-            f"{_pct(_rate(by_run[run])[0])} ({100 * (_rate(by_run[run])[0] - _rate(by_run['nominal'])[0]):+.1f})"
-            if run in by_run
-            else "-"
-            for run in runs
-        ]
+        rates = {run: _rate(episodes)[0] for run, episodes in by_run.items()}
+        nominal = rates["nominal"]
+        cells = [f"{_pct(rates[run])} ({100 * (rates[run] - nominal):+.1f})" if run in rates else "-" for run in runs]
         lines.append(
-            f"| {algo} | {suite} | {len(by_run['nominal'])} | {_pct(_rate(by_run['nominal'])[0])} | "
+            f"| {algo} | {suite} | {len(by_run['nominal'])} | {_pct(nominal)} | "
             + " | ".join(cells)
-            + f" | {100 * max(drops.values(), default=0.0):.1f} |"
+            + f" | {100 * max(_drops(rates).values(), default=0.0):.1f} |"
         )
     return "\n".join(lines)
 
@@ -490,7 +486,7 @@ def plot_robustness(records: dict[tuple[str, str], dict[str, list[dict[str, Any]
     fig, ax = plt.subplots(figsize=(max(5, 0.9 * len(runs) * len(records)), 3.5), constrained_layout=True)
     width = 0.8 / len(records)
     for i, ((suite, algo), by_run) in enumerate(records.items()):
-        drops = _drops(by_run)
+        drops = _drops({run: _rate(episodes)[0] for run, episodes in by_run.items()})
         ax.bar(np.arange(len(runs)) + i * width, [100 * drops.get(run, np.nan) for run in runs], width,
                label=f"{algo} ({suite})")  # fmt: skip
     ax.axhline(3, color="grey", lw=0.8, ls="--")  # the issue's bar: at most 3 points
