@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 
+import numpy as np
 import pytest
 
 from pushgraspthrow.errors import ConfigError, ScenarioError
@@ -42,3 +43,14 @@ def test_missing_or_corrupt_policy_file(tmp_path) -> None:
     (tmp_path / "bad.zip").write_bytes(b"not a zip")
     with pytest.raises(ConfigError, match="not a readable SAC model"):
         load_sb3(tmp_path / "bad.zip", "sac")
+
+
+def test_throw_policy_names() -> None:
+    from pushgraspthrow.policies.throw import kernel_throw, make_throw_policy
+
+    assert make_throw_policy("kernel") is kernel_throw
+    assert not kernel_throw(np.ones(6, np.float32)).any()
+    with pytest.raises(ConfigError, match="needs the Throw env"):
+        make_throw_policy("ballistic")
+    with pytest.raises(ConfigError, match=r"throw policy: expected one of .*'slingshot'"):
+        make_throw_policy("slingshot")

@@ -20,10 +20,10 @@ def _demo(args: argparse.Namespace) -> int:
 
     from pushgraspthrow.envs.push_grasp_throw import PushGraspThrowEnv
     from pushgraspthrow.eval.push import policy_env_config
-    from pushgraspthrow.eval.task2 import make_policy
     from pushgraspthrow.perception.camera import RayCastCamera
     from pushgraspthrow.pipeline import run_pipeline
     from pushgraspthrow.policies.push import make_push_policy
+    from pushgraspthrow.policies.throw import make_throw_policy
     from pushgraspthrow.scenes import sample_cubic
     from pushgraspthrow.sim.cell import WorkCell
     from pushgraspthrow.sim.scenario import Scenario, sample_basket
@@ -44,7 +44,7 @@ def _demo(args: argparse.Namespace) -> int:
     out.mkdir(parents=True, exist_ok=True)
     kernel = ThrowKernel.load()
     throw_env = gym.make("pushgraspthrow/Throw-v0").unwrapped if args.throw_policy == "ballistic" else None
-    thrower = ThrowController(make_policy(args.throw_policy, throw_env), kernel)
+    thrower = ThrowController(make_throw_policy(args.throw_policy, throw_env), kernel)
     if not args.no_video:
         thrower = SlowMotionThrows(thrower)  # the flight at a quarter speed in the video
     push_name = args.push_policy or ("sac" if shipped_path("push", "sac").is_file() else "heuristic")
@@ -428,7 +428,8 @@ def _algo_list(text: str, valid: tuple[str, ...]) -> list[str]:
 
 def _eval(args: argparse.Namespace) -> int:
     from pushgraspthrow.eval.suites import PUSH_SUITES
-    from pushgraspthrow.eval.task2 import LEARNED, POLICIES, evaluate_task2, load_baskets
+    from pushgraspthrow.eval.task2 import evaluate_task2, load_baskets
+    from pushgraspthrow.policies.throw import LEARNED, POLICIES
 
     if args.episodes < 1:
         raise PgtError(f"--episodes: expected a positive number, got {args.episodes}")

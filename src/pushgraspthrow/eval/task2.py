@@ -22,12 +22,9 @@ from pushgraspthrow.errors import ConfigError
 from pushgraspthrow.eval.parallel import map_chunks
 from pushgraspthrow.files import read_json, write_jsonl
 from pushgraspthrow.perturb import Perturbations
+from pushgraspthrow.policies.throw import make_throw_policy
 from pushgraspthrow.sim.scenario import BasketSpec
-from pushgraspthrow.weights import Policy, as_policy, load_sb3, shipped_path
-
-#: Policy names: learned (shipped as policies/throw_<name>.zip) and the two baselines.
-LEARNED = ("sac", "ddpg")
-POLICIES = (*LEARNED, "kernel", "ballistic")
+from pushgraspthrow.weights import Policy
 
 
 def load_baskets(path: str | Path) -> list[BasketSpec]:
@@ -43,19 +40,6 @@ def load_baskets(path: str | Path) -> list[BasketSpec]:
     if not isinstance(data, dict) or not isinstance(data.get("baskets"), list) or not data["baskets"]:
         raise ConfigError(f'{path}: expected {{"baskets": [{{"pos": [x, y]}}, ...]}} or a scenario file')
     return [_parse_basket(b, f"{path}.baskets[{i}]") for i, b in enumerate(data["baskets"])]
-
-
-def make_policy(name: str, env: ThrowEnv, policy_file: str | Path | None = None) -> Policy:
-    """The ``obs -> action`` callable for a policy name."""
-    if name == "kernel":
-        return lambda obs: np.zeros(4, dtype=np.float32)
-    if name == "ballistic":
-        from pushgraspthrow.eval.ballistic import BallisticThrower
-
-        return BallisticThrower(env)
-    if name in LEARNED:
-        return as_policy(load_sb3(policy_file or shipped_path("throw", name), name, env))
-    raise ConfigError(f"policy: expected one of {POLICIES}, got {name!r}")
 
 
 def run_episodes(policy: Policy, env: ThrowEnv, episodes: int | list[int], seed: int) -> list[dict[str, Any]]:
@@ -109,7 +93,7 @@ def _throws(
 ) -> list[dict[str, Any]]:
     """Throws ``indices`` of one policy in a fresh env (in a worker process or in this one)."""
     env: ThrowEnv = gym.make("pushgraspthrow/Throw-v0", **env_kwargs).unwrapped
-    records = run_episodes(make_policy(algo, env, policy_file), env, indices, seed)
+    records = run_episodes(make_throw_policy(algo, env, policy_file), env, indices, seed)
     env.close()
     return records
 
@@ -136,7 +120,7 @@ def evaluate_task2(
     files = policy_files or {}
     for algo in algos:  # unknown names and unreadable files fail here, before any work starts
         if algo != "ballistic":
-            make_policy(algo, None, files.get(algo))
+            make_throw_policy(algo, None, files.get(algo))
     results, all_records = [], {}
     for algo in algos:
         t0 = time.perf_counter()

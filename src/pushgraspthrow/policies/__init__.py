@@ -1,2 +1,3 @@
-"""The policies: push (``push``: sac, ddpg, random, heuristic) and the shipped trained weights beside
-them (SB3 zip files, each with its provenance JSON; loaded by :mod:`pushgraspthrow.weights`)."""
+"""The policies: push (``push``: sac, ddpg, random, heuristic), throw (``throw``: sac, ddpg, kernel,
+ballistic) and the shipped trained weights beside them (SB3 zip files, each with its provenance JSON;
+loaded by :mod:`pushgraspthrow.weights`)."""

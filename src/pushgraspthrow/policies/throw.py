@@ -1,28 +1,62 @@
-"""Analytic baseline for Task 2: choose the swing duration from projectile motion.
+"""Throw policies for Task 2: each maps a Throw-v0 observation to an action (the residual on the
+taught kernel).
 
-The kernel's start and end angles are kept; the release is timed for the swing's peak speed
-(its midpoint), and the duration tau is the one whose predicted release state (forward
-kinematics of the throwing pose, tool speed from the shoulder's angular speed) flies, without
-drag, to the basket centre. It uses the expected release latency and two constants of the
-robot, calibrated once by :meth:`BallisticThrower.calibrate` from kernel throws at a fixed
-calibration basket (1.3 m straight ahead): the jaws' opening delay and the ratio of the real to
-the kinematic release speed (servo overshoot, object offset from the TCP).
+``sac`` / ``ddpg``: SB3 models (shipped as ``policies/throw_<algo>.zip``, or given files); ``kernel``:
+the taught kernel as it is (the zero residual); ``ballistic``: the projectile-motion baseline
+:class:`BallisticThrower`.
+
+The ballistic baseline keeps the kernel's start and end angles, times the release for the swing's peak
+speed (its midpoint), and picks the duration tau whose predicted release state (forward kinematics of the
+throwing pose, tool speed from the shoulder's angular speed) flies, without drag, to the basket centre.
+It uses the expected release latency and two constants of the robot, calibrated once by
+:meth:`BallisticThrower.calibrate` from kernel throws at a fixed calibration basket (1.3 m straight
+ahead): the jaws' opening delay and the ratio of the real to the kinematic release speed (servo
+overshoot, object offset from the TCP).
 """
 
 from __future__ import annotations
 
 import math
+from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 
-from pushgraspthrow.envs.throw import ThrowEnv
+from pushgraspthrow.errors import ConfigError
 from pushgraspthrow.sim.cell import JOINT_SPEED_LIMIT
 from pushgraspthrow.sim.primitives import SHOULDER
 from pushgraspthrow.sim.scenario import BasketSpec
 from pushgraspthrow.sim.trajectory import MIN_JERK_PEAK, min_jerk
+from pushgraspthrow.weights import Policy, as_policy, load_sb3, shipped_path
+
+if TYPE_CHECKING:
+    from pushgraspthrow.envs.throw import ThrowEnv
+
+#: Policy names: learned (shipped as policies/throw_<name>.zip) and the two baselines.
+LEARNED = ("sac", "ddpg")
+POLICIES = (*LEARNED, "kernel", "ballistic")
 
 GRAVITY = 9.81
 LANDING_HEIGHT = 0.06  # object centre height when it reaches the basket floor region [m]
+
+
+def kernel_throw(obs: np.ndarray) -> np.ndarray:
+    """The taught kernel as it is: the zero residual, whatever the basket."""
+    return np.zeros(4, dtype=np.float32)
+
+
+def make_throw_policy(name: str, env: ThrowEnv | None = None, policy_file: str | Path | None = None) -> Policy:
+    """The ``obs -> action`` callable for a throw policy name; ``ballistic`` needs the (unwrapped)
+    Throw env it calibrates on, a learned name reads ``policy_file`` or the shipped weights."""
+    if name == "kernel":
+        return kernel_throw
+    if name == "ballistic":
+        if env is None:
+            raise ConfigError("the ballistic throw policy needs the Throw env it calibrates on")
+        return BallisticThrower(env)
+    if name in LEARNED:
+        return as_policy(load_sb3(policy_file or shipped_path("throw", name), name, env))
+    raise ConfigError(f"throw policy: expected one of {POLICIES}, got {name!r}")
 
 
 class BallisticThrower:
