@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import math
 
 import numpy as np
 import pytest
@@ -107,3 +108,23 @@ def test_unreadable_scenario_files(tmp_path) -> None:
     (tmp_path / "list.json").write_text("[1, 2]")
     with pytest.raises(ScenarioError, match="expected a JSON object"):
         Scenario.load(tmp_path / "list.json")
+
+
+def test_cubic_clusters_lie_anywhere_inside_the_walls_without_touching() -> None:
+    from pushgraspthrow.sim.layout import WORKSPACE
+    from pushgraspthrow.sim.scenario import _cubes_touch, draw_cubic
+
+    x0, x1, y0, y1 = WORKSPACE
+    wall_gaps, neighbours = [], []
+    for seed in range(300):
+        objects = draw_cubic(np.random.default_rng(seed), n_distractors=0).objects
+        cubes = [(np.array(o.pos[:2]), 2 * math.atan2(o.quat[3], o.quat[0])) for o in objects]
+        for xy, yaw in cubes:
+            reach = 0.025 * (abs(math.cos(yaw)) + abs(math.sin(yaw)))
+            assert x0 + reach <= xy[0] <= x1 - reach and y0 + reach <= xy[1] <= y1 - reach
+        assert not any(_cubes_touch(*a, *b, clearance=0.0) for i, a in enumerate(cubes) for b in cubes[i + 1 :])
+        target = cubes[0][0]
+        wall_gaps.append(min(target[0] - x0, x1 - target[0], target[1] - y0, y1 - target[1]))
+        neighbours.append(len(cubes) - 1)
+    assert min(wall_gaps) < 0.04  # flush against a wall (the old 11 cm margin never was)
+    assert max(neighbours) >= 7 and min(neighbours) <= 2  # a full ring, and a wall taking a neighbour's place

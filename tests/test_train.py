@@ -97,11 +97,19 @@ def test_corrupt_checkpoint_is_a_clear_error(tmp_path) -> None:
         ({"learning_rate": -1}, "learning_rate"),
         ({"nonsense": 1}, "unknown setting"),
         ({"bootstrap_truncation": "no"}, "bootstrap_truncation"),
+        ({"ent_coef": "auto_zero"}, "ent_coef"),
+        ({"ent_coef": "auto_-0.1"}, "ent_coef"),
+        ({"ent_coef": float("nan")}, "ent_coef"),
     ],
 )
 def test_bad_configs(change, match: str) -> None:
     with pytest.raises(ConfigError, match=match):
         TrainConfig.default("throw", "sac").replace(**change)
+
+
+def test_sac_entropy_coefficient_forms() -> None:
+    for value in ("auto", "auto_0.1", 0.05):
+        assert TrainConfig.default("push", "sac").replace(ent_coef=value).ent_coef == value
 
 
 def test_bad_config_file(tmp_path) -> None:

@@ -33,13 +33,13 @@ def test_cubic_scenes_are_ungraspable_at_the_envs_first_look_by_both_criteria(se
 
 
 def test_the_sampler_redraws_graspable_scenes_deterministically() -> None:
-    # seed 4's first raw draw is graspable at the first look: sample_cubic must not return it
-    raw = draw_cubic(np.random.default_rng(4), None, None)
+    # seed 6's first raw draw is graspable at the first look: sample_cubic must not return it
+    raw = draw_cubic(np.random.default_rng(6), None, None)
     assert first_look(raw).graspable
-    drawn = sample_cubic(np.random.default_rng(4))
+    drawn = sample_cubic(np.random.default_rng(6))
     assert drawn.to_dict() != raw.to_dict() and not first_look(drawn).graspable
-    assert drawn.to_dict() == sample_cubic(np.random.default_rng(4)).to_dict()
-    assert sample_cubic(np.random.default_rng(4), ungraspable=False).to_dict() == raw.to_dict()
+    assert drawn.to_dict() == sample_cubic(np.random.default_rng(6)).to_dict()
+    assert sample_cubic(np.random.default_rng(6), ungraspable=False).to_dict() == raw.to_dict()
 
 
 def test_fast_and_full_envs_have_the_same_spaces() -> None:

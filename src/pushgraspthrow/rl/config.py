@@ -50,7 +50,9 @@ class TrainConfig:
     #: push relative to the target)
     policy: str = "MlpPolicy"
     action_noise_sigma: float = 0.1  #: DDPG exploration noise (Gaussian, in action units)
-    ent_coef: str | float = "auto"  #: SAC entropy coefficient: "auto" (learned, the paper's SB3 default) or fixed
+    #: SAC entropy coefficient: "auto" (learned from 1.0, the paper's SB3 default), "auto_X" (learned from X)
+    #: or a fixed positive number
+    ent_coef: str | float = "auto"
     #: "zero": the actor starts at the zero action (SAC: exploration std 0.2), so that a residual
     #: policy begins as its base controller; "default": SB3's initialisation
     actor_init: str = "default"
@@ -92,8 +94,10 @@ class TrainConfig:
             value = getattr(self, name)
             if not isinstance(value, (int, float)) or not lo < value <= hi:
                 raise ConfigError(f"{name}: expected a number in ({lo}, {hi}], got {value!r}")
-        if not (self.ent_coef == "auto" or (isinstance(self.ent_coef, (int, float)) and self.ent_coef > 0)):
-            raise ConfigError(f"ent_coef: expected 'auto' or a positive number, got {self.ent_coef!r}")
+        if not _valid_ent_coef(self.ent_coef):
+            raise ConfigError(
+                f"ent_coef: expected 'auto', 'auto_X' (X > 0) or a positive number, got {self.ent_coef!r}"
+            )
         if self.actor_init not in ("default", "zero"):
             raise ConfigError(f"actor_init: expected 'default' or 'zero', got {self.actor_init!r}")
         if not isinstance(self.actor_warmup, int) or isinstance(self.actor_warmup, bool) or self.actor_warmup < 0:
@@ -161,3 +165,16 @@ class TrainConfig:
     def replace(self, **changes: Any) -> TrainConfig:
         """A copy with some settings changed (validated)."""
         return TrainConfig.from_dict({**self.to_dict(), **changes}, source="config")
+
+
+def _valid_ent_coef(value: str | float) -> bool:
+    """SB3's forms: "auto", "auto_X" with X a positive number, or a positive number."""
+    if isinstance(value, str):
+        head, _, init = value.partition("_")
+        if head != "auto":
+            return False
+        try:
+            return not init or 0 < float(init) < float("inf")
+        except ValueError:
+            return False
+    return isinstance(value, (int, float)) and not isinstance(value, bool) and 0 < value < float("inf")

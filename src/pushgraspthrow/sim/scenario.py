@@ -315,8 +315,25 @@ def _cube(name: str, xy: np.ndarray, yaw: float, rgba: tuple, rng: np.random.Gen
     )
 
 
-#: Centre spacing [m] below which two 5 cm cubes turned by up to 0.08 rad may touch.
-MIN_CUBE_SPACING = 0.056
+#: Room [m] a sampled cube keeps from the workspace walls.
+WALL_CLEARANCE = 0.002
+
+
+def _cube_fits(xy: np.ndarray, yaw: float) -> bool:
+    """Whether a 5 cm cube at ``xy`` turned by ``yaw`` lies inside the walls (with WALL_CLEARANCE)."""
+    reach = CUBE_HALF * (abs(math.cos(yaw)) + abs(math.sin(yaw))) + WALL_CLEARANCE
+    x0, x1, y0, y1 = WORKSPACE
+    return bool(x0 + reach <= xy[0] <= x1 - reach and y0 + reach <= xy[1] <= y1 - reach)
+
+
+def _cubes_touch(a: np.ndarray, yaw_a: float, b: np.ndarray, yaw_b: float, clearance: float = 0.001) -> bool:
+    """Whether two 5 cm cubes (centres, yaws) come closer than ``clearance`` (separating axes)."""
+    axes = [np.array([math.cos(t), math.sin(t)]) for t in (yaw_a, yaw_a + math.pi / 2, yaw_b, yaw_b + math.pi / 2)]
+    for axis in axes:
+        reach = sum(CUBE_HALF * (abs(axis @ u) + abs(axis @ v)) for u, v in ((axes[0], axes[1]), (axes[2], axes[3])))
+        if abs(axis @ (a - b)) >= reach + clearance:
+            return False
+    return True
 
 
 def draw_cubic(
@@ -326,11 +343,13 @@ def draw_cubic(
     scenes, :func:`pushgraspthrow.scenes.sample_cubic`, are the draws that are not).
 
     A 5 cm target cube boxed in by 5 cm cubes: neighbours sit flush (2-8 mm gaps) against three or
-    all four of the target's sides, and some of the four diagonal places beside it hold a cube too
-    (what else leaves a diagonal grasp between two neighbours). The cluster has a random position
-    and yaw in the workspace; 0-3 free distractor cubes may lie elsewhere."""
+    all four of the target's sides, and 0-4 (uniformly) of the four diagonal places beside it hold a
+    cube too (what else leaves a diagonal grasp between two neighbours). The cluster has a random
+    position and yaw anywhere in the workspace where the target fits: a neighbour that would cross a
+    wall is left out, and the wall boxes the target in on that side. 0-3 free distractor cubes may
+    lie elsewhere."""
     x0, x1, y0, y1 = WORKSPACE
-    margin = 0.11
+    margin = CUBE_HALF * math.sqrt(2) + WALL_CLEARANCE  # the target fits at any yaw
     centre = np.array([rng.uniform(x0 + margin, x1 - margin), rng.uniform(y0 + margin, y1 - margin)])
     yaw = float(rng.uniform(-math.pi, math.pi))
     axes = [np.array([math.cos(yaw + k * math.pi / 2), math.sin(yaw + k * math.pi / 2)]) for k in range(4)]
@@ -342,14 +361,17 @@ def draw_cubic(
         for k in range(4)
         if k != open_side
     ]
-    corners = [
-        (axes[k] + axes[(k + 1) % 4]) * (step + rng.uniform(0.002, 0.008)) for k in range(4) if rng.random() < 0.35
-    ]
-    # a corner cube may not touch the side neighbours beside it (their tangent offset and turn)
-    places += [p for p in corners if min(np.linalg.norm(p - q) for q in places) > MIN_CUBE_SPACING]
+    diagonals = rng.permutation(4)[: int(rng.integers(0, 5))]
+    places += [(axes[k] + axes[(k + 1) % 4]) * (step + rng.uniform(0.002, 0.008)) for k in sorted(diagonals)]
+    placed = [(centre, yaw)]
     for offset in places:
+        xy, turn = centre + offset, yaw + rng.uniform(-0.08, 0.08)
+        # a corner cube may not touch the side neighbours beside it (their tangent offset and turn)
+        if not _cube_fits(xy, turn) or any(_cubes_touch(xy, turn, *other) for other in placed):
+            continue
+        placed.append((xy, turn))
         rgba = DISTRACTOR_RGBAS[len(objects) % len(DISTRACTOR_RGBAS)]
-        objects.append(_cube(f"cube{len(objects)}", centre + offset, yaw + rng.uniform(-0.08, 0.08), rgba, rng))
+        objects.append(_cube(f"cube{len(objects)}", xy, turn, rgba, rng))
     n_free = int(rng.integers(0, 4)) if n_distractors is None else n_distractors
     for _ in range(200):
         if n_free == 0:

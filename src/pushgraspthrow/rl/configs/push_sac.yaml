@@ -49,6 +49,9 @@ features: push_cnn
 # RESULTS.md, issue #33, attempt 4).
 layer_norm: true
 action_noise_sigma: 0.1
+# The entropy coefficient is learned (SB3's auto) from 0.1 instead of SB3's 1.0: from 1.0 the deterministic
+# policy stayed at 0-6% until the coefficient had fallen below 0.1, 10k of the 100k steps (attempt 7).
+ent_coef: auto_0.1
 eval_every: 2000
 eval_episodes: 50
 success_threshold: 0.9
