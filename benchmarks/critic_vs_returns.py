@@ -8,6 +8,12 @@ the last ``--last`` transitions, compares the critic's Q(s, a) of the push made 
 return that followed it in its episode, per push of the episode (0 = first), and Q(s, pi(s)) of the
 greedy push. A critic whose values sit far above the returns at every push alike has diverged
 (RESULTS.md, issue #33, attempt 4b).
+
+Two more readings on the latest ``--states`` states: how far the critic tells one push from another
+(``q_over_pushes``: the spread of Q over ``--pushes`` uniformly drawn pushes, and how far the greedy push
+falls short of the best of them), and whether the actor pushes at the target (``actor``: the correlation
+of its push start with the target's position, the start's distance from the target, and the share of
+its pushes heading within 45 degrees of the target).
 """
 
 from __future__ import annotations
@@ -21,6 +27,8 @@ import numpy as np
 import torch
 
 from pushgraspthrow.rl.config import TrainConfig
+from pushgraspthrow.rl.features import number_scaling
+from pushgraspthrow.rl.policies import target_relative
 from pushgraspthrow.threads import use_one_thread
 from pushgraspthrow.weights import load_sb3
 
@@ -44,10 +52,41 @@ def q_values(model, obs: np.ndarray, actions: np.ndarray) -> np.ndarray:
         return model.critic(o, a)[0].squeeze(-1).numpy()
 
 
+def q_over_pushes(model, obs: np.ndarray, pushes: int, seed: int = 0) -> dict[str, float]:
+    """Per state, Q of ``pushes`` uniform random pushes: its spread (max - min, std) and how much the
+    best of them beats the greedy push, averaged over the states."""
+    actions = np.random.default_rng(seed).uniform(-1, 1, (pushes, model.action_space.shape[0])).astype(np.float32)
+    grid = np.stack([q_values(model, np.repeat(o[None], pushes, 0), actions) for o in obs])
+    greedy = q_values(model, obs, model.predict(obs, deterministic=True)[0])
+    return {
+        "states": len(obs),
+        "pushes": pushes,
+        "q_range_mean": round(float((grid.max(1) - grid.min(1)).mean()), 4),
+        "q_std_mean": round(float(grid.std(1).mean()), 4),
+        "best_minus_greedy_mean": round(float((grid.max(1) - greedy).mean()), 4),
+    }
+
+
+def actor_aim(model, obs: np.ndarray) -> dict[str, float]:
+    """Where the greedy pushes start and head, against the target's position in the state."""
+    actions = model.predict(obs, deterministic=True)[0]
+    relative = target_relative(torch.as_tensor(obs), torch.as_tensor(actions)).numpy()
+    target = actions[:, :2] - relative[:, :2]  # the target in the action's units
+    half = number_scaling()[1][5:7]
+    return {
+        "start_target_correlation_x": round(float(np.corrcoef(actions[:, 0], target[:, 0])[0, 1]), 3),
+        "start_target_correlation_y": round(float(np.corrcoef(actions[:, 1], target[:, 1])[0, 1]), 3),
+        "start_to_target_m_median": round(float(np.median(np.linalg.norm(relative[:, :2] * half, axis=1))), 4),
+        "heading_at_target_share": round(float((relative[:, 2] > np.cos(np.pi / 4)).mean()), 3),
+    }
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("run", type=Path, help="a training run folder (with checkpoint/ and config.yaml)")
     parser.add_argument("--last", type=int, default=3000, help="transitions looked at, the latest (default 3000)")
+    parser.add_argument("--states", type=int, default=500, help="states for the push spread and aim (default 500)")
+    parser.add_argument("--pushes", type=int, default=256, help="random pushes scored per state (default 256)")
     parser.add_argument("--json", type=Path, help="write the numbers here")
     args = parser.parse_args()
     use_one_thread()
@@ -76,6 +115,8 @@ def main() -> None:
             }
             for k in np.unique(index[pick])
         },
+        "q_over_pushes": q_over_pushes(model, obs[-args.states :], args.pushes),
+        "actor": actor_aim(model, obs[-args.states :]),
     }
     print(json.dumps(result, indent=1))
     if args.json:
