@@ -54,11 +54,11 @@ def test_thin_box_is_grasped_at_its_centre_across_its_short_side(yaw: float) -> 
 
 @pytest.mark.parametrize("seed", range(6))
 def test_boxed_in_target_is_not_graspable(seed: int) -> None:
-    hm = _heightmap(sample_cubic(np.random.default_rng(seed)))
+    hm = _heightmap(sample_cubic(np.random.default_rng(seed), n_distractors=1))
     target = detect_target(hm)
     maps = JawFitScorer()(hm, target.mask)
     assert target_quality(maps, target.mask) < 0.7  # below the paper's grasp threshold: push first
-    assert maps.best() is not None  # other cubes remain graspable
+    assert maps.best() is not None  # the free cube stays graspable
     assert maps.policy_map().shape == (POLICY_MAP_SIZE, POLICY_MAP_SIZE)
 
 

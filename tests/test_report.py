@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import json
+
 import pytest
 
 from pushgraspthrow.errors import ConfigError
@@ -123,6 +125,8 @@ def test_paper_mdp_plot_reads_every_attempts_curve(tmp_path) -> None:
     run = tmp_path / "results" / "task1" / "paper_mdp" / "attempt9_sac_seed0"
     run.mkdir(parents=True)
     (run / "curve.csv").write_text("env_steps,wall_s,success_rate,mean_return\n2000,300,0.1,-0.2\n4000,650,0.4,0.1\n")
+    for name, scenes in (("random_baseline.json", "old scenes"), ("random_baseline_walls.json", "walls")):
+        (run.parent / name).write_text(json.dumps({"scenes": scenes, "success_rate": 0.1}))
     (tmp_path / "plots").mkdir()
     assert plot_paper_mdp(tmp_path / "results", tmp_path / "plots").is_file()
     assert plot_paper_mdp(tmp_path / "nothing", tmp_path / "plots") is None

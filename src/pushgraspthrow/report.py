@@ -390,7 +390,8 @@ def plot_training(results: Path, out: Path) -> Path | None:
 def plot_paper_mdp(results: Path, out: Path) -> Path | None:
     """The from-scratch paper-MDP runs (``results/task1/paper_mdp/<attempt>/curve.csv``): deterministic
     success on the fixed training-distribution episodes against env steps and against wall clock, each
-    run's env steps/s in its label, random pushes' rate on the same episodes as a line."""
+    run's env steps/s in its label, random pushes' rate on the same episodes as a line (one a
+    ``random_baseline*.json``: one per scene distribution the attempts trained on)."""
     runs = sorted((results / "task1" / "paper_mdp").glob("*/curve.csv"))
     if not runs:
         return None
@@ -411,11 +412,15 @@ def plot_paper_mdp(results: Path, out: Path) -> Path | None:
         label = f"{path.parent.name} ({steps[-1] / max(hours[-1] * 3600, 1):.1f} steps/s)"
         axes[0].plot(steps, success, marker="o", ms=3, label=label)
         axes[1].plot(hours, success, marker="o", ms=3, label=label)
-    baseline = results / "task1" / "paper_mdp" / "random_baseline.json"
-    if baseline.is_file():
-        rate = 100 * read_json(baseline, "random baseline", ConfigError)["success_rate"]
+    for style, baseline in zip(
+        ("--", ":", "-."), sorted((results / "task1" / "paper_mdp").glob("random_baseline*.json"))
+    ):
+        data = read_json(baseline, "random baseline", ConfigError)
+        rate, scenes = 100 * data["success_rate"], data.get("scenes", "")
         for ax in axes:
-            ax.axhline(rate, color="k", lw=1, ls="--", label=f"random pushes ({rate:.0f}%)")
+            ax.axhline(
+                rate, color="k", lw=1, ls=style, label=f"random pushes ({rate:.0f}%{', ' + scenes if scenes else ''})"
+            )
     for ax, xlabel in zip(axes, ("env steps", "wall clock [h]")):
         ax.set_xlabel(xlabel)
         ax.set_ylabel("deterministic success [%]")
