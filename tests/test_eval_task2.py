@@ -54,3 +54,23 @@ def test_throw_policy_names() -> None:
         make_throw_policy("ballistic")
     with pytest.raises(ConfigError, match=r"throw policy: expected one of .*'slingshot'"):
         make_throw_policy("slingshot")
+
+
+def test_suite_names_say_what_departs_from_the_paper() -> None:
+    from pushgraspthrow.eval.task2 import task2_suite_name
+
+    assert task2_suite_name(True, {"objects": "cube", "basket_half_size": 0.15}) == "task2"
+    assert (
+        task2_suite_name(False, {"objects": "household", "basket_half_size": 0.1})
+        == "task2-no-latency-household-basket0.10"
+    )
+    with pytest.raises(ConfigError, match="unknown settings"):
+        task2_suite_name(True, {"mass": 1.0})
+
+
+def test_household_throws_report_each_class(tmp_path) -> None:
+    report = evaluate_task2(["kernel"], episodes=6, seed=0, throw_env={"objects": "household"}, out_dir=tmp_path)
+    row = report["results"][0]
+    assert report["suite"] == "task2-household" and set(row["success_by_object"]) <= {"sponge", "block", "can", "ball"}
+    records = [json.loads(line) for line in (tmp_path / "task2-household_kernel_seed0.jsonl").read_text().splitlines()]
+    assert len({r["object"] for r in records}) >= 2

@@ -11,6 +11,7 @@ import pytest
 import pushgraspthrow  # noqa: F401  (registers the env ids)
 from pushgraspthrow.envs.throw import ThrowEnv
 from pushgraspthrow.errors import ActionError, ConfigError
+from pushgraspthrow.perturb import Perturbations
 from pushgraspthrow.sim.cell import JOINT_SPEED_LIMIT
 from pushgraspthrow.sim.scenario import BasketSpec
 from pushgraspthrow.sim.trajectory import MIN_JERK_PEAK
@@ -129,3 +130,55 @@ def test_sb3_logs_the_success_rate() -> None:
     model = SAC("MlpPolicy", gym.make("pushgraspthrow/Throw-v0"), learning_starts=100, seed=0, device="cpu")
     model.learn(8)
     assert len(model.ep_success_buffer) == 8  # read from info["is_success"], as rollout/success_rate
+
+
+def test_household_objects_are_drawn_grasped_and_named() -> None:
+    env = ThrowEnv(objects="household", grasp_offset=0.01, grasp_turn_deg=15)
+    kinds, shapes = set(), set()
+    for seed in range(8):
+        _, info = env.reset(seed=seed)
+        kinds.add(info["object"])
+        shapes.add(int(env.cell.model.geom_type[env._cube_geoms[0]]))
+        assert env.cell.object_pos(0)[2] > 0.2  # held up at the throwing pose, not left on the table
+    assert len(kinds) >= 3 and len(shapes) >= 2
+    _, info = env.reset(seed=3)
+    again = ThrowEnv(objects="household", grasp_offset=0.01, grasp_turn_deg=15)
+    _, info_again = again.reset(seed=3)
+    assert info_again["object"] == info["object"] and env.held == again.held  # seeded
+
+
+def test_informed_state_holds_what_the_robot_measured_only() -> None:
+    env = ThrowEnv(objects="cube", grasp_turn_deg=10, state="informed")
+    obs, _ = env.reset(seed=0)
+    assert obs.shape == (16,) and env.observation_space.contains(obs)
+    half_long, half_short, height, along, across, opening = obs[10:]
+    assert abs(half_long - 0.025) < 0.006 and abs(half_short - 0.025) < 0.006 and abs(height - 0.05) < 0.005
+    assert abs(along) < 0.006 and abs(across) < 0.006 and 0.04 < opening < 0.06  # held at its middle
+    heavier = ThrowEnv(objects="cube", grasp_turn_deg=10, state="informed", perturbations=Perturbations(mass=2.0))
+    assert np.array_equal(heavier.reset(seed=0)[0], obs)  # the simulator's mass is not in the state
+    offset = ThrowEnv(objects="cube", grasp_offset=0.015, state="informed")
+    alongs = [offset.reset(seed=s)[0][13] for s in range(6)]
+    assert max(abs(a) for a in alongs) > 0.005  # an off-centre grasp shows in the state
+
+
+def test_basket_half_size_sets_what_counts_as_in() -> None:
+    env = ThrowEnv(basket_half_size=0.1)
+    env.reset(seed=0)
+    assert env.basket.half_size == 0.1
+    inside = np.array([env.basket.pos[0] + 0.09, env.basket.pos[1], 0.02])
+    assert env.basket.contains(inside) and not env.basket.contains(inside + [0.02, 0, 0])
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "match"),
+    [
+        ({"objects": "anvils"}, "objects"),
+        ({"grasp_offset": 0.2}, "grasp_offset"),
+        ({"grasp_turn_deg": -1}, "grasp_turn_deg"),
+        ({"basket_half_size": 0.01}, "basket_half_size"),
+        ({"state": "oracle"}, "state"),
+    ],
+)
+def test_bad_held_object_settings(kwargs: dict, match: str) -> None:
+    with pytest.raises(ConfigError, match=match):
+        ThrowEnv(**kwargs)

@@ -426,6 +426,19 @@ def _algo_list(text: str, valid: tuple[str, ...]) -> list[str]:
     return algos
 
 
+def _throw_settings(args: argparse.Namespace) -> dict[str, object]:
+    """Throw-v0 settings given on the command line (task2), the paper's where not given."""
+    names = ("objects", "grasp_offset", "grasp_turn_deg", "basket_half_size", "throw_state")
+    given = {n: getattr(args, n) for n in names if getattr(args, n, None) is not None}
+    if "throw_state" in given:
+        given["state"] = given.pop("throw_state")
+    if given and args.suite != "task2":
+        raise PgtError(
+            f"--objects, --grasp-offset, --grasp-turn-deg, --basket-half-size, --throw-state: task2 only, not {args.suite}"
+        )
+    return given
+
+
 def _eval(args: argparse.Namespace) -> int:
     from pushgraspthrow.eval.suites import PUSH_SUITES
     from pushgraspthrow.eval.task2 import evaluate_task2, load_baskets
@@ -460,6 +473,7 @@ def _eval(args: argparse.Namespace) -> int:
         progress=True,
         ray=args.ray,
         perturbations=_perturbations(args.perturb),
+        throw_env=_throw_settings(args),
     )
     print(f"{report['suite']}: {args.episodes} throws per policy, seed {args.seed}")
     print("| policy | success | landing error (median) | wall s |")
@@ -468,6 +482,8 @@ def _eval(args: argparse.Namespace) -> int:
         print(
             f"| {r['algo']} | {r['success_rate'] * 100:.1f}% | {r['landing_error_median'] * 100:.1f} cm | {r['wall_s']:.0f} |"
         )
+        for kind, rate in r.get("success_by_object", {}).items():
+            print(f"|   {kind} | {rate * 100:.1f}% | | |")
     payload = report["results"][0] if len(report["results"]) == 1 else report
     if args.json:
         _write_summary(args.json, payload)
@@ -682,6 +698,23 @@ def build_parser() -> argparse.ArgumentParser:
         "on it",
     )
     ev.add_argument("--no-latency", action="store_true", help="no gripper-release latency")
+    ev.add_argument(
+        "--objects",
+        choices=["cube", "household"],
+        help="task2: what is thrown (default cube, the paper's; household: sponges, blocks, cans, balls)",
+    )
+    ev.add_argument(
+        "--grasp-offset", type=float, metavar="M", help="task2: grasps up to M metres off the object's centre (0-0.03)"
+    )
+    ev.add_argument("--grasp-turn-deg", type=float, metavar="DEG", help="task2: grasps turned by up to DEG (0-45)")
+    ev.add_argument(
+        "--basket-half-size", type=float, metavar="M", help="task2: the basket's inner half-width (default 0.15 m)"
+    )
+    ev.add_argument(
+        "--throw-state",
+        choices=["paper", "informed"],
+        help="task2: the policy's state (informed: also what the robot measured of the held object)",
+    )
     ev.add_argument(
         "--residual-scope",
         choices=["visible", "all"],

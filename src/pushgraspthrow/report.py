@@ -180,6 +180,8 @@ def task2_records(results: Path) -> dict[str, dict[str, list[list[dict[str, Any]
         if path.parent.name in ("shipped", "training"):
             continue
         m = re.fullmatch(r"task2(-no-latency)?_(.+)_seed\d+", path.stem)
+        if m is None:  # a suite beyond the paper's (household objects, a smaller basket): not this table
+            continue
         key = "no-latency" if m.group(1) else "latency"
         # a learned run's folder names its configuration (its records name only the algorithm)
         algo = m.group(2) if path.parent == folder else re.fullmatch(r"(.+)_seed\d+", path.parent.name).group(1)

@@ -12,9 +12,19 @@
 | ``basket_azimuth_deg`` | (-25, 25) | range of its azimuth [deg] |
 | ``latency`` | (0.0, 0.05) | range of the gripper's release latency [s], hidden from the policy |
 | ``residual_scale`` | (0.3, 0.3, 0.3, 0.3) | full-scale residuals on (j_i [rad], j_f [rad], tau [s], t_r [s]) |
-| ``baskets`` | None | fixed baskets, cycled (instead of the ranges) |
+| ``baskets`` | None | fixed baskets, cycled (instead of the ranges); their size is ``basket_half_size`` |
 | ``render_mode`` | None | ``"rgb_array"``: ``render()`` draws the throw |
 | ``perturbations`` | None | a ``perturb.Perturbations``: the cube's ``mass`` and ``friction``, the release ``latency`` |
+| ``objects`` | ``"cube"`` | ``"cube"`` (the paper's) or ``"household"``: a sponge, block, can or ball, drawn per episode |
+| ``grasp_offset`` | 0.0 | the grasp lands up to this far [m] off the object's centre along the pads (uniform per episode) |
+| ``grasp_turn_deg`` | 0.0 | and turned by up to this much [deg] from across the object's narrower side |
+| ``basket_half_size`` | 0.15 | the basket's inner half-width [m] (0.05-0.3): success means resting within this radius of its centre |
+| ``state`` | ``"paper"`` | ``"paper"``: the paper's 10 numbers; ``"informed"``: 6 more the robot measured (below) |
+
+With the defaults (the paper's configuration) the cube is grasped once, at its middle, and every episode
+starts from that hold; any other ``objects``, ``grasp_offset`` or ``grasp_turn_deg`` draws and grasps the
+object anew each episode, at a random yaw. Household objects come from the piles' classes, sizes, masses
+and frictions (``sim.scenario.HOUSEHOLD``); ``info["object"]`` names the class thrown.
 
 ## Action space
 ``Box(-1, 1, (4,), float32)``: residuals on the kernel's (j_i, j_f, tau, t_r), scaled by
@@ -35,6 +45,15 @@ to [0.3, 2] s and stretched to the fastest swing within the 180 deg/s joint limi
 
 At reset, proprio and time are the kernel's and dist is measured from the held cube; after the
 throw they are the executed parameters and the distance of the object where it came to rest.
+
+``state="informed"`` appends, as ``Box((16,), float32)`` (``throwing.held.known_numbers``), what the
+robot measured, never the simulator's mass or friction:
+
+| index | meaning | unit |
+|---|---|---|
+| 10, 11, 12 | the object's footprint half-length, half-width and height in the heightmap it was grasped from | m |
+| 13, 14 | the grasp point's offset from that footprint's centre along the pads and along the closing direction | m |
+| 15 | the jaw opening the gripper measures while holding it | m |
 
 ## Reward
 1.0 if the object comes to rest inside the cylinder fitted in the basket (a bounce out is a
@@ -61,13 +80,19 @@ import numpy as np
 
 from pushgraspthrow.envs.actions import clip_action, outcome_info
 from pushgraspthrow.errors import ConfigError
+from pushgraspthrow.perception.heightmap import topdown_heightmap
 from pushgraspthrow.perturb import EpisodePerturbation, Perturbations, active_levels, draw_for_episode
 from pushgraspthrow.sim.cell import WorkCell
 from pushgraspthrow.sim.primitives import PrimitiveConfig, Primitives
-from pushgraspthrow.sim.scenario import BasketSpec, single_object
+from pushgraspthrow.sim.scenario import BasketSpec, Scenario
 from pushgraspthrow.threads import use_one_thread
+from pushgraspthrow.throwing.held import HELD_OBJECTS, KNOWN_HIGH, KNOWN_LOW, HeldObject, known_numbers, seen_extent
 from pushgraspthrow.throwing.kernel import ThrowKernel
 from pushgraspthrow.throwing.observation import OBS_HIGH, OBS_LOW, RESIDUAL_SCALE, throw_observation
+
+#: Contact of a drawn object (its time constant twice the 2 ms step, MuJoCo's stiffest advised): landing at
+#: ~5 m/s with the scene's default 20 ms a can sank 5 cm into the table and through it.
+IMPACT_SOLREF = (0.004, 1.0)
 
 
 class ThrowEnv(gym.Env):
@@ -86,6 +111,11 @@ class ThrowEnv(gym.Env):
         baskets: list[BasketSpec] | None = None,
         render_mode: str | None = None,
         perturbations: Perturbations | None = None,
+        objects: str = "cube",
+        grasp_offset: float = 0.0,
+        grasp_turn_deg: float = 0.0,
+        basket_half_size: float = 0.15,
+        state: str = "paper",
     ) -> None:
         use_one_thread()
         self.kernel = kernel if isinstance(kernel, ThrowKernel) else ThrowKernel.load(kernel)
@@ -95,6 +125,10 @@ class ThrowEnv(gym.Env):
             raise ConfigError(f"basket_distance: expected 0.3 <= low <= high <= 2.2 m, got {basket_distance}")
         if render_mode not in (None, "rgb_array"):
             raise ConfigError(f"render_mode: expected None or 'rgb_array', got {render_mode!r}")
+        _check_held(objects, grasp_offset, grasp_turn_deg, basket_half_size, state)
+        self.objects, self.state = objects, state
+        self.grasp_offset, self.grasp_turn = float(grasp_offset), math.radians(grasp_turn_deg)
+        self.basket_half_size = float(basket_half_size)
         self.basket_distance, self.basket_azimuth = basket_distance, np.radians(basket_azimuth_deg)
         self.latency_range = latency
         self.scale = np.asarray(residual_scale, dtype=float)
@@ -103,24 +137,17 @@ class ThrowEnv(gym.Env):
         self.perturbations = active_levels(perturbations)
         self.perturbation: EpisodePerturbation | None = None
         self.action_space = gym.spaces.Box(-1.0, 1.0, (4,), np.float32)
-        self.observation_space = gym.spaces.Box(OBS_LOW, OBS_HIGH, dtype=np.float32)
-
-        start = BasketSpec(pos=(1.3, 0.0))
-        self.cell = WorkCell(single_object(basket=start))
-        self.skills = Primitives(self.cell, PrimitiveConfig(throw_pose=self.kernel.pose))
-        if not self.skills.grasp(0.45, 0.0, 0.0, 0.1).ok:
-            raise RuntimeError("Throw-v0 set-up: the cube could not be grasped")  # a model bug, not user input
-        self._held = self.cell.snapshot()
-        m, cube = self.cell.model, self.cell.object_bodies[0]
-        self._cube_geoms = list(range(m.body_geomadr[cube], m.body_geomadr[cube] + m.body_geomnum[cube]))
-        self._cube_nominal = (
-            float(m.body_mass[cube]),
-            m.body_inertia[cube].copy(),
-            m.geom_friction[self._cube_geoms, 0].copy(),
+        low, high = (
+            (OBS_LOW, OBS_HIGH) if state == "paper" else (np.r_[OBS_LOW, KNOWN_LOW], np.r_[OBS_HIGH, KNOWN_HIGH])
         )
-        self._episode = 0
+        self.observation_space = gym.spaces.Box(low, high, dtype=np.float32)
+
+        self.basket = BasketSpec(pos=(1.3, 0.0), half_size=self.basket_half_size)
         self._renderer = None
-        self.basket = start
+        self._redraw = objects != "cube" or grasp_offset > 0 or grasp_turn_deg > 0  # a new hold each episode
+        if not self._hold(HeldObject.paper_cube()):
+            raise RuntimeError("Throw-v0 set-up: the cube could not be grasped")  # a model bug, not user input
+        self._episode = 0
         self.latency = 0.0
 
     # ------------------------------------------------------------------ gymnasium API
@@ -128,12 +155,16 @@ class ThrowEnv(gym.Env):
         super().reset(seed=seed)
         rng = self.np_random
         if self.fixed_baskets is not None:
-            self.basket = self.fixed_baskets[self._episode % len(self.fixed_baskets)]
+            fixed = self.fixed_baskets[self._episode % len(self.fixed_baskets)]
+            self.basket = BasketSpec(pos=fixed.pos, yaw=fixed.yaw, half_size=self.basket_half_size)
         else:
             r, az = rng.uniform(*self.basket_distance), rng.uniform(*self.basket_azimuth)
-            self.basket = BasketSpec(pos=(float(r * math.cos(az)), float(r * math.sin(az))), yaw=float(az))
+            xy = (float(r * math.cos(az)), float(r * math.sin(az)))
+            self.basket = BasketSpec(pos=xy, yaw=float(az), half_size=self.basket_half_size)
         self.latency = float(rng.uniform(*self.latency_range))
         self._episode += 1
+        if self._redraw:
+            self._hold_drawn(rng)
         self.cell.restore(self._held)
         p = self.perturbation = draw_for_episode(
             self.perturbations, seed, rng
@@ -143,9 +174,8 @@ class ThrowEnv(gym.Env):
             self.latency = self.latency if p.release_latency is None else p.release_latency
         self.cell.move_basket(self.basket)
         self.cell.set_arm_configuration(self.skills.throw_configuration(self.kernel.j_i, self.basket))
-        k = self.kernel
-        obj = self.cell.object_pos(0)
-        return throw_observation(tuple(k.params()), self.basket, obj), {"basket": self.basket, "latency": self.latency}
+        obs = self._observation(tuple(self.kernel.params()), self.cell.object_pos(0))
+        return obs, {"basket": self.basket, "latency": self.latency, "object": self.held.kind}
 
     def step(self, action: np.ndarray) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
         a, clipped = clip_action(action, 4, "Throw-v0")
@@ -164,9 +194,10 @@ class ThrowEnv(gym.Env):
             "basket": self.basket,
             "reason": None if result.reason is None else result.reason.value,
             **result.info,
+            "object": self.held.kind,  # the class thrown (the primitive's info names the body)
         }
         return (
-            throw_observation((j_i, j_f, tau, t_r), self.basket, rest),
+            self._observation((j_i, j_f, tau, t_r), rest),
             reward,
             True,
             False,
@@ -188,6 +219,38 @@ class ThrowEnv(gym.Env):
             self._renderer = None
 
     # ------------------------------------------------------------------ helpers
+    def _observation(self, params: tuple[float, float, float, float], obj: np.ndarray) -> np.ndarray:
+        paper = throw_observation(params, self.basket, obj)
+        return paper if self.state == "paper" else np.r_[paper, self.known].astype(np.float32)
+
+    def _hold(self, held: HeldObject) -> bool:
+        """Build the cell around ``held``, look at it, grasp it; keep the hold for the episodes' starts."""
+        cell = WorkCell(Scenario(objects=[held.spec], target="target", basket=self.basket, name=f"throw-{held.kind}"))
+        m, body = cell.model, cell.object_bodies[0]
+        geoms = list(range(m.body_geomadr[body], m.body_geomadr[body] + m.body_geomnum[body]))
+        if self._redraw:  # cans and balls land at ~5 m/s: at the scene's 20 ms contact they sank through the table
+            m.geom_priority[geoms] = 1
+            m.geom_solref[geoms] = IMPACT_SOLREF
+        extent = seen_extent(topdown_heightmap(m, cell.data)) if self.state == "informed" else None
+        skills = Primitives(cell, PrimitiveConfig(throw_pose=self.kernel.pose))
+        g = held.grasp
+        if not skills.grasp(g.x, g.y, g.angle, g.width).ok:
+            return False
+        self.cell, self.skills, self.held, self._cube_geoms = cell, skills, held, geoms
+        self.known = None if extent is None else known_numbers(extent, g, cell.gripper_opening())
+        self._held = cell.snapshot()
+        self._cube_nominal = (float(m.body_mass[body]), m.body_inertia[body].copy(), m.geom_friction[geoms, 0].copy())
+        if self._renderer is not None:  # it drew the old cell's model
+            self.close()
+        return True
+
+    def _hold_drawn(self, rng: np.random.Generator, tries: int = 20) -> None:
+        """Draw and grasp an object for this episode (redrawn where the grasp does not hold it)."""
+        for _ in range(tries):
+            if self._hold(HeldObject.draw(rng, self.objects, self.grasp_offset, self.grasp_turn)):
+                return
+        raise RuntimeError(f"Throw-v0: no {self.objects} object held in {tries} grasps")
+
     def params_from_action(self, action: Any) -> tuple[float, float, float, float]:
         """Executable (j_i, j_f, tau, t_r) for a residual action (see the module docstring)."""
         return self.kernel.apply_residual(action, self.scale)
@@ -195,3 +258,17 @@ class ThrowEnv(gym.Env):
     def action_from_params(self, j_i: float, j_f: float, tau: float, t_r: float) -> np.ndarray:
         """The residual action that asks for the given parameters (clipped to [-1, 1])."""
         return self.kernel.residual_for((j_i, j_f, tau, t_r), self.scale)
+
+
+def _check_held(objects: str, grasp_offset: float, grasp_turn_deg: float, basket_half_size: float, state: str) -> None:
+    """Raise a ConfigError naming the first of Throw-v0's object, grasp, basket and state settings out of range."""
+    if objects not in HELD_OBJECTS:
+        raise ConfigError(f"objects: expected one of {HELD_OBJECTS}, got {objects!r}")
+    if not 0.0 <= grasp_offset <= 0.03:
+        raise ConfigError(f"grasp_offset: expected 0 to 0.03 m, got {grasp_offset!r}")
+    if not 0.0 <= grasp_turn_deg <= 45.0:
+        raise ConfigError(f"grasp_turn_deg: expected 0 to 45, got {grasp_turn_deg!r}")
+    if not 0.05 <= basket_half_size <= 0.3:
+        raise ConfigError(f"basket_half_size: expected 0.05 to 0.3 m, got {basket_half_size!r}")
+    if state not in ("paper", "informed"):
+        raise ConfigError(f"state: expected 'paper' or 'informed', got {state!r}")

@@ -56,6 +56,7 @@ def run_episodes(policy: Policy, env: ThrowEnv, episodes: int | list[int], seed:
             {
                 "episode": i,
                 "seed": seed + i,
+                "object": info["object"],
                 "basket": list(b.pos),
                 "basket_distance": round(b.distance, 4),
                 "latency": round(info["latency"], 4),
@@ -74,6 +75,8 @@ def summarize(records: list[dict[str, Any]], algo: str, suite: str, wall_s: floa
     """The DESIGN.md evaluation fields for one policy's records."""
     success = np.array([r["success"] for r in records])
     errors = np.array([r["error"] for r in records])
+    kinds = sorted({r.get("object", "cube") for r in records})
+    by_object = {k: float(np.mean([r["success"] for r in records if r.get("object", "cube") == k])) for k in kinds}
     return {
         "suite": suite,
         "algo": algo,
@@ -84,6 +87,7 @@ def summarize(records: list[dict[str, Any]], algo: str, suite: str, wall_s: floa
         "failures": {"throw_miss": int((~success).sum())},
         "landing_error_mean": float(np.nanmean(errors)),
         "landing_error_median": float(np.nanmedian(errors)),
+        **({"success_by_object": by_object} if kinds != ["cube"] else {}),
         "wall_s": round(wall_s, 2),
     }
 
@@ -110,13 +114,17 @@ def evaluate_task2(
     progress: bool = False,
     ray: str | None = None,
     perturbations: Perturbations | None = None,
+    throw_env: dict[str, Any] | None = None,
 ) -> dict[str, Any]:
     """Evaluate each policy on the same throws; write records and plots to ``out_dir`` (records
-    do not depend on ``workers``); ``perturbations``: Throw-v0's (``perturb``) on every throw."""
-    env_kwargs: dict[str, Any] = {"baskets": baskets, **({} if latency else {"latency": (0.0, 0.0)})}
+    do not depend on ``workers``); ``perturbations``: Throw-v0's (``perturb``) on every throw;
+    ``throw_env``: more Throw-v0 settings (``objects``, ``grasp_offset``, ``grasp_turn_deg``,
+    ``basket_half_size``, ``state``), each named in the suite where it departs from the paper's."""
+    settings = dict(throw_env or {})
+    env_kwargs: dict[str, Any] = {"baskets": baskets, **({} if latency else {"latency": (0.0, 0.0)}), **settings}
     if perturbations is not None and perturbations.active:
         env_kwargs["perturbations"] = perturbations
-    suite = "task2" if latency else "task2-no-latency"
+    suite = task2_suite_name(latency, settings)
     files = policy_files or {}
     for algo in algos:  # unknown names and unreadable files fail here, before any work starts
         if algo != "ballistic":
@@ -140,12 +148,49 @@ def evaluate_task2(
         out.mkdir(parents=True, exist_ok=True)
         for algo, records in all_records.items():
             write_jsonl(out / f"{suite}_{algo}_seed{seed}.jsonl", records)
-        plot_task2(all_records, out, suite, seed)
+        plot_task2(all_records, out, suite, seed, settings.get("basket_half_size", PAPER_THROW["basket_half_size"]))
     perturbed = {"perturbations": perturbations.levels()} if perturbations is not None and perturbations.active else {}
-    return {"suite": suite, "seed": seed, "episodes": episodes, "latency": latency, **perturbed, "results": results}
+    extra = {"throw_env": settings} if settings else {}
+    return {
+        "suite": suite,
+        "seed": seed,
+        "episodes": episodes,
+        "latency": latency,
+        **perturbed,
+        **extra,
+        "results": results,
+    }
 
 
-def plot_task2(all_records: dict[str, list[dict[str, Any]]], out: Path, suite: str, seed: int) -> None:
+#: Throw-v0's paper values of the settings a Task 2 suite may change.
+PAPER_THROW = {
+    "objects": "cube",
+    "grasp_offset": 0.0,
+    "grasp_turn_deg": 0.0,
+    "basket_half_size": 0.15,
+    "state": "paper",
+}
+
+
+def task2_suite_name(latency: bool, settings: dict[str, Any]) -> str:
+    """``task2``, with ``-no-latency`` and each setting that departs from the paper's (``-household``,
+    ``-basket0.10``, ``-offset0.010``, ``-turn15``, ``-informed``) appended."""
+    unknown = set(settings) - set(PAPER_THROW)
+    if unknown:
+        raise ConfigError(f"throw_env: unknown settings {sorted(unknown)}; expected some of {sorted(PAPER_THROW)}")
+    changed = {k: v for k, v in settings.items() if v != PAPER_THROW[k]}
+    parts = ["task2", *([] if latency else ["no-latency"])]
+    parts += [changed["objects"]] if "objects" in changed else []
+    parts += [f"basket{changed['basket_half_size']:.2f}"] if "basket_half_size" in changed else []
+    parts += [f"offset{changed['grasp_offset']:.3f}"] if "grasp_offset" in changed else []
+    parts += [f"turn{changed['grasp_turn_deg']:g}"] if "grasp_turn_deg" in changed else []
+    parts += [changed["state"]] if "state" in changed else []
+    return "-".join(parts)
+
+
+def plot_task2(
+    all_records: dict[str, list[dict[str, Any]]], out: Path, suite: str, seed: int, basket_half_size: float = 0.15
+) -> None:
     """Landing points relative to the basket, and success rate vs basket distance."""
     import matplotlib
 
@@ -157,7 +202,7 @@ def plot_task2(all_records: dict[str, list[dict[str, Any]]], out: Path, suite: s
     for algo, records in all_records.items():
         rel = np.array([[r["rest_pos"][0] - r["basket"][0], r["rest_pos"][1] - r["basket"][1]] for r in records])
         ax.scatter(rel[:, 0], rel[:, 1], s=6, alpha=0.6, label=algo)
-    ax.add_patch(plt.Circle((0, 0), 0.15, fill=False, color="k", lw=1.5))
+    ax.add_patch(plt.Circle((0, 0), basket_half_size, fill=False, color="k", lw=1.5))
     ax.set_xlim(-0.8, 0.8)
     ax.set_ylim(-0.8, 0.8)
     ax.set_aspect("equal")
