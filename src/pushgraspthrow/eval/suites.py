@@ -63,7 +63,9 @@ def _cubes(
 
 def task1_scenarios() -> list[Scenario]:
     """The ten fixed Task 1 test scenarios (#1 like training, #2-#10 novel)."""
-    first = sample_cubic(np.random.default_rng(20240101), n_distractors=2)
+    # #1 was drawn like training (sample_cubic, seed 20240101, two distractors) by the sampler before
+    # git b1637e6; a test scene stays fixed, so it is read back from its shipped file
+    first = Scenario.load(shipped_task1_dir() / "task1-01-like-training.json")
     wall_x = 0.65 - CUBE_HALF - 0.003  # against the far wall
     return [
         replace(first, name="task1-01-like-training"),
