@@ -313,3 +313,14 @@ def test_critic_probe_reads_each_pushs_return_and_index() -> None:
     returns, index = probe.episode_returns(rewards, dones, 0.5)
     np.testing.assert_allclose(returns, [-0.1 - 0.05 + 0.25, -0.1 + 0.5, 1.0, -0.1 + 0.5, 1.0])
     assert index.tolist() == [0, 1, 2, 0, 1]
+
+
+@pytest.mark.parametrize("algo", ["sac", "ddpg"])
+def test_household_throw_configs_build_the_informed_env(algo: str) -> None:
+    import gymnasium as gym
+
+    config = TrainConfig.default("throw", f"{algo}-household")
+    paper = TrainConfig.default("throw", algo)
+    assert config.replace(env_kwargs={}) == paper  # only the env differs from the paper configuration
+    env = gym.make(config.env_id, **config.env_kwargs).unwrapped
+    assert env.observation_space.shape == (16,) and env.objects == "household"

@@ -1,0 +1,26 @@
+# Task 2 beyond the paper (issue #39), ddpg: household objects (sponges, blocks, cans, balls from the
+# piles' ranges) held where the grasp landed (up to 1 cm off centre, turned up to 15 deg), and the
+# informed state: the paper's 10 numbers and what the robot measured of the held object (its seen
+# footprint and height, the grasp's offset on it, the jaw opening; Throw-v0's docstring). The rest is
+# the paper configuration's (throw_ddpg.yaml).
+env_id: pushgraspthrow/Throw-v0
+env_kwargs: {objects: household, grasp_offset: 0.01, grasp_turn_deg: 15, state: informed}
+algo: ddpg
+total_timesteps: 15000
+seed: 0
+learning_rate: 3.0e-4
+batch_size: 256
+gamma: 0.99
+buffer_size: 100000
+tau: 0.005
+train_freq: 1
+gradient_steps: 1
+target_update_interval: 1
+learning_starts: 256
+net_arch: [256, 256]
+action_noise_sigma: 0.1
+eval_every: 1000
+eval_episodes: 100
+success_threshold: 0.95
+checkpoint_every: 1000
+torch_threads: 1
