@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import json
+
 import gymnasium as gym
 import numpy as np
 import pytest
@@ -119,3 +121,19 @@ def test_a_suite_episodes_scene_is_drawn_from_its_row_and_seed_alone() -> None:
         suite_scenario("piles", "cubic", 0)
     with pytest.raises(ConfigError, match="suite"):
         suite_plan("tetris", 1, 0)
+
+
+def test_task3_piles_are_task1_piles_with_a_basket_beyond_reach(tmp_path) -> None:
+    from pushgraspthrow.eval.suites import suite_rows, suite_scenario
+    from pushgraspthrow.report import build_tables
+
+    assert suite_rows("task3-piles") == suite_rows("piles")
+    pile, thrown = suite_scenario("piles", "partial", 3), suite_scenario("task3-piles", "partial", 3)
+    assert thrown.to_dict()["objects"] == pile.to_dict()["objects"]
+    assert thrown.basket is not None and not thrown.basket.reachable
+    record = {"row": "full", "success": True, "pushes": 1, "grasps": 1, "actions": 2, "failure": None}
+    for suite in ("piles", "task3-piles"):
+        (tmp_path / suite).mkdir()
+        (tmp_path / suite / f"{suite}_heuristic_seed0.jsonl").write_text(json.dumps(record) + "\n")
+    table = build_tables(tmp_path)["task3_piles"]
+    assert "| heuristic | 100.0%, 2.00 actions (1) |" in table and table.rstrip().endswith("100.0% / - / - |")

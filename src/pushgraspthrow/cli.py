@@ -285,6 +285,7 @@ DEFAULT_EVAL_ALGOS = {
     "task1": "sac,ddpg,random,heuristic",
     "piles": "sac,ddpg,random,heuristic",
     "task3": "sac,ddpg,random,heuristic",
+    "task3-piles": "sac,ddpg,random,heuristic",
     "robustness": "heuristic",
 }
 
@@ -651,12 +652,22 @@ def build_parser() -> argparse.ArgumentParser:
     )
     ev.add_argument(
         "suite",
-        choices=["cubic", "task1", "piles", "task2", "task3", "grasp-isolated", "grasp-clutter", "robustness"],
+        choices=[
+            "cubic",
+            "task1",
+            "piles",
+            "task2",
+            "task3",
+            "task3-piles",
+            "grasp-isolated",
+            "grasp-clutter",
+            "robustness",
+        ],
         help="cubic / task1 / piles: push until the target is graspable and grasp it (PushGrasp-v0; "
         "cubic: the training distribution, task1: ten fixed cubic scenes, piles: 10 household objects "
         "with the target fully / partially visible / hidden; --episodes per scene or class); "
         "task3: the same, then throw the target into a basket beyond reach (PushGraspThrow-v0, shipped "
-        "SAC throw policy); "
+        "SAC throw policy); task3-piles: the piles of the same seeds, thrown likewise; "
         "task2: throw into a randomly placed basket (Throw-v0); grasp-isolated / grasp-clutter: "
         "execute the top-ranked grasp on one / six household-like objects; robustness: one push policy "
         "on the --over suite's episodes, nominally and under each --perturb perturbation alone (default: "
@@ -740,7 +751,7 @@ def build_parser() -> argparse.ArgumentParser:
     ev.add_argument(
         "--over",
         default="task1",
-        choices=["cubic", "task1", "piles", "task3"],
+        choices=["cubic", "task1", "piles", "task3", "task3-piles"],
         help="robustness: the suite (default task1)",
     )
     ev.add_argument("--out", help="folder for records and plots (default results/<suite>)")

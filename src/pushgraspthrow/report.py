@@ -120,6 +120,25 @@ def piles_table(records: dict[str, list[dict[str, Any]]]) -> str:
     return "\n".join(lines)
 
 
+def task3_piles_table(records: dict[str, list[dict[str, Any]]], piles: dict[str, list[dict[str, Any]]]) -> str:
+    """Task 3 from piles: success per visibility class, beside Task 1's piles of the same policy (the
+    throw's cost is the difference)."""
+    lines = [
+        "| policy | fully visible | partially visible | hidden | Task 1 piles: fully / partially / hidden |",
+        "|---|---|---|---|---|",
+    ]
+    for a, recs in records.items():
+        cells, task1 = [], []
+        for v in ("full", "partial", "hidden"):
+            sub = [r for r in recs if r["row"] == v]
+            ok, actions = _rate(sub) if sub else (np.nan, np.nan)
+            cells.append(f"{_pct(ok)}, {actions:.2f} actions ({len(sub)})")
+            same = [r for r in piles.get(a, []) if r["row"] == v]
+            task1.append(_pct(_rate(same)[0]) if same else "-")
+        lines.append(f"| {a} | " + " | ".join(cells) + f" | {' / '.join(task1)} |")
+    return "\n".join(lines)
+
+
 def seeds_table(records: dict[str, dict[int, dict[str, list[dict[str, Any]]]]]) -> str:
     """Task 1 and piles per training seed of each push configuration, then mean +- std over its seeds."""
     columns = [("task1", None), ("piles", "full"), ("piles", "partial"), ("piles", "hidden")]
@@ -527,6 +546,8 @@ def build_tables(results: Path) -> dict[str, str]:
         tables["task2_training"] = training_table(runs)
     if task3 := push_records(results, "task3"):
         tables["task3"] = suite_table(task3, PAPER["task3"])
+    if task3_piles := push_records(results, "task3-piles"):
+        tables["task3_piles"] = task3_piles_table(task3_piles, push_records(results, "piles"))
     if robustness := robustness_records(results):
         tables["robustness"] = robustness_table(robustness)
     if (results / "grasp_summary.json").is_file():

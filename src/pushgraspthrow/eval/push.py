@@ -99,12 +99,13 @@ def _trained_env_config(whole: dict | None, env_kwargs: dict[str, Any], path: Pa
 
 
 def make_env(suite: str, config: PushGraspConfig, perturbations: Perturbations | None = None) -> PushGraspEnv:
-    """PushGraspThrow-v0 for task3, PushGrasp-v0 for the other suites, in env configuration ``config``
-    (under ``perturbations``, if given)."""
+    """PushGraspThrow-v0 for the Task 3 suites, PushGrasp-v0 for the others, in env configuration
+    ``config`` (under ``perturbations``, if given)."""
     from pushgraspthrow.envs.push_grasp import PushGraspEnv
     from pushgraspthrow.envs.push_grasp_throw import PushGraspThrowEnv
+    from pushgraspthrow.eval.suites import THROW_SUITES
 
-    env_class = PushGraspThrowEnv if suite == "task3" else PushGraspEnv
+    env_class = PushGraspThrowEnv if suite in THROW_SUITES else PushGraspEnv
     return env_class(config, perturbations=perturbations)
 
 

@@ -8,6 +8,8 @@ shipped as files under ``assets/scenarios/task1`` for ``--scenarios``). A fixed 
 many times with a small seeded placement jitter (+-3 mm, +-3 deg per object, as when a person
 rebuilds it on a real table), so its success rate is a rate and not one coin flip.
 
+``task3`` and ``task3-piles`` are the cubic and piles scenes with a basket beyond the arm's reach.
+
 Piles are dropped and settled in simulation (a pile with an object outside the walls is drawn
 again), then classified by what the camera sees of the
 target (visibility >= 0.9: fully, 0.15-0.9: partially, below or not detected: hidden), with
@@ -25,9 +27,19 @@ import numpy as np
 
 from pushgraspthrow.errors import ConfigError
 from pushgraspthrow.scenes import VISIBILITY_CLASSES, sample_cubic, sample_pile, sample_task3
-from pushgraspthrow.sim.scenario import CUBE_HALF, DISTRACTOR_RGBAS, TARGET_RGBA, ObjectSpec, Scenario, yaw_quat
+from pushgraspthrow.sim.scenario import (
+    CUBE_HALF,
+    DISTRACTOR_RGBAS,
+    TARGET_RGBA,
+    ObjectSpec,
+    Scenario,
+    sample_basket,
+    yaw_quat,
+)
 
-PUSH_SUITES = ("cubic", "task1", "piles", "task3")
+PUSH_SUITES = ("cubic", "task1", "piles", "task3", "task3-piles")
+#: The suites whose episodes end with a throw into a basket beyond reach (PushGraspThrow-v0).
+THROW_SUITES = ("task3", "task3-piles")
 
 
 def _cubes(
@@ -130,7 +142,7 @@ def suite_rows(suite: str) -> list[str]:
         return [suite]
     if suite == "task1":
         return [t.name for t in task1_scenarios()]
-    if suite == "piles":
+    if suite in ("piles", "task3-piles"):
         return list(VISIBILITY_CLASSES)
     raise ConfigError(f"suite: expected one of {PUSH_SUITES}, got {suite!r}")
 
@@ -152,7 +164,23 @@ def suite_scenario(suite: str, row: str, seed: int) -> Scenario:
         return jitter({t.name: t for t in task1_scenarios()}[row], np.random.default_rng(seed))
     if suite == "piles":
         return sample_pile(np.random.default_rng([seed, VISIBILITY_CLASSES.index(row)]), row)
+    if suite == "task3-piles":
+        return sample_task3_pile(seed, row)
     return sample_task3(np.random.default_rng(seed))
+
+
+def sample_task3_pile(seed: int, visibility: str) -> Scenario:
+    """The ``piles`` suite's pile of the same seed and class, with a basket beyond reach drawn from a
+    generator of its own (so each Task 3 pile is the Task 1 pile it is compared with)."""
+    pile = sample_pile(np.random.default_rng([seed, VISIBILITY_CLASSES.index(visibility)]), visibility)
+    basket = sample_basket(
+        np.random.default_rng([seed, VISIBILITY_CLASSES.index(visibility), TASK3_BASKET_STREAM]), "far"
+    )
+    return replace(pile, basket=basket, name=f"task3-{pile.name}")
+
+
+#: The generator stream of a Task 3 pile's basket (beside the pile's own).
+TASK3_BASKET_STREAM = 3
 
 
 def suite_scenes(suite: str, plan: list[tuple[str, int]]) -> list[tuple[str, int, Scenario]]:
