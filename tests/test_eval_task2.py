@@ -74,3 +74,4 @@ def test_household_throws_report_each_class(tmp_path) -> None:
     assert report["suite"] == "task2-household" and set(row["success_by_object"]) <= {"sponge", "block", "can", "ball"}
     records = [json.loads(line) for line in (tmp_path / "task2-household_kernel_seed0.jsonl").read_text().splitlines()]
     assert len({r["object"] for r in records}) >= 2
+    assert (tmp_path / "task2-household_seed0_by_object.png").is_file()

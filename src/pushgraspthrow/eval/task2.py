@@ -226,3 +226,34 @@ def plot_task2(
     ax.legend()
     fig.savefig(out / f"{suite}_seed{seed}.png", dpi=100)
     plt.close(fig)
+    if len({r.get("object", "cube") for records in all_records.values() for r in records}) > 1:
+        plot_errors_by_object(all_records, out / f"{suite}_seed{seed}_by_object.png", basket_half_size)
+
+
+def plot_errors_by_object(all_records: dict[str, list[dict[str, Any]]], path: Path, basket_half_size: float) -> None:
+    """Landing error (rest point to basket centre) per thrown object class, one box per policy and class."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    kinds = sorted({r.get("object", "cube") for records in all_records.values() for r in records})
+    fig, ax = plt.subplots(figsize=(max(6, 1.6 * len(kinds) * len(all_records)), 4.5), constrained_layout=True)
+    width = 0.8 / len(all_records)
+    for i, (algo, records) in enumerate(all_records.items()):
+        errors = [[r["error"] for r in records if r.get("object", "cube") == k] for k in kinds]
+        rates = [np.mean([r["success"] for r in records if r.get("object", "cube") == k]) for k in kinds]
+        where = np.arange(len(kinds)) + (i - (len(all_records) - 1) / 2) * width
+        box = ax.boxplot(errors, positions=where, widths=width * 0.9, patch_artist=True, showfliers=False)
+        for patch in box["boxes"]:
+            patch.set_facecolor(plt.cm.tab10(i))
+        for x, rate, e in zip(where, rates, errors):
+            ax.text(x, np.percentile(e, 75) + 0.01, f"{100 * rate:.0f}%", ha="center", fontsize=7)
+        ax.plot([], [], "s", color=plt.cm.tab10(i), label=algo)
+    ax.axhline(basket_half_size, color="k", lw=1, ls="--", label="basket half-width")
+    ax.set_xticks(np.arange(len(kinds)), kinds)
+    ax.set_yscale("log")  # a ball that misses rolls metres away; the basket's scale is centimetres
+    ax.set_ylabel("landing error [m] (success rate above each box)")
+    ax.legend(fontsize=8)
+    fig.savefig(path, dpi=100)
+    plt.close(fig)
