@@ -153,7 +153,8 @@ def test_residual_zero_action_is_the_rules_push() -> None:
     point, direction, length = rule.start, rule.direction, rule.length
     push = env.push_from_action(np.zeros(4))
     np.testing.assert_array_equal(push.start, point)
-    assert (push.direction, push.length, push.drag) == pytest.approx((direction, length, rule.drag))
+    # the residual action's pushes are 2-20 cm long: a longer proposal (here 21 cm) is made at 20 cm
+    assert length > 0.2 and (push.direction, push.length, push.drag) == pytest.approx((direction, 0.2, rule.drag))
     np.testing.assert_allclose(
         obs[-5:], [*(point[:2] - env.view.anchor[:2]), math.cos(direction), math.sin(direction), length], atol=1e-6
     )
