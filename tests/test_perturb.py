@@ -84,11 +84,14 @@ def test_each_episode_perturbation_changes_only_its_own_part() -> None:
             "table_friction": p.table_friction_scale != 1.0,
             "control": not np.array_equal(p.push(push).start, push.start) and p.grasp(grasp) != grasp,
             "latency": p.release_latency is not None,
+            "unseen_objects": [(o.shape, o.rgba) for o in moved.objects]
+            != [(o.shape, o.rgba) for o in scenario.objects],
         }
         assert [n for n, c in changed.items() if c] == [name], name
         made = p.push(push)
         assert made.length == push.length and made.start[2] == push.start[2] and made.drag == push.drag
-        assert [o.pos for o in moved.objects] == [o.pos for o in scenario.objects]  # where things are stays
+        # where things are stays (an unseen neighbour stands on the table at its own height)
+        assert [o.pos[:2] for o in moved.objects] == [o.pos[:2] for o in scenario.objects]
 
 
 def test_scales_stay_within_their_levels() -> None:
@@ -134,3 +137,34 @@ def test_throws_take_the_cubes_mass_and_friction_and_a_longer_latency() -> None:
     assert env.cell.model.body_mass[cube] == pytest.approx(base_mass * env.perturbation.mass_scale)  # not compounded
     latencies = [env.reset(seed=s)[1]["latency"] for s in range(40)]
     assert max(latencies) > 0.05  # beyond the trained range
+
+
+def test_unseen_neighbours_keep_their_place_and_leave_the_target_alone() -> None:
+    from pushgraspthrow.perturb.episode import unseen_neighbours
+    from pushgraspthrow.scenes import sample_cubic
+    from pushgraspthrow.sim.scenario import TARGET_RGBA
+
+    scenario = sample_cubic(np.random.default_rng(0))
+    moved = unseen_neighbours(scenario, 1.0, np.random.default_rng(1))
+    assert moved.objects[0] == scenario.objects[0] and moved.objects[0].rgba == TARGET_RGBA
+    for before, after in zip(scenario.objects[1:], moved.objects[1:]):
+        assert (
+            after.pos[:2] == before.pos[:2]
+            and after.rgba != before.rgba
+            and after.shape != "box"
+            or after.size != before.size
+        )
+        assert after.pos[2] == after.half_height  # standing on the table
+        footprint = after.size[0] if after.shape != "box" else max(after.size[:2])
+        assert footprint <= 0.025  # within the cube it replaces: it touches nothing new
+    assert unseen_neighbours(scenario, 1.0, np.random.default_rng(1)) == moved
+    assert unseen_neighbours(scenario, 0.0, np.random.default_rng(1)) == scenario
+
+
+def test_an_env_with_unseen_neighbours_runs_and_still_finds_its_target() -> None:
+    from pushgraspthrow.envs.push_grasp import PushGraspEnv
+
+    env = PushGraspEnv(jaw_check=True, grasp_threshold=0.1, perturbations=Perturbations(unseen_objects=1.0))
+    env.reset(seed=4)
+    shapes = {o.shape for o in env.cell.scenario.objects[1:]}
+    assert shapes - {"box"} and env.view.target.visible

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import colorsys
 import dataclasses
 import math
 from dataclasses import dataclass
@@ -15,7 +16,7 @@ from pushgraspthrow.perception.camera import CameraIntrinsics, RGBDFrame
 from pushgraspthrow.perturb.camera import StructuredLightNoise, pose_error
 from pushgraspthrow.perturb.levels import Perturbations
 from pushgraspthrow.pushing.push import Push
-from pushgraspthrow.sim.scenario import Scenario
+from pushgraspthrow.sim.scenario import CUBE_HALF, Scenario
 
 CALIBRATION_M, CALIBRATION_DEG = 0.01, 1.0  #: extrinsic error per axis at level 1
 FOCAL_ERROR, CENTRE_ERROR_PX = 0.01, 2.0  #: intrinsic error at level 1
@@ -63,6 +64,7 @@ class EpisodePerturbation:
     focal_scale: np.ndarray  #: believed fx, fy = true x this
     centre_shift: np.ndarray  #: believed cx, cy = true + this [px]
     release_latency: float | None  #: this episode's gripper release latency [s] (None: the nominal draw)
+    unseen_seed: int | None = None  #: the generator seed of this episode's unseen neighbours (None: off)
 
     @classmethod
     def draw(cls, levels: Perturbations, rng: np.random.Generator) -> EpisodePerturbation:
@@ -78,11 +80,14 @@ class EpisodePerturbation:
             focal_scale=1 + rng.uniform(-1, 1, 2) * FOCAL_ERROR * levels.intrinsics,
             centre_shift=rng.uniform(-1, 1, 2) * CENTRE_ERROR_PX * levels.intrinsics,
             release_latency=float(rng.uniform(0, NOMINAL_LATENCY * (1 + levels.latency))) if levels.latency else None,
+            unseen_seed=int(rng.integers(2**32)) if levels.unseen_objects else None,  # drawn last: the others stay
         )
 
     # ---------------------------------------------------------------- the world
     def scenario(self, scenario: Scenario) -> Scenario:
-        """``scenario`` with every object's friction and mass scaled."""
+        """``scenario`` with every object's friction and mass scaled, and its unseen neighbours."""
+        if self.unseen_seed is not None:
+            scenario = unseen_neighbours(scenario, self.levels.unseen_objects, np.random.default_rng(self.unseen_seed))
         if self.friction_scale == 1.0 and self.mass_scale == 1.0:
             return scenario
         objects = [
@@ -144,3 +149,35 @@ class EpisodePerturbation:
             return grasp
         xy, turn = self._control_error()
         return dataclasses.replace(grasp, x=grasp.x + xy[0], y=grasp.y + xy[1], angle=grasp.angle + turn)
+
+
+#: Shapes no training scene has, as (shape, half-size ranges [m]), each within a 5 cm cube's footprint:
+#: standing cylinders, balls, flat tiles, tall posts.
+UNSEEN_SHAPES = (
+    ("cylinder", ((0.012, 0.024), (0.015, 0.045))),
+    ("sphere", ((0.012, 0.024),)),
+    ("box", ((0.018, 0.024), (0.018, 0.024), (0.008, 0.014))),
+    ("box", ((0.01, 0.016), (0.01, 0.016), (0.03, 0.045))),
+)
+TARGET_HUE_CLEARANCE = 0.15  #: an unseen colour's hue stays this far (of a turn) from the target's green
+
+
+def unseen_neighbours(scenario: Scenario, share: float, rng: np.random.Generator) -> Scenario:
+    """``scenario`` with each neighbour, with probability ``share``, given a colour no scene has (hue away
+    from the target's green) and, if it is a 5 cm cube, a shape no scene has within its footprint (so
+    it touches nothing it did not touch before). The target is as it was."""
+    objects = []
+    for o in scenario.objects:
+        if o.name == scenario.target or rng.random() >= share:
+            objects.append(o)
+            continue
+        hue = (1 / 3 + rng.uniform(TARGET_HUE_CLEARANCE, 1 - TARGET_HUE_CLEARANCE)) % 1.0
+        rgba = (*colorsys.hsv_to_rgb(hue, rng.uniform(0.4, 1.0), rng.uniform(0.35, 0.95)), 1.0)
+        new = dataclasses.replace(o, rgba=tuple(float(c) for c in rgba))
+        if o.shape == "box" and all(abs(h - CUBE_HALF) < 1e-9 for h in o.size):
+            shape, ranges = UNSEEN_SHAPES[int(rng.integers(len(UNSEEN_SHAPES)))]
+            size = tuple(float(rng.uniform(lo, hi)) for lo, hi in ranges)
+            new = dataclasses.replace(new, shape=shape, size=size)
+            new = dataclasses.replace(new, pos=(o.pos[0], o.pos[1], new.half_height))
+        objects.append(new)
+    return dataclasses.replace(scenario, objects=objects)

@@ -17,6 +17,7 @@ DEFAULT_LEVELS = {
     "table_friction": 1.5,
     "control": 1.0,
     "latency": 1.0,
+    "unseen_objects": 0.5,
 }
 #: Levels above these are refused: past them the perturbation is no longer a real cell's.
 MAX_LEVELS = {
@@ -28,6 +29,7 @@ MAX_LEVELS = {
     "table_friction": 4,
     "control": 5,
     "latency": 5,
+    "unseen_objects": 1,
 }
 #: Scale perturbations are off at level 1 (x1), the others at 0.
 SCALES = ("friction", "mass", "table_friction")
@@ -45,6 +47,7 @@ class Perturbations:
     table_friction: float = 1.0
     control: float = 0.0
     latency: float = 0.0
+    unseen_objects: float = 0.0
 
     def __post_init__(self) -> None:
         for name, value in self.levels().items():
