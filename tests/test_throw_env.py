@@ -182,3 +182,18 @@ def test_basket_half_size_sets_what_counts_as_in() -> None:
 def test_bad_held_object_settings(kwargs: dict, match: str) -> None:
     with pytest.raises(ConfigError, match=match):
         ThrowEnv(**kwargs)
+
+
+def test_an_object_pool_is_grasped_once_and_seeded() -> None:
+    env = ThrowEnv(objects="household", object_pool=4)
+    held = [h.held for h in env._pool]
+    assert held == [h.held for h in ThrowEnv(objects="household", object_pool=4)._pool]
+    starts = set()
+    for seed in range(12):
+        env.reset(seed=seed)
+        assert env.held in held
+        starts.add(held.index(env.held))
+    assert len(starts) >= 3
+    assert ThrowEnv(object_pool=8)._pool == []  # the paper's cube is held once anyway
+    with pytest.raises(ConfigError, match="object_pool"):
+        ThrowEnv(objects="household", object_pool=-1)

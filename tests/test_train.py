@@ -322,5 +322,6 @@ def test_household_throw_configs_build_the_informed_env(algo: str) -> None:
     config = TrainConfig.default("throw", f"{algo}-household")
     paper = TrainConfig.default("throw", algo)
     assert config.replace(env_kwargs={}) == paper  # only the env differs from the paper configuration
-    env = gym.make(config.env_id, **config.env_kwargs).unwrapped
+    assert config.env_kwargs["object_pool"] == 128
+    env = gym.make(config.env_id, **{**config.env_kwargs, "object_pool": 2}).unwrapped  # a quick pool
     assert env.observation_space.shape == (16,) and env.objects == "household"

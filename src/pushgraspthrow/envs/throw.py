@@ -19,11 +19,14 @@
 | ``grasp_offset`` | 0.0 | the grasp lands up to this far [m] off the object's centre along the pads (uniform per episode) |
 | ``grasp_turn_deg`` | 0.0 | and turned by up to this much [deg] from across the object's narrower side |
 | ``basket_half_size`` | 0.15 | the basket's inner half-width [m] (0.05-0.3): success means resting within this radius of its centre |
+| ``object_pool`` | 0 | 0: a new object each episode; N: N objects grasped once, each episode one at random |
 | ``state`` | ``"paper"`` | ``"paper"``: the paper's 10 numbers; ``"informed"``: 6 more the robot measured (below) |
 
 With the defaults (the paper's configuration) the cube is grasped once, at its middle, and every episode
 starts from that hold; any other ``objects``, ``grasp_offset`` or ``grasp_turn_deg`` draws and grasps the
-object anew each episode, at a random yaw. Household objects come from the piles' classes, sizes, masses
+object anew each episode, at a random yaw (or, with ``object_pool=N``, grasps N drawn objects once, from
+a generator seeded by N, and starts each episode from one of them: a grasp costs ~0.3 s, a throw
+~0.07 s, so a training run uses a pool and an evaluation fresh objects). Household objects come from the piles' classes, sizes, masses
 and frictions (``sim.scenario.HOUSEHOLD``); ``info["object"]`` names the class thrown.
 
 ## Action space
@@ -73,6 +76,7 @@ uniform in ``latency`` (default 0-50 ms) and hidden from the policy.
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 from typing import Any
 
 import gymnasium as gym
@@ -93,6 +97,23 @@ from pushgraspthrow.throwing.observation import OBS_HIGH, OBS_LOW, RESIDUAL_SCAL
 #: Contact of a drawn object (its time constant twice the 2 ms step, MuJoCo's stiffest advised): landing at
 #: ~5 m/s with the scene's default 20 ms a can sank 5 cm into the table and through it.
 IMPACT_SOLREF = (0.004, 1.0)
+
+
+#: The generator stream of an object pool's draws (beside its size).
+POOL_STREAM = 0x9001
+
+
+@dataclass(frozen=True)
+class _Hold:
+    """An object held at the throwing pose in its own cell: what an episode starts from."""
+
+    held: HeldObject
+    cell: WorkCell
+    skills: Primitives
+    geoms: list[int]
+    known: np.ndarray | None
+    snapshot: Any
+    nominal: tuple[float, np.ndarray, np.ndarray]
 
 
 class ThrowEnv(gym.Env):
@@ -116,6 +137,7 @@ class ThrowEnv(gym.Env):
         grasp_turn_deg: float = 0.0,
         basket_half_size: float = 0.15,
         state: str = "paper",
+        object_pool: int = 0,
     ) -> None:
         use_one_thread()
         self.kernel = kernel if isinstance(kernel, ThrowKernel) else ThrowKernel.load(kernel)
@@ -126,6 +148,8 @@ class ThrowEnv(gym.Env):
         if render_mode not in (None, "rgb_array"):
             raise ConfigError(f"render_mode: expected None or 'rgb_array', got {render_mode!r}")
         _check_held(objects, grasp_offset, grasp_turn_deg, basket_half_size, state)
+        if not isinstance(object_pool, int) or isinstance(object_pool, bool) or not 0 <= object_pool <= 4096:
+            raise ConfigError(f"object_pool: expected a whole number 0-4096, got {object_pool!r}")
         self.objects, self.state = objects, state
         self.grasp_offset, self.grasp_turn = float(grasp_offset), math.radians(grasp_turn_deg)
         self.basket_half_size = float(basket_half_size)
@@ -145,8 +169,12 @@ class ThrowEnv(gym.Env):
         self.basket = BasketSpec(pos=(1.3, 0.0), half_size=self.basket_half_size)
         self._renderer = None
         self._redraw = objects != "cube" or grasp_offset > 0 or grasp_turn_deg > 0  # a new hold each episode
-        if not self._hold(HeldObject.paper_cube()):
+        paper = self._hold(HeldObject.paper_cube())
+        if paper is None:
             raise RuntimeError("Throw-v0 set-up: the cube could not be grasped")  # a model bug, not user input
+        self._use(paper)
+        pool_rng = np.random.default_rng([object_pool, POOL_STREAM])
+        self._pool = [self._hold_drawn(pool_rng) for _ in range(object_pool if self._redraw else 0)]
         self._episode = 0
         self.latency = 0.0
 
@@ -163,8 +191,10 @@ class ThrowEnv(gym.Env):
             self.basket = BasketSpec(pos=xy, yaw=float(az), half_size=self.basket_half_size)
         self.latency = float(rng.uniform(*self.latency_range))
         self._episode += 1
-        if self._redraw:
-            self._hold_drawn(rng)
+        if self._pool:
+            self._use(self._pool[int(rng.integers(len(self._pool)))])
+        elif self._redraw:
+            self._use(self._hold_drawn(rng))
         self.cell.restore(self._held)
         p = self.perturbation = draw_for_episode(
             self.perturbations, seed, rng
@@ -223,8 +253,8 @@ class ThrowEnv(gym.Env):
         paper = throw_observation(params, self.basket, obj)
         return paper if self.state == "paper" else np.r_[paper, self.known].astype(np.float32)
 
-    def _hold(self, held: HeldObject) -> bool:
-        """Build the cell around ``held``, look at it, grasp it; keep the hold for the episodes' starts."""
+    def _hold(self, held: HeldObject) -> _Hold | None:
+        """Build a cell around ``held``, look at it and grasp it (None where the grasp does not hold it)."""
         cell = WorkCell(Scenario(objects=[held.spec], target="target", basket=self.basket, name=f"throw-{held.kind}"))
         m, body = cell.model, cell.object_bodies[0]
         geoms = list(range(m.body_geomadr[body], m.body_geomadr[body] + m.body_geomnum[body]))
@@ -235,20 +265,24 @@ class ThrowEnv(gym.Env):
         skills = Primitives(cell, PrimitiveConfig(throw_pose=self.kernel.pose))
         g = held.grasp
         if not skills.grasp(g.x, g.y, g.angle, g.width).ok:
-            return False
-        self.cell, self.skills, self.held, self._cube_geoms = cell, skills, held, geoms
-        self.known = None if extent is None else known_numbers(extent, g, cell.gripper_opening())
-        self._held = cell.snapshot()
-        self._cube_nominal = (float(m.body_mass[body]), m.body_inertia[body].copy(), m.geom_friction[geoms, 0].copy())
-        if self._renderer is not None:  # it drew the old cell's model
-            self.close()
-        return True
+            return None
+        known = None if extent is None else known_numbers(extent, g, cell.gripper_opening())
+        nominal = (float(m.body_mass[body]), m.body_inertia[body].copy(), m.geom_friction[geoms, 0].copy())
+        return _Hold(held, cell, skills, geoms, known, cell.snapshot(), nominal)
 
-    def _hold_drawn(self, rng: np.random.Generator, tries: int = 20) -> None:
-        """Draw and grasp an object for this episode (redrawn where the grasp does not hold it)."""
+    def _use(self, hold: _Hold) -> None:
+        """Start the episodes from ``hold``."""
+        self.held, self.cell, self.skills, self._cube_geoms = hold.held, hold.cell, hold.skills, hold.geoms
+        self.known, self._held, self._cube_nominal = hold.known, hold.snapshot, hold.nominal
+        if self._renderer is not None:  # it drew another cell's model
+            self.close()
+
+    def _hold_drawn(self, rng: np.random.Generator, tries: int = 20) -> _Hold:
+        """Draw and grasp an object (redrawn where the grasp does not hold it)."""
         for _ in range(tries):
-            if self._hold(HeldObject.draw(rng, self.objects, self.grasp_offset, self.grasp_turn)):
-                return
+            hold = self._hold(HeldObject.draw(rng, self.objects, self.grasp_offset, self.grasp_turn))
+            if hold is not None:
+                return hold
         raise RuntimeError(f"Throw-v0: no {self.objects} object held in {tries} grasps")
 
     def params_from_action(self, action: Any) -> tuple[float, float, float, float]:

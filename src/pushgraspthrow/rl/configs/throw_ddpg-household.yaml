@@ -2,9 +2,10 @@
 # piles' ranges) held where the grasp landed (up to 1 cm off centre, turned up to 15 deg), and the
 # informed state: the paper's 10 numbers and what the robot measured of the held object (its seen
 # footprint and height, the grasp's offset on it, the jaw opening; Throw-v0's docstring). The rest is
-# the paper configuration's (throw_ddpg.yaml).
+# the paper configuration's (throw_ddpg.yaml). Training starts each episode from one of 128 objects grasped
+# once (object_pool: a grasp costs ~0.3 s, a throw ~0.07 s); pgt eval task2 throws fresh ones.
 env_id: pushgraspthrow/Throw-v0
-env_kwargs: {objects: household, grasp_offset: 0.01, grasp_turn_deg: 15, state: informed}
+env_kwargs: {objects: household, grasp_offset: 0.01, grasp_turn_deg: 15, state: informed, object_pool: 128}
 algo: ddpg
 total_timesteps: 15000
 seed: 0
