@@ -137,3 +137,26 @@ def test_task3_piles_are_task1_piles_with_a_basket_beyond_reach(tmp_path) -> Non
         (tmp_path / suite / f"{suite}_heuristic_seed0.jsonl").write_text(json.dumps(record) + "\n")
     table = build_tables(tmp_path)["task3_piles"]
     assert "| heuristic | 100.0%, 2.00 actions (1) |" in table and table.rstrip().endswith("100.0% / - / - |")
+
+
+def test_an_informed_thrower_gets_what_the_robot_measured_of_the_grasped_target() -> None:
+    from pushgraspthrow.throwing.controller import ThrowController
+
+    seen = []
+
+    def policy(obs: np.ndarray) -> np.ndarray:
+        seen.append(obs)
+        return np.zeros(4, np.float32)
+
+    thrower = ThrowController(policy, state="informed")
+    env = PushGraspThrowEnv(state="crop", action="residual", grasp_net=JawFitScorer(), thrower=thrower)
+    scenario = single_object(basket=sample_basket(np.random.default_rng(1), "far"))
+    record = run_episode(env, HeuristicPush(env), scenario, seed=4)
+    assert record["grasps"] == 1 and len(seen) == 1 and seen[0].shape == (16,)
+    half_long, half_short, height, along, across, opening = seen[0][10:]
+    assert abs(half_long - 0.025) < 0.006 and abs(half_short - 0.025) < 0.006 and abs(height - 0.05) < 0.006
+    assert abs(along) < 0.015 and abs(across) < 0.015 and 0.04 < opening < 0.06
+    with pytest.raises(ConfigError, match="measurements"):
+        thrower.throw(env.skills, scenario.basket)
+    with pytest.raises(ConfigError, match="throw state"):
+        ThrowController(policy, state="oracle")

@@ -40,9 +40,11 @@ import numpy as np
 from pushgraspthrow.envs.config import PushGraspConfig
 from pushgraspthrow.envs.push_grasp import PushGraspEnv
 from pushgraspthrow.errors import ConfigError
+from pushgraspthrow.pushing.view import View
 from pushgraspthrow.scenes import sample_task3
 from pushgraspthrow.sim.primitives import PrimitiveConfig
 from pushgraspthrow.throwing.controller import ThrowController
+from pushgraspthrow.throwing.held import GraspPlan, known_numbers, seen_extent
 from pushgraspthrow.throwing.kernel import ThrowKernel
 
 #: Grasps for a throw are centred closer to the target's middle than PushGrasp-v0's (docstring).
@@ -88,7 +90,15 @@ class PushGraspThrowEnv(PushGraspEnv):
             self.latency = self.perturbation.release_latency
         return obs, {**info, "latency": self.latency}
 
+    def _known(self, seen: View) -> np.ndarray:
+        """The informed throw state's measurements: the target's footprint and height in the heightmap the
+        grasp was planned on, where the grasp lands on it, and the jaw opening now that it is held."""
+        g = seen.grasp
+        plan = GraspPlan(g.x, g.y, g.angle, g.width)
+        return known_numbers(seen_extent(seen.heightmap, seen.target.mask), plan, self.cell.gripper_opening())
+
     def _grasp_step(self, push: Any = None) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
+        seen = self.view  # what the grasp is planned on: what the robot knows of the object it will hold
         obs, reward, terminated, truncated, info = super()._grasp_step(push)
         if not info["success"]:
             return obs, reward, terminated, truncated, info
@@ -96,7 +106,8 @@ class PushGraspThrowEnv(PushGraspEnv):
         if basket.reachable:
             delivery = self.skills.place(basket)
         else:
-            delivery = self.thrower.throw(self.skills, basket, latency=self.latency)
+            known = self._known(seen) if self.thrower.state == "informed" else None
+            delivery = self.thrower.throw(self.skills, basket, latency=self.latency, known=known)
         info.update(delivery=delivery, latency=self.latency)
         if not delivery.ok:
             info.update(success=False, failure="throw_miss", reward_terms={"throw_miss": -0.1})

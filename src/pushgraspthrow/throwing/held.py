@@ -82,13 +82,16 @@ def _object(kind: str, rng: np.random.Generator) -> ObjectSpec:
     return spec
 
 
-def seen_extent(heightmap: Heightmap, near: float = 0.1, floor: float = 0.005) -> np.ndarray:
-    """``(half_long, half_short, height, cx, cy, long_yaw)`` of what stands within ``near`` of
-    ``GRASP_XY`` in a heightmap: the footprint's half-extents along its principal axes, its top, its
-    centre and the yaw of its long axis."""
-    cells = np.argwhere(heightmap.height > floor)
+def seen_extent(
+    heightmap: Heightmap, mask: np.ndarray | None = None, near: float = 0.1, floor: float = 0.005
+) -> np.ndarray:
+    """``(half_long, half_short, height, cx, cy, long_yaw)`` of an object in a heightmap: of the cells of
+    ``mask`` (a target detection's), or else of what stands within ``near`` of ``GRASP_XY``: the
+    footprint's half-extents along its principal axes, its top, its centre and the yaw of its long axis."""
+    raised = heightmap.height > floor
+    cells = np.argwhere(raised if mask is None else raised & mask)
     points = heightmap.grid.to_world(cells)
-    close = np.hypot(*(points - GRASP_XY).T) < near
+    close = np.hypot(*(points - GRASP_XY).T) < near if mask is None else np.ones(len(points), bool)
     if not close.any():
         return np.array([0.0, 0.0, 0.0, *GRASP_XY, 0.0])
     points, tops = points[close], heightmap.height[tuple(cells[close].T)]
