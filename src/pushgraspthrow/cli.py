@@ -517,6 +517,8 @@ def _seed(text: str) -> int:
 
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of ``pgt``."""
+    from pushgraspthrow.throwing.held import HELD_OBJECTS, THROW_STATES
+
     parser = argparse.ArgumentParser(prog="pgt", description="Push, grasp and throw with a simulated UR5e.")
     parser.add_argument("--version", action="version", version=f"pushgraspthrow {__version__}")
     sub = parser.add_subparsers(dest="command", required=True)
@@ -711,7 +713,7 @@ def build_parser() -> argparse.ArgumentParser:
     ev.add_argument("--no-latency", action="store_true", help="no gripper-release latency")
     ev.add_argument(
         "--objects",
-        choices=["cube", "household"],
+        choices=HELD_OBJECTS,
         help="task2: what is thrown (default cube, the paper's; household: sponges, blocks, cans, balls)",
     )
     ev.add_argument(
@@ -723,7 +725,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
     ev.add_argument(
         "--throw-state",
-        choices=["paper", "informed"],
+        choices=THROW_STATES,
         help="task2: the policy's state (informed: also what the robot measured of the held object)",
     )
     ev.add_argument(

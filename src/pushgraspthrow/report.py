@@ -96,6 +96,16 @@ def task1_table(records: dict[str, list[dict[str, Any]]]) -> str:
     return "\n".join(lines)
 
 
+def _visibility_cells(records: list[dict[str, Any]]) -> list[str]:
+    """Success, actions and episode count of a policy's pile records, per visibility class."""
+    cells = []
+    for v in ("full", "partial", "hidden"):
+        sub = [r for r in records if r["row"] == v]
+        ok, actions = _rate(sub) if sub else (np.nan, np.nan)
+        cells.append(f"{_pct(ok)}, {actions:.2f} actions ({len(sub)})")
+    return cells
+
+
 def piles_table(records: dict[str, list[dict[str, Any]]]) -> str:
     """Paper Table III: success and actions per visibility class and policy."""
     lines = [
@@ -103,11 +113,7 @@ def piles_table(records: dict[str, list[dict[str, Any]]]) -> str:
         "|---|---|---|---|---|",
     ]
     for a, recs in records.items():
-        cells = []
-        for v in ("full", "partial", "hidden"):
-            sub = [r for r in recs if r["row"] == v]
-            ok, actions = _rate(sub) if sub else (np.nan, np.nan)
-            cells.append(f"{_pct(ok)}, {actions:.2f} actions ({len(sub)})")
+        cells = _visibility_cells(recs)
         paper = PAPER["piles"].get(a)
         ref = (
             " / ".join(
@@ -128,14 +134,11 @@ def task3_piles_table(records: dict[str, list[dict[str, Any]]], piles: dict[str,
         "|---|---|---|---|---|",
     ]
     for a, recs in records.items():
-        cells, task1 = [], []
+        task1 = []
         for v in ("full", "partial", "hidden"):
-            sub = [r for r in recs if r["row"] == v]
-            ok, actions = _rate(sub) if sub else (np.nan, np.nan)
-            cells.append(f"{_pct(ok)}, {actions:.2f} actions ({len(sub)})")
             same = [r for r in piles.get(a, []) if r["row"] == v]
             task1.append(_pct(_rate(same)[0]) if same else "-")
-        lines.append(f"| {a} | " + " | ".join(cells) + f" | {' / '.join(task1)} |")
+        lines.append(f"| {a} | " + " | ".join(_visibility_cells(recs)) + f" | {' / '.join(task1)} |")
     return "\n".join(lines)
 
 

@@ -44,7 +44,7 @@ from pushgraspthrow.pushing.view import View
 from pushgraspthrow.scenes import sample_task3
 from pushgraspthrow.sim.primitives import PrimitiveConfig
 from pushgraspthrow.throwing.controller import ThrowController
-from pushgraspthrow.throwing.held import GraspPlan, known_numbers, seen_extent
+from pushgraspthrow.throwing.held import known_numbers, seen_extent
 from pushgraspthrow.throwing.kernel import ThrowKernel
 
 #: Grasps for a throw are centred closer to the target's middle than PushGrasp-v0's (docstring).
@@ -93,9 +93,8 @@ class PushGraspThrowEnv(PushGraspEnv):
     def _known(self, seen: View) -> np.ndarray:
         """The informed throw state's measurements: the target's footprint and height in the heightmap the
         grasp was planned on, where the grasp lands on it, and the jaw opening now that it is held."""
-        g = seen.grasp
-        plan = GraspPlan(g.x, g.y, g.angle, g.width)
-        return known_numbers(seen_extent(seen.heightmap, seen.target.mask), plan, self.cell.gripper_opening())
+        extent = seen_extent(seen.heightmap, seen.target.mask)
+        return known_numbers(extent, seen.grasp, self.cell.gripper_opening())
 
     def _grasp_step(self, push: Any = None) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
         seen = self.view  # what the grasp is planned on: what the robot knows of the object it will hold

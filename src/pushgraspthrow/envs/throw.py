@@ -90,7 +90,15 @@ from pushgraspthrow.sim.cell import WorkCell
 from pushgraspthrow.sim.primitives import PrimitiveConfig, Primitives
 from pushgraspthrow.sim.scenario import BasketSpec, Scenario
 from pushgraspthrow.threads import use_one_thread
-from pushgraspthrow.throwing.held import HELD_OBJECTS, KNOWN_HIGH, KNOWN_LOW, HeldObject, known_numbers, seen_extent
+from pushgraspthrow.throwing.held import (
+    HELD_OBJECTS,
+    KNOWN_HIGH,
+    KNOWN_LOW,
+    THROW_STATES,
+    HeldObject,
+    known_numbers,
+    seen_extent,
+)
 from pushgraspthrow.throwing.kernel import ThrowKernel
 from pushgraspthrow.throwing.observation import OBS_HIGH, OBS_LOW, RESIDUAL_SCALE, throw_observation
 
@@ -196,9 +204,8 @@ class ThrowEnv(gym.Env):
         elif self._redraw:
             self._use(self._hold_drawn(rng))
         self.cell.restore(self._held)
-        p = self.perturbation = draw_for_episode(
-            self.perturbations, seed, rng
-        )  # own stream: basket, latency as nominal
+        # its own stream of the seed: the basket and latency draws stay as nominal
+        p = self.perturbation = draw_for_episode(self.perturbations, seed, rng)
         if p is not None:
             p.body(self.cell.model, self.cell.object_bodies[0], self._cube_geoms, self._cube_nominal)
             self.latency = self.latency if p.release_latency is None else p.release_latency
@@ -304,5 +311,5 @@ def _check_held(objects: str, grasp_offset: float, grasp_turn_deg: float, basket
         raise ConfigError(f"grasp_turn_deg: expected 0 to 45, got {grasp_turn_deg!r}")
     if not 0.05 <= basket_half_size <= 0.3:
         raise ConfigError(f"basket_half_size: expected 0.05 to 0.3 m, got {basket_half_size!r}")
-    if state not in ("paper", "informed"):
-        raise ConfigError(f"state: expected 'paper' or 'informed', got {state!r}")
+    if state not in THROW_STATES:
+        raise ConfigError(f"state: expected one of {THROW_STATES}, got {state!r}")

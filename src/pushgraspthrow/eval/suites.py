@@ -172,7 +172,7 @@ def suite_scenario(suite: str, row: str, seed: int) -> Scenario:
 def sample_task3_pile(seed: int, visibility: str) -> Scenario:
     """The ``piles`` suite's pile of the same seed and class, with a basket beyond reach drawn from a
     generator of its own (so each Task 3 pile is the Task 1 pile it is compared with)."""
-    pile = sample_pile(np.random.default_rng([seed, VISIBILITY_CLASSES.index(visibility)]), visibility)
+    pile = suite_scenario("piles", visibility, seed)
     basket = sample_basket(
         np.random.default_rng([seed, VISIBILITY_CLASSES.index(visibility), TASK3_BASKET_STREAM]), "far"
     )

@@ -8,6 +8,7 @@ plots can be rebuilt without rerunning.
 
 from __future__ import annotations
 
+import inspect
 import math
 import time
 from functools import partial
@@ -71,12 +72,19 @@ def run_episodes(policy: Policy, env: ThrowEnv, episodes: int | list[int], seed:
     return records
 
 
+def _by_object(records: list[dict[str, Any]]) -> dict[str, list[dict[str, Any]]]:
+    """Records by the class of object thrown, classes in name order (records before the field: cubes)."""
+    out: dict[str, list[dict[str, Any]]] = {}
+    for r in records:
+        out.setdefault(r.get("object", "cube"), []).append(r)
+    return dict(sorted(out.items()))
+
+
 def summarize(records: list[dict[str, Any]], algo: str, suite: str, wall_s: float) -> dict[str, Any]:
     """The DESIGN.md evaluation fields for one policy's records."""
     success = np.array([r["success"] for r in records])
     errors = np.array([r["error"] for r in records])
-    kinds = sorted({r.get("object", "cube") for r in records})
-    by_object = {k: float(np.mean([r["success"] for r in records if r.get("object", "cube") == k])) for k in kinds}
+    by_object = {k: float(np.mean([r["success"] for r in recs])) for k, recs in _by_object(records).items()}
     return {
         "suite": suite,
         "algo": algo,
@@ -87,7 +95,7 @@ def summarize(records: list[dict[str, Any]], algo: str, suite: str, wall_s: floa
         "failures": {"throw_miss": int((~success).sum())},
         "landing_error_mean": float(np.nanmean(errors)),
         "landing_error_median": float(np.nanmedian(errors)),
-        **({"success_by_object": by_object} if kinds != ["cube"] else {}),
+        **({"success_by_object": by_object} if list(by_object) != ["cube"] else {}),
         "wall_s": round(wall_s, 2),
     }
 
@@ -162,13 +170,10 @@ def evaluate_task2(
     }
 
 
-#: Throw-v0's paper values of the settings a Task 2 suite may change.
+#: The settings a Task 2 suite may change, at Throw-v0's defaults (the paper's configuration).
 PAPER_THROW = {
-    "objects": "cube",
-    "grasp_offset": 0.0,
-    "grasp_turn_deg": 0.0,
-    "basket_half_size": 0.15,
-    "state": "paper",
+    name: inspect.signature(ThrowEnv).parameters[name].default
+    for name in ("objects", "grasp_offset", "grasp_turn_deg", "basket_half_size", "state")
 }
 
 
@@ -226,7 +231,7 @@ def plot_task2(
     ax.legend()
     fig.savefig(out / f"{suite}_seed{seed}.png", dpi=100)
     plt.close(fig)
-    if len({r.get("object", "cube") for records in all_records.values() for r in records}) > 1:
+    if len(_by_object([r for records in all_records.values() for r in records])) > 1:
         plot_errors_by_object(all_records, out / f"{suite}_seed{seed}_by_object.png", basket_half_size)
 
 
@@ -237,12 +242,13 @@ def plot_errors_by_object(all_records: dict[str, list[dict[str, Any]]], path: Pa
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    kinds = sorted({r.get("object", "cube") for records in all_records.values() for r in records})
+    kinds = list(_by_object([r for records in all_records.values() for r in records]))
     fig, ax = plt.subplots(figsize=(max(6, 1.6 * len(kinds) * len(all_records)), 4.5), constrained_layout=True)
     width = 0.8 / len(all_records)
     for i, (algo, records) in enumerate(all_records.items()):
-        errors = [[r["error"] for r in records if r.get("object", "cube") == k] for k in kinds]
-        rates = [np.mean([r["success"] for r in records if r.get("object", "cube") == k]) for k in kinds]
+        classes = _by_object(records)
+        errors = [[r["error"] for r in classes.get(k, [])] for k in kinds]
+        rates = [np.mean([r["success"] for r in classes.get(k, [])]) for k in kinds]
         where = np.arange(len(kinds)) + (i - (len(all_records) - 1) / 2) * width
         box = ax.boxplot(errors, positions=where, widths=width * 0.9, patch_artist=True, showfliers=False)
         for patch in box["boxes"]:

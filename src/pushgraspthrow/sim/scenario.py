@@ -43,7 +43,7 @@ import numpy as np
 
 from pushgraspthrow.errors import ScenarioError
 from pushgraspthrow.files import read_json
-from pushgraspthrow.sim.layout import UR5E_REACH, WORKSPACE
+from pushgraspthrow.sim.layout import UR5E_REACH, WORKSPACE, in_workspace
 
 FORMAT = "pushgraspthrow-scenario"
 VERSION = 1
@@ -321,9 +321,7 @@ WALL_CLEARANCE = 0.002
 
 def _cube_fits(xy: np.ndarray, yaw: float) -> bool:
     """Whether a 5 cm cube at ``xy`` turned by ``yaw`` lies inside the walls (with WALL_CLEARANCE)."""
-    reach = CUBE_HALF * (abs(math.cos(yaw)) + abs(math.sin(yaw))) + WALL_CLEARANCE
-    x0, x1, y0, y1 = WORKSPACE
-    return bool(x0 + reach <= xy[0] <= x1 - reach and y0 + reach <= xy[1] <= y1 - reach)
+    return in_workspace(xy, CUBE_HALF * (abs(math.cos(yaw)) + abs(math.sin(yaw))) + WALL_CLEARANCE)
 
 
 def _cubes_touch(a: np.ndarray, yaw_a: float, b: np.ndarray, yaw_b: float, clearance: float = 0.001) -> bool:

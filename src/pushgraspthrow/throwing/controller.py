@@ -7,6 +7,7 @@ import numpy as np
 from pushgraspthrow.errors import ConfigError
 from pushgraspthrow.sim.primitives import PrimitiveResult, Primitives
 from pushgraspthrow.sim.scenario import BasketSpec
+from pushgraspthrow.throwing.held import THROW_STATES
 from pushgraspthrow.throwing.kernel import ThrowKernel
 from pushgraspthrow.throwing.observation import RESIDUAL_SCALE, throw_observation
 from pushgraspthrow.weights import Policy
@@ -30,8 +31,8 @@ class ThrowController:
         scale: tuple[float, float, float, float] = RESIDUAL_SCALE,
         state: str = "paper",
     ) -> None:
-        if state not in ("paper", "informed"):
-            raise ConfigError(f"throw state: expected 'paper' or 'informed', got {state!r}")
+        if state not in THROW_STATES:
+            raise ConfigError(f"throw state: expected one of {THROW_STATES}, got {state!r}")
         self.policy, self.kernel, self.scale = policy, kernel or ThrowKernel.load(), np.asarray(scale)
         self.state = state
 

@@ -12,15 +12,21 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from pushgraspthrow.errors import ConfigError
-from pushgraspthrow.perception.heightmap import Heightmap
 from pushgraspthrow.sim.scenario import HOUSEHOLD, ObjectSpec, single_object, yaw_quat
+
+if TYPE_CHECKING:  # types only: importing them pulls in scipy, and the CLI's parser reads this module's names
+    from pushgraspthrow.grasping.maps import Grasp
+    from pushgraspthrow.perception.heightmap import Heightmap
 
 #: Which objects Throw-v0 can throw.
 HELD_OBJECTS = ("cube", "household")
+#: The throw states a policy may read: the paper's 10 numbers, or those and what the robot measured.
+THROW_STATES = ("paper", "informed")
 #: Where an object stands when it is grasped for a throw [m].
 GRASP_XY = (0.45, 0.0)
 #: Number of what the robot knows of a held object (:meth:`HeldObject.known`) and their bounds.
@@ -104,10 +110,10 @@ def seen_extent(
     return np.array([half[0], half[1], tops.max(), *centre, math.atan2(long_axis[1], long_axis[0])])
 
 
-def known_numbers(extent: np.ndarray, grasp: GraspPlan, opening: float) -> np.ndarray:
+def known_numbers(extent: np.ndarray, grasp: GraspPlan | Grasp, opening: float) -> np.ndarray:
     """What the robot knows of a held object (``KNOWN_LOW``..``KNOWN_HIGH``): its seen half-length,
     half-width and height, the grasp point's offset from the seen centre along the pads and along the
-    closing direction, and the measured jaw opening."""
+    closing direction (of Throw-v0's planned grasp or the pipeline's), and the measured jaw opening."""
     closing = np.array([math.cos(grasp.angle), math.sin(grasp.angle)])
     pads = np.array([-closing[1], closing[0]])
     offset = np.array([grasp.x, grasp.y]) - extent[3:5]
