@@ -59,7 +59,9 @@ def test_eval_rejects_unknown_policies_and_writes_json(tmp_path, capsys) -> None
 
 
 def test_demo_places_into_a_near_basket(tmp_path, capsys) -> None:
-    code = main(["demo", "--seed", "2", "--basket", "near", "--no-video", "--out", str(tmp_path)])
+    # the rule pushes: this checks the place path, which a learned push that fails to free the target never reaches
+    args = ["demo", "--seed", "2", "--basket", "near", "--push-policy", "heuristic", "--no-video"]
+    code = main([*args, "--out", str(tmp_path)])
     text = capsys.readouterr().out
     assert code == 0, text
     assert "place: ok" in text
@@ -68,7 +70,7 @@ def test_demo_places_into_a_near_basket(tmp_path, capsys) -> None:
 @pytest.mark.slow
 def test_demo_throws_with_the_shipped_policy_and_writes_video_and_picture(tmp_path, capsys) -> None:
     out = tmp_path / "demo"
-    code = main(["demo", "--seed", "3", "--out", str(out), "--gif", "--render", "raycast"])
+    code = main(["demo", "--out", str(out), "--gif", "--render", "raycast"])  # the README's demo scene
     text = capsys.readouterr().out
     assert code == 0, text
     assert (out / "topdown.png").stat().st_size > 10_000

@@ -340,7 +340,7 @@ def test_the_rules_lookahead_keeps_the_papers_margin_below_a_lower_grasp_thresho
     assert view.graspable(view.heightmap, view.target.mask)
 
 
-def test_a_learned_residual_corrects_the_rules_pushes_only_while_the_target_is_fully_visible() -> None:
+def test_a_learned_residual_corrects_the_rules_pushes_only_while_the_target_is_fully_visible(tmp_path) -> None:
     """``residual_scope="visible"`` (the evaluations' default): the policy's correction of a push
     on a fully visible target; the zero correction (the rule's own move) on a covered or hidden
     one, and of a drag."""
@@ -360,11 +360,15 @@ def test_a_learned_residual_corrects_the_rules_pushes_only_while_the_target_is_f
             target=SimpleNamespace(visible=visible, visibility=visibility), proposal=SimpleNamespace(drag=drag)
         )
         assert (policy(np.zeros(3)) == expected).all()
+    from stable_baselines3 import SAC
+
     residual_env = _env(state="crop", action="residual")
-    assert isinstance(make_push_policy("sac", residual_env), VisibleTargetResidual)
-    assert not isinstance(make_push_policy("sac", residual_env, residual_scope="all"), VisibleTargetResidual)
+    model = tmp_path / "residual_sac.zip"  # a residual configuration's policy (none is shipped)
+    SAC("MlpPolicy", residual_env, buffer_size=1, policy_kwargs={"net_arch": [8]}).save(model)
+    assert isinstance(make_push_policy("sac", residual_env, model), VisibleTargetResidual)
+    assert not isinstance(make_push_policy("sac", residual_env, model, residual_scope="all"), VisibleTargetResidual)
     with pytest.raises(ConfigError, match="residual scope"):
-        make_push_policy("sac", residual_env, residual_scope="sometimes")
+        make_push_policy("sac", residual_env, model, residual_scope="sometimes")
 
 
 def test_a_push_that_changes_nothing_is_remembered_as_futile_for_the_episode() -> None:

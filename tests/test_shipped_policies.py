@@ -21,40 +21,44 @@ def test_shipped_throw_policy_beats_the_kernel(algo: str) -> None:
 
 
 @pytest.mark.parametrize("algo", ["sac", "ddpg"])
-def test_shipped_push_policy_loads_with_its_env_and_acts(algo: str) -> None:
+def test_shipped_push_policy_acts_in_the_paper_mdp_with_no_rule_inside(algo: str) -> None:
     import numpy as np
 
-    from pushgraspthrow.envs.config import preset
     from pushgraspthrow.envs.push_grasp import PushGraspEnv
     from pushgraspthrow.eval.push import policy_env_config
-    from pushgraspthrow.policies.push import make_push_policy
+    from pushgraspthrow.policies.push import VisibleTargetResidual, make_push_policy
 
     meta = json.loads(shipped_path("push", algo).with_suffix(".json").read_text())
     assert meta["algo"] == algo and meta["env_id"] == "pushgraspthrow/PushGrasp-v0" and meta["git"]
     assert meta["env_steps"] > 0 and meta["wall_s"] > 0 and meta["curve"]
-    config = policy_env_config(algo)
-    # crop, residual, jaw-checked from the provenance; the evaluations' calibrated threshold
-    assert config == preset("evaluated").replace(state="crop", action="residual")
+    config = policy_env_config(algo)  # the training run's env, read back from the provenance, on the full arm
+    assert (config.state, config.action, config.sim) == ("paper", "paper", "full")
     env = PushGraspEnv(config)
-    obs, _ = env.reset(seed=1)
-    action = make_push_policy(algo, env, residual_scope="all")(obs)  # the correction even of a drag
-    assert action.shape == (4,) and np.all(np.abs(action) <= 1) and np.isfinite(action).all()
-    assert np.abs(action).max() > 0  # trained: not the rule's zero correction everywhere
+    policy = make_push_policy(algo, env)
+    assert not isinstance(policy, VisibleTargetResidual)  # no rule's proposal to correct: its own pushes
+    actions = []
+    for seed in (1, 2):
+        obs, _ = env.reset(seed=seed)
+        actions.append(policy(obs))
+        assert actions[-1].shape == (4,) and np.all(np.abs(actions[-1]) <= 1) and np.isfinite(actions[-1]).all()
+    assert np.abs(actions[0] - actions[1]).max() > 1e-3  # it reads the scene: other scenes, other pushes
 
 
-def test_the_shipped_sac_push_policy_is_the_training_seed_results_md_reports() -> None:
-    """RESULTS.md reads the shipped SAC's records as those of mixed-scene training seed 0: same config, same
-    weights (the digest of the run's policy tensors, recorded with the run)."""
+@pytest.mark.parametrize("algo", ["sac", "ddpg"])
+def test_the_shipped_push_policy_is_the_training_run_results_md_reports(algo: str) -> None:
+    """The shipped weights are attempt 8's best evaluation on its training distribution: same config, and
+    the digest recorded with the run (``provenance.policy_sha256``) is the shipped file's."""
     from pathlib import Path
 
     import yaml
 
     from pushgraspthrow.provenance import policy_sha256
 
-    seed_run = Path(__file__).resolve().parents[1] / "results/task1/training_seeds/push_sac-residual-mixed_seed0"
-    shipped = shipped_path("push", "sac")
-    assert json.loads(shipped.with_suffix(".json").read_text())["config"] == yaml.safe_load(
-        (seed_run / "config.yaml").read_text()
-    )
-    assert policy_sha256(shipped) == json.loads((seed_run / "meta.json").read_text())["policy_sha256"]
-    assert policy_sha256(shipped) != policy_sha256(shipped_path("push", "ddpg"))
+    record = Path(__file__).resolve().parents[1] / f"results/task1/paper_mdp/attempt8_{algo}_walls_seed0"
+    shipped = shipped_path("push", algo)
+    meta = json.loads(shipped.with_suffix(".json").read_text())
+    assert meta["config"] == yaml.safe_load((record / "config.yaml").read_text())
+    progress = json.loads((record / "progress.json").read_text())
+    assert policy_sha256(shipped) == meta["policy_sha256"] == progress["best_policy_sha256"]
+    best = max(meta["curve"], key=lambda row: row["success_rate"])
+    assert meta["shipped_weights"]["env_steps"] == best["env_steps"] == progress["best_env_steps"]

@@ -1,5 +1,6 @@
 """Keep a training run's records in the repository, without its weights: config, curve and plot,
-the TensorBoard scalars, and a progress file naming the checkpoint by its policy digest.
+the TensorBoard scalars, and a progress file naming the checkpoint (and the best evaluation's weights)
+by its policy digest.
 
 Usage:
     python tools/record_run.py RUN DEST [--status TEXT] [--git REV] [--started TEXT]
@@ -73,6 +74,12 @@ def main() -> None:
     progress = {"status": args.status, "git": args.git, "started": args.started}
     if (args.run / "checkpoint" / "model.zip").is_file():
         progress |= checkpoint_progress(args.run / "checkpoint" / "model.zip")
+    if (args.run / "best_model.zip").is_file():  # the weights of the best evaluation, which a run may ship
+        best = checkpoint_progress(args.run / "best_model.zip")
+        progress |= {
+            "best_env_steps": best["checkpoint_env_steps"],
+            "best_policy_sha256": best["checkpoint_policy_sha256"],
+        }
     progress |= {"checkpoint_folder": f"{args.run} (outside the repository)", "environment": environment()}
     write_json(args.dest / "progress.json", progress)
     print(f"recorded {args.run} in {args.dest}")

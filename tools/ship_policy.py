@@ -1,25 +1,30 @@
 """Copy a finished training run's policy into the package, with its provenance beside it.
 
 Usage:
-    python tools/ship_policy.py runs/throw_sac_seed0 throw_sac ["pgt train throw --algo sac --seed 0"]
+    python tools/ship_policy.py RUN NAME [--command "pgt train throw --algo sac --seed 0"] [--weights best]
 
-Writes ``src/pushgraspthrow/policies/<name>.zip`` (the SB3 model without its optimisers' moment
+Writes ``src/pushgraspthrow/policies/<NAME>.zip`` (the SB3 model without its optimisers' moment
 estimates, which only training needs: continue a run from its folder's checkpoint, not from the
-shipped file) and ``<name>.json``: the run's meta.json (env steps, wall clock, git revision,
-versions, final evaluation, the env's whole configuration), its resolved config, the command, and
-the whole training curve.
+shipped file) and ``<NAME>.json``: the run's meta.json (env steps, wall clock, git revision,
+versions, final and best evaluation, the env's whole configuration), its resolved config, the
+command, the whole training curve, which weights were shipped and their policy digest.
+``--weights best`` ships the run's ``best_model.zip``, the weights of its best evaluation on the
+training distribution (the run's own validation scenes, never an evaluation suite's).
 """
 
 from __future__ import annotations
 
+import argparse
 import csv
 import json
-import sys
 from pathlib import Path
 
 import yaml
 
+from pushgraspthrow.provenance import policy_sha256
+
 POLICIES = Path(__file__).resolve().parents[1] / "src" / "pushgraspthrow" / "policies"
+WEIGHTS = {"final": "model.zip", "best": "best_model.zip"}
 
 
 def _save_for_inference(src: Path, dst: Path, algo: str) -> None:
@@ -33,9 +38,22 @@ def _save_for_inference(src: Path, dst: Path, algo: str) -> None:
     model.save(dst)
 
 
+def _shipped_weights(meta: dict, weights: str) -> dict:
+    """Which of the run's weights are shipped, with their env steps and evaluation."""
+    row = meta["best_eval"] if weights == "best" else meta["final_eval"]
+    return {"file": WEIGHTS[weights], "env_steps": int(row["env_steps"]), "eval": row}
+
+
 def main() -> None:
-    run, name = Path(sys.argv[1]), sys.argv[2]
-    command = sys.argv[3] if len(sys.argv) > 3 else ""
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("run", type=Path, help="a finished `pgt train` run folder (with meta.json)")
+    parser.add_argument("name", help="the shipped name, e.g. push_sac")
+    parser.add_argument("--command", default="", help="the command that trained the run")
+    parser.add_argument("--weights", choices=sorted(WEIGHTS), default="final", help="final or best (default final)")
+    args = parser.parse_args()
+    run: Path = args.run
+    if not (run / "meta.json").is_file():
+        parser.error(f"{run}: no meta.json (an unfinished run: finish it with `pgt train ... --resume --steps N`)")
     meta = json.loads((run / "meta.json").read_text())
     meta["config"] = yaml.safe_load((run / "config.yaml").read_text())
     if "env_config" not in meta and meta["env_id"] == "pushgraspthrow/PushGrasp-v0":
@@ -43,12 +61,18 @@ def main() -> None:
         from pushgraspthrow.envs.config import PushGraspConfig
 
         meta["env_config"] = PushGraspConfig().replace(**meta["config"].get("env_kwargs", {})).to_dict()
-    meta["command"] = command
+    meta["command"] = args.command
     with open(run / "curve.csv") as f:
         meta["curve"] = [{k: float(v) for k, v in row.items()} for row in csv.DictReader(f)]
-    _save_for_inference(run / "model.zip", POLICIES / f"{name}.zip", meta["algo"])
-    (POLICIES / f"{name}.json").write_text(json.dumps(meta, indent=1) + "\n")
-    print(f"shipped {run} as policies/{name}.zip ({(POLICIES / f'{name}.zip').stat().st_size / 1e6:.1f} MB)")
+    if "best_eval" in meta:
+        meta["shipped_weights"] = _shipped_weights(meta, args.weights)
+    elif args.weights == "best":
+        parser.error(f"{run}/meta.json names no best_eval: ship its final weights")
+    dst = POLICIES / f"{args.name}.zip"
+    _save_for_inference(run / WEIGHTS[args.weights], dst, meta["algo"])
+    meta["policy_sha256"] = policy_sha256(dst)
+    (POLICIES / f"{args.name}.json").write_text(json.dumps(meta, indent=1) + "\n")
+    print(f"shipped {run}/{WEIGHTS[args.weights]} as policies/{args.name}.zip ({dst.stat().st_size / 1e6:.1f} MB)")
 
 
 if __name__ == "__main__":

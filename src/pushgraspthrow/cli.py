@@ -554,8 +554,9 @@ def build_parser() -> argparse.ArgumentParser:
     demo.add_argument(
         "--seed",
         type=_seed,
-        default=3,
-        help="scenario seed (default 3: a scene that needs a push; success rates over many scenes are in RESULTS.md)",
+        default=15,
+        help="scenario seed (default 15: a boxed-in target that the shipped SAC frees with one push; it frees far "
+        "fewer of such scenes than the rule does: success rates over many scenes are in RESULTS.md)",
     )
     demo.add_argument("--scenario", metavar="FILE", help="scenario JSON file instead of a sampled one")
     demo.add_argument("--out", default="out/demo", help="output folder (default out/demo)")

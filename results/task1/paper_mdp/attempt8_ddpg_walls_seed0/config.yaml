@@ -1,6 +1,6 @@
 env_id: pushgraspthrow/PushGrasp-v0
 algo: ddpg
-total_timesteps: 100000
+total_timesteps: 55143
 seed: 0
 env_kwargs:
   state: paper
