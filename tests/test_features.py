@@ -9,7 +9,7 @@ import torch
 
 from pushgraspthrow.errors import ConfigError
 from pushgraspthrow.rl.config import TrainConfig
-from pushgraspthrow.rl.features import MAP_SIDE, NormReLU, PushStateFeatures, number_scaling
+from pushgraspthrow.rl.features import MAP_SIDE, N_HEIGHTS, NormReLU, PushStateFeatures, number_scaling
 
 
 def test_the_numbers_read_in_the_actions_units() -> None:
@@ -184,3 +184,45 @@ def test_the_relative_critic_sees_the_push_from_the_target() -> None:
     assert torch.allclose(rel[:, :2], torch.tensor([[-0.5, 0.0], [-0.5, 0.0]]), atol=1e-6)
     assert torch.allclose(rel[0, 2:], torch.tensor([1.0, 0.0]), atol=1e-6)
     assert torch.allclose(rel[1, 2:], torch.tensor([-1.0, 0.0]), atol=1e-5)
+
+
+class _HeightsPushShapes(_PushShapes):
+    observation_space = gym.spaces.Box(-np.inf, np.inf, (MAP_SIDE * MAP_SIDE + 12 + N_HEIGHTS,), np.float32)
+
+
+@pytest.mark.parametrize("algo", ["sac", "ddpg"])
+def test_the_paper_actor_is_blind_to_the_heightmap_and_the_critic_is_not(algo: str) -> None:
+    from stable_baselines3 import DDPG, SAC
+
+    from pushgraspthrow.rl.policies import POLICIES
+    from pushgraspthrow.rl.train import policy_kwargs
+
+    config = TrainConfig.default("push", algo).replace(net_arch=[16, 16])
+    cls = {"sac": SAC, "ddpg": DDPG}[algo]
+    model = cls(POLICIES[config.policy][algo], _HeightsPushShapes(), buffer_size=10, seed=0, device="cpu",
+                policy_kwargs=policy_kwargs(config))  # fmt: skip
+    assert model.critic.features_extractor.cnn[1].in_channels == 2  # the heights under the grasp map
+    assert model.actor.features_extractor.cnn[1].in_channels == 1
+    obs = torch.rand(4, _HeightsPushShapes.observation_space.shape[0])
+    other_heights = obs.clone()
+    other_heights[:, -N_HEIGHTS:] = torch.rand(4, N_HEIGHTS) * 3
+    with torch.no_grad():
+        act = model.actor if algo == "ddpg" else lambda o: model.actor(o, deterministic=True)
+        assert torch.equal(act(obs), act(other_heights))
+        action = torch.zeros(4, 4)
+        assert not torch.allclose(model.critic(obs, action)[0], model.critic(other_heights, action)[0])
+
+
+def test_heightmap_in_state_ends_the_observation_with_the_pooled_heights() -> None:
+    from pushgraspthrow.envs.push_grasp import PushGraspEnv
+    from pushgraspthrow.grasping.maps import max_pool
+
+    env = PushGraspEnv(
+        jaw_check=True, grasp_threshold=0.1, sim="fast", time_in_state=True, heightmap_in_state=True, beta="network"
+    )
+    obs, _ = env.reset(seed=2)
+    assert obs.shape == (2512 + N_HEIGHTS,) and env.observation_space.contains(obs)
+    heights = obs[-N_HEIGHTS:].reshape(MAP_SIDE, MAP_SIDE)
+    np.testing.assert_allclose(heights, np.clip(max_pool(env.view.heightmap.height) * 10, 0, 3), atol=1e-6)
+    assert heights.max() > 0.4  # a 5 cm cube reads 0.5 dm
+    assert obs[2511] == 0.0  # the push count stays where time_in_state puts it

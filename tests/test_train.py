@@ -120,9 +120,9 @@ def test_bad_config_file(tmp_path) -> None:
         TrainConfig.default("push", "td3")
 
 
-@pytest.mark.parametrize(("name", "obs_dim"), [("push_sac", 2512), ("push_ddpg", 2512)])
+@pytest.mark.parametrize(("name", "obs_dim"), [("push_sac", 5012), ("push_ddpg", 5012)])
 def test_push_configs_build_the_paper_env(name: str, obs_dim: int) -> None:
-    """The paper's state, plus the push count that only the critic reads (``policy: paper_actor``)."""
+    """The paper's state, plus the push count and the heightmap that only the critic reads (``policy: paper_actor``)."""
     import gymnasium as gym
 
     task, algo = name.split("_")

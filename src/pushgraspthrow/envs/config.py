@@ -46,6 +46,7 @@ class PushGraspConfig:
     action_penalty: float = 0.0
     sim: str = "full"
     time_in_state: bool = False
+    heightmap_in_state: bool = False
 
     def __post_init__(self) -> None:
         for name, allowed in (
@@ -57,7 +58,7 @@ class PushGraspConfig:
         ):
             if getattr(self, name) not in allowed:
                 raise ConfigError(f"{name}: expected one of {allowed}, got {getattr(self, name)!r}")
-        for name in ("jaw_check", "time_in_state"):
+        for name in ("jaw_check", "time_in_state", "heightmap_in_state"):
             if not isinstance(getattr(self, name), bool):
                 raise ConfigError(f"{name}: expected true or false, got {getattr(self, name)!r}")
         if not isinstance(self.max_pushes, int) or isinstance(self.max_pushes, bool) or self.max_pushes < 1:

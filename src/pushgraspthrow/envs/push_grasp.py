@@ -66,6 +66,7 @@ can raise step by step (the same without the jaw check).
 | ``grasp_net`` | the shipped network | a ``(heightmap, mask) -> GraspMaps`` callable |
 | ``primitive_config`` | None | the motion primitives' settings (``sim.primitives.PrimitiveConfig``) |
 | ``time_in_state`` | False | the observation ends with the pushes made over ``max_pushes`` |
+| ``heightmap_in_state`` | False | then the 50 x 50 heightmap [dm] (for a critic: ``rl.policies`` keeps it from the paper-state actor) |
 | ``render_mode`` | None | ``"rgb_array"``: ``render()`` draws the overview camera |
 | ``perturbations`` | None | a ``perturb.Perturbations``: the camera's, the calibration's, the arm's and the physics' errors |
 
@@ -95,7 +96,9 @@ With ``action="residual"`` five more numbers follow: the proposed push's start r
 target (x, y [m]), the cosine and sine of its direction and its length [m]. With ``time_in_state``
 one more ends the observation: the pushes made so far over ``max_pushes`` (the paper's state does not
 say how many pushes are left; a critic that cannot tell the last push, whose return ends, from the
-first diverges: RESULTS.md, issue #33; ``rl.policies`` keeps it from the paper-state actor).
+first diverges: RESULTS.md, issue #33; ``rl.policies`` keeps it from the paper-state actor). With
+``heightmap_in_state`` the heightmap max-pooled to 50 x 50 (row-major like the grasp map, in dm) ends it:
+the jaw check that decides a grasp reads the heights, which the paper's grasp map does not show.
 
 ## Reward
 1.0 for a successful grasp of the target. After a push: if the target's grasp quality
@@ -141,7 +144,7 @@ from pushgraspthrow.envs.actions import clip_action, outcome_info
 from pushgraspthrow.envs.config import PushGraspConfig, preset
 from pushgraspthrow.errors import ConfigError, SimulationError
 from pushgraspthrow.grasping.first_look import PAPER_GRASP_THRESHOLD, SETTLE_S
-from pushgraspthrow.grasping.maps import Grasp, GraspMaps, max_pool, target_grasp
+from pushgraspthrow.grasping.maps import POLICY_MAP_SIZE, Grasp, GraspMaps, max_pool, target_grasp
 from pushgraspthrow.grasping.network import GraspNet
 from pushgraspthrow.perception.camera import RayCastCamera, SceneCachedCamera
 from pushgraspthrow.perception.heightmap import Heightmap, HeightmapBuilder
@@ -163,6 +166,7 @@ GRASP_THRESHOLD = PAPER_GRASP_THRESHOLD
 #: simulator by ``benchmarks/bench_training_sim.py``.
 FAST_TIMESTEP = 0.004
 CROP = 16  #: crop side in policy-map cells (8 mm)
+HEIGHTS = POLICY_MAP_SIZE * POLICY_MAP_SIZE  #: the heightmap of ``heightmap_in_state``, pooled like the grasp map
 RESIDUAL = np.array([0.015, 0.015, math.pi / 8, 0.02])  #: full-scale corrections of the residual action
 Sampler = Callable[[np.random.Generator], Scenario]
 
@@ -218,6 +222,8 @@ class PushGraspEnv(gym.Env):
             low, high = np.concatenate([low, [-0.5, -0.5, -1, -1, 0]]), np.concatenate([high, [0.5, 0.5, 1, 1, 0.3]])
         if c.time_in_state:
             low, high = np.append(low, 0.0), np.append(high, 1.0)
+        if c.heightmap_in_state:
+            low, high = np.append(low, np.zeros(HEIGHTS)), np.append(high, np.full(HEIGHTS, 3.0))
         low, high = low.astype(np.float32), high.astype(np.float32)
         self.observation_space = gym.spaces.Box(low, high, dtype=np.float32)
         self.cell: WorkCell | None = None
@@ -538,6 +544,8 @@ class PushGraspEnv(gym.Env):
             )
         if self.config.time_in_state:
             numbers = np.append(numbers, self.pushes / self.max_pushes)
+        if self.config.heightmap_in_state:
+            numbers = np.append(numbers, max_pool(v.heightmap.height).reshape(-1) * 10)
         obs = np.concatenate([image, numbers]).astype(np.float32)
         return np.clip(obs, self.observation_space.low, self.observation_space.high)
 

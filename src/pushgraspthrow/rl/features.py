@@ -24,6 +24,7 @@ from pushgraspthrow.sim.layout import WORKSPACE
 
 MAP_SIDE = 50  #: the paper's grasp-quality map is MAP_SIDE x MAP_SIDE
 N_NUMBERS = 11  #: the numbers after the map (envs.push_grasp, "Observation space")
+N_HEIGHTS = MAP_SIDE * MAP_SIDE  #: the heightmap that ``heightmap_in_state`` appends
 CNN_FEATURES = 64  #: what the CNN hands on to the MLP, beside the 11 numbers
 
 
@@ -41,22 +42,28 @@ def number_scaling() -> tuple[np.ndarray, np.ndarray]:
 
 class PushStateFeatures(BaseFeaturesExtractor):
     """The paper's push state -> CNN features of the grasp map + the 11 numbers in action units (+ the
-    push count of ``time_in_state``, where the observation has it and ``see_time``)."""
+    push count of ``time_in_state``, where the observation has it and ``see_time``; the heightmap of
+    ``heightmap_in_state`` as the CNN's second channel, where it has it and ``see_heights``)."""
 
-    def __init__(self, observation_space: gym.spaces.Box, see_time: bool = True) -> None:
+    def __init__(self, observation_space: gym.spaces.Box, see_time: bool = True, see_heights: bool = True) -> None:
         paper = MAP_SIDE * MAP_SIDE + N_NUMBERS
-        if observation_space.shape not in ((paper,), (paper + 1,)):
+        n = observation_space.shape[0] if len(observation_space.shape) == 1 else -1
+        has_heights = n - paper >= N_HEIGHTS
+        has_time = n - paper - N_HEIGHTS * has_heights == 1
+        if n - paper - N_HEIGHTS * has_heights not in (0, 1):
             raise ConfigError(
                 f"features: push_cnn reads the paper's {paper}-number push state (PushGrasp-v0 with state: paper, "
-                f"action: paper; {paper + 1} with time_in_state), got shape {observation_space.shape}"
+                f"action: paper; +1 with time_in_state, +{N_HEIGHTS} with heightmap_in_state), "
+                f"got shape {observation_space.shape}"
             )
-        self.n_read = N_NUMBERS + int(see_time and observation_space.shape[0] == paper + 1)
+        self.n_read = N_NUMBERS + int(see_time and has_time)
+        self.heights_at = paper + int(has_time) if see_heights and has_heights else None
         super().__init__(observation_space, CNN_FEATURES + self.n_read)
         # the best grasp in each 16 mm cell first: a third of the cost of convolving 8 mm cells,
         # and as good a predictor of a push's grasp on the replay data (RESULTS.md, attempt 4)
         self.cnn = nn.Sequential(
             nn.MaxPool2d(2),  # 25 x 25
-            nn.Conv2d(1, 8, 3, stride=2, padding=1),
+            nn.Conv2d(1 + int(self.heights_at is not None), 8, 3, stride=2, padding=1),
             nn.ReLU(),  # 13 x 13
             nn.Conv2d(8, 16, 3, stride=2, padding=1),
             nn.ReLU(),  # 7 x 7
@@ -71,9 +78,12 @@ class PushStateFeatures(BaseFeaturesExtractor):
 
     def forward(self, observations: torch.Tensor) -> torch.Tensor:
         n_map = MAP_SIDE * MAP_SIDE
-        grasp_map = observations[:, :n_map].reshape(-1, 1, MAP_SIDE, MAP_SIDE)
+        image = observations[:, :n_map].reshape(-1, 1, MAP_SIDE, MAP_SIDE)
+        if self.heights_at is not None:  # the heightmap as a second channel, cell by cell under the grasp map
+            heights = observations[:, self.heights_at : self.heights_at + N_HEIGHTS]
+            image = torch.cat([image, heights.reshape(-1, 1, MAP_SIDE, MAP_SIDE)], dim=1)
         numbers = (observations[:, n_map : n_map + self.n_read] - self.offset) / self.scale
-        return torch.cat([self.cnn(grasp_map), numbers], dim=1)
+        return torch.cat([self.cnn(image), numbers], dim=1)
 
 
 class NormReLU(nn.Module):

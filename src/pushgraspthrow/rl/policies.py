@@ -1,8 +1,10 @@
 """SB3 policies whose actor reads the paper's push state while the critic sees more.
 
-``paper_actor``: with ``time_in_state`` the observation ends with the pushes made so far (PushGrasp-v0);
-these policies give it to the critic alone (an asymmetric actor-critic): the critic needs it to tell a
-last push, after which the return ends, from a first, and the actor stays a policy of the paper's state.
+``paper_actor``: with ``time_in_state`` the observation ends with the pushes made so far (PushGrasp-v0),
+and with ``heightmap_in_state`` the heightmap; these policies give them to the critic alone (an asymmetric
+actor-critic): the critic needs the first to tell a last push, after which the return ends, from a first,
+and the second to see what the jaw check that decides a grasp sees; the actor stays a policy of the
+paper's state.
 ``paper_actor_relative``: the critic also reads the push relative to the target (:class:`TargetRelativeCritic`).
 """
 
@@ -59,12 +61,12 @@ class TargetRelativeCritic(ContinuousCritic):
 
 def _paper_features(policy: Any) -> BaseFeaturesExtractor:
     return policy.features_extractor_class(
-        policy.observation_space, **{**policy.features_extractor_kwargs, "see_time": False}
+        policy.observation_space, **{**policy.features_extractor_kwargs, "see_time": False, "see_heights": False}
     )
 
 
 class _PaperActor:
-    """Makes an SB3 policy's actor blind to the push count (``rl.features.PushStateFeatures``)."""
+    """Makes an SB3 policy's actor blind to the push count and the heightmap (``rl.features.PushStateFeatures``)."""
 
     def make_actor(self, features_extractor: BaseFeaturesExtractor | None = None) -> Any:
         return super().make_actor(features_extractor or _paper_features(self))

@@ -22,7 +22,7 @@ algo: ddpg
 total_timesteps: 100000
 seed: 0
 env_kwargs: {state: paper, action: paper, sim: fast, jaw_check: true, grasp_threshold: 0.1, beta: network,
-             time_in_state: true}
+             time_in_state: true, heightmap_in_state: true}
 # The critic also reads how many of the 5 pushes were made (time_in_state; policy: paper_actor keeps the
 # actor on the paper's 2511 numbers): the paper's state cannot tell the last push, whose return ends,
 # from the first, so the 5-push end could not anchor the critic's values, and the greedy max inflated
@@ -32,6 +32,11 @@ env_kwargs: {state: paper, action: paper, sim: fast, jaw_check: true, grasp_thre
 # direction against the line to it; rl/policies.py): on attempt 3's pushes that lifts the probe's AUC of
 # "this push ends in a grasp" from 0.833 to 0.961 (RESULTS.md, issue #33, attempt 7); attempt 6's DDPG
 # critic, without it, was nearly flat over a state's pushes and its actor ignored where the target was.
+# heightmap_in_state: the critic also reads the heightmap (a second channel under the grasp map; the actor
+# does not): a grasp is decided by the jaw check, on the heights, which the paper's grasp map does not show.
+# Attempt 8's SAC, without it, rated pushes so poorly that the best of 128 candidates by its critic
+# succeeded on 34% of 300 development scenes against its actor's 28%, where the rule's straight pushes
+# (reading the heightmap) succeed on 75% (RESULTS.md, issue #33, attempt 9).
 policy: paper_actor_relative
 learning_rate: 3.0e-4
 batch_size: 256
