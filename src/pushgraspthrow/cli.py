@@ -733,8 +733,8 @@ def build_parser() -> argparse.ArgumentParser:
         "--residual-scope",
         choices=["visible", "all"],
         default="visible",
-        help="push suites: where a learned residual policy corrects the rule's push: only while the "
-        "target is fully visible and the rule pushes straight (default, as every result in "
+        help="push suites: where a policy trained in a residual configuration (--policy FILE) corrects the rule: "
+        "only while the target is fully visible and the rule pushes straight (default, as every residual result in "
         "RESULTS.md was measured), or everywhere",
     )
     ev.add_argument(

@@ -10,8 +10,8 @@ only for the reward's success check and the workspace check, never for the polic
 The target's grasp quality is the network's best quality over the cells near the middle of
 the target's mask (``grasping.maps.grasp_region``, within ``grasp_core`` of its equivalent radius
 of the centroid, default ``grasping.maps.CORE_FRACTION``): the paper's rule (default). With
-``jaw_check=True`` (the shipped residual configurations and every ``pgt eval``) only cells whose
-grasp (the network's angle and opening there) puts both open fingers down on free table in the
+``jaw_check=True`` (the shipped push policies' training configurations and every ``pgt eval``) only cells
+whose grasp (the network's angle and opening there) puts both open fingers down on free table in the
 heightmap count (``grasping.maps.jaws_clear``): the check a force-guarded descent makes
 physically, done on the image first, so that a neighbour under a finger means "push" rather
 than a blocked grasp. Where the network's (generous) opening would land a finger on something,

@@ -1,10 +1,11 @@
 """Push policies for Task 1: each maps an observation (and, for a baseline that needs it, the env's
 read-only view of its last look, ``env.view``) to an action.
 
-``sac`` / ``ddpg``: SB3 models (shipped as ``policies/push_<algo>.zip`` with the env configuration they
-were trained in, or given files); ``random``: a uniformly random action; ``heuristic``: the hand-written
-singulation rule of :mod:`pushgraspthrow.pushing.singulation` (push the neighbour that blocks the
-least-blocked jaw axis sideways, out of the jaws' corridor), acting through the residual action.
+``sac`` / ``ddpg``: SB3 models (shipped as ``policies/push_<algo>.zip``, learned from scratch in the paper's
+MDP, with the env configuration they were trained in, or given files); ``random``: a uniformly random
+action; ``heuristic``: the hand-written singulation rule of :mod:`pushgraspthrow.pushing.singulation` (push
+the neighbour that blocks the least-blocked jaw axis sideways, out of the jaws' corridor), acting through
+the residual action.
 """
 
 from __future__ import annotations
@@ -23,12 +24,11 @@ if TYPE_CHECKING:
 
 LEARNED = ("sac", "ddpg")
 POLICIES = (*LEARNED, "random", "heuristic")
-#: Where a learned residual policy's correction is used: ``visible``, only while the target is
-#: fully visible and the rule proposes a straight push (elsewhere the zero correction, i.e. the
-#: rule's own push or drag: a drag out is the one the rule checked on its prediction, and the shipped
-#: DDPG and the cubic-trained SAC seeds were trained on fully visible cubic targets, before the rule
-#: dragged; every result in RESULTS.md, the mixed-scene SAC's too, is measured in this scope), or
-#: ``all``, everywhere.
+#: Where a policy trained in a residual configuration (none is shipped) corrects the rule: ``visible``,
+#: only while the target is fully visible and the rule proposes a straight push (elsewhere the zero
+#: correction, i.e. the rule's own push or drag: a drag out is the one the rule checked on its
+#: prediction, and the cubic-trained residuals learned on fully visible cubic targets before the rule
+#: dragged; every residual result in RESULTS.md is measured in this scope), or ``all``, everywhere.
 RESIDUAL_SCOPES = ("visible", "all")
 
 
