@@ -33,10 +33,8 @@ env_kwargs: {state: paper, action: paper, sim: fast, jaw_check: true, grasp_thre
 # "this push ends in a grasp" from 0.833 to 0.961 (RESULTS.md, issue #33, attempt 7); attempt 6's DDPG
 # critic, without it, was nearly flat over a state's pushes and its actor ignored where the target was.
 # heightmap_in_state: the critic also reads the heightmap (a second channel under the grasp map; the actor
-# does not): a grasp is decided by the jaw check, on the heights, which the paper's grasp map does not show.
-# Attempt 8's SAC, without it, rated pushes so poorly that the best of 128 candidates by its critic
-# succeeded on 34% of 300 development scenes against its actor's 28%, where the rule's straight pushes
-# (reading the heightmap) succeed on 75% (RESULTS.md, issue #33, attempt 9).
+# does not): a grasp is decided by the jaw check, on the heights, which the paper's grasp map does not show,
+# and without them attempt 8's critic, not its actor, limited the policy (RESULTS.md, issue #33, cause 7).
 policy: paper_actor_relative
 learning_rate: 3.0e-4
 batch_size: 256
