@@ -23,7 +23,7 @@ import numpy as np
 import torch
 
 from pushgraspthrow.envs.push_grasp import PushGraspEnv
-from pushgraspthrow.eval.push import BASELINE_ENV, policy_env_config
+from pushgraspthrow.eval.push import BASELINE_ENV, policy_env_config, run_episode
 from pushgraspthrow.pushing import singulation
 from pushgraspthrow.threads import use_one_thread
 from pushgraspthrow.weights import load_sb3
@@ -31,15 +31,7 @@ from pushgraspthrow.weights import load_sb3
 
 def success_rate(env: PushGraspEnv, act: Callable[[np.ndarray], np.ndarray], episodes: int, seed: int) -> float:
     """Share of ``episodes`` (seeds ``seed``, ``seed + 1``, ...) that end in a grasp of the target."""
-    wins = 0
-    for i in range(episodes):
-        obs, _ = env.reset(seed=seed + i)
-        done, info = False, {}
-        while not done:
-            obs, _, terminated, truncated, info = env.step(act(obs))
-            done = terminated or truncated
-        wins += bool(info["success"])
-    return wins / episodes
+    return sum(run_episode(env, act, None, seed + i)["success"] for i in range(episodes)) / episodes
 
 
 def critic_choice(model, algo: str, k: int, rng: np.random.Generator) -> Callable[[np.ndarray], np.ndarray]:

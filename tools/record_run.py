@@ -50,11 +50,11 @@ def write_scalars(path: Path, scalars: dict[str, list[list[float]]]) -> None:
     path.write_text("{\n" + ",\n".join(lines) + "\n}\n")
 
 
-def checkpoint_progress(model: Path) -> dict[str, object]:
-    """Env steps and the policy digest of a checkpoint's model.zip."""
+def checkpoint_progress(model: Path, name: str = "checkpoint") -> dict[str, object]:
+    """Env steps and the policy digest of a model file, as ``<name>_env_steps`` / ``<name>_policy_sha256``."""
     with zipfile.ZipFile(model) as z:
         steps = json.loads(z.read("data"))["num_timesteps"]
-    return {"checkpoint_env_steps": steps, "checkpoint_policy_sha256": policy_sha256(model)}
+    return {f"{name}_env_steps": steps, f"{name}_policy_sha256": policy_sha256(model)}
 
 
 def main() -> None:
@@ -75,11 +75,7 @@ def main() -> None:
     if (args.run / "checkpoint" / "model.zip").is_file():
         progress |= checkpoint_progress(args.run / "checkpoint" / "model.zip")
     if (args.run / "best_model.zip").is_file():  # the weights of the best evaluation, which a run may ship
-        best = checkpoint_progress(args.run / "best_model.zip")
-        progress |= {
-            "best_env_steps": best["checkpoint_env_steps"],
-            "best_policy_sha256": best["checkpoint_policy_sha256"],
-        }
+        progress |= checkpoint_progress(args.run / "best_model.zip", "best")
     progress |= {"checkpoint_folder": f"{args.run} (outside the repository)", "environment": environment()}
     write_json(args.dest / "progress.json", progress)
     print(f"recorded {args.run} in {args.dest}")

@@ -112,11 +112,12 @@ def make_env(suite: str, config: PushGraspConfig, perturbations: Perturbations |
 def run_episode(
     env: PushGraspEnv,
     policy: Policy,
-    scenario: Scenario,
+    scenario: Scenario | None,
     seed: int | None = None,
     on_step: Callable[[View, Push | None], None] | None = None,
 ) -> dict[str, Any]:
-    """One episode on ``scenario``: pushes until the env grasps, truncates or loses the target.
+    """One episode on ``scenario`` (None: one the env draws from its scenes with ``seed``): pushes
+    until the env grasps, truncates or loses the target.
     Its record: success, pushes, grasps, actions, failure class, how much of the target was seen
     at the start, and, where it grasped, what the grasp was (:func:`_grasp_record`).
     ``on_step(view, push)``, if given, is called after each step with the view the policy acted
@@ -144,7 +145,7 @@ def run_episode(
     delivery = info.get("delivery")
     if delivery is not None:
         record.update(
-            basket_distance=round(scenario.basket.distance, 4),
+            basket_distance=round(env.cell.scenario.basket.distance, 4),
             latency=round(info["latency"], 4),
             throw_error=round(float(delivery.info.get("error", np.nan)), 4),
         )

@@ -47,10 +47,10 @@ class PushStateFeatures(BaseFeaturesExtractor):
 
     def __init__(self, observation_space: gym.spaces.Box, see_time: bool = True, see_heights: bool = True) -> None:
         paper = MAP_SIDE * MAP_SIDE + N_NUMBERS
-        n = observation_space.shape[0] if len(observation_space.shape) == 1 else -1
-        has_heights = n - paper >= N_HEIGHTS
-        has_time = n - paper - N_HEIGHTS * has_heights == 1
-        if n - paper - N_HEIGHTS * has_heights not in (0, 1):
+        extra = observation_space.shape[0] - paper if len(observation_space.shape) == 1 else -1
+        has_heights = extra >= N_HEIGHTS
+        has_time = extra - N_HEIGHTS * has_heights == 1
+        if extra - N_HEIGHTS * has_heights not in (0, 1):
             raise ConfigError(
                 f"features: push_cnn reads the paper's {paper}-number push state (PushGrasp-v0 with state: paper, "
                 f"action: paper; +1 with time_in_state, +{N_HEIGHTS} with heightmap_in_state), "
