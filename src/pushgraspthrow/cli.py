@@ -536,8 +536,9 @@ def build_parser() -> argparse.ArgumentParser:
     )
     demo.add_argument(
         "--push-policy",
-        choices=["sac", "ddpg", "heuristic", "random"],
-        help="push policy (default: the shipped SAC policy, else the heuristic baseline)",
+        choices=["sac", "ddpg", "qmap", "heuristic", "random"],
+        help="push policy (default: the shipped SAC policy, else the heuristic baseline; qmap: the learned "
+        "push-value map)",
     )
     demo.add_argument(
         "--basket",
@@ -596,7 +597,7 @@ def build_parser() -> argparse.ArgumentParser:
 
     train = sub.add_parser(
         "train",
-        help="train a policy with SB3 (SAC or DDPG)",
+        help="train a policy with SB3 (SAC, DDPG, or DQN for the push-value map)",
         description="Train a policy; checkpoints, TensorBoard logs and a training curve go to "
         "the run folder, and --resume continues an interrupted run.",
     )
@@ -607,7 +608,9 @@ def build_parser() -> argparse.ArgumentParser:
         "(Throw-v0); grasp: generate grasp-trial data and train the grasp network",
     )
     train.add_argument(
-        "--algo", choices=["sac", "ddpg"], help="push/throw: algorithm (default: the config's, else sac)"
+        "--algo",
+        choices=["sac", "ddpg", "qmap"],
+        help="push/throw: algorithm (default: the config's, else sac; qmap: the learned push-value map, push only)",
     )
     train.add_argument("--config", metavar="FILE", help="push/throw: YAML config (default: the shipped paper config)")
     train.add_argument("--seed", type=_seed, help="override the config's seed")

@@ -37,7 +37,7 @@ from pushgraspthrow.eval.task2 import plot_task2
 from pushgraspthrow.files import read_json, read_jsonl
 from pushgraspthrow.paper import PAPER
 
-ORDER = ("sac", "ddpg", "heuristic", "random", "ballistic", "kernel")
+ORDER = ("qmap", "sac", "ddpg", "heuristic", "random", "ballistic", "kernel")
 FAILURES = PUSH_FAILURES[:4]  #: the paper's four classes (unstable simulation is ours, and rare)
 BEGIN, END = "<!-- pgt report: {} -->", "<!-- pgt report end -->"
 

@@ -16,6 +16,7 @@ from pushgraspthrow.grasping.first_look import first_look
 from pushgraspthrow.perception.heightmap import topdown_heightmap
 from pushgraspthrow.perception.target import TargetModel, detect_target
 from pushgraspthrow.sim.cell import WorkCell
+from pushgraspthrow.sim.free_gripper import FAST_TIMESTEP
 from pushgraspthrow.sim.layout import in_workspace
 from pushgraspthrow.sim.scenario import BasketSpec, Scenario, draw_cubic, drop_pile, sample_basket, settled_scenario
 
@@ -63,32 +64,45 @@ def sample_pile(rng: np.random.Generator, visibility: str, max_tries: int = 200)
     if visibility not in VISIBILITY_CLASSES:
         raise ConfigError(f"visibility: expected one of {VISIBILITY_CLASSES}, got {visibility!r}")
     for _ in range(max_tries):
-        scenario = drop_pile(rng, visibility)
-        cell = WorkCell(scenario)
-        cell.run_for(1.5)
-        rest = cell.object_positions()
-        if not all(in_workspace(p[:2]) and p[2] > 0 for p in rest):  # something rolled out: draw again
-            continue
-        heightmap = topdown_heightmap(cell.model, cell.data)
-        target = scenario.objects[scenario.target_index]
-        seen = detect_target(heightmap, TargetModel.for_object(target))
-        got = (
-            "hidden" if not seen.visible or seen.visibility < 0.15 else "full" if seen.visibility >= 0.9 else "partial"
-        )
-        if got == visibility:
-            pile = settled_scenario(scenario, cell, f"pile-{visibility}")
-            if not _graspable_at_first_look(pile):  # a pile that needs no push is drawn again
-                return pile
+        pile = _settled_pile(rng, visibility, fast=False)
+        if pile is not None and pile.name == f"pile-{visibility}" and not _graspable_at_first_look(pile):
+            return pile  # a pile that needs no push is drawn again
     raise ConfigError(f"no initially ungraspable {visibility} pile in {max_tries} draws")
 
 
+def sample_training_pile(rng: np.random.Generator, max_tries: int = 200) -> Scenario:
+    """A pile for training: dropped as one of a visibility class drawn uniformly, settled in the fast
+    simulator (the gripper alone, ``FAST_TIMESTEP``) and kept in whatever class it settles into, if its
+    target is ungraspable at the first look: about a tenth of :func:`sample_pile`'s cost, which redraws
+    until the class matches and settles on the full arm."""
+    for _ in range(max_tries):
+        pile = _settled_pile(rng, VISIBILITY_CLASSES[int(rng.integers(len(VISIBILITY_CLASSES)))], fast=True)
+        if pile is not None and not _graspable_at_first_look(pile):
+            return pile
+    raise ConfigError(f"no initially ungraspable training pile in {max_tries} draws")
+
+
+def _settled_pile(rng: np.random.Generator, visibility: str, fast: bool) -> Scenario | None:
+    """A pile dropped as ``visibility``'s, settled, named by the class it shows (None: something rolled out)."""
+    scenario = drop_pile(rng, visibility)
+    cell = WorkCell(scenario, robot="gripper", timestep=FAST_TIMESTEP) if fast else WorkCell(scenario)
+    cell.run_for(1.5)
+    if not all(in_workspace(p[:2]) and p[2] > 0 for p in cell.object_positions()):
+        return None
+    heightmap = topdown_heightmap(cell.model, cell.data)
+    seen = detect_target(heightmap, TargetModel.for_object(scenario.objects[scenario.target_index]))
+    got = "hidden" if not seen.visible or seen.visibility < 0.15 else "full" if seen.visibility >= 0.9 else "partial"
+    return settled_scenario(scenario, cell, f"pile-{got}")
+
+
 #: Scene distributions a PushGrasp-v0 episode can be drawn from (``scene_sampler``).
-SCENE_KINDS = ("cubic", "piles", "mixed")
+SCENE_KINDS = ("cubic", "piles", "mixed", "training")
 
 
 def scene_sampler(kind: str) -> Callable[[np.random.Generator], Scenario]:
     """A sampler of scenes of ``kind``: ``cubic`` (the paper's training scenes), ``piles`` (a
-    pile with its target's visibility class drawn uniformly) or ``mixed`` (either, even odds)."""
+    pile with its target's visibility class drawn uniformly), ``mixed`` (either, even odds) or
+    ``training`` (a cubic scene or a :func:`sample_training_pile`, even odds)."""
     if kind not in SCENE_KINDS:
         raise ConfigError(f"scenes: expected one of {SCENE_KINDS}, got {kind!r}")
 
@@ -99,4 +113,6 @@ def scene_sampler(kind: str) -> Callable[[np.random.Generator], Scenario]:
         return sample_cubic
     if kind == "piles":
         return pile
+    if kind == "training":
+        return lambda rng: sample_cubic(rng) if rng.random() < 0.5 else sample_training_pile(rng)
     return lambda rng: sample_cubic(rng) if rng.random() < 0.5 else pile(rng)

@@ -22,7 +22,11 @@ def shipped_path(task: str, algo: str) -> Path:
 
 
 #: The policy module SB3 writes into a model file, by the algorithm that loads it (DDPG is SB3's TD3).
-_POLICY_MODULES = {"sac": "stable_baselines3.sac.policies", "ddpg": "stable_baselines3.td3.policies"}
+_POLICY_MODULES = {
+    "sac": "stable_baselines3.sac.policies",
+    "ddpg": "stable_baselines3.td3.policies",
+    "qmap": "pushgraspthrow.rl.qmap",
+}
 
 
 def _saved_algo(path: Path) -> str | None:
@@ -39,11 +43,13 @@ def _saved_algo(path: Path) -> str | None:
 
 
 def load_sb3(path: str | Path, algo: str, env: Any = None) -> Any:
-    """Load an SB3 SAC/DDPG model file, with a one-line error for a missing, corrupt or wrong-kind
-    file; with ``env``, also one where the model's observation or action shape is not the env's."""
-    from stable_baselines3 import DDPG, SAC
+    """Load an SB3 SAC/DDPG model file (or a push-value map's DQN), with a one-line error for a missing,
+    corrupt or wrong-kind file; with ``env``, also one where the model's observation or action space is
+    not the env's."""
+    from stable_baselines3 import DDPG, DQN, SAC
 
-    classes = {"sac": SAC, "ddpg": DDPG}
+    # A push-value map acts as SB3's DQN does; its double-DQN update (rl.qmap) matters only to training.
+    classes = {"sac": SAC, "ddpg": DDPG, "qmap": DQN}
     if algo not in classes:
         raise ConfigError(f"algo: expected one of {sorted(classes)}, got {algo!r}")
     path = Path(path)
@@ -62,14 +68,19 @@ def load_sb3(path: str | Path, algo: str, env: Any = None) -> Any:
 
 
 def _check_spaces(path: Path, model: Any, env: Any) -> None:
-    got = (model.observation_space.shape, model.action_space.shape)
-    want = (env.observation_space.shape, env.action_space.shape)
+    got = (model.observation_space.shape, _action_size(model.action_space))
+    want = (env.observation_space.shape, _action_size(env.action_space))
     if got != want:
         name = getattr(getattr(env, "spec", None), "id", None) or type(env).__name__
         raise ConfigError(
             f"{path}: a model for observations {got[0]} and actions {got[1]}; {name} "
             f"(this configuration) has observations {want[0]} and actions {want[1]}"
         )
+
+
+def _action_size(space: Any) -> Any:
+    """A Box action's shape, a Discrete action's count (what a policy must match)."""
+    return int(space.n) if hasattr(space, "n") else space.shape
 
 
 def as_policy(model: Any) -> Policy:

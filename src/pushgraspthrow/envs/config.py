@@ -22,8 +22,8 @@ from pushgraspthrow.grasping.first_look import CLEAR_GRASP_THRESHOLD, PAPER_GRAS
 from pushgraspthrow.grasping.maps import CORE_FRACTION
 from pushgraspthrow.scenes import SCENE_KINDS
 
-STATES = ("paper", "crop")
-ACTIONS = ("paper", "target", "residual")
+STATES = ("paper", "crop", "candidates")
+ACTIONS = ("paper", "target", "residual", "candidates")
 #: What the reward's and the state's target quality (beta) is: "grasp", the quality the grasp
 #: decision uses (jaw-checked with ``jaw_check``); "network", the network's best target quality,
 #: as the paper's beta (the same without the jaw check).
@@ -61,6 +61,16 @@ class PushGraspConfig:
         for name in ("jaw_check", "time_in_state", "heightmap_in_state"):
             if not isinstance(getattr(self, name), bool):
                 raise ConfigError(f"{name}: expected true or false, got {getattr(self, name)!r}")
+        if self.state == "candidates" and (self.time_in_state or self.heightmap_in_state):
+            raise ConfigError(
+                "state 'candidates' shows the push budget and the heights itself: "
+                "time_in_state and heightmap_in_state must be false"
+            )
+        if (self.state == "candidates") != (self.action == "candidates"):
+            raise ConfigError(
+                f"state and action 'candidates' go together (the image the candidates are placed on), "
+                f"got state={self.state!r}, action={self.action!r}"
+            )
         if not isinstance(self.max_pushes, int) or isinstance(self.max_pushes, bool) or self.max_pushes < 1:
             raise ConfigError(f"max_pushes: expected a positive integer, got {self.max_pushes!r}")
         checks = (

@@ -40,6 +40,9 @@ cells), that the robot could not finish, a drag that left the target where it wa
 or drag of what covers a partly covered target that uncovered no more of it (``View.futile``):
 from an unchanged view it would propose it again. The other action
 configurations make straight pushes only, as in the paper.
+``state="candidates"`` with ``action="candidates"`` (beyond the paper, for the learned push-value map
+``--algo qmap``): the action is the index of one of 8192 dense candidate pushes around the target and
+the state the target-centred image they are placed on (:mod:`pushgraspthrow.pushing.candidates`).
 ``beta="grasp"`` (default): the reward's beta and the state's last three numbers are the target
 quality the grasp decision uses, with ``jaw_check`` the clear grasp's (0 until the target is all but
 graspable); ``beta="network"``: the network's best target quality, the paper's beta, which a push
@@ -51,9 +54,9 @@ can raise step by step (the same without the jaw check).
 | argument | default | meaning |
 |---|---|---|
 | ``config`` | ``"paper"`` | a ``PushGraspConfig`` (``envs.config``) or a preset name: ``"paper"``, ``"evaluated"`` |
-| ``state`` | ``"paper"`` | ``"paper"`` (2511 numbers) or ``"crop"`` (523): see Observation space |
-| ``action`` | ``"paper"`` | ``"paper"``, ``"target"`` or ``"residual"``: see Action space |
-| ``scenes`` | ``"cubic"`` | where episodes start: ``"cubic"``, ``"piles"`` or ``"mixed"`` (Starting state) |
+| ``state`` | ``"paper"`` | ``"paper"`` (2511 numbers), ``"crop"`` (523) or ``"candidates"``: see Observation space |
+| ``action`` | ``"paper"`` | ``"paper"``, ``"target"``, ``"residual"`` or ``"candidates"``: see Action space |
+| ``scenes`` | ``"cubic"`` | where episodes start: ``"cubic"``, ``"piles"``, ``"mixed"`` or ``"training"`` (Starting state) |
 | ``scenarios`` | None | fixed scenarios, cycled (instead of ``scenes``) |
 | ``sampler`` | None | a ``Generator -> Scenario`` callable (instead of ``scenes``) |
 | ``max_pushes`` | 5 | push budget of an episode (the paper's 5) |
@@ -76,14 +79,18 @@ direction (a * pi), push length ((a + 1) / 2 * 0.2 m). ``target``: the start is 
 centre plus r (cos phi, sin phi) with phi = a0 * pi and r = 3-12 cm (a1), the direction is
 phi + pi + a2 * pi (a2 = 0 pushes toward the target), the length 2-15 cm (a3). ``residual``:
 the proposed start is shifted by a0, a1 * 1.5 cm along x, y, the direction turned by a2 * 22.5 deg
-and the length changed by a3 * 2 cm (kept within 2-20 cm). The push starts 2.5 cm above the table. Finite values outside [-1, 1] are clipped
-(``info["action_clipped"]`` says so); NaN/inf or a wrong count raise ``ActionError``
-(``envs.actions``, the same in every env). When the target is not visible, "the target" is the centroid of everything seen
-(the robot pushes the pile and looks again).
+and the length changed by a3 * 2 cm (kept within 2-20 cm). The push starts 2.5 cm above the table.
+Finite values outside [-1, 1] are clipped (``info["action_clipped"]`` says so); NaN/inf or a wrong
+count raise ``ActionError`` (``envs.actions``, the same in every env). ``candidates``:
+``Discrete(8192)``, the candidate's index (``pushing.candidates.candidate_push``, at its own
+height); anything but an integer in range raises ``ActionError``. When the target is not visible,
+"the target" is the centroid of everything seen (the robot pushes the pile and looks again).
 
 ## Observation space
 ``paper``: 2500 grasp qualities (the 50 x 50 map, row-major, rows along world x) followed by 11
-numbers; ``crop``: 256 qualities + 256 heights [dm] + the same 11 numbers:
+numbers; ``crop``: 256 qualities + 256 heights [dm] + the same 11 numbers; ``candidates``: a (5, 32, 32)
+uint8 image of heights [mm], target mask, grasp quality, workspace and pushes made
+(``pushing.candidates.observation``), nothing else:
 
 | index (from the end) | meaning | unit |
 |---|---|---|
@@ -113,8 +120,9 @@ step's reward by term (``push``, ``grasp``, ``target_out_of_workspace``, ``unsta
 ``reset(options={"scenario": s})`` starts from scenario ``s``; otherwise one from ``scenarios``
 (cycled) or sampled by ``sampler``, by default the distribution named by ``scenes``: ``"cubic"``
 (default; the paper's training scenes, a target cube boxed in by cubes), ``"piles"`` (a pile of
-10 household-like objects, target fully / partially visible or hidden with equal odds; ~1 s to
-drop and settle) or ``"mixed"`` (either, even odds). Then settled for 0.3 s, arm at home.
+10 household-like objects, target fully / partially visible or hidden with equal odds; ~4 s to
+drop and settle), ``"mixed"`` (either, even odds) or ``"training"`` (a cubic scene or a pile settled in
+the fast simulator, of whatever visibility it settles into, even odds; ~0.8 s a reset). Then settled for 0.3 s, arm at home.
 
 ## Episode end
 Success and the workspace check come from :meth:`PushGraspEnv.evaluate` (the simulator's state: is the
@@ -140,7 +148,7 @@ from typing import Any
 import gymnasium as gym
 import numpy as np
 
-from pushgraspthrow.envs.actions import clip_action, outcome_info
+from pushgraspthrow.envs.actions import clip_action, discrete_action, outcome_info
 from pushgraspthrow.envs.config import PushGraspConfig, preset
 from pushgraspthrow.errors import ConfigError, SimulationError
 from pushgraspthrow.grasping.first_look import PAPER_GRASP_THRESHOLD, SETTLE_S
@@ -150,21 +158,19 @@ from pushgraspthrow.perception.camera import RayCastCamera, SceneCachedCamera
 from pushgraspthrow.perception.heightmap import Heightmap, HeightmapBuilder
 from pushgraspthrow.perception.target import TargetDetection, TargetModel, detect_target
 from pushgraspthrow.perturb import EpisodePerturbation, Perturbations, active_levels, draw_for_episode
+from pushgraspthrow.pushing import candidates
 from pushgraspthrow.pushing.push import PUSH_Z, Push
 from pushgraspthrow.pushing.singulation import heuristic_push
 from pushgraspthrow.pushing.view import View, futile
 from pushgraspthrow.scenes import scene_sampler
 from pushgraspthrow.sim.cell import WorkCell
-from pushgraspthrow.sim.free_gripper import FreeGripperPrimitives
+from pushgraspthrow.sim.free_gripper import FAST_TIMESTEP, FreeGripperPrimitives
 from pushgraspthrow.sim.layout import WORKSPACE, in_workspace
 from pushgraspthrow.sim.primitives import PrimitiveConfig, PrimitiveResult, Primitives
 from pushgraspthrow.sim.scenario import Scenario
 from pushgraspthrow.threads import use_one_thread
 
 GRASP_THRESHOLD = PAPER_GRASP_THRESHOLD
-#: Physics time step of the fast simulator [s] (the full cell's is 2 ms): checked against the full
-#: simulator by ``benchmarks/bench_training_sim.py``.
-FAST_TIMESTEP = 0.004
 CROP = 16  #: crop side in policy-map cells (8 mm)
 HEIGHTS = POLICY_MAP_SIZE * POLICY_MAP_SIZE  #: the heightmap of ``heightmap_in_state``, pooled like the grasp map
 RESIDUAL = np.array([0.015, 0.015, math.pi / 8, 0.02])  #: full-scale corrections of the residual action
@@ -226,6 +232,10 @@ class PushGraspEnv(gym.Env):
             low, high = np.append(low, np.zeros(HEIGHTS)), np.append(high, np.full(HEIGHTS, 3.0))
         low, high = low.astype(np.float32), high.astype(np.float32)
         self.observation_space = gym.spaces.Box(low, high, dtype=np.float32)
+        if c.action == "candidates":
+            self.action_space = gym.spaces.Discrete(candidates.N_CANDIDATES)
+            shape = (len(candidates.CHANNELS), candidates.CROP, candidates.CROP)
+            self.observation_space = gym.spaces.Box(0, 255, shape, np.uint8)
         self.cell: WorkCell | None = None
         self.builder: HeightmapBuilder | None = None
         self.on_look: Callable[[View], Any] | None = None  #: called with every new view (e.g. to draw it)
@@ -273,7 +283,10 @@ class PushGraspEnv(gym.Env):
     def step(self, action: Any) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
         if self.cell is None:
             raise ConfigError("PushGrasp-v0: call reset() before step()")
-        a, clipped = clip_action(action, 4, "PushGrasp-v0")
+        if self.action_kind == "candidates":
+            a, clipped = discrete_action(action, candidates.N_CANDIDATES, "PushGrasp-v0"), False
+        else:
+            a, clipped = clip_action(action, 4, "PushGrasp-v0")
         try:
             obs, reward, terminated, truncated, info = self._act(a)
         except SimulationError as err:  # documented: the episode ends, the next reset builds a fresh cell
@@ -286,7 +299,7 @@ class PushGraspEnv(gym.Env):
         self._penalty = 0.0
         if self.view.quality > self.grasp_threshold:  # graspable from the start: grasp, the action is not needed
             return self._grasp_step()
-        self._penalty = self.action_penalty * float(np.mean(a * a))
+        self._penalty = self.action_penalty * float(np.mean(np.square(a)))
         push = self.push_from_action(a)
         made = push if self.perturbation is None else self.perturbation.push(push)  # off by the control error
         if made.drag:
@@ -406,6 +419,8 @@ class PushGraspEnv(gym.Env):
 
     def push_from_action(self, a: np.ndarray) -> Push:
         """The push (start point, direction [rad], length [m]) for a clipped action (module docstring)."""
+        if self.action_kind == "candidates":
+            return candidates.candidate_push(int(a), self.view)
         if self.action_kind == "paper":
             x0, x1, y0, y1 = WORKSPACE
             point = np.array([x0 + (a[0] + 1) / 2 * (x1 - x0), y0 + (a[1] + 1) / 2 * (y1 - y0), PUSH_Z])
@@ -425,6 +440,8 @@ class PushGraspEnv(gym.Env):
         """The action that asks for ``push`` (the inverse of :meth:`push_from_action`, clipped to
         [-1, 1]; with the residual action, whether it drags is the proposal's to say)."""
         point, direction, length = push.start, push.direction, push.length
+        if self.action_kind == "candidates":
+            raise ConfigError("action 'candidates': a push is asked for by its candidate index, not inverted")
         if self.action_kind == "paper":
             x0, x1, y0, y1 = WORKSPACE
             a = [
@@ -524,6 +541,8 @@ class PushGraspEnv(gym.Env):
 
     def _observation(self) -> np.ndarray:
         v = self.view
+        if self.state_kind == "candidates":
+            return candidates.observation(v, self.pushes, self.max_pushes)
         qualities = v.maps.policy_map()
         if self.state_kind == "paper":
             image = qualities.reshape(-1)

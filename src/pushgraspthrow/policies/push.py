@@ -2,7 +2,9 @@
 read-only view of its last look, ``env.view``) to an action.
 
 ``sac`` / ``ddpg``: SB3 models (shipped as ``policies/push_<algo>.zip``, learned from scratch in the paper's
-MDP, with the env configuration they were trained in, or given files); ``random``: a uniformly random
+MDP, with the env configuration they were trained in, or given files); ``qmap``: the learned push-value map
+(:mod:`pushgraspthrow.rl.qmap`, a DQN over dense candidate pushes, learned from scratch, acting through
+``action="candidates"``); ``random``: a uniformly random
 action; ``heuristic``: the hand-written singulation rule of :mod:`pushgraspthrow.pushing.singulation` (push
 the neighbour that blocks the least-blocked jaw axis sideways, out of the jaws' corridor), acting through
 the residual action.
@@ -22,7 +24,7 @@ from pushgraspthrow.weights import Policy, as_policy, load_sb3, shipped_path
 if TYPE_CHECKING:
     from pushgraspthrow.envs.push_grasp import PushGraspEnv
 
-LEARNED = ("sac", "ddpg")
+LEARNED = ("sac", "ddpg", "qmap")
 POLICIES = (*LEARNED, "random", "heuristic")
 #: Where a policy trained in a residual configuration (none is shipped) corrects the rule: ``visible``,
 #: only while the target is fully visible and the rule proposes a straight push (elsewhere the zero

@@ -17,7 +17,7 @@ import yaml
 
 from pushgraspthrow.errors import ConfigError
 
-ALGOS = ("sac", "ddpg")
+ALGOS = ("sac", "ddpg", "qmap")
 
 
 @dataclass
@@ -68,6 +68,13 @@ class TrainConfig:
     #: went on; False: it ends the return there, as the paper's "episode ends after 5 pushes" (with
     #: bootstrapping, SAC's entropy bonus compounds past the limit and outweighs the grasp's reward)
     bootstrap_truncation: bool = True
+    #: qmap (DQN): epsilon-greedy exploration, from ``exploration_initial_eps`` down to
+    #: ``exploration_final_eps`` over the first ``exploration_fraction`` of the run
+    exploration_fraction: float = 0.1
+    exploration_initial_eps: float = 1.0
+    exploration_final_eps: float = 0.05
+    n_steps: int = 1  #: qmap: n-step returns
+    qmap_width: int = 32  #: qmap: channels of the push-value map's convolutions
 
     def __post_init__(self) -> None:
         if self.algo not in ALGOS:
@@ -82,6 +89,8 @@ class TrainConfig:
             "checkpoint_every",
             "torch_threads",
             "n_envs",
+            "n_steps",
+            "qmap_width",
         )
         for name in positive:
             value = getattr(self, name)
@@ -90,7 +99,15 @@ class TrainConfig:
         steps = self.gradient_steps
         if not isinstance(steps, int) or isinstance(steps, bool) or not (steps >= 1 or steps == -1):
             raise ConfigError(f"gradient_steps: expected a positive integer or -1 (one per env step), got {steps!r}")
-        for name, lo, hi in (("learning_rate", 0, 1), ("gamma", 0, 1), ("tau", 0, 1), ("success_threshold", 0, 1)):
+        for name, lo, hi in (
+            ("learning_rate", 0, 1),
+            ("gamma", 0, 1),
+            ("tau", 0, 1),
+            ("success_threshold", 0, 1),
+            ("exploration_fraction", 0, 1),
+            ("exploration_initial_eps", 0, 1),
+            ("exploration_final_eps", -1e-12, 1),
+        ):
             value = getattr(self, name)
             if not isinstance(value, (int, float)) or not lo < value <= hi:
                 raise ConfigError(f"{name}: expected a number in ({lo}, {hi}], got {value!r}")
@@ -106,7 +123,13 @@ class TrainConfig:
 
         if self.policy not in POLICIES:
             raise ConfigError(f"policy: expected one of {sorted(POLICIES)}, got {self.policy!r}")
-        if self.policy != "MlpPolicy" and self.features != "push_cnn":
+        if (self.algo == "qmap") != (self.policy == "qmap"):
+            raise ConfigError(
+                f"policy: algo qmap and policy qmap go together, got algo {self.algo}, policy {self.policy}"
+            )
+        if self.algo == "qmap" and self.env_kwargs.get("action") != "candidates":
+            raise ConfigError("algo qmap scores the dense push candidates: env_kwargs needs action: candidates")
+        if self.policy not in ("MlpPolicy", "qmap") and self.features != "push_cnn":
             raise ConfigError(f"policy: {self.policy} needs features: push_cnn (its actor drops the push count there)")
         if self.policy == "paper_actor_relative" and self.env_kwargs.get("action", "paper") != "paper":
             raise ConfigError("policy: paper_actor_relative reads the paper action (env_kwargs action: paper)")

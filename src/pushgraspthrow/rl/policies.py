@@ -20,6 +20,7 @@ from stable_baselines3.sac.policies import SACPolicy
 from stable_baselines3.td3.policies import TD3Policy
 
 from pushgraspthrow.rl.features import MAP_SIDE, number_scaling
+from pushgraspthrow.rl.qmap import QMapPolicy
 
 N_RELATIVE = 4  #: what :func:`target_relative` adds to the critic's input
 _TARGET = MAP_SIDE * MAP_SIDE + 5  #: the target's x in the push state (y follows)
@@ -111,4 +112,5 @@ POLICIES = {
     "MlpPolicy": {"sac": "MlpPolicy", "ddpg": "MlpPolicy"},
     "paper_actor": {"sac": PaperActorSACPolicy, "ddpg": PaperActorTD3Policy},
     "paper_actor_relative": {"sac": RelativeCriticSACPolicy, "ddpg": RelativeCriticTD3Policy},
+    "qmap": {"qmap": QMapPolicy},  # the learned push-value map (rl.qmap)
 }

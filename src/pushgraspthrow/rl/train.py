@@ -43,8 +43,9 @@ from pushgraspthrow.provenance import environment, git_revision, policy_sha256
 from pushgraspthrow.rl.config import TrainConfig
 from pushgraspthrow.rl.features import FEATURES, NormReLU
 from pushgraspthrow.rl.policies import POLICIES
+from pushgraspthrow.rl.qmap import DoubleDQN
 
-ALGO_CLASSES = {"sac": SAC, "ddpg": DDPG}
+ALGO_CLASSES = {"sac": SAC, "ddpg": DDPG, "qmap": DoubleDQN}
 
 
 def evaluate(model: Any, env: gym.Env, episodes: int, seed: int) -> dict[str, float]:
@@ -107,8 +108,11 @@ def speed_up_updates(model: Any) -> Any:
 
 
 def policy_kwargs(cfg: TrainConfig) -> dict[str, Any]:
-    """SB3 ``policy_kwargs`` for ``cfg``: its ``net_arch`` after its ``features`` extractor."""
+    """SB3 ``policy_kwargs`` for ``cfg``: its ``net_arch`` after its ``features`` extractor (qmap: the
+    push-value map's width)."""
     # fused Adam: one kernel per tensor, same update up to float rounding, ~10% of a step
+    if cfg.algo == "qmap":
+        return {"width": cfg.qmap_width, "optimizer_kwargs": {"fused": True}}
     kwargs: dict[str, Any] = {"net_arch": list(cfg.net_arch), "optimizer_kwargs": {"fused": True}}
     extractor = FEATURES[cfg.features]
     if extractor is not None:
@@ -225,6 +229,15 @@ class Run:
         if cfg.algo == "sac":
             kwargs["target_update_interval"] = cfg.target_update_interval
             kwargs["ent_coef"] = cfg.ent_coef
+        elif cfg.algo == "qmap":
+            kwargs.update(
+                target_update_interval=cfg.target_update_interval,
+                exploration_fraction=cfg.exploration_fraction,
+                exploration_initial_eps=cfg.exploration_initial_eps,
+                exploration_final_eps=cfg.exploration_final_eps,
+                n_steps=cfg.n_steps,
+            )
+            return ALGO_CLASSES["qmap"](POLICIES[cfg.policy]["qmap"], env, **kwargs)
         else:
             n = env.action_space.shape[0]
             kwargs["action_noise"] = NormalActionNoise(np.zeros(n), cfg.action_noise_sigma * np.ones(n))
@@ -235,7 +248,8 @@ class Run:
             model = ALGO_CLASSES[self.config.algo].load(
                 self.ckpt / "model.zip", env=env, device="cpu", tensorboard_log=str(self.out / "tb")
             )
-            speed_up_updates(model)
+            if self.config.algo != "qmap":
+                speed_up_updates(model)
             model.load_replay_buffer(self.ckpt / "replay_buffer.pkl")
             with open(self.ckpt / "state.pkl", "rb") as f:
                 state = pickle.load(f)

@@ -31,6 +31,9 @@ from pushgraspthrow.sim.cell import PARK_POS, WorkCell
 from pushgraspthrow.sim.primitives import Failure, PrimitiveConfig, PrimitiveResult, Primitives
 from pushgraspthrow.sim.trajectory import MIN_JERK_PEAK, min_jerk
 
+#: Physics time step of the fast simulator [s] (the full cell's is 2 ms): checked against the full
+#: simulator by ``benchmarks/bench_training_sim.py``.
+FAST_TIMESTEP = 0.004
 #: Steps of a kinematic guarded descent [m]: coarse until a touch, then fine from the step above it;
 #: the touch height is found to within the fine step.
 COARSE_STEP, DESCENT_STEP = 0.005, 0.001
