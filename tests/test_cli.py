@@ -230,3 +230,20 @@ def test_robustness_writes_the_design_json_fields(tmp_path, capsys) -> None:
         main(["eval", "robustness", "--algo", "heuristic,random"]) == 2 and "one push policy" in capsys.readouterr().err
     )
     assert main(["eval", "grasp-isolated", "--perturb", "control"]) == 2 and "--perturb" in capsys.readouterr().err
+
+
+def test_robustness_over_task2_throws_under_what_throw_v0_perturbs(tmp_path, capsys) -> None:
+    """Over task2 the policy is a throw policy and the default runs are friction, mass and latency, on the
+    nominal run's throws; a camera perturbation is refused (Throw-v0 has no camera)."""
+    summary = tmp_path / "r.json"
+    argv = ["eval", "robustness", "--over", "task2", "--algo", "kernel", "--episodes", "3", "--out", str(tmp_path)]
+    assert main([*argv, "--json", str(summary)]) == 0
+    data = json.loads(summary.read_text())
+    assert data["over"] == "task2" and set(data["perturbations"]) == {"friction", "mass", "latency"}
+    nominal = [json.loads(line) for line in (tmp_path / "task2_kernel_nominal_seed0.jsonl").open()]
+    latency = [json.loads(line) for line in (tmp_path / "task2_kernel_latency_seed0.jsonl").open()]
+    assert [r["basket"] for r in nominal] == [r["basket"] for r in latency]  # the same throws
+    assert [r["latency"] for r in nominal] != [r["latency"] for r in latency]
+    capsys.readouterr()
+    assert main([*argv, "--perturb", "depth_noise"]) == 2 and "Throw-v0 perturbs only" in capsys.readouterr().err
+    assert main([*argv, "--algo", "heuristic"]) == 2 and "'heuristic'" in capsys.readouterr().err  # not a thrower

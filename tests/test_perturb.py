@@ -139,6 +139,23 @@ def test_throws_take_the_cubes_mass_and_friction_and_a_longer_latency() -> None:
     assert max(latencies) > 0.05  # beyond the trained range
 
 
+def test_a_heavier_held_cube_flies_as_a_model_built_with_that_mass() -> None:
+    """A mass changed in place must recompute the model's constants: stale ones once threw a 1.2x cube 11 m."""
+    import gymnasium as gym
+
+    env = gym.make("pushgraspthrow/Throw-v0", perturbations=Perturbations.parse("mass=2")).unwrapped
+    cube = env.cell.object_bodies[0]
+    weight0 = float(env.cell.model.body_invweight0[cube, 0])
+    action = np.zeros(4, np.float32)
+    for seed in range(3):
+        env.reset(seed=seed)
+        scale = env.perturbation.mass_scale
+        assert scale != 1.0
+        assert env.cell.model.body_invweight0[cube, 0] != pytest.approx(weight0)  # recomputed for the new mass
+        _, _, _, _, info = env.step(action)  # runs to its end (an unstable step raises SimulationError)
+        assert math.dist(info["rest_pos"][:2], info["basket"].pos) < 1.0, (seed, scale, info["rest_pos"])
+
+
 def test_unseen_neighbours_keep_their_place_and_leave_the_target_alone() -> None:
     from pushgraspthrow.perturb.episode import unseen_neighbours
     from pushgraspthrow.scenes import sample_cubic

@@ -8,7 +8,7 @@ import pytest
 
 from pushgraspthrow.errors import ConfigError
 from pushgraspthrow.files import write_jsonl
-from pushgraspthrow.report import BEGIN, END, report
+from pushgraspthrow.report import BEGIN, END, build_tables, report
 
 
 def _episode(row: str, success: bool, pushes: int, failure: str | None = None) -> dict:
@@ -116,6 +116,10 @@ def test_robustness_table_gives_each_perturbations_success_and_drop(tmp_path) ->
         == "| heuristic | task1 | 4 | 100.0% | 75.0% (-25.0) | 100.0% (+0.0) | 25.0 |"
     )
     assert "depth_noise | table_friction | max drop" in tables["robustness"]
+    assert tables["robustness"].count("| task1 |") == 1  # a throw policy's rows over task2 come apart:
+    write_jsonl(results / "robustness" / "task2_sac_nominal_seed0.jsonl", [{"success": True}] * 2)
+    write_jsonl(results / "robustness" / "task2_sac_latency_seed0.jsonl", [{"success": True}, {"success": False}])
+    assert "| sac | task2 | 2 | 100.0% |" in build_tables(results)["robustness"]
     assert any(p.name == "robustness.png" for p in plots)
 
 

@@ -367,22 +367,30 @@ def _eval_push(args: argparse.Namespace) -> int:
 def _eval_robustness(args: argparse.Namespace) -> int:
     from pushgraspthrow.eval.robustness import evaluate_robustness
     from pushgraspthrow.perturb import Perturbations
-    from pushgraspthrow.policies.push import LEARNED, POLICIES
+    from pushgraspthrow.policies import push, throw
 
-    if len(_algo_list(args.algo, POLICIES)) != 1:
-        raise PgtError(f"robustness: --algo names one push policy of {list(POLICIES)}, got {args.algo!r}")
+    throws = args.over == "task2"
+    policies = throw if throws else push
+    kind = "throw" if throws else "push"
+    if len(_algo_list(args.algo, policies.POLICIES)) != 1:
+        raise PgtError(f"robustness: --algo names one {kind} policy of {list(policies.POLICIES)}, got {args.algo!r}")
     runs = [Perturbations.parse(item) for item in args.perturb.split(",")] if args.perturb else None
+    settings: dict[str, object] = (
+        {"latency": not args.no_latency, "throw_env": _throw_settings(args)}
+        if throws
+        else {"grasp_threshold": args.grasp_threshold}
+    )
     summary, records = evaluate_robustness(
         args.over,
         args.algo,
         args.episodes,
         args.seed,
         runs,
-        policy_files=_policy_files(args.policy, LEARNED, [args.algo]),
+        policy_files=_policy_files(args.policy, policies.LEARNED, [args.algo]),
         workers=args.workers,
         ray=args.ray,
-        grasp_threshold=args.grasp_threshold,
         progress=True,
+        **settings,
     )
     out = Path(args.out or "results/robustness")
     for name, recs in records.items():
@@ -433,7 +441,8 @@ def _throw_settings(args: argparse.Namespace) -> dict[str, object]:
     given = {n: getattr(args, n) for n in names if getattr(args, n, None) is not None}
     if "throw_state" in given:
         given["state"] = given.pop("throw_state")
-    if given and args.suite != "task2":
+    throws = args.suite == "task2" or (args.suite == "robustness" and args.over == "task2")
+    if given and not throws:
         raise PgtError(
             f"--objects, --grasp-offset, --grasp-turn-deg, --basket-half-size, --throw-state: task2 only, not {args.suite}"
         )
@@ -751,14 +760,16 @@ def build_parser() -> argparse.ArgumentParser:
         "--perturb",
         metavar="NAME[=LEVEL],...",
         help="push suites, task2: run every episode under these perturbations together; robustness: run each "
-        "alone (depth_noise, camera_pose, intrinsics, friction, mass, table_friction, control; "
+        "alone (depth_noise, camera_pose, intrinsics, friction, mass, table_friction, control, latency, "
+        "unseen_objects; task2: friction, mass, latency; "
         "perturb/__init__.py lists the levels, their defaults and why)",
     )
     ev.add_argument(
         "--over",
         default="task1",
-        choices=["cubic", "task1", "piles", "task3", "task3-piles"],
-        help="robustness: the suite (default task1)",
+        choices=["cubic", "task1", "piles", "task3", "task3-piles", "task2"],
+        help="robustness: the suite (default task1; task2: --algo names a throw policy, and only friction, "
+        "mass and latency apply)",
     )
     ev.add_argument("--out", help="folder for records and plots (default results/<suite>)")
     ev.set_defaults(func=_eval)

@@ -462,9 +462,10 @@ def plot_paper_mdp(results: Path, out: Path) -> Path | None:
 def robustness_records(results: Path) -> dict[tuple[str, str], dict[str, list[dict[str, Any]]]]:
     """``{(suite, algo): {run: records}}`` of the robustness suite (``nominal`` first)."""
     from pushgraspthrow.eval.suites import PUSH_SUITES
-    from pushgraspthrow.policies.push import POLICIES
+    from pushgraspthrow.policies import push, throw
 
-    name = re.compile(rf"({'|'.join(PUSH_SUITES)})_({'|'.join(POLICIES)})_(.+)_seed\d+")
+    algos = sorted(set(push.POLICIES) | set(throw.POLICIES))
+    name = re.compile(rf"({'|'.join([*PUSH_SUITES, 'task2'])})_({'|'.join(algos)})_(.+)_seed\d+")
     out: dict[tuple[str, str], dict[str, list[dict[str, Any]]]] = {}
     for path in sorted((results / "robustness").glob("*_seed*.jsonl")):
         match = name.fullmatch(path.stem)
@@ -476,6 +477,11 @@ def robustness_records(results: Path) -> dict[tuple[str, str], dict[str, list[di
         for key, runs in sorted(out.items(), key=lambda kv: (kv[0][0], _algos([kv[0][1]])[0]))
         if "nominal" in runs
     }
+
+
+def _success(records: list[dict[str, Any]]) -> float:
+    """The share of successful episodes (push or throw records alike)."""
+    return float(np.mean([r["success"] for r in records]))
 
 
 def _drops(rates: dict[str, float]) -> dict[str, float]:
@@ -491,7 +497,7 @@ def robustness_table(records: dict[tuple[str, str], dict[str, list[dict[str, Any
         "|---|---|---|---|" + "---|" * len(runs) + "---|",
     ]
     for (suite, algo), by_run in records.items():
-        rates = {run: _rate(episodes)[0] for run, episodes in by_run.items()}
+        rates = {run: _success(episodes) for run, episodes in by_run.items()}
         nominal = rates["nominal"]
         cells = [f"{_pct(rates[run])} ({100 * (rates[run] - nominal):+.1f})" if run in rates else "-" for run in runs]
         lines.append(
@@ -515,7 +521,7 @@ def plot_robustness(records: dict[tuple[str, str], dict[str, list[dict[str, Any]
     fig, ax = plt.subplots(figsize=(max(5, 0.9 * len(runs) * len(records)), 3.5), constrained_layout=True)
     width = 0.8 / len(records)
     for i, ((suite, algo), by_run) in enumerate(records.items()):
-        drops = _drops({run: _rate(episodes)[0] for run, episodes in by_run.items()})
+        drops = _drops({run: _success(episodes) for run, episodes in by_run.items()})
         ax.bar(np.arange(len(runs)) + i * width, [100 * drops.get(run, np.nan) for run in runs], width,
                label=f"{algo} ({suite})")  # fmt: skip
     ax.axhline(3, color="grey", lw=0.8, ls="--")  # the issue's bar: at most 3 points

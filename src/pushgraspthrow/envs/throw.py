@@ -203,12 +203,12 @@ class ThrowEnv(gym.Env):
             self._use(self._pool[int(rng.integers(len(self._pool)))])
         elif self._redraw:
             self._use(self._hold_drawn(rng))
-        self.cell.restore(self._held)
         # its own stream of the seed: the basket and latency draws stay as nominal
         p = self.perturbation = draw_for_episode(self.perturbations, seed, rng)
-        if p is not None:
-            p.body(self.cell.model, self.cell.object_bodies[0], self._cube_geoms, self._cube_nominal)
+        if p is not None:  # before the restore: a new mass recomputes the model's constants at qpos0
+            p.body(self.cell.model, self.cell.data, self.cell.object_bodies[0], self._cube_geoms, self._cube_nominal)
             self.latency = self.latency if p.release_latency is None else p.release_latency
+        self.cell.restore(self._held)
         self.cell.move_basket(self.basket)
         self.cell.set_arm_configuration(self.skills.throw_configuration(self.kernel.j_i, self.basket))
         obs = self._observation(tuple(self.kernel.params()), self.cell.object_pos(0))

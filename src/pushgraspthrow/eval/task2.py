@@ -22,7 +22,7 @@ from pushgraspthrow.envs.throw import ThrowEnv
 from pushgraspthrow.errors import ConfigError
 from pushgraspthrow.eval.parallel import map_chunks
 from pushgraspthrow.files import read_json, write_jsonl
-from pushgraspthrow.perturb import Perturbations
+from pushgraspthrow.perturb import THROW_PERTURBATIONS, Perturbations
 from pushgraspthrow.policies.throw import make_throw_policy
 from pushgraspthrow.sim.scenario import BasketSpec
 from pushgraspthrow.weights import Policy
@@ -125,12 +125,42 @@ def evaluate_task2(
     throw_env: dict[str, Any] | None = None,
 ) -> dict[str, Any]:
     """Evaluate each policy on the same throws; write records and plots to ``out_dir`` (records
-    do not depend on ``workers``); ``perturbations``: Throw-v0's (``perturb``) on every throw;
-    ``throw_env``: more Throw-v0 settings (``objects``, ``grasp_offset``, ``grasp_turn_deg``,
+    do not depend on ``workers``); ``perturbations``: Throw-v0's (``perturb.THROW_PERTURBATIONS``) on
+    every throw; ``throw_env``: more Throw-v0 settings (``objects``, ``grasp_offset``, ``grasp_turn_deg``,
     ``basket_half_size``, ``state``), each named in the suite where it departs from the paper's."""
+    report, all_records = play_task2(
+        algos, episodes, seed, latency, baskets, policy_files, workers, progress, ray, perturbations, throw_env
+    )
+    if out_dir is not None:
+        out, suite = Path(out_dir), report["suite"]
+        out.mkdir(parents=True, exist_ok=True)
+        for algo, records in all_records.items():
+            write_jsonl(out / f"{suite}_{algo}_seed{seed}.jsonl", records)
+        half_size = report.get("throw_env", {}).get("basket_half_size", PAPER_THROW["basket_half_size"])
+        plot_task2(all_records, out, suite, seed, half_size)
+    return report
+
+
+def play_task2(
+    algos: list[str],
+    episodes: int,
+    seed: int,
+    latency: bool = True,
+    baskets: list[BasketSpec] | None = None,
+    policy_files: dict[str, str] | None = None,
+    workers: int = 1,
+    progress: bool = False,
+    ray: str | None = None,
+    perturbations: Perturbations | None = None,
+    throw_env: dict[str, Any] | None = None,
+) -> tuple[dict[str, Any], dict[str, list[dict[str, Any]]]]:
+    """The throws of :func:`evaluate_task2`, nothing written: its report and the records by policy."""
     settings = dict(throw_env or {})
     env_kwargs: dict[str, Any] = {"baskets": baskets, **({} if latency else {"latency": (0.0, 0.0)}), **settings}
     if perturbations is not None and perturbations.active:
+        unused = sorted(set(perturbations.active) - set(THROW_PERTURBATIONS))
+        if unused:
+            raise ConfigError(f"--perturb: Throw-v0 perturbs only {list(THROW_PERTURBATIONS)}, not {unused}")
         env_kwargs["perturbations"] = perturbations
     suite = task2_suite_name(latency, settings)
     files = policy_files or {}
@@ -151,23 +181,10 @@ def evaluate_task2(
         )
         results.append(summarize(records, algo, suite, time.perf_counter() - t0))
         all_records[algo] = records
-    if out_dir is not None:
-        out = Path(out_dir)
-        out.mkdir(parents=True, exist_ok=True)
-        for algo, records in all_records.items():
-            write_jsonl(out / f"{suite}_{algo}_seed{seed}.jsonl", records)
-        plot_task2(all_records, out, suite, seed, settings.get("basket_half_size", PAPER_THROW["basket_half_size"]))
     perturbed = {"perturbations": perturbations.levels()} if perturbations is not None and perturbations.active else {}
     extra = {"throw_env": settings} if settings else {}
-    return {
-        "suite": suite,
-        "seed": seed,
-        "episodes": episodes,
-        "latency": latency,
-        **perturbed,
-        **extra,
-        "results": results,
-    }
+    report = {"suite": suite, "seed": seed, "episodes": episodes, "latency": latency, **perturbed, **extra}
+    return {**report, "results": results}, all_records
 
 
 #: The settings a Task 2 suite may change, at Throw-v0's defaults (the paper's configuration).

@@ -22,6 +22,13 @@ no scene has (``episode.UNSEEN_SHAPES``: standing cylinders, balls, tiles, posts
 """
 
 from pushgraspthrow.perturb.episode import EpisodePerturbation, active_levels, draw_for_episode
-from pushgraspthrow.perturb.levels import DEFAULT_LEVELS, Perturbations
+from pushgraspthrow.perturb.levels import DEFAULT_LEVELS, THROW_PERTURBATIONS, Perturbations
 
-__all__ = ["DEFAULT_LEVELS", "EpisodePerturbation", "Perturbations", "active_levels", "draw_for_episode"]
+__all__ = [
+    "DEFAULT_LEVELS",
+    "THROW_PERTURBATIONS",
+    "EpisodePerturbation",
+    "Perturbations",
+    "active_levels",
+    "draw_for_episode",
+]

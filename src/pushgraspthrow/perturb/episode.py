@@ -102,14 +102,23 @@ class EpisodePerturbation:
             model.geom_friction[model.geom("table").id, 0] *= self.table_friction_scale
 
     def body(
-        self, model: mujoco.MjModel, body: int, geoms: list[int], nominal: tuple[float, np.ndarray, np.ndarray]
+        self,
+        model: mujoco.MjModel,
+        data: mujoco.MjData,
+        body: int,
+        geoms: list[int],
+        nominal: tuple[float, np.ndarray, np.ndarray],
     ) -> None:
         """Set one object's mass (and inertia, alike) and friction to its ``nominal`` (mass, inertia, geom
-        frictions) scaled: for a cell that lives across episodes (Throw-v0's held cube)."""
+        frictions) scaled: for a cell that lives across episodes (Throw-v0's held cube). A changed mass
+        recomputes the model's constants (``mj_setConst``, which leaves ``data`` at qpos0): the solver's
+        stale inverse weights otherwise threw a 20% heavier cube 11 m."""
         mass, inertia, friction = nominal
-        model.body_mass[body] = mass * self.mass_scale
-        model.body_inertia[body] = inertia * self.mass_scale
         model.geom_friction[geoms, 0] = friction * self.friction_scale
+        if model.body_mass[body] != mass * self.mass_scale:
+            model.body_mass[body] = mass * self.mass_scale
+            model.body_inertia[body] = inertia * self.mass_scale
+            mujoco.mj_setConst(model, data)
 
     # ---------------------------------------------------------------- the camera
     def believed_intrinsics(self, k: CameraIntrinsics) -> CameraIntrinsics:

@@ -31,6 +31,8 @@ MAX_LEVELS = {
     "latency": 5,
     "unseen_objects": 1,
 }
+#: What Throw-v0 perturbs: the held object and the release (it has no camera, push or table contact).
+THROW_PERTURBATIONS = ("friction", "mass", "latency")
 #: Scale perturbations are off at level 1 (x1), the others at 0.
 SCALES = ("friction", "mass", "table_friction")
 
