@@ -13,6 +13,7 @@ from pushgraspthrow.perception.heightmap import HeightmapBuilder
 from pushgraspthrow.perception.target import TargetModel, detect_target
 from pushgraspthrow.scenes import sample_cubic
 from pushgraspthrow.sim.cell import WorkCell
+from pushgraspthrow.sim.layout import TABLE_Z
 from pushgraspthrow.sim.scenario import ObjectSpec, Scenario, single_object
 
 
@@ -120,3 +121,26 @@ def test_target_model_of_an_object_knows_its_height() -> None:
     target = single_object().objects[0]
     model = TargetModel.for_object(target)
     assert model.height == pytest.approx(2 * target.half_height)
+
+
+def test_a_tilted_calibration_is_levelled_against_the_table() -> None:
+    """A camera believed 1 deg off its true tilt sees the table tilted and every point ~1.3 cm off; the
+    levelled cloud lies on the table again, and the cube where it stands. A calibrated cloud is untouched."""
+    from scipy.spatial.transform import Rotation
+
+    from pushgraspthrow.perception.heightmap import level_to_table
+
+    cell, frame = _frame(single_object(xy=(0.42, 0.07)))
+    true = HeightmapBuilder(frame.intrinsics).build(frame)
+    error = np.eye(4)
+    error[:3, :3] = Rotation.from_euler("xy", [1.0, -0.8], degrees=True).as_matrix()
+    believed = dataclasses.replace(frame, world_from_camera=frame.world_from_camera @ error)
+    raw = HeightmapBuilder(frame.intrinsics, level=False).build(believed)
+    levelled = HeightmapBuilder(frame.intrinsics).build(believed)
+    cube = true.height > 0.04
+    assert np.abs(raw.height[cube] - true.height[cube]).mean() > 0.01  # the cube seen off its place
+    assert np.abs(levelled.height[cube] - true.height[cube]).mean() < 0.002
+    assert np.abs(levelled.height[~cube & (true.height < 0.001)]).max() < 0.002  # the table at its height
+    points = np.random.default_rng(0).uniform([0.2, -0.3, 0.0], [0.7, 0.3, 0.0], (2000, 3))
+    points[:, 2] += TABLE_Z
+    assert level_to_table(points, np.array([0.45, 0.0, 0.75])) is points  # level already: left as it is

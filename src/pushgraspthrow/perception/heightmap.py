@@ -5,14 +5,21 @@ return), pinhole intrinsics and the camera's pose. Each valid pixel is back-proj
 world, and each heightmap cell keeps the highest point that falls into it (with its colour).
 Cells that no point reached (depth holes, occlusion shadows) are filled from their highest
 valid neighbour, and reported in ``Heightmap.filled``.
+
+Before that, the cloud is levelled to the table it sees (:func:`level_to_table`): the table plane is
+fitted and the cloud turned about the camera's centre until the plane lies level at the table's height.
+A hand-eye calibration's tilt error moves every point seen 0.75 m below the camera by 1.3 cm per degree,
+which the table itself measures; a calibrated camera's cloud is left exactly as it is.
 """
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
 from scipy import ndimage
+from scipy.spatial.transform import Rotation
 
 from pushgraspthrow.errors import ConfigError
 from pushgraspthrow.perception.camera import CameraIntrinsics, RayCastCamera, RGBDFrame
@@ -86,8 +93,8 @@ def validate_frame(frame: RGBDFrame) -> None:
 class HeightmapBuilder:
     """Projects RGB-D frames of one camera onto a :class:`Grid` (precomputes the pixel rays)."""
 
-    def __init__(self, intrinsics: CameraIntrinsics, grid: Grid = Grid()) -> None:
-        self.grid, self.k = grid, intrinsics
+    def __init__(self, intrinsics: CameraIntrinsics, grid: Grid = Grid(), level: bool = True) -> None:
+        self.grid, self.k, self.level = grid, intrinsics, level
         u, v = np.meshgrid(np.arange(intrinsics.width) + 0.5, np.arange(intrinsics.height) + 0.5)
         self._rays = np.stack([(u - intrinsics.cx) / intrinsics.fx, (v - intrinsics.cy) / intrinsics.fy], -1).reshape(
             -1, 2
@@ -129,6 +136,8 @@ class HeightmapBuilder:
         z = np.asarray(frame.depth, dtype=np.float64).reshape(-1)[index]
         valid = np.isfinite(z) & (z > 0)
         world = dirs[valid] * z[valid, None] + pose[:3, 3]
+        if self.level:
+            world = level_to_table(world, pose[:3, 3])
         colors = frame.rgb.reshape(-1, 3)[index[valid]]
         h, w = self.grid.shape
         x0, _, y0, _ = self.grid.bounds
@@ -149,6 +158,43 @@ class HeightmapBuilder:
         if holes.any():
             height, color = _fill(height, color, holes)
         return Heightmap(height=np.maximum(height, 0.0).astype(np.float32), color=color, filled=holes, grid=self.grid)
+
+
+#: The cloud is levelled only past these (a calibrated camera's table is level to within far less).
+LEVEL_MIN_TILT = math.radians(0.05)
+LEVEL_MIN_OFFSET = 0.001  # [m]
+TABLE_BAND = 0.02  #: first fit: the points this close to the table's height [m] (objects stand higher)
+TABLE_INLIER = 0.004  #: second fit: the points this close to the first plane [m]
+
+
+def level_to_table(world: np.ndarray, eye: np.ndarray) -> np.ndarray:
+    """``world`` (N, 3) points turned about ``eye`` (the camera's believed centre) so that the table
+    plane they show is level at ``TABLE_Z``; unchanged where it already is, or too little table shows."""
+    fit = _table_plane(world)
+    if fit is None:
+        return world
+    (a, b, c), table = fit  # z = a x + b y + c, and the points on it
+    normal = np.array([-a, -b, 1.0]) / math.sqrt(a * a + b * b + 1.0)
+    offset = TABLE_Z - (a * eye[0] + b * eye[1] + c)  # the plane's height under the camera, off by this
+    if math.acos(min(normal[2], 1.0)) < LEVEL_MIN_TILT and abs(offset) < LEVEL_MIN_OFFSET:
+        return world
+    level, _ = Rotation.align_vectors([[0.0, 0.0, 1.0]], [normal])
+    turned = level.apply(world - eye) + eye
+    turned[:, 2] += TABLE_Z - np.median(turned[table, 2])
+    return turned
+
+
+def _table_plane(world: np.ndarray) -> tuple[tuple[float, float, float], np.ndarray] | None:
+    """(a, b, c) of the table plane z = a x + b y + c and the indices of the points on it, fitted twice
+    (the second time to the first fit's inliers); None where fewer than 500 points lie near the table."""
+    on = np.flatnonzero(np.abs(world[:, 2] - TABLE_Z) < TABLE_BAND)
+    for _ in range(2):
+        if len(on) < 500:
+            return None
+        design = np.c_[world[on, :2], np.ones(len(on))]
+        coef = np.linalg.lstsq(design, world[on, 2], rcond=None)[0]
+        on = on[np.abs(design @ coef - world[on, 2]) < TABLE_INLIER]
+    return (float(coef[0]), float(coef[1]), float(coef[2])), on
 
 
 def _fill(height: np.ndarray, color: np.ndarray, holes: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
