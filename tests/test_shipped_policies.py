@@ -62,3 +62,31 @@ def test_the_shipped_push_policy_is_the_training_run_results_md_reports(algo: st
     assert policy_sha256(shipped) == meta["policy_sha256"] == progress["best_policy_sha256"]
     best = max(meta["curve"], key=lambda row: row["success_rate"])
     assert meta["shipped_weights"]["env_steps"] == best["env_steps"] == progress["best_env_steps"]
+
+
+def test_the_shipped_push_value_map_scores_the_candidates_on_the_full_arm() -> None:
+    """The shipped qmap acts in the candidates configuration it trained in, on the full arm, with its own
+    pick among the 8192 candidates (no rule inside), and is the run its record names."""
+    from pathlib import Path
+
+    import yaml
+
+    from pushgraspthrow.envs.push_grasp import PushGraspEnv
+    from pushgraspthrow.eval.push import policy_env_config
+    from pushgraspthrow.policies.push import make_push_policy
+    from pushgraspthrow.provenance import policy_sha256
+    from pushgraspthrow.pushing.candidates import N_CANDIDATES
+
+    shipped = shipped_path("push", "qmap")
+    meta = json.loads(shipped.with_suffix(".json").read_text())
+    assert meta["algo"] == "qmap" and meta["env_id"] == "pushgraspthrow/PushGrasp-v0" and meta["git"]
+    config = policy_env_config("qmap")
+    assert (config.state, config.action, config.sim) == ("candidates", "candidates", "full")
+    env = PushGraspEnv(config)
+    policy = make_push_policy("qmap", env)
+    actions = [int(policy(env.reset(seed=seed)[0])) for seed in (1, 2)]
+    assert all(0 <= a < N_CANDIDATES for a in actions) and actions[0] != actions[1]
+    record = Path(__file__).resolve().parents[1] / "results/task1/qmap/push_qmap_seed0"
+    assert meta["config"] == yaml.safe_load((record / "config.yaml").read_text())
+    progress = json.loads((record / "progress.json").read_text())
+    assert policy_sha256(shipped) == meta["policy_sha256"] == progress["best_policy_sha256"]

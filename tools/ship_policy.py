@@ -29,10 +29,13 @@ WEIGHTS = {"final": "model.zip", "best": "best_model.zip"}
 
 def _save_for_inference(src: Path, dst: Path, algo: str) -> None:
     """Copy an SB3 model file with the optimiser states emptied (a few times smaller)."""
-    from stable_baselines3 import DDPG, SAC
+    from stable_baselines3 import DDPG, DQN, SAC
 
-    model = {"sac": SAC, "ddpg": DDPG}[algo].load(src, device="cpu")
-    optimisers = [model.actor.optimizer, model.critic.optimizer, getattr(model, "ent_coef_optimizer", None)]
+    model = {"sac": SAC, "ddpg": DDPG, "qmap": DQN}[algo].load(src, device="cpu")
+    if algo == "qmap":  # one optimiser for the push-value map (its target copy has none)
+        optimisers = [model.policy.optimizer]
+    else:
+        optimisers = [model.actor.optimizer, model.critic.optimizer, getattr(model, "ent_coef_optimizer", None)]
     for optimiser in filter(None, optimisers):
         optimiser.state.clear()
     model.save(dst)
