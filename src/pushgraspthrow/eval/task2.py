@@ -111,26 +111,11 @@ def _throws(
 
 
 def evaluate_task2(
-    algos: list[str],
-    episodes: int,
-    seed: int,
-    latency: bool = True,
-    baskets: list[BasketSpec] | None = None,
-    policy_files: dict[str, str] | None = None,
-    out_dir: str | Path | None = None,
-    workers: int = 1,
-    progress: bool = False,
-    ray: str | None = None,
-    perturbations: Perturbations | None = None,
-    throw_env: dict[str, Any] | None = None,
+    algos: list[str], episodes: int, seed: int, out_dir: str | Path | None = None, **settings: Any
 ) -> dict[str, Any]:
-    """Evaluate each policy on the same throws; write records and plots to ``out_dir`` (records
-    do not depend on ``workers``); ``perturbations``: Throw-v0's (``perturb.THROW_PERTURBATIONS``) on
-    every throw; ``throw_env``: more Throw-v0 settings (``objects``, ``grasp_offset``, ``grasp_turn_deg``,
-    ``basket_half_size``, ``state``), each named in the suite where it departs from the paper's."""
-    report, all_records = play_task2(
-        algos, episodes, seed, latency, baskets, policy_files, workers, progress, ray, perturbations, throw_env
-    )
+    """Evaluate each policy on the same throws (:func:`play_task2`, with its ``settings``) and write the
+    records and plots to ``out_dir`` (records do not depend on ``workers``)."""
+    report, all_records = play_task2(algos, episodes, seed, **settings)
     if out_dir is not None:
         out, suite = Path(out_dir), report["suite"]
         out.mkdir(parents=True, exist_ok=True)
@@ -154,7 +139,11 @@ def play_task2(
     perturbations: Perturbations | None = None,
     throw_env: dict[str, Any] | None = None,
 ) -> tuple[dict[str, Any], dict[str, list[dict[str, Any]]]]:
-    """The throws of :func:`evaluate_task2`, nothing written: its report and the records by policy."""
+    """Throw each policy on the same throws; nothing written: the report and the records by policy.
+    ``workers`` / ``ray``: where the throws run (the records do not depend on it); ``perturbations``:
+    Throw-v0's (``perturb.THROW_PERTURBATIONS``) on every throw; ``throw_env``: more Throw-v0 settings
+    (``objects``, ``grasp_offset``, ``grasp_turn_deg``, ``basket_half_size``, ``state``), each named in the
+    suite where it departs from the paper's."""
     settings = dict(throw_env or {})
     env_kwargs: dict[str, Any] = {"baskets": baskets, **({} if latency else {"latency": (0.0, 0.0)}), **settings}
     if perturbations is not None and perturbations.active:
