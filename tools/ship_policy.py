@@ -22,6 +22,7 @@ from pathlib import Path
 import yaml
 
 from pushgraspthrow.provenance import policy_sha256
+from pushgraspthrow.weights import load_sb3
 
 POLICIES = Path(__file__).resolve().parents[1] / "src" / "pushgraspthrow" / "policies"
 WEIGHTS = {"final": "model.zip", "best": "best_model.zip"}
@@ -29,9 +30,7 @@ WEIGHTS = {"final": "model.zip", "best": "best_model.zip"}
 
 def _save_for_inference(src: Path, dst: Path, algo: str) -> None:
     """Copy an SB3 model file with the optimiser states emptied (a few times smaller)."""
-    from stable_baselines3 import DDPG, DQN, SAC
-
-    model = {"sac": SAC, "ddpg": DDPG, "qmap": DQN}[algo].load(src, device="cpu")
+    model = load_sb3(src, algo)
     if algo == "qmap":  # one optimiser for the push-value map (its target copy has none)
         optimisers = [model.policy.optimizer]
     else:

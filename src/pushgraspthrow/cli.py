@@ -369,7 +369,7 @@ def _eval_robustness(args: argparse.Namespace) -> int:
     from pushgraspthrow.perturb import Perturbations
     from pushgraspthrow.policies import push, throw
 
-    throws = args.over == "task2"
+    throws = _throw_evaluation(args)
     policies = throw if throws else push
     kind = "throw" if throws else "push"
     if len(_algo_list(args.algo, policies.POLICIES)) != 1:
@@ -435,14 +435,18 @@ def _algo_list(text: str, valid: tuple[str, ...]) -> list[str]:
     return algos
 
 
+def _throw_evaluation(args: argparse.Namespace) -> bool:
+    """Whether ``pgt eval`` throws: task2, or the robustness suite over it."""
+    return args.suite == "task2" or (args.suite == "robustness" and args.over == "task2")
+
+
 def _throw_settings(args: argparse.Namespace) -> dict[str, object]:
     """Throw-v0 settings given on the command line (task2), the paper's where not given."""
     names = ("objects", "grasp_offset", "grasp_turn_deg", "basket_half_size", "throw_state")
     given = {n: getattr(args, n) for n in names if getattr(args, n, None) is not None}
     if "throw_state" in given:
         given["state"] = given.pop("throw_state")
-    throws = args.suite == "task2" or (args.suite == "robustness" and args.over == "task2")
-    if given and not throws:
+    if given and not _throw_evaluation(args):
         raise PgtError(
             f"--objects, --grasp-offset, --grasp-turn-deg, --basket-half-size, --throw-state: task2 only, not {args.suite}"
         )
