@@ -26,26 +26,57 @@ def env():
     return e
 
 
-def test_a_candidate_index_names_direction_height_and_start() -> None:
-    index = ((5 * C.N_HEIGHTS + 1) * C.GRID + 3) * C.GRID + 12
-    assert C.candidate(index) == (5, 1, 3, 12)
-    for i in range(0, C.N_CANDIDATES, 97):
-        d, h, row, col = C.candidate(i)
-        assert ((d * C.N_HEIGHTS + h) * C.GRID + row) * C.GRID + col == i
-    with pytest.raises(ValueError, match="outside 0..8191"):
-        C.candidate(C.N_CANDIDATES)
+@pytest.mark.parametrize("drags", [False, True])
+def test_a_candidate_index_names_direction_kind_and_start(drags) -> None:
+    kinds = C.n_kinds(drags)
+    index = ((5 * kinds + 1) * C.GRID + 3) * C.GRID + 12
+    assert C.candidate(index, drags) == (5, 1, 3, 12)
+    for i in range(0, C.n_candidates(drags), 97):
+        d, k, row, col = C.candidate(i, drags)
+        assert ((d * kinds + k) * C.GRID + row) * C.GRID + col == i
+    with pytest.raises(ValueError, match=f"outside 0..{C.n_candidates(drags) - 1}"):
+        C.candidate(C.n_candidates(drags), drags)
+    assert C.n_candidates(False) == 8192 and C.n_candidates(True) == 12288
 
 
 def test_candidate_pushes_span_the_target_in_every_direction(env) -> None:
     view = env.view
     centre = C.image_centre(view)
     assert np.abs(centre - view.anchor[:2]).max() <= C.CELL / 2 + 1e-9  # the map corner nearest the target
-    first, last = C.candidate_push(0, view), C.candidate_push(C.N_CANDIDATES - 1, view)
+    first, last = C.candidate_push(0, view), C.candidate_push(C.n_candidates(False) - 1, view)
     assert first.start[:2] == pytest.approx(centre - 7.5 * C.PITCH)
     assert first.direction == 0.0 and first.length == C.PUSH_LENGTH and first.start[2] == pytest.approx(0.025)
     assert last.start[:2] == pytest.approx(centre + 7.5 * C.PITCH)
     assert last.direction == pytest.approx(math.remainder(15 * math.pi / 8, 2 * math.pi))
-    assert last.start[2] > view.target.height  # the second height sweeps over the target's top
+    assert last.start[2] > view.target.height  # the second kind sweeps over the target's top
+    assert not first.drag and not last.drag
+
+
+def test_a_drag_candidate_presses_on_what_the_map_shows_under_its_start(env) -> None:
+    view, grid = env.view, env.view.heightmap.grid
+    on_target = C.candidate_push(
+        ((0 * 3 + 2) * C.GRID + 7) * C.GRID + 7, view, drags=True
+    )  # kind 2, next to the centre
+    assert on_target.drag and on_target.direction == 0.0 and on_target.length == C.PUSH_LENGTH
+    assert on_target.start[:2] == pytest.approx(C.image_centre(view) - 0.5 * C.PITCH)
+    assert on_target.start[2] == pytest.approx(view.heightmap.height[tuple(grid.clipped_cell(on_target.start[:2]))])
+    assert on_target.start[2] > 0.04  # the 5 cm target's top
+    pushes = [C.candidate_push(((4 * 3 + k) * C.GRID + 7) * C.GRID + 7, view, drags=True) for k in range(2)]
+    assert [p.drag for p in pushes] == [False, False] and pushes[0].start[2] == pytest.approx(0.025)
+
+
+def test_an_env_with_drags_offers_them_and_makes_them(env) -> None:
+    dragging = gym.make("pushgraspthrow/PushGrasp-v0", **CANDIDATES, drags=True).unwrapped
+    assert dragging.action_space.n == 12288 and dragging.observation_space == env.observation_space
+    dragging.reset(seed=0, options={"scenario": draw_cubic(np.random.default_rng(3))})
+    index = ((0 * 3 + 2) * C.GRID + 7) * C.GRID + 7
+    assert dragging.push_from_action(np.int64(index)).drag
+    before = dragging.cell.object_pos(dragging.cell.scenario.target_index)
+    _, _, _, _, info = dragging.step(index)
+    moved = dragging.cell.object_pos(dragging.cell.scenario.target_index) - before
+    assert moved[0] > 0.03  # the target, pressed on its top, came along (direction 0: +x)
+    with pytest.raises(ConfigError, match="drags: only with action 'candidates'"):
+        PushGraspConfig(drags=True)
 
 
 def test_the_image_shows_heights_target_quality_workspace_and_budget(env) -> None:
@@ -64,27 +95,29 @@ def test_the_image_shows_heights_target_quality_workspace_and_budget(env) -> Non
     assert not obs[4].any()  # no push made yet
 
 
-def test_a_quarter_turn_of_the_scene_turns_the_value_map() -> None:
+@pytest.mark.parametrize("kinds", [2, 3])
+def test_a_quarter_turn_of_the_scene_turns_the_value_map(kinds) -> None:
     torch.manual_seed(0)
-    net = PushValueMap(8)
+    net = PushValueMap(8, kinds)
     x = torch.randint(0, 256, (2, len(C.CHANNELS), C.CROP, C.CROP), dtype=torch.uint8)
     with torch.no_grad():
-        q = net(x).reshape(2, C.DIRECTIONS, C.N_HEIGHTS, C.GRID, C.GRID)
+        q = net(x).reshape(2, C.DIRECTIONS, net.kinds, C.GRID, C.GRID)
         turned = net(torch.rot90(x, 1, dims=(2, 3))).reshape(q.shape)  # the scene turned by +90 deg
     expected = torch.rot90(torch.roll(q, 4, dims=1), 1, dims=(3, 4))  # direction d -> d + 4, starts turned with it
     assert torch.allclose(turned, expected, atol=1e-5)
     assert not torch.allclose(q[:, 0], q[:, 1], atol=1e-3)  # and the directions differ
 
 
-def test_the_chosen_values_are_the_full_maps() -> None:
-    net = PushValueMap(8)
+@pytest.mark.parametrize("kinds", [2, 3])
+def test_the_chosen_values_are_the_full_maps(kinds) -> None:
+    net = PushValueMap(8, kinds)
     x = torch.randint(0, 256, (5, len(C.CHANNELS), C.CROP, C.CROP), dtype=torch.uint8)
-    actions = torch.tensor([[0], [2047], [2048], [6000], [8191]])
+    actions = torch.tensor([[0], [net.block - 1], [net.block], [net.block * 3 - 5], [net.block * 4 - 1]])
     with torch.no_grad():
         assert torch.allclose(net.chosen(x, actions), torch.gather(net(x), 1, actions), atol=1e-6)
 
 
-@pytest.mark.parametrize("action", [0.5, -1, C.N_CANDIDATES, np.array([1, 2]), float("nan"), "3"])
+@pytest.mark.parametrize("action", [0.5, -1, 8192, np.array([1, 2]), float("nan"), "3"])
 def test_a_bad_candidate_index_is_a_one_line_error(env, action) -> None:
     with pytest.raises(ActionError, match=r"expected an integer in 0\.\.8191"):
         env.step(action)
@@ -134,7 +167,7 @@ def test_the_push_value_map_trains_resumes_and_acts_where_it_was_trained(tmp_pat
     obs, _ = e.reset(seed=1)
     policy = make_push_policy("qmap", e, out / "model.zip")
     action = policy(obs)
-    assert 0 <= int(action) < C.N_CANDIDATES and int(policy(obs)) == int(action)  # greedy: the same push
+    assert 0 <= int(action) < e.action_space.n and int(policy(obs)) == int(action)  # greedy: the same push
     e.step(action)
     with pytest.raises(ConfigError, match="a QMAP model, not SAC"):
         load_sb3(out / "model.zip", "sac")

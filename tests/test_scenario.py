@@ -128,3 +128,22 @@ def test_cubic_clusters_lie_anywhere_inside_the_walls_without_touching() -> None
         neighbours.append(len(cubes) - 1)
     assert min(wall_gaps) < 0.04  # flush against a wall (the old 11 cm margin never was)
     assert max(neighbours) >= 7 and min(neighbours) <= 2  # a full ring, and a wall taking a neighbour's place
+
+
+@pytest.mark.parametrize("wall", ["side", "corner"])
+def test_a_cubic_target_against_a_wall_sits_square_and_flush(wall: str) -> None:
+    from pushgraspthrow.sim.layout import WORKSPACE
+    from pushgraspthrow.sim.scenario import CUBE_HALF, draw_cubic
+
+    rng = np.random.default_rng(4)
+    for _ in range(10):
+        scenario = draw_cubic(rng, wall=wall)
+        target = scenario.objects[scenario.target_index]
+        x, y = target.pos[:2]
+        gaps = np.array([x - WORKSPACE[0], WORKSPACE[1] - x, y - WORKSPACE[2], WORKSPACE[3] - y]) - CUBE_HALF
+        assert (gaps < 0.008).sum() == (1 if wall == "side" else 2) and gaps.min() > 0.0  # flush, not through
+        settled = WorkCell(scenario, robot="gripper")
+        settled.run_for(0.3)
+        assert all(in_workspace(p[:2]) for p in settled.object_positions())
+    with pytest.raises(ScenarioError, match="wall: expected one of"):
+        draw_cubic(rng, wall="ceiling")

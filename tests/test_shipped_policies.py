@@ -75,7 +75,7 @@ def test_the_shipped_push_value_map_scores_the_candidates_on_the_full_arm() -> N
     from pushgraspthrow.eval.push import policy_env_config
     from pushgraspthrow.policies.push import make_push_policy
     from pushgraspthrow.provenance import policy_sha256
-    from pushgraspthrow.pushing.candidates import N_CANDIDATES
+    from pushgraspthrow.pushing.candidates import n_candidates
 
     shipped = shipped_path("push", "qmap")
     meta = json.loads(shipped.with_suffix(".json").read_text())
@@ -85,7 +85,7 @@ def test_the_shipped_push_value_map_scores_the_candidates_on_the_full_arm() -> N
     env = PushGraspEnv(config)
     policy = make_push_policy("qmap", env)
     actions = [int(policy(env.reset(seed=seed)[0])) for seed in (1, 2)]
-    assert all(0 <= a < N_CANDIDATES for a in actions) and actions[0] != actions[1]
+    assert all(0 <= a < n_candidates(False) for a in actions) and actions[0] != actions[1]
     record = Path(__file__).resolve().parents[1] / "results/task1/qmap/push_qmap_seed0"
     assert meta["config"] == yaml.safe_load((record / "config.yaml").read_text())
     progress = json.loads((record / "progress.json").read_text())

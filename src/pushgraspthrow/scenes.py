@@ -29,15 +29,17 @@ def sample_cubic(
     basket: BasketSpec | None = None,
     n_distractors: int | None = None,
     ungraspable: bool = True,
+    wall: str | None = None,
 ) -> Scenario:
     """The paper's cubic training scenario (:func:`~pushgraspthrow.sim.scenario.draw_cubic`),
     initially ungraspable: with ``ungraspable`` (default) a scene whose target is
     graspable at the robot's first look by the paper's or the pipeline's criterion
     (:mod:`pushgraspthrow.grasping.first_look`) is drawn again from the same generator, so the
-    same generator state always gives the same scene.
+    same generator state always gives the same scene. ``wall``: the target against a wall or in a corner
+    (``draw_cubic``).
     """
     for _ in range(MAX_CUBIC_DRAWS):
-        scenario = draw_cubic(rng, basket, n_distractors)
+        scenario = draw_cubic(rng, basket, n_distractors, wall)
         if not ungraspable or not _graspable_at_first_look(scenario):
             return scenario
     raise ConfigError(f"no initially ungraspable cubic scene in {MAX_CUBIC_DRAWS} draws")
@@ -47,6 +49,16 @@ def _graspable_at_first_look(scenario: Scenario) -> bool:
     # the gripper-only cell looks as the arm's does (the robot is out of view and touches nothing: the
     # same qualities, tests/test_training_sim.py), at a fraction of the cost
     return first_look(scenario, robot="gripper").graspable
+
+
+def _cubic_by_walls(rng: np.random.Generator) -> Scenario:
+    """A cubic scene, its target against a wall or in a corner with ``WALL_SHARES``' odds."""
+    u, wall = rng.random(), None
+    if u < WALL_SHARES["side"]:
+        wall = "side"
+    elif u < WALL_SHARES["side"] + WALL_SHARES["corner"]:
+        wall = "corner"
+    return sample_cubic(rng, wall=wall)
 
 
 def sample_task3(rng: np.random.Generator) -> Scenario:
@@ -96,13 +108,16 @@ def _settled_pile(rng: np.random.Generator, visibility: str, fast: bool) -> Scen
 
 
 #: Scene distributions a PushGrasp-v0 episode can be drawn from (``scene_sampler``).
-SCENE_KINDS = ("cubic", "piles", "mixed", "training")
+SCENE_KINDS = ("cubic", "piles", "mixed", "training", "training-walls")
+#: ``training-walls``: the share of its cubic scenes with the target against a wall, and in a corner
+WALL_SHARES = {"side": 0.2, "corner": 0.1}
 
 
 def scene_sampler(kind: str) -> Callable[[np.random.Generator], Scenario]:
     """A sampler of scenes of ``kind``: ``cubic`` (the paper's training scenes), ``piles`` (a
     pile with its target's visibility class drawn uniformly), ``mixed`` (either, even odds) or
-    ``training`` (a cubic scene or a :func:`sample_training_pile`, even odds)."""
+    ``training`` (a cubic scene or a :func:`sample_training_pile`, even odds) or ``training-walls``
+    (as ``training``, but ``WALL_SHARES`` of its cubic scenes have the target against a wall or in a corner)."""
     if kind not in SCENE_KINDS:
         raise ConfigError(f"scenes: expected one of {SCENE_KINDS}, got {kind!r}")
 
@@ -115,4 +130,6 @@ def scene_sampler(kind: str) -> Callable[[np.random.Generator], Scenario]:
         return pile
     if kind == "training":
         return lambda rng: sample_cubic(rng) if rng.random() < 0.5 else sample_training_pile(rng)
+    if kind == "training-walls":
+        return lambda rng: _cubic_by_walls(rng) if rng.random() < 0.5 else sample_training_pile(rng)
     return lambda rng: sample_cubic(rng) if rng.random() < 0.5 else pile(rng)

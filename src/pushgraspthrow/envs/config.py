@@ -47,6 +47,7 @@ class PushGraspConfig:
     sim: str = "full"
     time_in_state: bool = False
     heightmap_in_state: bool = False
+    drags: bool = False
 
     def __post_init__(self) -> None:
         for name, allowed in (
@@ -58,7 +59,7 @@ class PushGraspConfig:
         ):
             if getattr(self, name) not in allowed:
                 raise ConfigError(f"{name}: expected one of {allowed}, got {getattr(self, name)!r}")
-        for name in ("jaw_check", "time_in_state", "heightmap_in_state"):
+        for name in ("jaw_check", "time_in_state", "heightmap_in_state", "drags"):
             if not isinstance(getattr(self, name), bool):
                 raise ConfigError(f"{name}: expected true or false, got {getattr(self, name)!r}")
         if self.state == "candidates" and (self.time_in_state or self.heightmap_in_state):
@@ -66,6 +67,8 @@ class PushGraspConfig:
                 "state 'candidates' shows the push budget and the heights itself: "
                 "time_in_state and heightmap_in_state must be false"
             )
+        if self.drags and self.action != "candidates":
+            raise ConfigError(f"drags: only with action 'candidates' (the candidate set), got action={self.action!r}")
         if (self.state == "candidates") != (self.action == "candidates"):
             raise ConfigError(
                 f"state and action 'candidates' go together (the image the candidates are placed on), "

@@ -56,7 +56,7 @@ can raise step by step (the same without the jaw check).
 | ``config`` | ``"paper"`` | a ``PushGraspConfig`` (``envs.config``) or a preset name: ``"paper"``, ``"evaluated"`` |
 | ``state`` | ``"paper"`` | ``"paper"`` (2511 numbers), ``"crop"`` (523) or ``"candidates"``: see Observation space |
 | ``action`` | ``"paper"`` | ``"paper"``, ``"target"``, ``"residual"`` or ``"candidates"``: see Action space |
-| ``scenes`` | ``"cubic"`` | where episodes start: ``"cubic"``, ``"piles"``, ``"mixed"`` or ``"training"`` (Starting state) |
+| ``scenes`` | ``"cubic"`` | where episodes start: ``"cubic"``, ``"piles"``, ``"mixed"``, ``"training"`` or ``"training-walls"`` (Starting state) |
 | ``scenarios`` | None | fixed scenarios, cycled (instead of ``scenes``) |
 | ``sampler`` | None | a ``Generator -> Scenario`` callable (instead of ``scenes``) |
 | ``max_pushes`` | 5 | push budget of an episode (the paper's 5) |
@@ -69,6 +69,7 @@ can raise step by step (the same without the jaw check).
 | ``grasp_net`` | the shipped network | a ``(heightmap, mask) -> GraspMaps`` callable |
 | ``primitive_config`` | None | the motion primitives' settings (``sim.primitives.PrimitiveConfig``) |
 | ``time_in_state`` | False | the observation ends with the pushes made over ``max_pushes`` |
+| ``drags`` | False | ``action="candidates"`` only: the candidate set has drags too (``pushing.candidates``) |
 | ``heightmap_in_state`` | False | then the 50 x 50 heightmap [dm] (for a critic: ``rl.policies`` keeps it from the paper-state actor) |
 | ``render_mode`` | None | ``"rgb_array"``: ``render()`` draws the overview camera |
 | ``perturbations`` | None | a ``perturb.Perturbations``: the camera's, the calibration's, the arm's and the physics' errors |
@@ -82,9 +83,9 @@ the proposed start is shifted by a0, a1 * 1.5 cm along x, y, the direction turne
 and the length changed by a3 * 2 cm (kept within 2-20 cm). The push starts 2.5 cm above the table.
 Finite values outside [-1, 1] are clipped (``info["action_clipped"]`` says so); NaN/inf or a wrong
 count raise ``ActionError`` (``envs.actions``, the same in every env). ``candidates``:
-``Discrete(8192)``, the candidate's index (``pushing.candidates.candidate_push``, at its own
-height); anything but an integer in range raises ``ActionError``. When the target is not visible,
-"the target" is the centroid of everything seen (the robot pushes the pile and looks again).
+``Discrete(8192)`` (with ``drags``: ``Discrete(12288)``), the candidate's index
+(``pushing.candidates.candidate_push``, at its own height, or a drag); anything but an integer in range
+raises ``ActionError``. When the target is not visible, "the target" is the centroid of everything seen (the robot pushes the pile and looks again).
 
 ## Observation space
 ``paper``: 2500 grasp qualities (the 50 x 50 map, row-major, rows along world x) followed by 11
@@ -122,7 +123,8 @@ step's reward by term (``push``, ``grasp``, ``target_out_of_workspace``, ``unsta
 (default; the paper's training scenes, a target cube boxed in by cubes), ``"piles"`` (a pile of
 10 household-like objects, target fully / partially visible or hidden with equal odds; ~4 s to
 drop and settle), ``"mixed"`` (either, even odds) or ``"training"`` (a cubic scene or a pile settled in
-the fast simulator, of whatever visibility it settles into, even odds; ~0.8 s a reset). Then settled for 0.3 s, arm at home.
+the fast simulator, of whatever visibility it settles into, even odds; ~0.8 s a reset) or ``"training-walls"``
+(the same, with 30% of its cubic targets against a wall or in a corner: ``scenes.WALL_SHARES``). Then settled for 0.3 s, arm at home.
 
 ## Episode end
 Success and the workspace check come from :meth:`PushGraspEnv.evaluate` (the simulator's state: is the
@@ -233,7 +235,7 @@ class PushGraspEnv(gym.Env):
         low, high = low.astype(np.float32), high.astype(np.float32)
         self.observation_space = gym.spaces.Box(low, high, dtype=np.float32)
         if c.action == "candidates":
-            self.action_space = gym.spaces.Discrete(candidates.N_CANDIDATES)
+            self.action_space = gym.spaces.Discrete(candidates.n_candidates(c.drags))
             shape = (len(candidates.CHANNELS), candidates.CROP, candidates.CROP)
             self.observation_space = gym.spaces.Box(0, 255, shape, np.uint8)
         self.cell: WorkCell | None = None
@@ -284,7 +286,7 @@ class PushGraspEnv(gym.Env):
         if self.cell is None:
             raise ConfigError("PushGrasp-v0: call reset() before step()")
         if self.action_kind == "candidates":
-            a, clipped = discrete_action(action, candidates.N_CANDIDATES, "PushGrasp-v0"), False
+            a, clipped = discrete_action(action, int(self.action_space.n), "PushGrasp-v0"), False
         else:
             a, clipped = clip_action(action, 4, "PushGrasp-v0")
         try:
@@ -420,7 +422,7 @@ class PushGraspEnv(gym.Env):
     def push_from_action(self, a: np.ndarray) -> Push:
         """The push (start point, direction [rad], length [m]) for a clipped action (module docstring)."""
         if self.action_kind == "candidates":
-            return candidates.candidate_push(int(a), self.view)
+            return candidates.candidate_push(int(a), self.view, self.config.drags)
         if self.action_kind == "paper":
             x0, x1, y0, y1 = WORKSPACE
             point = np.array([x0 + (a[0] + 1) / 2 * (x1 - x0), y0 + (a[1] + 1) / 2 * (y1 - y0), PUSH_Z])

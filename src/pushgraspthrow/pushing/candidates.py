@@ -3,8 +3,10 @@
 The learned push-value map (``--algo qmap``, :mod:`pushgraspthrow.rl.qmap`) scores every candidate at
 once, as VPG (Zeng et al. 2018) scores a push per pixel and direction. A candidate is a straight push
 of ``PUSH_LENGTH`` in one of ``DIRECTIONS`` directions, starting at one of ``GRID`` x ``GRID`` points
-``PITCH`` apart around the target, at one of two heights: ``PUSH_Z`` over the table (to push what
-stands on it) or just over the target's top (to sweep off what lies on it, as a cover).
+``PITCH`` apart around the target, of one of ``KINDS``: a push ``PUSH_Z`` over the table (of what
+stands on it), a sweep just over the target's top (of what lies on it, as a cover) and, where the set
+has drags, a drag (the closed jaws pressed on what lies under the start point pull it along: what
+stands flush against a wall, whose free faces all look away from where it must go, moves only so).
 
 The image is a ``CROP`` x ``CROP`` window of the 8 mm maps (``grasping.maps.POLICY_MAP_SIZE``) centred on
 the map corner nearest the target (or, when it is hidden, on what is seen): heights [mm], the target's
@@ -12,8 +14,8 @@ mask, the grasp network's quality, the workspace (1 inside the walls) and the sh
 used, each as uint8. Each start point is the centre of a 2 x 2 block of image cells, so a network that
 halves the image's resolution lands on the start grid exactly.
 
-Index of a candidate: ``((direction * N_HEIGHTS + height) * GRID + row) * GRID + col``, rows along
-world x and columns along world y, as the heightmap's.
+Index of a candidate: ``((direction * n_kinds + kind) * GRID + row) * GRID + col``, rows along world x
+and columns along world y, as the heightmap's; ``n_kinds`` is 2 without drags (8192 candidates), 3 with.
 """
 
 from __future__ import annotations
@@ -28,7 +30,7 @@ from pushgraspthrow.pushing.view import View
 from pushgraspthrow.sim.layout import WORKSPACE
 
 DIRECTIONS = 16  #: push directions, 22.5 deg apart (a multiple of 4: the network shares weights over 90 deg turns)
-N_HEIGHTS = 2  #: push heights: over the table, over the target's top
+KINDS = ("push", "sweep", "drag")  #: what a candidate does from its start point (a set without drags: the first two)
 GRID = 16  #: start points per side
 CROP = 2 * GRID  #: image side [8 mm cells]
 CELL = (WORKSPACE[1] - WORKSPACE[0]) / POLICY_MAP_SIZE  #: image cell [m] (8 mm)
@@ -36,7 +38,17 @@ PITCH = 2 * CELL  #: spacing of the start points [m] (1.6 cm; they span +-12 cm)
 PUSH_LENGTH = 0.10  #: every candidate's length [m]
 SWEEP_CLEARANCE = 0.008  #: a sweep's fingertips pass this far above the target's top [m]
 CHANNELS = ("height_mm", "target", "quality", "workspace", "pushes_made")
-N_CANDIDATES = DIRECTIONS * N_HEIGHTS * GRID * GRID
+PER_KIND = DIRECTIONS * GRID * GRID  #: candidates of each kind
+
+
+def n_kinds(drags: bool) -> int:
+    """How many kinds a candidate set has, with or without drags."""
+    return len(KINDS) if drags else len(KINDS) - 1
+
+
+def n_candidates(drags: bool) -> int:
+    """The size of the candidate set, with or without drags (8192 without, 12288 with)."""
+    return n_kinds(drags) * PER_KIND
 
 
 def crop_origin(view: View) -> np.ndarray:
@@ -68,20 +80,25 @@ def observation(view: View, pushes_made: int, max_pushes: int) -> np.ndarray:
     return np.rint(np.stack([*crops, used])).clip(0, 255).astype(np.uint8)
 
 
-def candidate(index: int) -> tuple[int, int, int, int]:
-    """(direction, height, row, col) of a candidate index."""
-    if not 0 <= index < N_CANDIDATES:
-        raise ValueError(f"candidate index {index} outside 0..{N_CANDIDATES - 1}")
+def candidate(index: int, drags: bool = False) -> tuple[int, int, int, int]:
+    """(direction, kind, row, col) of a candidate index (``kind`` indexes ``KINDS``)."""
+    if not 0 <= index < n_candidates(drags):
+        raise ValueError(f"candidate index {index} outside 0..{n_candidates(drags) - 1}")
     rest, col = divmod(int(index), GRID)
     rest, row = divmod(rest, GRID)
-    direction, height = divmod(rest, N_HEIGHTS)
-    return direction, height, row, col
+    direction, kind = divmod(rest, n_kinds(drags))
+    return direction, kind, row, col
 
 
-def candidate_push(index: int, view: View) -> Push:
-    """The push a candidate index asks for in ``view``."""
-    direction, height, row, col = candidate(index)
+def candidate_push(index: int, view: View, drags: bool = False) -> Push:
+    """The push (or drag) a candidate index asks for in ``view``."""
+    direction, kind, row, col = candidate(index, drags)
     offset = (np.array([row, col]) - (GRID - 1) / 2) * PITCH
-    x, y = image_centre(view) + offset
-    z = PUSH_Z if height == 0 else max(PUSH_Z, view.target.height + FINGERTIP_BELOW_TCP + SWEEP_CLEARANCE)
-    return Push(np.array([x, y, z]), math.remainder(direction * 2 * math.pi / DIRECTIONS, 2 * math.pi), PUSH_LENGTH)
+    xy = image_centre(view) + offset
+    heading = math.remainder(direction * 2 * math.pi / DIRECTIONS, 2 * math.pi)
+    if KINDS[kind] == "drag":  # the jaws come down on whatever the map shows under the start point
+        grid = view.heightmap.grid
+        top = float(view.heightmap.height[tuple(grid.clipped_cell(xy))])
+        return Push(np.array([*xy, top]), heading, PUSH_LENGTH, drag=True)
+    z = PUSH_Z if KINDS[kind] == "push" else max(PUSH_Z, view.target.height + FINGERTIP_BELOW_TCP + SWEEP_CLEARANCE)
+    return Push(np.array([*xy, z]), heading, PUSH_LENGTH)

@@ -4,7 +4,7 @@ candidates of :mod:`pushgraspthrow.pushing.candidates`, learned by double DQN (S
 The network reads the target-centred image (heights, target mask, grasp quality, workspace, push budget)
 and gives a value to every candidate push at once: for each of the four quarter turns of the image it
 computes, on the turned image, the values of the pushes heading within that quarter (4 directions x 2
-heights per start point), and turns them back. A push is thus scored as the same push seen in a turned
+kinds per start point, 3 with drags), and turns them back. A push is thus scored as the same push seen in a turned
 scene would be, which physics honours and which makes each experience count four times (VPG rotates
 its input for the same reason). Two coordinate channels (where each cell lies from the image's centre,
 in the turned frame) tell the convolutions where the target is. Dilated convolutions give each start
@@ -24,18 +24,20 @@ from stable_baselines3.common.policies import BasePolicy
 from stable_baselines3.dqn.policies import DQNPolicy
 from torch import nn
 
-from pushgraspthrow.pushing.candidates import CHANNELS, CROP, DIRECTIONS, GRID, N_CANDIDATES, N_HEIGHTS
+from pushgraspthrow.pushing.candidates import CHANNELS, CROP, DIRECTIONS, GRID, PER_KIND, n_kinds
 
 QUARTERS = 4
 PER_QUARTER = DIRECTIONS // QUARTERS  #: directions per quarter turn (22.5 deg apart)
-BLOCK = PER_QUARTER * N_HEIGHTS * GRID * GRID  #: candidates per quarter turn
 
 
 class PushValueMap(nn.Module):
-    """(B, C, CROP, CROP) uint8 images -> (B, N_CANDIDATES) push values (module docstring)."""
+    """(B, C, CROP, CROP) uint8 images -> (B, kinds * PER_KIND) push values (module docstring); ``kinds``:
+    of the candidate set (2, or 3 with drags)."""
 
-    def __init__(self, width: int = 32) -> None:
+    def __init__(self, width: int = 32, kinds: int = n_kinds(False)) -> None:
         super().__init__()
+        self.kinds = kinds
+        self.block = PER_QUARTER * kinds * GRID * GRID  #: candidates per quarter turn
         inputs = len(CHANNELS) + 2
         self.trunk = nn.Sequential(
             nn.Conv2d(inputs, width // 2, 3, padding=1),
@@ -48,17 +50,17 @@ class PushValueMap(nn.Module):
             nn.ReLU(),
             nn.Conv2d(width, width, 3, padding=4, dilation=4),
             nn.ReLU(),
-            nn.Conv2d(width, PER_QUARTER * N_HEIGHTS, 1),
+            nn.Conv2d(width, PER_QUARTER * kinds, 1),
         )
         side = (torch.arange(CROP, dtype=torch.float32) - (CROP - 1) / 2) / (CROP / 2)
         self.register_buffer("coords", torch.stack(torch.meshgrid(side, side, indexing="ij")), persistent=False)
 
     def quarter(self, obs: torch.Tensor, k: int) -> torch.Tensor:
-        """(B, BLOCK) values of the pushes heading within quarter turn ``k`` (directions k * PER_QUARTER ..)."""
+        """(B, block) values of the pushes heading within quarter turn ``k`` (directions k * PER_QUARTER ..)."""
         x = torch.rot90(obs.float() / 255.0, -k, dims=(2, 3))  # directions k * 90 deg .. now read 0 ..
         x = torch.cat([x, self.coords.expand(x.shape[0], -1, -1, -1)], dim=1)
-        values = torch.rot90(self.trunk(x), k, dims=(2, 3))  # (B, PER_QUARTER * N_HEIGHTS, GRID, GRID), world frame
-        return values.reshape(x.shape[0], BLOCK)
+        values = torch.rot90(self.trunk(x), k, dims=(2, 3))  # (B, PER_QUARTER * kinds, GRID, GRID), world frame
+        return values.reshape(x.shape[0], self.block)
 
     def forward(self, obs: torch.Tensor) -> torch.Tensor:
         return torch.cat([self.quarter(obs, k) for k in range(QUARTERS)], dim=1)
@@ -67,11 +69,13 @@ class PushValueMap(nn.Module):
         """(B, 1) values of the candidates ``actions`` (B, 1): each image through the one turn its
         push's quarter needs (a quarter of :meth:`forward`'s work, for the loss's gradient)."""
         out = obs.new_zeros(actions.shape, dtype=torch.float32)
-        quarter = actions.reshape(-1) // BLOCK
+        quarter = actions.reshape(-1) // self.block
         for k in range(QUARTERS):
             rows = torch.nonzero(quarter == k).reshape(-1)
             if len(rows):
-                out = out.index_put((rows,), torch.gather(self.quarter(obs[rows], k), 1, actions[rows] - k * BLOCK))
+                out = out.index_put(
+                    (rows,), torch.gather(self.quarter(obs[rows], k), 1, actions[rows] - k * self.block)
+                )
         return out
 
 
@@ -80,10 +84,13 @@ class QMapNetwork(BasePolicy):
 
     def __init__(self, observation_space: spaces.Space, action_space: spaces.Discrete, width: int = 32) -> None:
         super().__init__(observation_space, action_space, normalize_images=False)
-        if int(action_space.n) != N_CANDIDATES:
-            raise ValueError(f"qmap: {N_CANDIDATES} candidate pushes, the env has {action_space.n} actions")
+        sizes = {n_kinds(d) * PER_KIND: n_kinds(d) for d in (False, True)}
+        if int(action_space.n) not in sizes:
+            raise ValueError(
+                f"qmap: {sorted(sizes)} candidate pushes (without, with drags), the env has {action_space.n}"
+            )
         self.width = width
-        self.q_net = PushValueMap(width)
+        self.q_net = PushValueMap(width, sizes[int(action_space.n)])
 
     def forward(self, obs: torch.Tensor) -> torch.Tensor:
         return self.q_net(obs)

@@ -335,7 +335,10 @@ def _cubes_touch(a: np.ndarray, yaw_a: float, b: np.ndarray, yaw_b: float, clear
 
 
 def draw_cubic(
-    rng: np.random.Generator, basket: BasketSpec | None = None, n_distractors: int | None = None
+    rng: np.random.Generator,
+    basket: BasketSpec | None = None,
+    n_distractors: int | None = None,
+    wall: str | None = None,
 ) -> Scenario:
     """One draw of the paper's cubic scene, graspable at the first look or not (the training
     scenes, :func:`pushgraspthrow.scenes.sample_cubic`, are the draws that are not).
@@ -345,11 +348,15 @@ def draw_cubic(
     cube too (what else leaves a diagonal grasp between two neighbours). The cluster has a random
     position and yaw anywhere in the workspace where the target fits: a neighbour that would cross a
     wall is left out, and the wall boxes the target in on that side. 0-3 free distractor cubes may
-    lie elsewhere."""
+    lie elsewhere. ``wall``: ``"side"`` puts the target square and flush (2-6 mm) against a wall drawn
+    uniformly, ``"corner"`` into a corner so (what no straight push opens: the rule drags there)."""
     x0, x1, y0, y1 = WORKSPACE
-    margin = CUBE_HALF * math.sqrt(2) + WALL_CLEARANCE  # the target fits at any yaw
-    centre = np.array([rng.uniform(x0 + margin, x1 - margin), rng.uniform(y0 + margin, y1 - margin)])
-    yaw = float(rng.uniform(-math.pi, math.pi))
+    if wall is None:
+        margin = CUBE_HALF * math.sqrt(2) + WALL_CLEARANCE  # the target fits at any yaw
+        centre = np.array([rng.uniform(x0 + margin, x1 - margin), rng.uniform(y0 + margin, y1 - margin)])
+        yaw = float(rng.uniform(-math.pi, math.pi))
+    else:
+        centre, yaw = _against_wall(rng, wall)
     axes = [np.array([math.cos(yaw + k * math.pi / 2), math.sin(yaw + k * math.pi / 2)]) for k in range(4)]
     open_side = int(rng.integers(4)) if rng.random() < 0.5 else None  # three sides blocked, or all four
     objects = [_cube("target", centre, yaw, TARGET_RGBA, rng)]
@@ -380,6 +387,27 @@ def draw_cubic(
             objects.append(_cube(f"cube{len(objects)}", xy, float(rng.uniform(-math.pi, math.pi)), rgba, rng))
             n_free -= 1
     return Scenario(objects=objects, target="target", basket=basket, name="cubic")
+
+
+WALLS = ("side", "corner")  #: where ``draw_cubic(wall=...)`` puts the target
+
+
+def _against_wall(rng: np.random.Generator, wall: str) -> tuple[np.ndarray, float]:
+    """A target centre and yaw square and flush against one wall (``side``) or two (``corner``)."""
+    if wall not in WALLS:
+        raise ScenarioError(f"wall: expected one of {WALLS} or None, got {wall!r}")
+    x0, x1, y0, y1 = WORKSPACE
+    yaw = float(rng.integers(4) * math.pi / 2 + rng.uniform(-0.05, 0.05))
+    reach = CUBE_HALF * (abs(math.cos(yaw)) + abs(math.sin(yaw)))  # the square cube's half extent along x and y
+    flush = [reach + rng.uniform(WALL_CLEARANCE, 0.006) for _ in range(2)]
+    sides = [int(rng.integers(4))] if wall == "side" else [int(rng.integers(2)), 2 + int(rng.integers(2))]
+    margin = CUBE_HALF * math.sqrt(2) + WALL_CLEARANCE
+    centre = np.array([rng.uniform(x0 + margin, x1 - margin), rng.uniform(y0 + margin, y1 - margin)])
+    for n, side in enumerate(sides):
+        axis, high = divmod(side, 2)  # 0, 1: the x walls (low, high); 2, 3: the y walls
+        low_edge, high_edge = ((x0, x1), (y0, y1))[axis]
+        centre[axis] = high_edge - flush[n] if high else low_edge + flush[n]
+    return centre, yaw
 
 
 def sample_basket(rng: np.random.Generator, reach: str = "near") -> BasketSpec:
