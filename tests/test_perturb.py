@@ -115,7 +115,9 @@ def test_a_perturbed_episode_is_deterministic_and_a_nominal_one_untouched() -> N
     assert np.array_equal(steps[0], steps[1])
     assert not np.array_equal(perturbed[0].reset(seed=12)[0], obs[2])
     with pytest.raises(ConfigError, match="perturbations"):
-        PushGraspEnv(perturbations="depth_noise")
+        PushGraspEnv(perturbations=["depth_noise"])
+    with pytest.raises(ConfigError, match="unknown perturbation 'sunlight'"):
+        PushGraspEnv(perturbations="sunlight")
 
 
 def test_throws_take_the_cubes_mass_and_friction_and_a_longer_latency() -> None:
@@ -185,3 +187,25 @@ def test_an_env_with_unseen_neighbours_runs_and_still_finds_its_target() -> None
     env.reset(seed=4)
     shapes = {o.shape for o in env.cell.scenario.objects[1:]}
     assert shapes - {"box"} and env.view.target.visible
+
+
+def test_domain_randomisation_is_the_perturbation_text_drawn_anew_each_episode() -> None:
+    import gymnasium as gym
+
+    from pushgraspthrow.perturb import active_levels
+    from pushgraspthrow.rl.config import TrainConfig
+
+    assert active_levels("latency") == Perturbations(latency=DEFAULT_LEVELS["latency"])
+    assert active_levels("") is None  # nothing named: the nominal cell
+    with pytest.raises(ConfigError, match="expected a Perturbations or its text"):
+        active_levels(3)
+    from importlib import resources
+
+    config = TrainConfig.load(resources.files("pushgraspthrow").joinpath("rl", "configs", "throw_ddpg-latency.yaml"))
+    env = gym.make("pushgraspthrow/Throw-v0", **config.env_kwargs).unwrapped
+    env.reset(seed=0)
+    latencies = [env.reset()[1]["latency"] for _ in range(40)]  # unseeded resets, as in training
+    assert max(latencies) > 0.06 and len(set(latencies)) == 40  # beyond the nominal 0-50 ms, each its own
+    nominal = gym.make("pushgraspthrow/Throw-v0").unwrapped
+    nominal.reset(seed=0)
+    assert max(nominal.reset()[1]["latency"] for _ in range(40)) <= 0.05

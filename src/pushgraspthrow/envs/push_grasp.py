@@ -72,7 +72,7 @@ can raise step by step (the same without the jaw check).
 | ``drags`` | False | ``action="candidates"`` only: the candidate set has drags too (``pushing.candidates``) |
 | ``heightmap_in_state`` | False | then the 50 x 50 heightmap [dm] (for a critic: ``rl.policies`` keeps it from the paper-state actor) |
 | ``render_mode`` | None | ``"rgb_array"``: ``render()`` draws the overview camera |
-| ``perturbations`` | None | a ``perturb.Perturbations``: the camera's, the calibration's, the arm's and the physics' errors |
+| ``perturbations`` | None | a ``perturb.Perturbations`` or its text (a training config's domain randomisation) |
 
 ## Action space
 ``Box(-1, 1, (4,), float32)``. ``paper``: push start x, y (mapped onto the workspace), push
@@ -199,7 +199,7 @@ class PushGraspEnv(gym.Env):
         grasp_net: Callable[..., GraspMaps] | None = None,
         primitive_config: PrimitiveConfig | None = None,
         render_mode: str | None = None,
-        perturbations: Perturbations | None = None,
+        perturbations: Perturbations | str | None = None,
         **settings: Any,
     ) -> None:
         """``config``: a :class:`~pushgraspthrow.envs.config.PushGraspConfig` or a preset's name

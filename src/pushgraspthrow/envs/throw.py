@@ -14,7 +14,7 @@
 | ``residual_scale`` | (0.3, 0.3, 0.3, 0.3) | full-scale residuals on (j_i [rad], j_f [rad], tau [s], t_r [s]) |
 | ``baskets`` | None | fixed baskets, cycled (instead of the ranges); their size is ``basket_half_size`` |
 | ``render_mode`` | None | ``"rgb_array"``: ``render()`` draws the throw |
-| ``perturbations`` | None | a ``perturb.Perturbations``: the cube's ``mass`` and ``friction``, the release ``latency`` |
+| ``perturbations`` | None | a ``perturb.Perturbations`` (or its text): the object's ``mass``, ``friction``, release ``latency`` |
 | ``objects`` | ``"cube"`` | ``"cube"`` (the paper's) or ``"household"``: a sponge, block, can or ball, drawn per episode |
 | ``grasp_offset`` | 0.0 | the grasp lands up to this far [m] off the object's centre along the pads (uniform per episode) |
 | ``grasp_turn_deg`` | 0.0 | and turned by up to this much [deg] from across the object's narrower side |
@@ -139,7 +139,7 @@ class ThrowEnv(gym.Env):
         residual_scale: tuple[float, float, float, float] = RESIDUAL_SCALE,
         baskets: list[BasketSpec] | None = None,
         render_mode: str | None = None,
-        perturbations: Perturbations | None = None,
+        perturbations: Perturbations | str | None = None,
         objects: str = "cube",
         grasp_offset: float = 0.0,
         grasp_turn_deg: float = 0.0,

@@ -28,11 +28,14 @@ PERTURBATION_STREAM = 0x5EED
 
 def active_levels(perturbations: object) -> Perturbations | None:
     """An env's ``perturbations=`` argument: the levels if any is on, None for the nominal cell (or none
-    given); anything else is a ConfigError."""
+    given). Text names them as ``--perturb`` does (``"latency,mass=1.5"``: a training config's domain
+    randomisation, drawn anew each episode); anything else is a ConfigError."""
     if perturbations is None:
         return None
+    if isinstance(perturbations, str):
+        perturbations = Perturbations.parse(perturbations)
     if not isinstance(perturbations, Perturbations):
-        raise ConfigError(f"perturbations: expected a Perturbations, got {type(perturbations).__name__}")
+        raise ConfigError(f"perturbations: expected a Perturbations or its text, got {type(perturbations).__name__}")
     return perturbations if perturbations.active else None
 
 
