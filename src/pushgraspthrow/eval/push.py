@@ -72,10 +72,12 @@ def _run_env_kwargs(run: Path) -> dict[str, Any]:
 
 
 #: What of a training run's env_kwargs an evaluation keeps where the provenance predates the whole
-#: ``env_config``: what shapes the policy's observations and the grasp decision.
+#: ``env_config`` (or a run still going, which writes it at its end): what shapes the policy's observations,
+#: its actions and the grasp decision.
 LEGACY_ENV_KEYS = (
     "state",
     "action",
+    "drags",
     "jaw_check",
     "grasp_threshold",
     "beta",
