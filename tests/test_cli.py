@@ -81,7 +81,7 @@ def test_demo_throws_with_the_shipped_policy_and_writes_video_and_picture(tmp_pa
     assert frame.shape[:2] == (360, 480 + 720)  # camera view + perception panel (heightmap, grasp map)
     assert frame[:, 480:].std() > 10  # the panel shows something, not a blank
     assert text.strip().splitlines()[-1].startswith("success:")
-    assert "throw (sac" in text and "throw ok" in text
+    assert "throw (ddpg" in text and "throw ok" in text
     assert ("push 1:" in text or "drag 1:" in text) and "grasp: ok" in text
     moves = {kind: sum(f"-> {kind} " in line for line in text.splitlines()) for kind in ("push", "drag")}
     summary = text.strip().splitlines()[-1]  # the summary counts pushes and drags apart

@@ -21,6 +21,23 @@ def test_shipped_throw_policy_beats_the_kernel(algo: str) -> None:
 
 
 @pytest.mark.parametrize("algo", ["sac", "ddpg"])
+def test_the_household_throw_policy_reads_the_informed_state_and_throws_household_objects(algo: str) -> None:
+    from pushgraspthrow.policies.throw import pipeline_thrower, shipped_throw_path
+    from pushgraspthrow.weights import load_sb3
+
+    path = shipped_throw_path(algo, "informed")
+    meta = json.loads(path.with_suffix(".json").read_text())
+    assert meta["algo"] == algo and meta["config"]["env_kwargs"]["objects"] == "household"
+    assert meta["config"]["env_kwargs"]["state"] == "informed" and meta["git"]
+    assert load_sb3(path, algo).observation_space.shape == (16,)  # the paper's 10 numbers and 6 measured
+    assert pipeline_thrower(algo).state == "informed" and pipeline_thrower("kernel").state == "paper"
+    settings = {"objects": "household", "grasp_offset": 0.01, "grasp_turn_deg": 15, "state": "informed"}
+    report = evaluate_task2([algo, "kernel"], episodes=30, seed=500, throw_env=settings)
+    learned, kernel = (r["success_rate"] for r in report["results"])
+    assert learned >= 0.85 and learned > kernel + 0.2
+
+
+@pytest.mark.parametrize("algo", ["sac", "ddpg"])
 def test_shipped_push_policy_acts_in_the_paper_mdp_with_no_rule_inside(algo: str) -> None:
     import numpy as np
 

@@ -23,12 +23,10 @@ def _demo(args: argparse.Namespace) -> int:
     from pushgraspthrow.perception.camera import RayCastCamera
     from pushgraspthrow.pipeline import run_pipeline
     from pushgraspthrow.policies.push import make_push_policy
-    from pushgraspthrow.policies.throw import make_throw_policy
+    from pushgraspthrow.policies.throw import PIPELINE_THROW, pipeline_thrower
     from pushgraspthrow.scenes import sample_cubic
     from pushgraspthrow.sim.cell import WorkCell
     from pushgraspthrow.sim.scenario import Scenario, sample_basket
-    from pushgraspthrow.throwing.controller import ThrowController
-    from pushgraspthrow.throwing.kernel import ThrowKernel
     from pushgraspthrow.viz import SlowMotionThrows, VideoRecorder, perception_panel, save_topdown
     from pushgraspthrow.weights import shipped_path
 
@@ -42,9 +40,9 @@ def _demo(args: argparse.Namespace) -> int:
         raise PgtError("the demo needs a scenario with a basket (add a 'basket' entry to the file)")
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
-    kernel = ThrowKernel.load()
+    args.throw_policy = args.throw_policy or PIPELINE_THROW
     throw_env = gym.make("pushgraspthrow/Throw-v0").unwrapped if args.throw_policy == "ballistic" else None
-    thrower = ThrowController(make_throw_policy(args.throw_policy, throw_env), kernel)
+    thrower = pipeline_thrower(args.throw_policy, throw_env)
     if not args.no_video:
         thrower = SlowMotionThrows(thrower)  # the flight at a quarter speed in the video
     push_name = args.push_policy or ("sac" if shipped_path("push", "sac").is_file() else "heuristic")
@@ -562,8 +560,8 @@ def build_parser() -> argparse.ArgumentParser:
     demo.add_argument(
         "--throw-policy",
         choices=["sac", "ddpg", "ballistic", "kernel"],
-        default="sac",
-        help="throw policy for a far basket (default: the shipped SAC policy)",
+        help="throw policy for a far basket (default: the pipeline's, ddpg; a learned one throws with its "
+        "weights learned on household objects, reading what the robot measured of what it holds)",
     )
     demo.add_argument(
         "--seed",
@@ -686,7 +684,7 @@ def build_parser() -> argparse.ArgumentParser:
         "cubic: the training distribution, task1: ten fixed cubic scenes, piles: 10 household objects "
         "with the target fully / partially visible / hidden; --episodes per scene or class); "
         "task3: the same, then throw the target into a basket beyond reach (PushGraspThrow-v0, shipped "
-        "SAC throw policy); task3-piles: the piles of the same seeds, thrown likewise; "
+        "household DDPG throw policy); task3-piles: the piles of the same seeds, thrown likewise; "
         "task2: throw into a randomly placed basket (Throw-v0); grasp-isolated / grasp-clutter: "
         "execute the top-ranked grasp on one / six household-like objects; robustness: one push policy "
         "on the --over suite's episodes, nominally and under each --perturb perturbation alone (default: "

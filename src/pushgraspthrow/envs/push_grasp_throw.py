@@ -4,9 +4,10 @@ beyond the arm's reach (or place it into a reachable one).
 ``pushgraspthrow/PushGraspThrow-v0`` is :class:`~pushgraspthrow.envs.push_grasp.PushGraspEnv`
 (same observation, actions, push-or-grasp rule and configurations) whose episodes go on after a
 successful grasp: the object is delivered to the scenario's basket by a
-:class:`~pushgraspthrow.throwing.controller.ThrowController` (default: the shipped SAC throw
-policy on the shipped kernel) when the basket is out of reach, or placed into it otherwise. The
-push policy is what is learned here; the throw is part of the environment.
+:class:`~pushgraspthrow.throwing.controller.ThrowController` (default: the shipped DDPG throw
+policy learned on household objects, reading the informed state, on the shipped kernel) when the
+basket is out of reach, or placed into it otherwise. The push policy is what is learned here; the
+throw is part of the environment.
 
 Starting state: like PushGrasp-v0, but the default sampler draws a cubic scene with a basket
 beyond reach (1.0-1.6 m, within +-25 deg, see :func:`~pushgraspthrow.sim.scenario.sample_basket`);
@@ -15,8 +16,8 @@ gripper-release latency of each throw is drawn uniformly from ``latency`` (defau
 in Throw-v0).
 
 Grasp: as PushGrasp-v0, but centred within ``THROW_GRASP_CORE`` (0.35) of the target's equivalent
-radius of its middle by default, not PushGrasp-v0's 0.6: the throw policy learned to throw a cube
-held at its middle, and a cube held off it flies off course (RESULTS.md, Task 3).
+radius of its middle by default, not PushGrasp-v0's 0.6: the paper-configuration throw policy learned
+to throw a cube held at its middle, and a cube held off it flies off course (RESULTS.md, Task 3).
 
 Arguments: PushGrasp-v0's (its defaults, but ``sampler``: the Task 3 scenes above and ``grasp_core``:
 ``THROW_GRASP_CORE``; ``sim`` must be ``"full"``), and
@@ -45,17 +46,17 @@ from pushgraspthrow.scenes import sample_task3
 from pushgraspthrow.sim.primitives import PrimitiveConfig
 from pushgraspthrow.throwing.controller import ThrowController
 from pushgraspthrow.throwing.held import known_numbers, seen_extent
-from pushgraspthrow.throwing.kernel import ThrowKernel
 
 #: Grasps for a throw are centred closer to the target's middle than PushGrasp-v0's (docstring).
 THROW_GRASP_CORE = 0.35
 
 
 def shipped_thrower() -> ThrowController:
-    """The shipped SAC throw policy on the shipped kernel."""
-    from pushgraspthrow.weights import as_policy, load_sb3, shipped_path
+    """The pipeline's throw policy (``policies.throw.PIPELINE_THROW``, learned on household objects, reading
+    the informed state) on the shipped kernel."""
+    from pushgraspthrow.policies.throw import pipeline_thrower
 
-    return ThrowController(as_policy(load_sb3(shipped_path("throw", "sac"), "sac")), ThrowKernel.load())
+    return pipeline_thrower()
 
 
 class PushGraspThrowEnv(PushGraspEnv):

@@ -155,7 +155,7 @@ def play_task2(
     files = policy_files or {}
     for algo in algos:  # unknown names and unreadable files fail here, before any work starts
         if algo != "ballistic":
-            make_throw_policy(algo, None, files.get(algo))
+            make_throw_policy(algo, None, files.get(algo), settings.get("state"))
     results, all_records = [], {}
     for algo in algos:
         t0 = time.perf_counter()

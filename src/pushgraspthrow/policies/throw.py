@@ -1,7 +1,9 @@
 """Throw policies for Task 2: each maps a Throw-v0 observation to an action (the residual on the
 taught kernel).
 
-``sac`` / ``ddpg``: SB3 models (shipped as ``policies/throw_<algo>.zip``, or given files); ``kernel``:
+``sac`` / ``ddpg``: SB3 models (shipped as ``policies/throw_<algo>.zip``, learned in the paper's configuration,
+and ``policies/throw_<algo>-household.zip``, learned on household objects with the informed state: the
+pipeline's; or given files); ``kernel``:
 the taught kernel as it is (the zero residual); ``ballistic``: the projectile-motion baseline
 :class:`BallisticThrower`.
 
@@ -27,10 +29,12 @@ from pushgraspthrow.sim.cell import JOINT_SPEED_LIMIT
 from pushgraspthrow.sim.primitives import SHOULDER
 from pushgraspthrow.sim.scenario import BasketSpec
 from pushgraspthrow.sim.trajectory import MIN_JERK_PEAK, min_jerk
+from pushgraspthrow.throwing.kernel import ThrowKernel
 from pushgraspthrow.weights import Policy, as_policy, load_sb3, shipped_path
 
 if TYPE_CHECKING:
     from pushgraspthrow.envs.throw import ThrowEnv
+    from pushgraspthrow.throwing.controller import ThrowController
 
 #: Policy names: learned (shipped as policies/throw_<name>.zip) and the two baselines.
 LEARNED = ("sac", "ddpg")
@@ -45,9 +49,25 @@ def kernel_throw(obs: np.ndarray) -> np.ndarray:
     return np.zeros(4, dtype=np.float32)
 
 
-def make_throw_policy(name: str, env: ThrowEnv | None = None, policy_file: str | Path | None = None) -> Policy:
+#: The shipped weights of a learned throw policy by the Throw-v0 state it reads: the paper's 10 numbers
+#: (trained on the paper's cube held at its middle) or the informed state (trained on household objects
+#: held where the grasp landed; issue #39).
+SHIPPED_BY_STATE = {"paper": "{algo}", "informed": "{algo}-household"}
+
+
+def shipped_throw_path(algo: str, state: str = "paper") -> Path:
+    """The shipped weights of learned throw policy ``algo`` for Throw-v0 state ``state``."""
+    if state not in SHIPPED_BY_STATE:
+        raise ConfigError(f"throw state: expected one of {tuple(SHIPPED_BY_STATE)}, got {state!r}")
+    return shipped_path("throw", SHIPPED_BY_STATE[state].format(algo=algo))
+
+
+def make_throw_policy(
+    name: str, env: ThrowEnv | None = None, policy_file: str | Path | None = None, state: str | None = None
+) -> Policy:
     """The ``obs -> action`` callable for a throw policy name; ``ballistic`` needs the (unwrapped)
-    Throw env it calibrates on, a learned name reads ``policy_file`` or the shipped weights."""
+    Throw env it calibrates on, a learned name reads ``policy_file`` or the shipped weights for ``state``
+    (default: the env's, else the paper's)."""
     if name == "kernel":
         return kernel_throw
     if name == "ballistic":
@@ -55,8 +75,24 @@ def make_throw_policy(name: str, env: ThrowEnv | None = None, policy_file: str |
             raise ConfigError("the ballistic throw policy needs the Throw env it calibrates on")
         return BallisticThrower(env)
     if name in LEARNED:
-        return as_policy(load_sb3(policy_file or shipped_path("throw", name), name, env))
+        state = state or (env.state if env is not None else "paper")
+        return as_policy(load_sb3(policy_file or shipped_throw_path(name, state), name, env))
     raise ConfigError(f"throw policy: expected one of {POLICIES}, got {name!r}")
+
+
+#: The pipeline's throw policy: of the two learned on household objects, the one that landed more of them
+#: (RESULTS.md, issue #39: DDPG 96.0%, SAC 94.0% of 500 fresh household throws; both 100% of cubes).
+PIPELINE_THROW = "ddpg"
+
+
+def pipeline_thrower(name: str = PIPELINE_THROW, env: ThrowEnv | None = None) -> ThrowController:
+    """The throw of the pipeline (PushGraspThrow-v0, ``pgt demo``) for a throw policy name: a learned one
+    with its household weights and the informed state (what the robot measured of what it holds), a
+    baseline with the paper's; ``env``: the Throw env the ballistic baseline calibrates on."""
+    from pushgraspthrow.throwing.controller import ThrowController
+
+    state = "informed" if name in LEARNED else "paper"
+    return ThrowController(make_throw_policy(name, env, state=state), ThrowKernel.load(), state=state)
 
 
 class BallisticThrower:

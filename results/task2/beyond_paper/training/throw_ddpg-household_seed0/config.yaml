@@ -35,3 +35,8 @@ checkpoint_every: 1000
 torch_threads: 1
 n_envs: 1
 bootstrap_truncation: true
+exploration_fraction: 0.1
+exploration_initial_eps: 1.0
+exploration_final_eps: 0.05
+n_steps: 1
+qmap_width: 32
