@@ -83,7 +83,7 @@ def test_the_shipped_push_policy_is_the_training_run_results_md_reports(algo: st
 
 def test_the_shipped_push_value_map_scores_the_candidates_on_the_full_arm() -> None:
     """The shipped qmap acts in the candidates configuration it trained in, on the full arm, with its own
-    pick among the 8192 candidates (no rule inside), and is the run its record names."""
+    pick among the 12288 candidates, drags among them (no rule inside), and is the run its record names."""
     from pathlib import Path
 
     import yaml
@@ -102,8 +102,10 @@ def test_the_shipped_push_value_map_scores_the_candidates_on_the_full_arm() -> N
     env = PushGraspEnv(config)
     policy = make_push_policy("qmap", env)
     actions = [int(policy(env.reset(seed=seed)[0])) for seed in (1, 2)]
-    assert all(0 <= a < n_candidates(False) for a in actions) and actions[0] != actions[1]
-    record = Path(__file__).resolve().parents[1] / "results/task1/qmap/push_qmap_seed0"
+    assert config.drags and env.action_space.n == n_candidates(True)
+    assert all(0 <= a < n_candidates(True) for a in actions) and actions[0] != actions[1]
+    record = Path(__file__).resolve().parents[1] / "results/task1/qmap/push_qmap-drags_seed0"
     assert meta["config"] == yaml.safe_load((record / "config.yaml").read_text())
     progress = json.loads((record / "progress.json").read_text())
-    assert policy_sha256(shipped) == meta["policy_sha256"] == progress["best_policy_sha256"]
+    assert meta["shipped_weights"]["file"] == "model.zip"  # the run's final weights
+    assert policy_sha256(shipped) == meta["policy_sha256"] == progress["checkpoint_policy_sha256"]

@@ -1,4 +1,4 @@
-# Task 1 (PushGrasp-v0), the learned push-value map (beyond the paper; issue #34): double DQN (rl/qmap.py)
+# Task 1 (PushGrasp-v0), the first learned push-value map (issue #34; push_qmap.yaml adds drags): double DQN (rl/qmap.py)
 # from scratch over 8192 dense candidate pushes around the target (pushing/candidates.py: 16 directions x
 # 2 heights x 16 x 16 start points 1.6 cm apart, 10 cm long), chosen on a target-centred image (heights,
 # target mask, grasp quality, workspace, push budget). No rule anywhere: no rule proposals, labels or
@@ -11,11 +11,10 @@
 env_id: pushgraspthrow/PushGrasp-v0
 algo: qmap
 policy: qmap
-total_timesteps: 30000
+total_timesteps: 15000
 seed: 0
-env_kwargs: {state: candidates, action: candidates, scenes: training-walls, sim: fast, jaw_check: true,
-             grasp_threshold: 0.1, beta: network,
-             drags: true}
+env_kwargs: {state: candidates, action: candidates, scenes: training, sim: fast, jaw_check: true,
+             grasp_threshold: 0.1, beta: network}
 learning_rate: 3.0e-4
 batch_size: 32
 gamma: 0.8
