@@ -44,19 +44,11 @@ from pushgraspthrow.errors import ConfigError
 from pushgraspthrow.pushing.view import View
 from pushgraspthrow.scenes import sample_task3
 from pushgraspthrow.sim.primitives import PrimitiveConfig
-from pushgraspthrow.throwing.controller import ThrowController
+from pushgraspthrow.throwing.controller import ThrowController, shipped_thrower
 from pushgraspthrow.throwing.held import known_numbers, seen_extent
 
 #: Grasps for a throw are centred closer to the target's middle than PushGrasp-v0's (docstring).
 THROW_GRASP_CORE = 0.35
-
-
-def shipped_thrower() -> ThrowController:
-    """The pipeline's throw policy (``policies.throw.PIPELINE_THROW``, learned on household objects, reading
-    the informed state) on the shipped kernel."""
-    from pushgraspthrow.policies.throw import pipeline_thrower
-
-    return pipeline_thrower()
 
 
 class PushGraspThrowEnv(PushGraspEnv):

@@ -29,12 +29,12 @@ from pushgraspthrow.sim.cell import JOINT_SPEED_LIMIT
 from pushgraspthrow.sim.primitives import SHOULDER
 from pushgraspthrow.sim.scenario import BasketSpec
 from pushgraspthrow.sim.trajectory import MIN_JERK_PEAK, min_jerk
+from pushgraspthrow.throwing.controller import PIPELINE_THROW, ThrowController, shipped_throw_path, shipped_thrower
 from pushgraspthrow.throwing.kernel import ThrowKernel
-from pushgraspthrow.weights import Policy, as_policy, load_sb3, shipped_path
+from pushgraspthrow.weights import Policy, as_policy, load_sb3
 
 if TYPE_CHECKING:
     from pushgraspthrow.envs.throw import ThrowEnv
-    from pushgraspthrow.throwing.controller import ThrowController
 
 #: Policy names: learned (shipped as policies/throw_<name>.zip) and the two baselines.
 LEARNED = ("sac", "ddpg")
@@ -47,19 +47,6 @@ LANDING_HEIGHT = 0.06  # object centre height when it reaches the basket floor r
 def kernel_throw(obs: np.ndarray) -> np.ndarray:
     """The taught kernel as it is: the zero residual, whatever the basket."""
     return np.zeros(4, dtype=np.float32)
-
-
-#: The shipped weights of a learned throw policy by the Throw-v0 state it reads: the paper's 10 numbers
-#: (trained on the paper's cube held at its middle) or the informed state (trained on household objects
-#: held where the grasp landed; issue #39).
-SHIPPED_BY_STATE = {"paper": "{algo}", "informed": "{algo}-household"}
-
-
-def shipped_throw_path(algo: str, state: str = "paper") -> Path:
-    """The shipped weights of learned throw policy ``algo`` for Throw-v0 state ``state``."""
-    if state not in SHIPPED_BY_STATE:
-        raise ConfigError(f"throw state: expected one of {tuple(SHIPPED_BY_STATE)}, got {state!r}")
-    return shipped_path("throw", SHIPPED_BY_STATE[state].format(algo=algo))
 
 
 def make_throw_policy(
@@ -80,19 +67,13 @@ def make_throw_policy(
     raise ConfigError(f"throw policy: expected one of {POLICIES}, got {name!r}")
 
 
-#: The pipeline's throw policy: of the two learned on household objects, the one that landed more of them
-#: (RESULTS.md, issue #39: DDPG 96.0%, SAC 94.0% of 500 fresh household throws; both 100% of cubes).
-PIPELINE_THROW = "ddpg"
-
-
 def pipeline_thrower(name: str = PIPELINE_THROW, env: ThrowEnv | None = None) -> ThrowController:
     """The throw of the pipeline (PushGraspThrow-v0, ``pgt demo``) for a throw policy name: a learned one
-    with its household weights and the informed state (what the robot measured of what it holds), a
+    with its household weights and the informed state (``throwing.controller.shipped_thrower``), a
     baseline with the paper's; ``env``: the Throw env the ballistic baseline calibrates on."""
-    from pushgraspthrow.throwing.controller import ThrowController
-
-    state = "informed" if name in LEARNED else "paper"
-    return ThrowController(make_throw_policy(name, env, state=state), ThrowKernel.load(), state=state)
+    if name in LEARNED:
+        return shipped_thrower(name)
+    return ThrowController(make_throw_policy(name, env), ThrowKernel.load())
 
 
 class BallisticThrower:

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 
 from pushgraspthrow.errors import ConfigError
@@ -10,7 +12,7 @@ from pushgraspthrow.sim.scenario import BasketSpec
 from pushgraspthrow.throwing.held import THROW_STATES
 from pushgraspthrow.throwing.kernel import ThrowKernel
 from pushgraspthrow.throwing.observation import RESIDUAL_SCALE, throw_observation
-from pushgraspthrow.weights import Policy
+from pushgraspthrow.weights import Policy, as_policy, load_sb3, shipped_path
 
 
 class ThrowController:
@@ -55,3 +57,27 @@ class ThrowController:
         result = skills.throw(*params, latency=latency, basket=basket)
         result.info["params"] = params
         return result
+
+
+#: The shipped weights of a learned throw policy by the Throw-v0 state it reads: the paper's 10 numbers
+#: (trained on the paper's cube held at its middle) or the informed state (trained on household objects
+#: held where the grasp landed; issue #39).
+SHIPPED_BY_STATE = {"paper": "{algo}", "informed": "{algo}-household"}
+
+
+def shipped_throw_path(algo: str, state: str = "paper") -> Path:
+    """The shipped weights of learned throw policy ``algo`` for Throw-v0 state ``state``."""
+    if state not in SHIPPED_BY_STATE:
+        raise ConfigError(f"throw state: expected one of {tuple(SHIPPED_BY_STATE)}, got {state!r}")
+    return shipped_path("throw", SHIPPED_BY_STATE[state].format(algo=algo))
+
+
+#: The pipeline's throw policy: of the two learned on household objects, the one that landed more of them
+#: (RESULTS.md, issue #39: DDPG 96.0%, SAC 94.0% of 500 fresh household throws; both 100% of cubes).
+PIPELINE_THROW = "ddpg"
+
+
+def shipped_thrower(algo: str = PIPELINE_THROW) -> ThrowController:
+    """Learned throw policy ``algo`` (``sac``, ``ddpg``) with its shipped household weights, reading the
+    informed state, on the shipped kernel: the pipeline's throw."""
+    return ThrowController(as_policy(load_sb3(shipped_throw_path(algo, "informed"), algo)), state="informed")
