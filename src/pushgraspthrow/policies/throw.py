@@ -30,7 +30,6 @@ from pushgraspthrow.sim.primitives import SHOULDER
 from pushgraspthrow.sim.scenario import BasketSpec
 from pushgraspthrow.sim.trajectory import MIN_JERK_PEAK, min_jerk
 from pushgraspthrow.throwing.controller import PIPELINE_THROW, ThrowController, shipped_throw_path, shipped_thrower
-from pushgraspthrow.throwing.kernel import ThrowKernel
 from pushgraspthrow.weights import Policy, as_policy, load_sb3
 
 if TYPE_CHECKING:
@@ -73,7 +72,7 @@ def pipeline_thrower(name: str = PIPELINE_THROW, env: ThrowEnv | None = None) ->
     baseline with the paper's; ``env``: the Throw env the ballistic baseline calibrates on."""
     if name in LEARNED:
         return shipped_thrower(name)
-    return ThrowController(make_throw_policy(name, env), ThrowKernel.load())
+    return ThrowController(make_throw_policy(name, env))  # the shipped kernel, the paper's state
 
 
 class BallisticThrower:

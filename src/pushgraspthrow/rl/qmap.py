@@ -24,7 +24,7 @@ from stable_baselines3.common.policies import BasePolicy
 from stable_baselines3.dqn.policies import DQNPolicy
 from torch import nn
 
-from pushgraspthrow.pushing.candidates import CHANNELS, CROP, DIRECTIONS, GRID, PER_KIND, n_kinds
+from pushgraspthrow.pushing.candidates import CHANNELS, CROP, DIRECTIONS, GRID, n_candidates, n_kinds
 
 QUARTERS = 4
 PER_QUARTER = DIRECTIONS // QUARTERS  #: directions per quarter turn (22.5 deg apart)
@@ -84,7 +84,7 @@ class QMapNetwork(BasePolicy):
 
     def __init__(self, observation_space: spaces.Space, action_space: spaces.Discrete, width: int = 32) -> None:
         super().__init__(observation_space, action_space, normalize_images=False)
-        sizes = {n_kinds(d) * PER_KIND: n_kinds(d) for d in (False, True)}
+        sizes = {n_candidates(d): n_kinds(d) for d in (False, True)}
         if int(action_space.n) not in sizes:
             raise ValueError(
                 f"qmap: {sorted(sizes)} candidate pushes (without, with drags), the env has {action_space.n}"

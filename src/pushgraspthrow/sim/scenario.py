@@ -352,8 +352,7 @@ def draw_cubic(
     uniformly, ``"corner"`` into a corner so (what no straight push opens: the rule drags there)."""
     x0, x1, y0, y1 = WORKSPACE
     if wall is None:
-        margin = CUBE_HALF * math.sqrt(2) + WALL_CLEARANCE  # the target fits at any yaw
-        centre = np.array([rng.uniform(x0 + margin, x1 - margin), rng.uniform(y0 + margin, y1 - margin)])
+        centre = _free_centre(rng)
         yaw = float(rng.uniform(-math.pi, math.pi))
     else:
         centre, yaw = _against_wall(rng, wall)
@@ -392,6 +391,13 @@ def draw_cubic(
 WALLS = ("side", "corner")  #: where ``draw_cubic(wall=...)`` puts the target
 
 
+def _free_centre(rng: np.random.Generator) -> np.ndarray:
+    """A target centre anywhere in the workspace where the target fits at any yaw."""
+    x0, x1, y0, y1 = WORKSPACE
+    margin = CUBE_HALF * math.sqrt(2) + WALL_CLEARANCE
+    return np.array([rng.uniform(x0 + margin, x1 - margin), rng.uniform(y0 + margin, y1 - margin)])
+
+
 def _against_wall(rng: np.random.Generator, wall: str) -> tuple[np.ndarray, float]:
     """A target centre and yaw square and flush against one wall (``side``) or two (``corner``)."""
     if wall not in WALLS:
@@ -401,8 +407,7 @@ def _against_wall(rng: np.random.Generator, wall: str) -> tuple[np.ndarray, floa
     reach = CUBE_HALF * (abs(math.cos(yaw)) + abs(math.sin(yaw)))  # the square cube's half extent along x and y
     flush = [reach + rng.uniform(WALL_CLEARANCE, 0.006) for _ in range(2)]
     sides = [int(rng.integers(4))] if wall == "side" else [int(rng.integers(2)), 2 + int(rng.integers(2))]
-    margin = CUBE_HALF * math.sqrt(2) + WALL_CLEARANCE
-    centre = np.array([rng.uniform(x0 + margin, x1 - margin), rng.uniform(y0 + margin, y1 - margin)])
+    centre = _free_centre(rng)
     for n, side in enumerate(sides):
         axis, high = divmod(side, 2)  # 0, 1: the x walls (low, high); 2, 3: the y walls
         low_edge, high_edge = ((x0, x1), (y0, y1))[axis]
