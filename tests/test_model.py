@@ -9,7 +9,7 @@ import pytest
 from pushgraspthrow.errors import ConfigError
 from pushgraspthrow.scenes import sample_cubic
 from pushgraspthrow.sim.cell import ARM, GRIPPER, MAX_OPENING, CellConfig, WorkCell
-from pushgraspthrow.sim.layout import FLOOR_Z, TABLE, TABLE_THICKNESS, WALL_HEIGHT, WORKSPACE
+from pushgraspthrow.sim.layout import FLOOR_Z, TABLE, TABLE_THICKNESS, WALL_HEIGHT, WALL_THICKNESS, WORKSPACE
 from pushgraspthrow.sim.scenario import sample_basket
 
 DH_D = [0.1625, 0, 0, 0.1333, 0.0997, 0.0996]
@@ -75,6 +75,8 @@ def test_workspace_constants_match_scene_walls() -> None:
     assert inner("wall_right", 1, +1) == pytest.approx(y0)
     assert inner("wall_left", 1, -1) == pytest.approx(y1)
     assert 2 * m.geom("wall_back").size[2] == pytest.approx(WALL_HEIGHT)
+    for wall, axis in (("wall_back", 0), ("wall_front", 0), ("wall_left", 1), ("wall_right", 1)):
+        assert 2 * m.geom(wall).size[axis] == pytest.approx(WALL_THICKNESS)
     assert m.geom("floor").pos[2] == pytest.approx(FLOOR_Z)
     table = m.geom("table")
     assert (table.pos[0] - table.size[0], table.pos[0] + table.size[0]) == pytest.approx(TABLE[:2])

@@ -135,8 +135,8 @@ def test_a_tilted_calibration_is_levelled_against_the_table() -> None:
     error = np.eye(4)
     error[:3, :3] = Rotation.from_euler("xy", [1.0, -0.8], degrees=True).as_matrix()
     believed = dataclasses.replace(frame, world_from_camera=frame.world_from_camera @ error)
-    raw = HeightmapBuilder(frame.intrinsics, level=False).build(believed)
-    levelled = HeightmapBuilder(frame.intrinsics).build(believed)
+    raw = HeightmapBuilder(frame.intrinsics, level=False, register=False).build(believed)
+    levelled = HeightmapBuilder(frame.intrinsics, register=False).build(believed)
     cube = true.height > 0.04
     assert np.abs(raw.height[cube] - true.height[cube]).mean() > 0.01  # the cube seen off its place
     assert np.abs(levelled.height[cube] - true.height[cube]).mean() < 0.002
@@ -144,3 +144,32 @@ def test_a_tilted_calibration_is_levelled_against_the_table() -> None:
     points = np.random.default_rng(0).uniform([0.2, -0.3, 0.0], [0.7, 0.3, 0.0], (2000, 3))
     points[:, 2] += TABLE_Z
     assert level_to_table(points, np.array([0.45, 0.0, 0.75])) is points  # level already: left as it is
+
+
+@pytest.mark.parametrize("shift, turn_deg", [((0.01, -0.006), 0.0), ((0.0, 0.0), 1.0), ((-0.007, 0.008), -0.9)])
+def test_a_shifted_or_turned_calibration_is_registered_against_the_walls(shift, turn_deg: float) -> None:
+    """A camera believed up to 1 cm off along the table or 1 deg turned about the vertical (what the table
+    cannot show) sees the cube off its place; the walls' outer edges put it back within a millimetre or
+    two, and leave a calibrated camera's cloud exactly as it is."""
+    from scipy.spatial.transform import Rotation
+
+    from pushgraspthrow.perception.heightmap import register_to_walls
+
+    cell, frame = _frame(single_object(xy=(0.6, 0.15)))  # 17 cm from the centre: 3 mm off per degree
+    true = HeightmapBuilder(frame.intrinsics).build(frame)
+    assert np.array_equal(true.height, HeightmapBuilder(frame.intrinsics, register=False).build(frame).height)
+    error = np.eye(4)
+    error[:3, :3] = Rotation.from_euler("z", turn_deg, degrees=True).as_matrix()
+    error[:3, 3] = error[:3, :3] @ np.array([*shift, 0.0])  # in the camera's frame, x and y along the table
+    believed = dataclasses.replace(frame, world_from_camera=frame.world_from_camera @ error)
+    raw = HeightmapBuilder(frame.intrinsics, register=False).build(believed)
+    registered = HeightmapBuilder(frame.intrinsics).build(believed)
+
+    def centre(hm) -> np.ndarray:
+        return np.argwhere(hm.height > 0.04).mean(axis=0) * hm.grid.size
+
+    off, left = np.linalg.norm(centre(raw) - centre(true)), np.linalg.norm(centre(registered) - centre(true))
+    assert off > 0.0025  # the cube seen off its place
+    assert left < 0.0015 and left < off / 3
+    points = np.random.default_rng(0).uniform([0.2, -0.3, 0.0], [0.7, 0.3, 0.0], (2000, 3))
+    assert register_to_walls(points) is points  # no wall tops among them: left as they are

@@ -14,6 +14,7 @@ from pushgraspthrow.errors import ConfigError
 from pushgraspthrow.grasping.first_look import CLEAR_GRASP_THRESHOLD, PAPER_GRASP_THRESHOLD, first_look
 from pushgraspthrow.perception.camera import RayCastCamera, SceneCachedCamera
 from pushgraspthrow.perception.heightmap import HeightmapBuilder
+from pushgraspthrow.pushing.push import Push
 from pushgraspthrow.scenes import sample_cubic
 from pushgraspthrow.sim.cell import WorkCell
 from pushgraspthrow.sim.free_gripper import FreeGripperPrimitives
@@ -135,3 +136,26 @@ def test_the_gripper_only_cell_looks_as_the_arms_cell_does(seed: int) -> None:
     # the samplers check the first look in the cheaper cell: it must rate the target the same
     scenario = draw_cubic(np.random.default_rng(seed), None, None)
     assert first_look(scenario) == first_look(scenario, robot="gripper")
+
+
+def test_play_push_is_the_step_of_the_action_that_asks_for_it() -> None:
+    # the benchmark plays the rule's push in both simulators through play_push: the same step as the action's
+    scenario = sample_cubic(np.random.default_rng(5))
+    action = np.array([0.1, -0.2, 0.3, 0.0], np.float32)
+    env = PushGraspEnv(sim="fast", jaw_check=True, grasp_threshold=0.1)
+    env.reset(seed=0, options={"scenario": scenario})
+    stepped = env.step(action)
+    push = env.executed
+    env.reset(seed=0, options={"scenario": scenario})
+    played = env.play_push(push)
+    assert np.array_equal(stepped[0], played[0]) and stepped[1:4] == played[1:4]
+    assert env.executed == push
+
+
+def test_play_push_names_what_it_expects() -> None:
+    env = PushGraspEnv(sim="fast")
+    with pytest.raises(ConfigError, match="reset"):
+        env.play_push(Push(np.zeros(3), 0.0, 0.1))
+    env.reset(seed=0)
+    with pytest.raises(ConfigError, match="play_push: expected a pushing.push.Push"):
+        env.play_push(np.zeros(4))

@@ -289,20 +289,37 @@ class PushGraspEnv(gym.Env):
             a, clipped = discrete_action(action, int(self.action_space.n), "PushGrasp-v0"), False
         else:
             a, clipped = clip_action(action, 4, "PushGrasp-v0")
+        return self._guarded(lambda: self._act(a), clipped)
+
+    def play_push(self, push: Push) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
+        """One step that makes ``push`` as given, instead of one decoded from an action: otherwise
+        exactly :meth:`step` (for scripted pushes, and the same push played in two simulators by
+        ``benchmarks/bench_training_sim.py``)."""
+        if self.cell is None:
+            raise ConfigError("PushGrasp-v0: call reset() before play_push()")
+        if not isinstance(push, Push):
+            raise ConfigError(f"play_push: expected a pushing.push.Push, got {type(push).__name__}")
+        return self._guarded(lambda: self._act(None, push), False)
+
+    def _guarded(self, act: Callable[[], tuple], clipped: bool) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
         try:
-            obs, reward, terminated, truncated, info = self._act(a)
+            obs, reward, terminated, truncated, info = act()
         except SimulationError as err:  # documented: the episode ends, the next reset builds a fresh cell
             obs, reward, terminated, truncated, info = self._end(
                 "unstable_simulation", -0.1, terminated=True, failure="unstable_simulation", error=str(err)
             )
         return obs, reward, terminated, truncated, outcome_info(info, clipped)
 
-    def _act(self, a: np.ndarray) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
+    def _act(
+        self, a: np.ndarray | None, push: Push | None = None
+    ) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
+        """The step of action ``a``, or of ``push`` itself where ``a`` is None."""
         self._penalty = 0.0
         if self.view.quality > self.grasp_threshold:  # graspable from the start: grasp, the action is not needed
             return self._grasp_step()
-        self._penalty = self.action_penalty * float(np.mean(np.square(a)))
-        push = self.push_from_action(a)
+        if a is not None:
+            self._penalty = self.action_penalty * float(np.mean(np.square(a)))
+            push = self.push_from_action(a)
         made = push if self.perturbation is None else self.perturbation.push(push)  # off by the control error
         if made.drag:
             result = self.skills.drag(made.start[0], made.start[1], made.direction, made.length)

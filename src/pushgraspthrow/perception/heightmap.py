@@ -9,7 +9,10 @@ valid neighbour, and reported in ``Heightmap.filled``.
 Before that, the cloud is levelled to the table it sees (:func:`level_to_table`): the table plane is
 fitted and the cloud turned about the camera's centre until the plane lies level at the table's height.
 A hand-eye calibration's tilt error moves every point seen 0.75 m below the camera by 1.3 cm per degree,
-which the table itself measures; a calibrated camera's cloud is left exactly as it is.
+which the table itself measures. What the table cannot show, a shift along it and a turn about the
+vertical, the workspace's walls do (:func:`register_to_walls`): the outer edges of their tops, which
+nothing inside the walls can hide, are found and the cloud moved until they lie where the layout has
+them. A calibrated camera's cloud is left exactly as it is by both.
 """
 
 from __future__ import annotations
@@ -23,7 +26,7 @@ from scipy.spatial.transform import Rotation
 
 from pushgraspthrow.errors import ConfigError
 from pushgraspthrow.perception.camera import CameraIntrinsics, RayCastCamera, RGBDFrame
-from pushgraspthrow.sim.layout import TABLE_Z, WORKSPACE
+from pushgraspthrow.sim.layout import TABLE_Z, WALL_HEIGHT, WALL_THICKNESS, WORKSPACE
 
 
 @dataclass(frozen=True)
@@ -93,8 +96,10 @@ def validate_frame(frame: RGBDFrame) -> None:
 class HeightmapBuilder:
     """Projects RGB-D frames of one camera onto a :class:`Grid` (precomputes the pixel rays)."""
 
-    def __init__(self, intrinsics: CameraIntrinsics, grid: Grid = Grid(), level: bool = True) -> None:
-        self.grid, self.k, self.level = grid, intrinsics, level
+    def __init__(
+        self, intrinsics: CameraIntrinsics, grid: Grid = Grid(), level: bool = True, register: bool = True
+    ) -> None:
+        self.grid, self.k, self.level, self.register = grid, intrinsics, level, register
         u, v = np.meshgrid(np.arange(intrinsics.width) + 0.5, np.arange(intrinsics.height) + 0.5)
         self._rays = np.stack([(u - intrinsics.cx) / intrinsics.fx, (v - intrinsics.cy) / intrinsics.fy], -1).reshape(
             -1, 2
@@ -103,11 +108,14 @@ class HeightmapBuilder:
         self._roi_index, self._roi_dirs = np.zeros(0, np.int64), np.zeros((0, 3))
 
     def _roi(self, pose: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """Pixels that can see the grid (between the table and 0.25 m above it) and their world
-        ray directions scaled to unit z-depth, cached per camera pose."""
+        """Pixels that can see the grid (between the table and 0.25 m above it; with ``register``, the
+        walls around it too) and their world ray directions scaled to unit z-depth, cached per camera pose."""
         key = pose.tobytes()
         if self._roi_key != key:
             x0, x1, y0, y1 = self.grid.bounds
+            if self.register:
+                reach = WALL_THICKNESS + WALL_SEARCH + 0.005
+                x0, x1, y0, y1 = x0 - reach, x1 + reach, y0 - reach, y1 + reach
             corners = np.array([[x, y, z] for x in (x0, x1) for y in (y0, y1) for z in (TABLE_Z, TABLE_Z + 0.25)])
             cam = (corners - pose[:3, 3]) @ pose[:3, :3]
             k = self.k
@@ -135,23 +143,29 @@ class HeightmapBuilder:
         index, dirs = self._roi(pose)
         z = np.asarray(frame.depth, dtype=np.float64).reshape(-1)[index]
         valid = np.isfinite(z) & (z > 0)
-        world = dirs[valid] * z[valid, None] + pose[:3, 3]
+        if valid.all():  # a frame without lost returns (the simulated camera's): no gathers
+            world, colors = dirs * z[:, None] + pose[:3, 3], frame.rgb.reshape(-1, 3)[index]
+        else:
+            world, colors = dirs[valid] * z[valid, None] + pose[:3, 3], frame.rgb.reshape(-1, 3)[index[valid]]
         if self.level:
             world = level_to_table(world, pose[:3, 3])
-        colors = frame.rgb.reshape(-1, 3)[index[valid]]
+        if self.register:
+            world = register_to_walls(world)
         h, w = self.grid.shape
         x0, _, y0, _ = self.grid.bounds
         rows = np.floor((world[:, 0] - x0) / self.grid.size).astype(np.int64)
         cols = np.floor((world[:, 1] - y0) / self.grid.size).astype(np.int64)
         inside = (rows >= 0) & (rows < h) & (cols >= 0) & (cols < w)
-        flat = rows[inside] * w + cols[inside]
-        heights = world[inside, 2] - TABLE_Z
+        if not inside.all():
+            rows, cols, world, colors = rows[inside], cols[inside], world[inside], colors[inside]
+        flat = rows * w + cols
+        heights = world[:, 2] - TABLE_Z
         # keep the highest point per cell, and the colour of that point
         height = np.full(h * w, -np.inf)
         np.maximum.at(height, flat, heights)
         top = heights >= height[flat]
         color = np.zeros((h * w, 3), dtype=np.uint8)
-        color[flat[top]] = colors[inside][top]
+        color[flat[top]] = colors[top]
         height[np.isneginf(height)] = np.nan
         height, color = height.reshape(h, w), color.reshape(h, w, 3)
         holes = np.isnan(height)
@@ -191,10 +205,98 @@ def _table_plane(world: np.ndarray) -> tuple[tuple[float, float, float], np.ndar
     for _ in range(2):
         if len(on) < 500:
             return None
-        design = np.c_[world[on, :2], np.ones(len(on))]
-        coef = np.linalg.lstsq(design, world[on, 2], rcond=None)[0]
-        on = on[np.abs(design @ coef - world[on, 2]) < TABLE_INLIER]
+        x, y, z = world[on, 0], world[on, 1], world[on, 2]
+        coef = _plane_fit(x, y, z)
+        on = on[np.abs(coef[0] * x + coef[1] * y + coef[2] - z) < TABLE_INLIER]
     return (float(coef[0]), float(coef[1]), float(coef[2])), on
+
+
+#: The walls register the cloud only past these (a calibrated camera's walls lie where the layout has them).
+REGISTER_MIN_SHIFT = 0.0015  # [m]
+REGISTER_MIN_TURN = math.radians(0.1)
+WALL_TOP_BAND = 0.006  #: the points this close to the walls' top height are the walls' tops [m]
+WALL_SEARCH = 0.02  #: an outer edge is looked for this far either side of the layout's [m]
+EDGE_BIN = 0.01  #: along each wall, its outer edge is found once per this much [m]
+MIN_EDGE_BINS = 10  #: a wall with fewer bins that show its edge registers nothing
+EDGE_INLIER = 0.002  #: second line fit: the bins this close to the first [m]
+#: Each wall: (axis across it, the outward sign along that axis, the layout's outer edge, axis along it).
+_WALLS = (
+    (0, -1, WORKSPACE[0] - WALL_THICKNESS, 1),
+    (0, +1, WORKSPACE[1] + WALL_THICKNESS, 1),
+    (1, -1, WORKSPACE[2] - WALL_THICKNESS, 0),
+    (1, +1, WORKSPACE[3] + WALL_THICKNESS, 0),
+)
+_CENTRE = ((WORKSPACE[0] + WORKSPACE[1]) / 2, (WORKSPACE[2] + WORKSPACE[3]) / 2)
+
+
+def register_to_walls(world: np.ndarray) -> np.ndarray:
+    """``world`` (N, 3) levelled points turned about the workspace's centre and shifted along the table
+    so that the outer edges of the wall tops they show lie where the layout has them; unchanged where
+    they already do, or where a wall shows too little of its edge."""
+    fit = _wall_error(world)
+    if fit is None:
+        return world
+    dx, dy, turn = fit
+    if math.hypot(dx, dy) < REGISTER_MIN_SHIFT and abs(turn) < REGISTER_MIN_TURN:
+        return world
+    # the points are true = R(-turn) (seen - centre - shift) + centre
+    x, y = world[:, 0] - _CENTRE[0] - dx, world[:, 1] - _CENTRE[1] - dy
+    cos, sin = math.cos(turn), math.sin(turn)
+    out = world.copy()
+    out[:, 0] = cos * x + sin * y + _CENTRE[0]
+    out[:, 1] = -sin * x + cos * y + _CENTRE[1]
+    return out
+
+
+def _wall_error(world: np.ndarray) -> tuple[float, float, float] | None:
+    """The cloud's shift (x, y) [m] and turn [rad] about the workspace's centre, as the four walls' outer
+    edges show them; None where a wall shows too little. Each edge is the outermost wall-top point per
+    ``EDGE_BIN`` (it lies up to a pixel's footprint inside the true edge, alike on opposite walls, so the
+    shifts, taken as the mean over opposite walls, do not carry it)."""
+    top = world[np.abs(world[:, 2] - (TABLE_Z + WALL_HEIGHT)) < WALL_TOP_BAND]
+    lines = []
+    for across, sign, edge, along in _WALLS:
+        u = (top[:, across] - edge) * sign  # outward, from the layout's outer edge
+        lo, hi = (WORKSPACE[0], WORKSPACE[1]) if along == 0 else (WORKSPACE[2], WORKSPACE[3])
+        lo, hi = lo + WALL_SEARCH + 0.01, hi - WALL_SEARCH - 0.01  # clear of the walls across this one's ends
+        keep = (u > -WALL_SEARCH - WALL_THICKNESS) & (u < WALL_SEARCH) & (top[:, along] > lo) & (top[:, along] < hi)
+        v, u = top[keep, along] - _CENTRE[along], u[keep]
+        bins = np.floor((v - (lo - _CENTRE[along])) / EDGE_BIN).astype(np.int64)
+        outer = np.full(int(math.ceil((hi - lo) / EDGE_BIN)) + 1, -np.inf)
+        np.maximum.at(outer, bins, u)
+        seen = np.isfinite(outer)
+        if seen.sum() < MIN_EDGE_BINS:
+            return None
+        centres = lo - _CENTRE[along] + (np.flatnonzero(seen) + 0.5) * EDGE_BIN
+        line = _robust_line(centres, outer[seen])
+        if line is None:
+            return None
+        lines.append(line)
+    (a_back, s_back), (a_front, s_front), (a_right, s_right), (a_left, s_left) = lines
+    dx, dy = (a_front - a_back) / 2, (a_left - a_right) / 2
+    turn = (s_back - s_front - s_right + s_left) / 4  # a turn tilts each edge line its own way
+    return dx, dy, turn
+
+
+def _robust_line(v: np.ndarray, u: np.ndarray) -> tuple[float, float] | None:
+    """(offset at v = 0, slope) of u = a + b v, fitted twice (the second time to the first fit's inliers)."""
+    keep = np.ones(len(v), bool)
+    for _ in range(2):
+        if keep.sum() < MIN_EDGE_BINS:
+            return None
+        b, a = np.polyfit(v[keep], u[keep], 1)
+        keep = np.abs(a + b * v - u) < EDGE_INLIER
+    return float(a), float(b)
+
+
+def _plane_fit(x: np.ndarray, y: np.ndarray, z: np.ndarray) -> np.ndarray:
+    """Least-squares (a, b, c) of z = a x + b y + c by the normal equations about the points' mean
+    (a 2 x 2 solve: the same plane as ``np.linalg.lstsq``, several times faster on 30k points)."""
+    mx, my, mz = x.mean(), y.mean(), z.mean()
+    dx, dy, dz = x - mx, y - my, z - mz
+    sxx, sxy, syy = dx @ dx, dx @ dy, dy @ dy
+    a, b = np.linalg.lstsq(np.array([[sxx, sxy], [sxy, syy]]), np.array([dx @ dz, dy @ dz]), rcond=None)[0]
+    return np.array([a, b, mz - a * mx - b * my])
 
 
 def _fill(height: np.ndarray, color: np.ndarray, holes: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

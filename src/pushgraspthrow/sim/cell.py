@@ -40,6 +40,8 @@ _INSTABILITY_WARNINGS = [
         mujoco.mjtWarning.mjWARN_CNSTRFULL,
     )
 ]
+_INSTABILITY_MASK = np.isin(np.arange(mujoco.mjtWarning.mjNWARNING), _INSTABILITY_WARNINGS).astype(np.int64)
+_WORLD_LOW, _WORLD_HIGH = np.array(WORLD_BOUNDS[0::2]), np.array(WORLD_BOUNDS[1::2])
 #: Range of the gripper's force limit [N] (2F-140: 10..125 N).
 GRIP_FORCE_RANGE = (10.0, 125.0)
 
@@ -479,13 +481,14 @@ class WorkCell:
         return waited
 
     def _warning_count(self) -> int:
-        return int(self.data.warning.number[_INSTABILITY_WARNINGS].sum())
+        return int(self.data.warning.number @ _INSTABILITY_MASK)
 
     def check_physics(self) -> None:
         """Raise SimulationError on NaN/inf state, MuJoCo instability warnings, or lost objects."""
         self._unchecked = 0
         d = self.data
-        if not (np.isfinite(d.qpos).all() and np.isfinite(d.qvel).all()):
+        # a sum is finite only if every term is (and a sum past 1e308 is divergence too): one pass each
+        if not (math.isfinite(float(d.qpos.sum())) and math.isfinite(float(d.qvel.sum()))):
             raise SimulationError(f"simulation diverged at t={self.time:.3f}s: non-finite joint state")
         if self._warning_count() > self._warnings0:
             raise SimulationError(
@@ -494,20 +497,21 @@ class WorkCell:
             )
         if len(self.object_bodies):
             p = d.xpos[self.object_bodies]
-            x0, x1, y0, y1, z0, z1 = WORLD_BOUNDS
-            out = (p[:, 0] < x0) | (p[:, 0] > x1) | (p[:, 1] < y0) | (p[:, 1] > y1) | (p[:, 2] < z0) | (p[:, 2] > z1)
-            if out.any():
-                i = int(np.flatnonzero(out)[0])
+            low, high = p.min(axis=0), p.max(axis=0)  # the common case, all inside, in two reductions
+            if (low < _WORLD_LOW).any() or (high > _WORLD_HIGH).any():
+                i = int(np.flatnonzero(((p < _WORLD_LOW) | (p > _WORLD_HIGH)).any(axis=1))[0])
                 raise SimulationError(f"object {self.object_names[i]!r} left the world at {np.round(p[i], 3).tolist()}")
-            # inside or just under the table slab (not on the floor beneath it): tunnelled through it;
-            # checks run every few milliseconds, so a falling object is caught within the band
-            tx0, tx1, ty0, ty1 = TABLE
-            band = (p[:, 2] < TABLE_Z - MAX_PENETRATION) & (p[:, 2] > TABLE_Z - TABLE_THICKNESS - 0.15)
-            sunk = band & (p[:, 0] > tx0) & (p[:, 0] < tx1) & (p[:, 1] > ty0) & (p[:, 1] < ty1)
-            if sunk.any():
-                raise SimulationError(
-                    f"object {self.object_names[int(np.flatnonzero(sunk)[0])]!r} fell through the table"
-                )
+            if low[2] < TABLE_Z - MAX_PENETRATION:
+                self._check_sunk(p)
+
+    def _check_sunk(self, p: np.ndarray) -> None:
+        """Raise where an object is inside or just under the table slab (not on the floor beneath it):
+        tunnelled through it; checks run every few milliseconds, so a falling object is caught within the band."""
+        tx0, tx1, ty0, ty1 = TABLE
+        band = (p[:, 2] < TABLE_Z - MAX_PENETRATION) & (p[:, 2] > TABLE_Z - TABLE_THICKNESS - 0.15)
+        sunk = band & (p[:, 0] > tx0) & (p[:, 0] < tx1) & (p[:, 1] > ty0) & (p[:, 1] < ty1)
+        if sunk.any():
+            raise SimulationError(f"object {self.object_names[int(np.flatnonzero(sunk)[0])]!r} fell through the table")
 
     # ------------------------------------------------------------------ contacts
     def contacts(self) -> np.ndarray:

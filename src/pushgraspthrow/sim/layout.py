@@ -9,8 +9,9 @@ import numpy as np
 
 #: Inner area of the walled workspace on the table: (x_min, x_max, y_min, y_max) [m].
 WORKSPACE = (0.25, 0.65, -0.20, 0.20)
-#: Height of the workspace walls [m].
+#: Height and thickness of the workspace walls [m].
 WALL_HEIGHT = 0.03
+WALL_THICKNESS = 0.02
 #: Table top height [m]; the robot base stands on it at the world origin.
 TABLE_Z = 0.0
 #: Table top extent (x_min, x_max, y_min, y_max) [m] and slab thickness [m].
