@@ -53,6 +53,27 @@ def test_one_throw_per_episode_and_reward(env: ThrowEnv) -> None:
     assert obs[5] == pytest.approx(distance, abs=1e-4)  # dist now measured from where it came to rest
 
 
+def test_the_centred_reward_pays_a_throw_in_by_how_near_the_centre_it_rests() -> None:
+    # the same throws under both rewards: the outcome is the same, only a success's reward differs
+    paper, centred = ThrowEnv(), ThrowEnv(reward="centred")
+    seen = set()
+    for seed in range(6):
+        outcomes = []
+        for env in (paper, centred):
+            env.reset(seed=seed)
+            _, reward, _, _, info = env.step(np.array([0.0, 0.0, 0.0, 0.1 * seed - 0.2], np.float32))
+            rest, b = np.array(info["rest_pos"]), info["basket"]
+            outcomes.append((reward, info["success"], np.hypot(rest[0] - b.pos[0], rest[1] - b.pos[1])))
+        (r_paper, ok, d), (r_centred, ok_centred, d_centred) = outcomes
+        assert ok == ok_centred and d == pytest.approx(d_centred)
+        if ok:
+            assert r_paper == 1.0 and r_centred == pytest.approx(1.0 - 0.5 * min(d / 0.15, 1.0) ** 2)
+        else:
+            assert r_paper == r_centred == pytest.approx(-d)
+        seen.add(ok)
+    assert seen == {True, False}  # both branches were played
+
+
 def test_same_seed_same_episode(env: ThrowEnv) -> None:
     a = np.array([0.2, -0.1, 0.3, 0.1], dtype=np.float32)
     runs = []
@@ -177,6 +198,7 @@ def test_basket_half_size_sets_what_counts_as_in() -> None:
         ({"grasp_turn_deg": -1}, "grasp_turn_deg"),
         ({"basket_half_size": 0.01}, "basket_half_size"),
         ({"state": "oracle"}, "state"),
+        ({"reward": "dense"}, "reward"),
     ],
 )
 def test_bad_held_object_settings(kwargs: dict, match: str) -> None:

@@ -21,6 +21,7 @@
 | ``basket_half_size`` | 0.15 | the basket's inner half-width [m] (0.05-0.3): success means resting within this radius of its centre |
 | ``object_pool`` | 0 | 0: a new object each episode; N: N objects grasped once, each episode one at random |
 | ``state`` | ``"paper"`` | ``"paper"``: the paper's 10 numbers; ``"informed"``: 6 more the robot measured (below) |
+| ``reward`` | ``"paper"`` | ``"paper"`` (below) or ``"centred"``: a throw in the basket earns less the farther from its centre it rests |
 
 With the defaults (the paper's configuration) the cube is grasped once, at its middle, and every episode
 starts from that hold; any other ``objects``, ``grasp_offset`` or ``grasp_turn_deg`` draws and grasps the
@@ -61,6 +62,10 @@ robot measured, never the simulator's mass or friction:
 ## Reward
 1.0 if the object comes to rest inside the cylinder fitted in the basket (a bounce out is a
 miss), else minus the horizontal distance from its rest point to the basket centre.
+With ``reward="centred"`` (not the paper's) a throw in the basket earns ``1 - 0.5 (d / r)^2`` instead,
+``d`` its rest point's distance from the centre and ``r`` the basket's half-size: the paper's reward
+pays every throw in alike, so a policy may aim near the rim, where the hidden release latency's
+spread carries some throws out.
 
 ## Starting state
 A 5 cm cube held at the throwing pose, aimed at the basket. The basket stands on the table at a
@@ -124,6 +129,10 @@ class _Hold:
     nominal: tuple[float, np.ndarray, np.ndarray]
 
 
+#: Throw-v0's rewards: the paper's, and one that pays a throw in the basket more the nearer its centre.
+THROW_REWARDS = ("paper", "centred")
+
+
 class ThrowEnv(gym.Env):
     """Throw a held cube into a randomly placed basket (see the module docstring)."""
 
@@ -146,6 +155,7 @@ class ThrowEnv(gym.Env):
         basket_half_size: float = 0.15,
         state: str = "paper",
         object_pool: int = 0,
+        reward: str = "paper",
     ) -> None:
         use_one_thread()
         self.kernel = kernel if isinstance(kernel, ThrowKernel) else ThrowKernel.load(kernel)
@@ -156,6 +166,9 @@ class ThrowEnv(gym.Env):
         if render_mode not in (None, "rgb_array"):
             raise ConfigError(f"render_mode: expected None or 'rgb_array', got {render_mode!r}")
         _check_held(objects, grasp_offset, grasp_turn_deg, basket_half_size, state)
+        if reward not in THROW_REWARDS:
+            raise ConfigError(f"reward: expected one of {THROW_REWARDS}, got {reward!r}")
+        self.reward_kind = reward
         if not isinstance(object_pool, int) or isinstance(object_pool, bool) or not 0 <= object_pool <= 4096:
             raise ConfigError(f"object_pool: expected a whole number 0-4096, got {object_pool!r}")
         self.objects, self.state = objects, state
@@ -223,7 +236,8 @@ class ThrowEnv(gym.Env):
         result = skills.throw(j_i, j_f, tau, t_r, latency=self.latency, basket=self.basket)
         rest = np.array(result.info.get("rest_pos", cell.object_pos(0)))
         success = bool(result.ok)
-        reward = 1.0 if success else -float(math.hypot(rest[0] - self.basket.pos[0], rest[1] - self.basket.pos[1]))
+        miss = float(math.hypot(rest[0] - self.basket.pos[0], rest[1] - self.basket.pos[1]))
+        reward = self._reward(success, miss)
         info = {
             "success": success,
             "params": (j_i, j_f, tau, t_r),
@@ -240,6 +254,14 @@ class ThrowEnv(gym.Env):
             False,
             outcome_info(info, clipped),
         )
+
+    def _reward(self, success: bool, miss: float) -> float:
+        """The throw's reward (module docstring) from its outcome and its rest point's distance ``miss`` [m]."""
+        if not success:
+            return -miss
+        if self.reward_kind == "paper":
+            return 1.0
+        return 1.0 - 0.5 * min(miss / self.basket_half_size, 1.0) ** 2
 
     def render(self) -> np.ndarray | None:
         if self.render_mode != "rgb_array":
