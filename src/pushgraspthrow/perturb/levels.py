@@ -74,11 +74,13 @@ class Perturbations:
         for item in filter(None, (part.strip() for part in text.split(","))):
             name, _, value = item.partition("=")
             if name not in DEFAULT_LEVELS:
-                raise ConfigError(f"--perturb: unknown perturbation {name!r}; expected one of {sorted(DEFAULT_LEVELS)}")
+                raise ConfigError(
+                    f"perturbations: unknown perturbation {name!r}; expected one of {sorted(DEFAULT_LEVELS)}"
+                )
             try:
                 levels[name] = float(value) if value else DEFAULT_LEVELS[name]
             except ValueError:
-                raise ConfigError(f"--perturb: {name}: expected a number after '=', got {value!r}") from None
+                raise ConfigError(f"perturbations: {name}: expected a number after '=', got {value!r}") from None
         return cls(**levels)
 
     @classmethod

@@ -219,6 +219,9 @@ class WorkCell:
         self._pusher_act = np.array(
             [m.actuator(f"{PUSHER}_{n}").id for n in ("x", "y", "z", "yaw")] if robot == "gripper" else [], dtype=int
         )
+        slides = self._pusher_act[:3]
+        #: kv / kp of the free gripper's slide servos: how far a reference leads to feed its velocity forward [s]
+        self._pusher_lead = -m.actuator_biasprm[slides, 2] / m.actuator_gainprm[slides, 0] if len(slides) else None
         #: TCP below the free gripper's carrier [m] (it points straight down)
         self._tcp_drop = float(m.site_pos[m.site(grip + "tcp").id][2]) if robot == "gripper" else 0.0
         self.arm_qpos_adr = np.array([m.jnt_qposadr[j] for j in jid], dtype=int)
@@ -359,9 +362,7 @@ class WorkCell:
         yaw = turned + math.remainder(yaw - turned, 2 * math.pi)  # never the long way round
         self.data.ctrl[self._pusher_act] = [tcp[0], tcp[1], tcp[2] + self._tcp_drop, yaw]
         if velocity is not None:  # kp (ref - q) + kv (v - qd) = kp (ref + kv / kp v - q) - kv qd
-            act = self._pusher_act[:3]
-            kv, kp = -self.model.actuator_biasprm[act, 2], self.model.actuator_gainprm[act, 0]
-            self.data.ctrl[act] += kv / kp * np.asarray(velocity)
+            self.data.ctrl[self._pusher_act[:3]] += self._pusher_lead * np.asarray(velocity)
 
     def _place_pusher(self, tcp: np.ndarray, yaw: float) -> None:
         yaw = math.remainder(yaw, 2 * math.pi)
