@@ -58,7 +58,9 @@ def main() -> None:
     for r in rows:
         print(f"| {r['policy']} | {r['success_rate']:.1%} | {r['avg_pushes']:.2f} | {r['avg_actions']:.2f} |")
     if args.json:
-        args.json.write_text(json.dumps({"episodes": args.episodes, "seed": args.seed, "results": rows}, indent=1) + "\n")
+        args.json.write_text(
+            json.dumps({"episodes": args.episodes, "seed": args.seed, "results": rows}, indent=1) + "\n"
+        )
 
 
 if __name__ == "__main__":

@@ -173,3 +173,15 @@ def test_a_shifted_or_turned_calibration_is_registered_against_the_walls(shift, 
     assert left < 0.0015 and left < off / 3
     points = np.random.default_rng(0).uniform([0.2, -0.3, 0.0], [0.7, 0.3, 0.0], (2000, 3))
     assert register_to_walls(points) is points  # no wall tops among them: left as they are
+
+
+def test_a_wall_edge_line_ignores_what_lies_on_the_wall() -> None:
+    """Edge bins where something lies on a wall's top stand out; the line through the others is kept."""
+    from pushgraspthrow.perception.heightmap import _robust_line
+
+    v = np.linspace(-0.17, 0.17, 34)
+    u = 0.003 - 0.012 * v + np.random.default_rng(0).uniform(-5e-4, 5e-4, 34)
+    u[5:14] += 0.015  # nine bins of a sponge lying across the wall, past its outer edge
+    a, b = _robust_line(v, u)
+    assert a == pytest.approx(0.003, abs=5e-4) and b == pytest.approx(-0.012, abs=1e-3)
+    assert _robust_line(v[:8], u[:8]) is None  # too little of the wall seen

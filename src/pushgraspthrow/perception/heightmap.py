@@ -211,9 +211,10 @@ def _table_plane(world: np.ndarray) -> tuple[tuple[float, float, float], np.ndar
     return (float(coef[0]), float(coef[1]), float(coef[2])), on
 
 
-#: The walls register the cloud only past these (a calibrated camera's walls lie where the layout has them).
-REGISTER_MIN_SHIFT = 0.0015  # [m]
-REGISTER_MIN_TURN = math.radians(0.1)
+#: The walls register the cloud only past these (a calibrated camera's walls lie where the layout has them,
+#: and what less leaves moves a point 0.2 m from the centre under a millimetre).
+REGISTER_MIN_SHIFT = 0.002  # [m]
+REGISTER_MIN_TURN = math.radians(0.25)
 WALL_TOP_BAND = 0.006  #: the points this close to the walls' top height are the walls' tops [m]
 WALL_SEARCH = 0.02  #: an outer edge is looked for this far either side of the layout's [m]
 EDGE_BIN = 0.01  #: along each wall, its outer edge is found once per this much [m]
@@ -274,18 +275,22 @@ def _wall_error(world: np.ndarray) -> tuple[float, float, float] | None:
         lines.append(line)
     (a_back, s_back), (a_front, s_front), (a_right, s_right), (a_left, s_left) = lines
     dx, dy = (a_front - a_back) / 2, (a_left - a_right) / 2
-    turn = (s_back - s_front - s_right + s_left) / 4  # a turn tilts each edge line its own way
+    # a turn tilts each edge line its own way; the median of four leaves out a wall something lies on
+    turn = float(np.median([s_back, -s_front, -s_right, s_left]))
     return dx, dy, turn
 
 
 def _robust_line(v: np.ndarray, u: np.ndarray) -> tuple[float, float] | None:
-    """(offset at v = 0, slope) of u = a + b v, fitted twice (the second time to the first fit's inliers)."""
-    keep = np.ones(len(v), bool)
-    for _ in range(2):
-        if keep.sum() < MIN_EDGE_BINS:
-            return None
-        b, a = np.polyfit(v[keep], u[keep], 1)
-        keep = np.abs(a + b * v - u) < EDGE_INLIER
+    """(offset at v = 0, slope) of u = a + b v: the Theil-Sen line (the median of the pairwise slopes, then
+    of the offsets; what lies on a wall's top shows as outlying bins), refitted by least squares to the bins
+    within ``EDGE_INLIER`` of it; None where fewer than ``MIN_EDGE_BINS`` are."""
+    i, j = np.triu_indices(len(v), 1)
+    b = float(np.median((u[j] - u[i]) / (v[j] - v[i])))
+    a = float(np.median(u - b * v))
+    keep = np.abs(a + b * v - u) < EDGE_INLIER
+    if keep.sum() < MIN_EDGE_BINS:
+        return None
+    b, a = np.polyfit(v[keep], u[keep], 1)
     return float(a), float(b)
 
 
