@@ -9,7 +9,7 @@ env_kwargs:
   sim: fast
   jaw_check: true
   grasp_threshold: 0.1
-  beta: grasp
+  beta: network
   drags: true
 learning_rate: 0.0003
 batch_size: 32
