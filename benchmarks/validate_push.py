@@ -18,26 +18,23 @@ import argparse
 import json
 from pathlib import Path
 
-import numpy as np
 from tqdm import tqdm
 
-from pushgraspthrow.eval.push import policy_env_config, run_episode
+from pushgraspthrow.envs.push_grasp import PushGraspEnv
+from pushgraspthrow.eval.push import policy_env_config, run_episode, summarize
 from pushgraspthrow.policies.push import make_push_policy
 from pushgraspthrow.threads import use_one_thread
 
 
 def validate(policy_file: str, algo: str, episodes: int, seed: int) -> dict:
-    """Success rate, mean pushes and actions of one policy file over the development episodes."""
-    from pushgraspthrow.envs.push_grasp import PushGraspEnv
-
+    """Success rate, mean pushes and actions (``eval.push.summarize``) of one policy file over the
+    development episodes."""
     env = PushGraspEnv(policy_env_config(algo, policy_file).replace(sim="fast"))
     policy = make_push_policy(algo, env, policy_file=policy_file)
     records = [run_episode(env, policy, None, seed + i) for i in tqdm(range(episodes), desc=Path(policy_file).name)]
     return {
         "policy": policy_file,
-        "success_rate": float(np.mean([r["success"] for r in records])),
-        "avg_pushes": float(np.mean([r["pushes"] for r in records])),
-        "avg_actions": float(np.mean([r["actions"] for r in records])),
+        **summarize(records),
         "successes_with_one_push": int(sum(r["success"] and r["pushes"] <= 1 for r in records)),
     }
 

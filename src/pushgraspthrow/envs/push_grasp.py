@@ -167,7 +167,7 @@ from pushgraspthrow.pushing.view import View, futile
 from pushgraspthrow.scenes import scene_sampler
 from pushgraspthrow.sim.cell import WorkCell
 from pushgraspthrow.sim.free_gripper import FAST_TIMESTEP, FreeGripperPrimitives
-from pushgraspthrow.sim.layout import WORKSPACE, in_workspace
+from pushgraspthrow.sim.layout import WORKSPACE, WORKSPACE_CENTRE, in_workspace
 from pushgraspthrow.sim.primitives import PrimitiveConfig, PrimitiveResult, Primitives
 from pushgraspthrow.sim.scenario import Scenario
 from pushgraspthrow.threads import use_one_thread
@@ -408,11 +408,7 @@ class PushGraspEnv(gym.Env):
             anchor = target.position
         else:
             seen = np.argwhere(heightmap.height > 0.01)
-            xy = (
-                heightmap.grid.to_world(seen.mean(axis=0))
-                if len(seen)
-                else np.array([(WORKSPACE[0] + WORKSPACE[1]) / 2, (WORKSPACE[2] + WORKSPACE[3]) / 2])
-            )
+            xy = heightmap.grid.to_world(seen.mean(axis=0)) if len(seen) else np.array(WORKSPACE_CENTRE)
             anchor = np.array([xy[0], xy[1], 0.0])
         grasp = self._target_grasp(maps, heightmap, target.mask) if target.visible else None
         quality = 0.0 if grasp is None else grasp.quality

@@ -26,7 +26,7 @@ from scipy.spatial.transform import Rotation
 
 from pushgraspthrow.errors import ConfigError
 from pushgraspthrow.perception.camera import CameraIntrinsics, RayCastCamera, RGBDFrame
-from pushgraspthrow.sim.layout import TABLE_Z, WALL_HEIGHT, WALL_THICKNESS, WORKSPACE
+from pushgraspthrow.sim.layout import TABLE_Z, WALL_HEIGHT, WALL_THICKNESS, WORKSPACE, WORKSPACE_CENTRE
 
 
 @dataclass(frozen=True)
@@ -227,7 +227,6 @@ _WALLS = (
     (1, -1, WORKSPACE[2] - WALL_THICKNESS, 0),
     (1, +1, WORKSPACE[3] + WALL_THICKNESS, 0),
 )
-_CENTRE = ((WORKSPACE[0] + WORKSPACE[1]) / 2, (WORKSPACE[2] + WORKSPACE[3]) / 2)
 
 
 def register_to_walls(world: np.ndarray) -> np.ndarray:
@@ -241,11 +240,11 @@ def register_to_walls(world: np.ndarray) -> np.ndarray:
     if math.hypot(dx, dy) < REGISTER_MIN_SHIFT and abs(turn) < REGISTER_MIN_TURN:
         return world
     # the points are true = R(-turn) (seen - centre - shift) + centre
-    x, y = world[:, 0] - _CENTRE[0] - dx, world[:, 1] - _CENTRE[1] - dy
+    x, y = world[:, 0] - WORKSPACE_CENTRE[0] - dx, world[:, 1] - WORKSPACE_CENTRE[1] - dy
     cos, sin = math.cos(turn), math.sin(turn)
     out = world.copy()
-    out[:, 0] = cos * x + sin * y + _CENTRE[0]
-    out[:, 1] = -sin * x + cos * y + _CENTRE[1]
+    out[:, 0] = cos * x + sin * y + WORKSPACE_CENTRE[0]
+    out[:, 1] = -sin * x + cos * y + WORKSPACE_CENTRE[1]
     return out
 
 
@@ -261,14 +260,14 @@ def _wall_error(world: np.ndarray) -> tuple[float, float, float] | None:
         lo, hi = (WORKSPACE[0], WORKSPACE[1]) if along == 0 else (WORKSPACE[2], WORKSPACE[3])
         lo, hi = lo + WALL_SEARCH + 0.01, hi - WALL_SEARCH - 0.01  # clear of the walls across this one's ends
         keep = (u > -WALL_SEARCH - WALL_THICKNESS) & (u < WALL_SEARCH) & (top[:, along] > lo) & (top[:, along] < hi)
-        v, u = top[keep, along] - _CENTRE[along], u[keep]
-        bins = np.floor((v - (lo - _CENTRE[along])) / EDGE_BIN).astype(np.int64)
+        v, u = top[keep, along] - WORKSPACE_CENTRE[along], u[keep]
+        bins = np.floor((v - (lo - WORKSPACE_CENTRE[along])) / EDGE_BIN).astype(np.int64)
         outer = np.full(int(math.ceil((hi - lo) / EDGE_BIN)) + 1, -np.inf)
         np.maximum.at(outer, bins, u)
         seen = np.isfinite(outer)
         if seen.sum() < MIN_EDGE_BINS:
             return None
-        centres = lo - _CENTRE[along] + (np.flatnonzero(seen) + 0.5) * EDGE_BIN
+        centres = lo - WORKSPACE_CENTRE[along] + (np.flatnonzero(seen) + 0.5) * EDGE_BIN
         line = _robust_line(centres, outer[seen])
         if line is None:
             return None

@@ -9,6 +9,8 @@ import numpy as np
 
 #: Inner area of the walled workspace on the table: (x_min, x_max, y_min, y_max) [m].
 WORKSPACE = (0.25, 0.65, -0.20, 0.20)
+#: Its centre (x, y) [m].
+WORKSPACE_CENTRE = ((WORKSPACE[0] + WORKSPACE[1]) / 2, (WORKSPACE[2] + WORKSPACE[3]) / 2)
 #: Height and thickness of the workspace walls [m].
 WALL_HEIGHT = 0.03
 WALL_THICKNESS = 0.02
