@@ -247,3 +247,19 @@ def test_robustness_over_task2_throws_under_what_throw_v0_perturbs(tmp_path, cap
     capsys.readouterr()
     assert main([*argv, "--perturb", "depth_noise"]) == 2 and "Throw-v0 perturbs only" in capsys.readouterr().err
     assert main([*argv, "--algo", "heuristic"]) == 2 and "'heuristic'" in capsys.readouterr().err  # not a thrower
+
+
+@pytest.mark.parametrize(
+    ("argv", "expected"),
+    [
+        (["eval", "task1"], "qmap,sac,ddpg,random,heuristic"),
+        (["eval", "task2"], "sac,ddpg,kernel,ballistic"),
+        (["eval", "robustness"], "qmap"),
+        (["eval", "robustness", "--over", "task2"], "ddpg"),
+    ],
+)
+def test_eval_without_algo_runs_the_suites_policies(argv, expected) -> None:
+    """Without --algo a push suite shows the learned map first, and robustness over task2 a throw policy."""
+    from pushgraspthrow.cli import build_parser, default_eval_algos
+
+    assert default_eval_algos(build_parser().parse_args(argv)) == expected

@@ -279,13 +279,20 @@ DEFAULT_EVAL_ALGOS = {
     "task2": "sac,ddpg,kernel,ballistic",
     "grasp-isolated": "network,analytic",
     "grasp-clutter": "network,analytic",
-    "cubic": "sac,ddpg,random,heuristic",
-    "task1": "sac,ddpg,random,heuristic",
-    "piles": "sac,ddpg,random,heuristic",
-    "task3": "sac,ddpg,random,heuristic",
-    "task3-piles": "sac,ddpg,random,heuristic",
-    "robustness": "heuristic",
+    "cubic": "qmap,sac,ddpg,random,heuristic",
+    "task1": "qmap,sac,ddpg,random,heuristic",
+    "piles": "qmap,sac,ddpg,random,heuristic",
+    "task3": "qmap,sac,ddpg,random,heuristic",
+    "task3-piles": "qmap,sac,ddpg,random,heuristic",
+    "robustness": "qmap",
+    "robustness-task2": "ddpg",
 }
+
+
+def default_eval_algos(args: argparse.Namespace) -> str:
+    """The policies ``pgt eval`` runs without --algo: the suite's, a throw policy for robustness over task2."""
+    over_throws = args.suite == "robustness" and _throw_evaluation(args)
+    return DEFAULT_EVAL_ALGOS["robustness-task2" if over_throws else args.suite]
 
 
 def _eval_grasping(args: argparse.Namespace) -> int:
@@ -459,7 +466,7 @@ def _eval(args: argparse.Namespace) -> int:
     if args.episodes < 1:
         raise PgtError(f"--episodes: expected a positive number, got {args.episodes}")
     if args.algo is None:
-        args.algo = DEFAULT_EVAL_ALGOS[args.suite]
+        args.algo = default_eval_algos(args)
     if args.perturb and args.suite.startswith("grasp-"):
         raise PgtError(f"--perturb: only for the push suites, task2 and robustness, not {args.suite}")
     if args.suite.startswith("grasp-"):
@@ -692,8 +699,9 @@ def build_parser() -> argparse.ArgumentParser:
     )
     ev.add_argument(
         "--algo",
-        help="cubic/task1/piles/task3: comma-separated push policies: sac, ddpg (shipped or "
-        "--policy), random, heuristic (default all four); "
+        help="cubic/task1/piles/task3: comma-separated push policies: qmap (the learned push-value map), "
+        "sac, ddpg (shipped or --policy), random, heuristic (default all five); robustness: one of them "
+        "(default qmap; over task2 ddpg); "
         "task2: comma-separated policies: sac, ddpg (shipped or --policy), "
         "kernel, ballistic (default sac,ddpg,kernel,ballistic); grasp suites: network (the grasp network, "
         "shipped or --weights), analytic (the jaw-fit scorer) (default network,analytic)",
