@@ -148,6 +148,10 @@ def test_wrong_kind_of_model_file_is_named(tmp_path, capsys) -> None:
         capsys,
     )
     assert "throw_sac.zip: a model for observations (10,)" in line
+    loose = tmp_path / "loose.zip"  # the shipped map, away from the provenance that says how it sees
+    loose.write_bytes(shipped_path("push", "qmap").read_bytes())
+    line = _refused(["eval", "task1", "--algo", "qmap", "--policy", f"qmap={loose}", "--episodes", "1"], capsys)
+    assert "loose.zip: a model for observations (5, 32, 32)" in line and "no provenance found" in line
 
 
 def test_a_policy_file_for_an_algo_not_evaluated_is_refused(capsys) -> None:

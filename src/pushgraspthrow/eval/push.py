@@ -58,11 +58,31 @@ def policy_env_config(algo: str, policy_file: str | Path | None = None) -> PushG
     if path.with_suffix(".json").is_file():
         meta = read_json(path.with_suffix(".json"), "policy provenance", ConfigError)
         return _trained_env_config(meta.get("env_config"), meta.get("config", {}).get("env_kwargs", {}), path)
-    run = next((f for f in (path.parent, path.parent.parent) if (f / "config.yaml").is_file()), None)
+    run = _training_run(path)
     if run is None:
         return NO_PROVENANCE_ENV
     meta = read_json(run / "meta.json", "run meta", ConfigError) if (run / "meta.json").is_file() else {}
     return _trained_env_config(meta.get("env_config"), _run_env_kwargs(run), path)
+
+
+def _training_run(path: Path) -> Path | None:
+    """The training run folder holding a policy file (or its checkpoint folder): where its config.yaml is."""
+    return next((f for f in (path.parent, path.parent.parent) if (f / "config.yaml").is_file()), None)
+
+
+def _check_policy_file(suite: str, algo: str, policy_file: str | Path | None, config: PushGraspConfig) -> None:
+    """A one-line error for a missing, corrupt or wrong-kind policy file, naming where provenance is
+    looked for when there was none."""
+    path = Path(policy_file or shipped_path("push", algo))
+    try:
+        load_sb3(path, algo, make_env(suite, config))
+    except ConfigError as err:
+        if path.is_file() and not path.with_suffix(".json").is_file() and _training_run(path) is None:
+            raise ConfigError(
+                f"{err} (no provenance found: the configuration a policy acts in is read from the .json "
+                "beside it, or from the config.yaml of the training run whose folder holds it)"
+            ) from None
+        raise
 
 
 def _run_env_kwargs(run: Path) -> dict[str, Any]:
@@ -246,15 +266,17 @@ def evaluate_push(
     Episode records are the same for any number of ``workers`` (each episode resets with its seed)."""
     check_evaluation(episodes, residual_scope, grasp_threshold)  # before any worker starts
     threshold = {} if grasp_threshold is None else {"grasp_threshold": float(grasp_threshold)}
+    files = policy_files or {}
+    configs = {algo: (env_config or policy_env_config(algo, files.get(algo))).replace(**threshold) for algo in algos}
+    for algo in algos:  # a missing, corrupt or wrong-kind policy file fails here, before any work starts
+        if algo in LEARNED:
+            _check_policy_file(suite, algo, files.get(algo), configs[algo])
     if plan is None:
         plan = episode_plan(suite, episodes, seed, scenarios, workers=workers, progress=progress, ray=ray)
     numbered = [(i, row, s, scenario) for i, (row, s, scenario) in enumerate(plan)]
-    files = policy_files or {}
     results, all_records = [], {}
     for algo in algos:
-        config = (env_config or policy_env_config(algo, files.get(algo))).replace(**threshold)
-        if algo in LEARNED:  # a missing, corrupt or wrong-kind policy file fails here, before any work starts
-            load_sb3(files.get(algo) or shipped_path("push", algo), algo, make_env(suite, config))
+        config = configs[algo]
         t0 = time.perf_counter()
         records = map_chunks(
             partial(_run_chunk, suite, algo, config, files.get(algo), residual_scope, perturbations),
