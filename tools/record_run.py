@@ -1,6 +1,6 @@
 """Keep a training run's records in the repository, without its weights: config, curve and plot,
-the TensorBoard scalars, and a progress file naming the checkpoint (and the best evaluation's weights)
-by its policy digest.
+the TensorBoard scalars, and a progress file naming the checkpoint (the best evaluation's weights, and
+any copies of earlier checkpoints in RUN/snapshots/) by its policy digest.
 
 Usage:
     python tools/record_run.py RUN DEST [--status TEXT] [--git REV] [--started TEXT]
@@ -76,6 +76,9 @@ def main() -> None:
         progress |= checkpoint_progress(args.run / "checkpoint" / "model.zip")
     if (args.run / "best_model.zip").is_file():  # the weights of the best evaluation, which a run may ship
         progress |= checkpoint_progress(args.run / "best_model.zip", "best")
+    snapshots = sorted((args.run / "snapshots").glob("*.zip"), key=lambda f: f.stat().st_mtime)
+    if snapshots:  # kept copies of earlier checkpoints, which a run may ship one of
+        progress["snapshots"] = {f.name: checkpoint_progress(f, "snapshot") for f in snapshots}
     progress |= {"checkpoint_folder": f"{args.run} (outside the repository)", "environment": environment()}
     write_json(args.dest / "progress.json", progress)
     print(f"recorded {args.run} in {args.dest}")

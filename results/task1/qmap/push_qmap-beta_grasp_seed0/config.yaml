@@ -1,6 +1,6 @@
 env_id: pushgraspthrow/PushGrasp-v0
 algo: qmap
-total_timesteps: 30000
+total_timesteps: 14253
 seed: 0
 env_kwargs:
   state: candidates
