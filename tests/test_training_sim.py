@@ -107,6 +107,39 @@ def test_free_gripper_grasps_lifts_and_shakes_a_cube_and_reports_a_blocked_desce
         FreeGripperPrimitives(WorkCell(single_object()))
 
 
+def test_a_carried_lift_keeps_the_held_cube_where_the_jaws_hold_it() -> None:
+    cell = WorkCell(single_object(xy=(0.45, 0.0)), robot="gripper", timestep=0.004)
+    cell.run_for(0.3)
+    skills = FreeGripperPrimitives(cell)
+    assert skills.grasp(0.45, 0.0, 0.0, 0.1).ok
+    tcp, _ = cell.tcp_pose()
+    offset = cell.object_pos(0) - tcp
+    cell.place_gripper(tcp + [0.05, -0.02, 0.1], 0.3, carry=True)
+    moved, _ = cell.tcp_pose()
+    assert np.allclose(moved, tcp + [0.05, -0.02, 0.1], atol=1e-6) and cell.held_object() == 0
+    turn = np.array([[math.cos(0.3), -math.sin(0.3), 0], [math.sin(0.3), math.cos(0.3), 0], [0, 0, 1]])
+    assert np.allclose(cell.object_pos(0) - moved, turn @ offset, atol=1e-6)
+    cell.place_gripper(moved + [0.0, 0.0, 0.05], 0.3)  # not carrying: the cube stays
+    assert np.allclose(cell.object_pos(0) - moved, turn @ offset, atol=1e-6)
+
+
+def test_the_fast_env_corrects_the_cloud_only_for_a_camera_that_needs_it() -> None:
+    scenario = sample_cubic(np.random.default_rng(2))
+    env = PushGraspEnv(sim="fast")
+    env.reset(seed=0, options={"scenario": scenario})
+    assert not env.builder.level and not env.builder.register  # the calibrated camera: nothing to find
+    corrected = HeightmapBuilder(env.builder.k)
+    frame = env.camera.render(env.cell.data, corrected.pixels(env.camera.world_from_camera(env.cell.data)))
+    assert np.array_equal(corrected.build(frame).height, env.view.heightmap.height)
+    for perturbation, corrects in (("camera_pose", True), ("depth_noise", True), ("friction", False)):
+        env = PushGraspEnv(sim="fast", perturbations=perturbation)
+        env.reset(seed=0, options={"scenario": scenario})
+        assert env.builder.level == env.builder.register == corrects
+    full = PushGraspEnv(sim="full")
+    full.reset(seed=0, options={"scenario": scenario})
+    assert full.builder.level and full.builder.register  # the evaluated robot never assumes its calibration
+
+
 def test_scene_cached_and_roi_frames_equal_the_full_ray_cast() -> None:
     cell = WorkCell(sample_cubic(np.random.default_rng(4), ungraspable=False), robot="gripper", timestep=0.004)
     cell.run_for(0.3)

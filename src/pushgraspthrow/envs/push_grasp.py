@@ -272,8 +272,10 @@ class PushGraspEnv(gym.Env):
             else RayCastCamera(self.cell.model, "topdown")
         )
         k = self.camera.intrinsics if p is None else p.believed_intrinsics(self.camera.intrinsics)
-        if self.builder is None or self.builder.k != k:
-            self.builder = HeightmapBuilder(k)
+        # the training simulator's calibrated camera leaves the calibration corrections nothing to find
+        corrects = not fast or (p is not None and p.levels.camera)
+        if self.builder is None or self.builder.k != k or self.builder.level != corrects:
+            self.builder = HeightmapBuilder(k, level=corrects, register=corrects)
         self.target_model = TargetModel.for_object(scenario.objects[scenario.target_index])
         self.pushes = 0
         self.executed: Push | None = None  #: the last push (or drag) made, after clipping

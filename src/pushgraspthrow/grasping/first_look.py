@@ -35,8 +35,8 @@ SETTLE_S = 0.3
 
 
 @functools.cache
-def _builder(intrinsics: CameraIntrinsics) -> HeightmapBuilder:
-    return HeightmapBuilder(intrinsics)  # it caches the camera's pixel rays
+def _builder(intrinsics: CameraIntrinsics, corrects: bool) -> HeightmapBuilder:
+    return HeightmapBuilder(intrinsics, level=corrects, register=corrects)  # it caches the camera's pixel rays
 
 
 @functools.cache
@@ -82,7 +82,7 @@ def first_look(
     camera = (
         RayCastCamera(cell.model, "topdown") if robot == "arm" else SceneCachedCamera(cell.model, geom_groups=(0, 2))
     )
-    builder = _builder(camera.intrinsics)
+    builder = _builder(camera.intrinsics, robot == "arm")  # as the env in that simulator builds it
     heightmap = builder.build(camera.render(cell.data, builder.pixels(camera.world_from_camera(cell.data))))
     target = detect_target(heightmap, TargetModel.for_object(scenario.objects[scenario.target_index]))
     if not target.visible:

@@ -67,6 +67,11 @@ class Perturbations:
         """The perturbations that are on."""
         return [n for n, v in self.levels().items() if v != (1.0 if n in SCALES else 0.0)]
 
+    @property
+    def camera(self) -> bool:
+        """Whether the camera sees other than a calibrated, noiseless one would (pose, intrinsics, depth)."""
+        return bool(self.camera_pose or self.intrinsics or self.depth_noise)
+
     @classmethod
     def parse(cls, text: str) -> Perturbations:
         """``"depth_noise,friction=3"``: each named perturbation at the given or its default level."""

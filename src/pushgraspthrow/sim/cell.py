@@ -370,10 +370,19 @@ class WorkCell:
         self.data.qvel[self._pusher_dof] = 0.0
         self.set_gripper_pose(tcp, yaw)
 
-    def place_gripper(self, tcp: np.ndarray, yaw: float) -> None:
+    def place_gripper(self, tcp: np.ndarray, yaw: float, carry: bool = False) -> None:
         """Free gripper: move the TCP to ``tcp`` at yaw ``yaw`` at once (kinematically, at rest) and
-        update contacts; the objects do not move."""
+        update contacts; the objects do not move, but with ``carry`` a held object comes rigidly along."""
+        held = self.held_object() if carry else None
+        grip = self.model.site_bodyid[self.tcp_site]
+        rel = None if held is None else _relative_pose(self.data, grip, self.object_bodies[held])
         self._place_pusher(np.asarray(tcp, float), float(yaw))
+        if rel is not None:
+            mujoco.mj_kinematics(self.model, self.data)
+            pos, quat = _compose(self.data, grip, *rel)
+            adr, dof = self.object_qpos_adr[held], self.object_dof_adr[held]
+            self.data.qpos[adr : adr + 3], self.data.qpos[adr + 3 : adr + 7] = pos, quat
+            self.data.qvel[dof : dof + 6] = 0.0
         mujoco.mj_forward(self.model, self.data)
 
     def set_jaws(self, width: float) -> None:

@@ -10,9 +10,9 @@ from x, y, z slides and a yaw hinge, each a stiff position servo. Only the motio
   spends most of a push on, and they touch nothing;
 - guarded descents (to a push start, around a grasp, onto a drag's object) are made kinematically
   in 1 mm steps that stop at the first touch, as the force-guarded descent does;
-- whatever touches objects (the stroke, a drag's press, a lift, closing the jaws, the shake) is
-  simulated as in the full cell, along the same minimum-jerk tool lines, with the same objects,
-  contacts and time step.
+- whatever touches objects (the stroke, a drag's press, the first centimetres of a lift, closing the
+  jaws, the shake) is simulated as in the full cell, along the same minimum-jerk tool lines, with the
+  same objects and contacts; the rest of a lift is made at once, a held object carried rigidly along.
 
 The grasp's shake swings the gripper sideways and about its axis as the arm's shoulder-pan swing
 moves the tool (the free gripper cannot tilt, so the wrist's part of the shake is left out).
@@ -40,7 +40,8 @@ COARSE_STEP, DESCENT_STEP = 0.005, 0.001
 #: The servo reference is updated at this period [s] (50 Hz; between updates the velocity feed-forward
 #: carries it); the guards (the robot touching the table or a wall, a touch) are checked as often.
 SERVO_PERIOD = 0.02
-#: A lift after a stroke is simulated this high [m] (clear of what it pushed), the rest made at once.
+#: A lift (after a stroke, or holding a grasped object) is simulated this high [m], clear of what it
+#: touched; the rest is made at once.
 SIMULATED_LIFT = 0.04
 
 
@@ -86,20 +87,23 @@ class FreeGripperPrimitives(Primitives):
         return travel, None
 
     def _retreat(self, height: float, yaw: float) -> None:
-        """Lift straight up: the first ``SIMULATED_LIFT`` simulated, the rest at once."""
         pos, _ = self.cell.tcp_pose()
         if pos[2] < height - 0.005:
-            self._line(
-                np.array([pos[0], pos[1], min(height, pos[2] + SIMULATED_LIFT)]),
-                yaw,
-                self.cfg.approach_speed,
-                guarded=False,
-            )
-            if self.cell.held_object() is None:
-                now, _ = self.cell.tcp_pose()
-                self.cell.place_gripper(np.array([now[0], now[1], height]), yaw)
-            else:  # carrying: lift it for real
-                self._line(np.array([pos[0], pos[1], height]), yaw, self.cfg.approach_speed, guarded=False)
+            self._lift(np.array([pos[0], pos[1], height]), yaw)
+
+    def _lift(self, goal: np.ndarray, yaw: float) -> Failure | None:
+        """Straight up to ``goal``: the first ``SIMULATED_LIFT`` simulated (what the jaws hold leaves its
+        neighbours), the rest at once, carrying what they hold along."""
+        pos, _ = self.cell.tcp_pose()
+        self._line(
+            np.array([goal[0], goal[1], min(goal[2], pos[2] + SIMULATED_LIFT)]),
+            yaw,
+            self.cfg.approach_speed,
+            guarded=False,
+        )
+        now, _ = self.cell.tcp_pose()
+        self.cell.place_gripper(np.array([now[0], now[1], goal[2]]), yaw, carry=True)
+        return None
 
     def _line(
         self,

@@ -223,8 +223,7 @@ class Primitives:
         c.set_gripper_opening(0.0)
         self._wait_gripper(0.0, timeout=1.2)
         grabbed = c.held_object()
-        # unguarded, as in _retreat: a lift moves away from the table the jaws may rest on
-        failure = self._line(np.array([x, y, self.cfg.lift_height]), yaw, self.cfg.approach_speed, guarded=False)
+        failure = self._lift(np.array([x, y, self.cfg.lift_height]), yaw)
         if failure is None:
             self._shake()
         held = c.held_object()
@@ -485,6 +484,11 @@ class Primitives:
         pos, _ = self.cell.tcp_pose()
         if pos[2] < height - 0.005:
             self._line(np.array([pos[0], pos[1], height]), yaw, self.cfg.approach_speed, guarded=False)
+
+    def _lift(self, goal: np.ndarray, yaw: float) -> Failure | None:
+        """Lift what the jaws hold straight up to ``goal``; unguarded, as in :meth:`_retreat`: a lift
+        moves away from the table the jaws may rest on."""
+        return self._line(goal, yaw, self.cfg.approach_speed, guarded=False)
 
     def _wait_gripper(self, width: float, timeout: float = 1.0) -> None:
         """Step until the jaws reach ``width`` or stop moving (blocked by an object)."""
