@@ -251,6 +251,11 @@ def test_robustness_over_task2_throws_under_what_throw_v0_perturbs(tmp_path, cap
     capsys.readouterr()
     assert main([*argv, "--perturb", "depth_noise"]) == 2 and "Throw-v0 perturbs only" in capsys.readouterr().err
     assert main([*argv, "--algo", "heuristic"]) == 2 and "'heuristic'" in capsys.readouterr().err  # not a thrower
+    assert main([*argv[:-2], "--out", str(tmp_path / "hh"), "--objects", "household", "--perturb", "mass"]) == 0
+    assert sorted(p.name for p in (tmp_path / "hh").iterdir()) == [
+        "task2-household_kernel_mass_seed0.jsonl",
+        "task2-household_kernel_nominal_seed0.jsonl",
+    ]
 
 
 @pytest.mark.parametrize(

@@ -398,8 +398,10 @@ def _eval_robustness(args: argparse.Namespace) -> int:
         **settings,
     )
     out = Path(args.out or "results/robustness")
+    household = throws and settings["throw_env"].get("objects") == "household"
+    suite = f"{args.over}-household" if household else args.over  # its rows apart from the cubes'
     for name, recs in records.items():
-        write_jsonl(out / f"{args.over}_{args.algo}_{name}_seed{args.seed}.jsonl", recs)
+        write_jsonl(out / f"{suite}_{args.algo}_{name}_seed{args.seed}.jsonl", recs)
     print(
         f"robustness of {args.algo} on {args.over}: {summary['episodes']} episodes each, seed {args.seed}; records in {out}"
     )

@@ -18,7 +18,7 @@ Record files read (``S`` the evaluation's first seed, ``T`` a training seed):
   for the baselines (``benchmarks/task2_results.py``);
 - grasping: ``results/grasp_summary.json`` (``benchmarks/grasp_results.py``);
 - robustness: ``results/robustness/<suite>_<algo>_<run>_seed<S>.jsonl``, ``run`` being ``nominal`` or a
-  perturbation's name (``pgt eval robustness``).
+  perturbation's name (``pgt eval robustness``; ``suite`` ``task2-household`` for throws of household objects).
 """
 
 from __future__ import annotations
@@ -465,7 +465,7 @@ def robustness_records(results: Path) -> dict[tuple[str, str], dict[str, list[di
     from pushgraspthrow.policies import push, throw
 
     algos = sorted(set(push.POLICIES) | set(throw.POLICIES))
-    name = re.compile(rf"({'|'.join([*PUSH_SUITES, 'task2'])})_({'|'.join(algos)})_(.+)_seed\d+")
+    name = re.compile(rf"({'|'.join([*PUSH_SUITES, 'task2', 'task2-household'])})_({'|'.join(algos)})_(.+)_seed\d+")
     out: dict[tuple[str, str], dict[str, list[dict[str, Any]]]] = {}
     for path in sorted((results / "robustness").glob("*_seed*.jsonl")):
         match = name.fullmatch(path.stem)
