@@ -143,10 +143,9 @@ class HeightmapBuilder:
         index, dirs = self._roi(pose)
         z = np.asarray(frame.depth, dtype=np.float64).reshape(-1)[index]
         valid = np.isfinite(z) & (z > 0)
-        if valid.all():  # a frame without lost returns (the simulated camera's): no gathers
-            world, colors = dirs * z[:, None] + pose[:3, 3], frame.rgb.reshape(-1, 3)[index]
-        else:
-            world, colors = dirs[valid] * z[valid, None] + pose[:3, 3], frame.rgb.reshape(-1, 3)[index[valid]]
+        if not valid.all():  # lost returns (a real camera's; the simulated one has none)
+            index, dirs, z = index[valid], dirs[valid], z[valid]
+        world = dirs * z[:, None] + pose[:3, 3]
         if self.level:
             world = level_to_table(world, pose[:3, 3])
         if self.register:
@@ -156,16 +155,16 @@ class HeightmapBuilder:
         rows = np.floor((world[:, 0] - x0) / self.grid.size).astype(np.int64)
         cols = np.floor((world[:, 1] - y0) / self.grid.size).astype(np.int64)
         inside = (rows >= 0) & (rows < h) & (cols >= 0) & (cols < w)
-        if not inside.all():
-            rows, cols, world, colors = rows[inside], cols[inside], world[inside], colors[inside]
-        flat = rows * w + cols
         heights = world[:, 2] - TABLE_Z
-        # keep the highest point per cell, and the colour of that point
+        if not inside.all():  # the ROI also sees around the grid (the walls, for the registration)
+            rows, cols, heights, index = rows[inside], cols[inside], heights[inside], index[inside]
+        flat = rows * w + cols
+        # keep the highest point per cell, and the colour of that point (gathered for those points only)
         height = np.full(h * w, -np.inf)
         np.maximum.at(height, flat, heights)
         top = heights >= height[flat]
         color = np.zeros((h * w, 3), dtype=np.uint8)
-        color[flat[top]] = colors[top]
+        color[flat[top]] = frame.rgb.reshape(-1, 3)[index[top]]
         height[np.isneginf(height)] = np.nan
         height, color = height.reshape(h, w), color.reshape(h, w, 3)
         holes = np.isnan(height)

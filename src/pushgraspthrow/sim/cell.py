@@ -385,6 +385,13 @@ class WorkCell:
             self.data.qvel[dof : dof + 6] = 0.0
         mujoco.mj_forward(self.model, self.data)
 
+    def probe_gripper(self, tcp: np.ndarray, yaw: float) -> None:
+        """Free gripper: put the TCP at ``tcp`` at once and find its contacts, positions only (no forces:
+        what a guarded descent asks at each step; ``place_gripper`` at its end updates the rest)."""
+        self._place_pusher(np.asarray(tcp, float), float(yaw))
+        mujoco.mj_kinematics(self.model, self.data)
+        mujoco.mj_collision(self.model, self.data)
+
     def set_jaws(self, width: float) -> None:
         """Free gripper: put the jaws at opening ``width`` [m] at once (kinematically)."""
         travel = float(np.clip((MAX_OPENING - width) / 2, 0.0, MAX_OPENING / 2))

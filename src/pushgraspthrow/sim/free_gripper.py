@@ -130,11 +130,12 @@ class FreeGripperPrimitives(Primitives):
         z_hi = top[2]
 
         def touched(z: float) -> Failure | None:
-            c.place_gripper(np.array([goal[0], goal[1], z]), yaw)
+            c.probe_gripper(np.array([goal[0], goal[1], z]), yaw)
             if guarded and c.robot_hits_environment():
                 return Failure.COLLISION
             return stop_reason if stop() else None
 
+        failure = None
         for step in (COARSE_STEP, DESCENT_STEP):
             n = max(1, int(math.ceil((z_hi - goal[2]) / step)))
             for k in range(1, n + 1):
@@ -143,11 +144,12 @@ class FreeGripperPrimitives(Primitives):
                 if failure is not None:
                     break
             else:
-                return None
+                break
             if step == DESCENT_STEP:
-                return failure
+                break
             z_hi = z + step  # the last height that touched nothing
-        return None
+        c.place_gripper(np.array([goal[0], goal[1], z]), yaw)  # where it stopped, the whole state
+        return failure
 
     def _servo_line(
         self,
