@@ -320,20 +320,27 @@ class WorkCell:
 
         For resets: the held object keeps its pose relative to the gripper, so a grasp survives.
         """
+
+        def move() -> None:
+            self.data.qpos[self.arm_qpos_adr] = q
+            self.data.qvel[:] = 0.0
+            self.set_arm_command(q)
+
+        self._carrying_held(move)
+        mujoco.mj_forward(self.model, self.data)
+
+    def _carrying_held(self, move: Callable[[], None]) -> None:
+        """Make the robot's kinematic ``move``, a held object carried rigidly along (and at rest)."""
         held = self.held_object()
         grip = self.model.site_bodyid[self.tcp_site]
-        rel = None
-        if held is not None:
-            rel = _relative_pose(self.data, grip, self.object_bodies[held])
-        self.data.qpos[self.arm_qpos_adr] = q
-        self.data.qvel[:] = 0.0
-        self.set_arm_command(q)
-        mujoco.mj_kinematics(self.model, self.data)
+        rel = None if held is None else _relative_pose(self.data, grip, self.object_bodies[held])
+        move()
         if rel is not None:
+            mujoco.mj_kinematics(self.model, self.data)
             pos, quat = _compose(self.data, grip, *rel)
-            adr = self.object_qpos_adr[held]
+            adr, dof = self.object_qpos_adr[held], self.object_dof_adr[held]
             self.data.qpos[adr : adr + 3], self.data.qpos[adr + 3 : adr + 7] = pos, quat
-        mujoco.mj_forward(self.model, self.data)
+            self.data.qvel[dof : dof + 6] = 0.0
 
     def move_basket(self, basket: BasketSpec) -> None:
         """Move the scenario's basket to a new pose without rebuilding the model."""
@@ -373,16 +380,14 @@ class WorkCell:
     def place_gripper(self, tcp: np.ndarray, yaw: float, carry: bool = False) -> None:
         """Free gripper: move the TCP to ``tcp`` at yaw ``yaw`` at once (kinematically, at rest) and
         update contacts; the objects do not move, but with ``carry`` a held object comes rigidly along."""
-        held = self.held_object() if carry else None
-        grip = self.model.site_bodyid[self.tcp_site]
-        rel = None if held is None else _relative_pose(self.data, grip, self.object_bodies[held])
-        self._place_pusher(np.asarray(tcp, float), float(yaw))
-        if rel is not None:
-            mujoco.mj_kinematics(self.model, self.data)
-            pos, quat = _compose(self.data, grip, *rel)
-            adr, dof = self.object_qpos_adr[held], self.object_dof_adr[held]
-            self.data.qpos[adr : adr + 3], self.data.qpos[adr + 3 : adr + 7] = pos, quat
-            self.data.qvel[dof : dof + 6] = 0.0
+
+        def move() -> None:
+            self._place_pusher(np.asarray(tcp, float), float(yaw))
+
+        if carry:
+            self._carrying_held(move)
+        else:
+            move()
         mujoco.mj_forward(self.model, self.data)
 
     def probe_gripper(self, tcp: np.ndarray, yaw: float) -> None:
