@@ -716,7 +716,13 @@ def build_parser() -> argparse.ArgumentParser:
         metavar="FILE",
         help='task2: basket positions {"baskets": [{"pos": [x, y]}, ...]}; other suites: a scenario file',
     )
-    ev.add_argument("--policy", action="append", metavar="ALGO=FILE", help="evaluate this SB3 model file instead")
+    ev.add_argument(
+        "--policy",
+        action="append",
+        metavar="ALGO=FILE",
+        help="evaluate this SB3 model file instead (a push policy acts in the configuration it was trained in: "
+        "read from the .json beside the file, or from the config.yaml of the training run whose folder holds it)",
+    )
     ev.add_argument(
         "--weights", metavar="FILE", help="grasp suites: grasp network weights to use instead of the shipped ones"
     )
