@@ -86,11 +86,6 @@ class FreeGripperPrimitives(Primitives):
         self._move_to(np.array([start[0], start[1], travel]), yaw)
         return travel, None
 
-    def _retreat(self, height: float, yaw: float) -> None:
-        pos, _ = self.cell.tcp_pose()
-        if pos[2] < height - 0.005:
-            self._lift(np.array([pos[0], pos[1], height]), yaw)
-
     def _lift(self, goal: np.ndarray, yaw: float) -> Failure | None:
         """Straight up to ``goal``: the first ``SIMULATED_LIFT`` simulated (what the jaws hold leaves its
         neighbours), the rest at once, carrying what they hold along."""

@@ -483,11 +483,11 @@ class Primitives:
         the jaws onto the table must still lift off it, or the way home sweeps through the scene."""
         pos, _ = self.cell.tcp_pose()
         if pos[2] < height - 0.005:
-            self._line(np.array([pos[0], pos[1], height]), yaw, self.cfg.approach_speed, guarded=False)
+            self._lift(np.array([pos[0], pos[1], height]), yaw)
 
     def _lift(self, goal: np.ndarray, yaw: float) -> Failure | None:
-        """Lift what the jaws hold straight up to ``goal``; unguarded, as in :meth:`_retreat`: a lift
-        moves away from the table the jaws may rest on."""
+        """Lift the tool (and what the jaws hold) straight up to ``goal`` at the approach speed; unguarded:
+        a lift moves away from the table the jaws may rest on."""
         return self._line(goal, yaw, self.cfg.approach_speed, guarded=False)
 
     def _wait_gripper(self, width: float, timeout: float = 1.0) -> None:
