@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 import gymnasium as gym
 import numpy as np
 import pytest
@@ -197,7 +199,7 @@ def test_the_paper_actor_is_blind_to_the_heightmap_and_the_critic_is_not(algo: s
     from pushgraspthrow.rl.policies import POLICIES
     from pushgraspthrow.rl.train import policy_kwargs
 
-    config = TrainConfig.default("push", algo).replace(net_arch=[16, 16])
+    config = TrainConfig.default("push", algo).replace(net_arch=[16, 16], policy="paper_actor_relative")
     cls = {"sac": SAC, "ddpg": DDPG}[algo]
     model = cls(POLICIES[config.policy][algo], _HeightsPushShapes(), buffer_size=10, seed=0, device="cpu",
                 policy_kwargs=policy_kwargs(config))  # fmt: skip
@@ -226,3 +228,117 @@ def test_heightmap_in_state_ends_the_observation_with_the_pooled_heights() -> No
     np.testing.assert_allclose(heights, np.clip(max_pool(env.view.heightmap.height) * 10, 0, 3), atol=1e-6)
     assert heights.max() > 0.4  # a 5 cm cube reads 0.5 dm
     assert obs[2511] == 0.0  # the push count stays where time_in_state puts it
+
+
+def _cell(x: float, y: float) -> tuple[int, int]:
+    """The 50 x 50 map's cell (row along world x) at (x, y)."""
+    from pushgraspthrow.sim.layout import WORKSPACE
+
+    x0, x1, y0, y1 = WORKSPACE
+    return int((x - x0) / (x1 - x0) * MAP_SIDE), int((y - y0) / (y1 - y0) * MAP_SIDE)
+
+
+def test_a_frame_crop_turns_the_scene_into_the_push_frame() -> None:
+    """A hot cell 5 cm ahead of the target (+x) lies ahead along a push heading +x, on the right of one
+    heading +y; beyond the workspace the crop reads the wall value."""
+    from pushgraspthrow.rl.features import FRAME_CELLS, FRAME_HALF, frame_crop
+
+    maps = torch.zeros(2, 1, MAP_SIDE, MAP_SIDE)
+    maps[:, 0, _cell(0.504, 0.004)[0], _cell(0.504, 0.004)[1]] = 1.0  # the cell whose centre is (0.504, 0.004)
+    target = torch.tensor([[0.454, 0.004], [0.454, 0.004]])
+    crop = frame_crop(maps, torch.tensor([0.0]), target, torch.tensor([0.0, math.pi / 2]))
+    cell = 2 * FRAME_HALF / FRAME_CELLS
+
+    def at(offset: float) -> int:  # the crop index of a cell centre `offset` metres from its middle
+        return int((offset + FRAME_HALF) / cell)
+
+    for i, (along, across) in enumerate([(0.05, 0.0), (0.0, -0.05)]):
+        row, col = np.unravel_index(int(crop[i, 0].argmax()), crop.shape[2:])
+        assert abs(row - at(along)) <= 1 and abs(col - at(across)) <= 1
+    corner = frame_crop(maps[:1], torch.tensor([0.6]), torch.tensor([[0.26, -0.19]]), torch.tensor([0.0]))
+    assert corner[0, 0, 0, 0] == pytest.approx(0.6) and corner[0, 0, -1, -1] == pytest.approx(0.0)
+
+
+def test_the_push_frame_draws_the_push() -> None:
+    """A push starting 10 cm behind the target heading at it, 15 cm long: along -1, across 0, length 1.5
+    (in 10 cm); its stroke covers the crop's middle column from 10 cm behind to 5 cm past the target."""
+    from pushgraspthrow.rl.features import FRAME_CELLS, FRAME_HALF
+    from pushgraspthrow.rl.policies import push_frame
+
+    obs = torch.zeros(1, MAP_SIDE * MAP_SIDE + 11)
+    obs[0, MAP_SIDE * MAP_SIDE + 5 : MAP_SIDE * MAP_SIDE + 7] = torch.tensor([0.45, 0.05])
+    start = [(0.35 - 0.45) / 0.2, 0.05 / 0.2]
+    crop, numbers = push_frame(obs, torch.tensor([[*start, 0.0, 0.5]]))
+    assert crop.shape == (1, 2, FRAME_CELLS, FRAME_CELLS)  # the grasp map and the stroke, no heightmap
+    assert torch.allclose(numbers, torch.tensor([[-1.0, 0.0, 1.5]]), atol=1e-5)
+    stroke = crop[0, 1]
+    cells = (torch.arange(FRAME_CELLS) + 0.5) * (2 * FRAME_HALF / FRAME_CELLS) - FRAME_HALF
+    middle = int(torch.argmin(cells.abs()))
+    on = (cells > -0.09) & (cells < 0.04)
+    assert (stroke[on, middle] > 0.5).all() and (stroke[~((cells > -0.11) & (cells < 0.06)), middle] < 0.1).all()
+    assert (stroke[:, (cells.abs() > 0.03)] < 0.01).all()
+
+
+class _FramePushShapes(_PushShapes):
+    """Push states with the push count and the heightmap, the target near the middle."""
+
+    observation_space = gym.spaces.Box(-np.inf, np.inf, (MAP_SIDE * MAP_SIDE + 12 + N_HEIGHTS,), np.float32)
+
+    def _obs(self) -> np.ndarray:
+        obs = self.np_random.random(self.observation_space.shape, np.float32)
+        obs[MAP_SIDE * MAP_SIDE + 5 : MAP_SIDE * MAP_SIDE + 7] = 0.45 + 0.05 * obs[0], 0.05 * obs[1]
+        return obs
+
+    def reset(self, *, seed: int | None = None, options: dict | None = None) -> tuple[np.ndarray, dict]:
+        super().reset(seed=seed)
+        return self._obs(), {}
+
+    def step(self, action: np.ndarray) -> tuple[np.ndarray, float, bool, bool, dict]:
+        return self._obs(), float(self.np_random.random()), bool(self.np_random.random() < 0.2), False, {}
+
+
+@pytest.mark.parametrize("algo", ["sac", "ddpg"])
+def test_the_push_frame_policy(algo: str, tmp_path) -> None:
+    """The actor reads the paper's state only and, with a zero output layer, starts its push at the
+    target; the critic sees the heights near the target, not those far from it; the policy learns,
+    saves and loads."""
+    from stable_baselines3 import DDPG, SAC
+
+    from pushgraspthrow.rl.policies import POLICIES
+    from pushgraspthrow.rl.train import policy_kwargs, speed_up_updates
+    from pushgraspthrow.weights import load_sb3
+
+    config = TrainConfig.default("push", algo).replace(net_arch=[16, 16], policy="push_frame", layer_norm=True)
+    cls = {"sac": SAC, "ddpg": DDPG}[algo]
+    model = cls(POLICIES["push_frame"][algo], _FramePushShapes(), learning_starts=0, batch_size=8, buffer_size=100,
+                seed=0, device="cpu", policy_kwargs=policy_kwargs(config))  # fmt: skip
+    speed_up_updates(model)
+    env = _FramePushShapes()
+    obs = torch.as_tensor(np.stack([env.reset(seed=s)[0] for s in range(4)]))
+    act = model.actor if algo == "ddpg" else (lambda o: model.actor(o, deterministic=True))
+    unseen = obs.clone()
+    unseen[:, -N_HEIGHTS - 1] = 0.8  # the push count
+    unseen[:, -N_HEIGHTS:] = torch.rand(4, N_HEIGHTS) * 3
+    far, near = obs.clone(), obs.clone()
+    heights_far = far[:, -N_HEIGHTS:].reshape(4, MAP_SIDE, MAP_SIDE)
+    heights_far[:, :, :5] = 2.0  # y < -0.16 m: more than 16 cm from any of these targets
+    heights_near = near[:, -N_HEIGHTS:].reshape(4, MAP_SIDE, MAP_SIDE)
+    heights_near[:, 22:28, 22:28] = 2.0
+    action = torch.zeros(4, 4)
+    with torch.no_grad():
+        assert torch.equal(act(obs), act(unseen))
+        assert torch.equal(model.critic(obs, action)[0], model.critic(far, action)[0])
+        assert not torch.allclose(model.critic(obs, action)[0], model.critic(near, action)[0])
+        last = model.actor.mu if algo == "sac" else model.actor.mu[-2]
+        last.weight.zero_()
+        last.bias.zero_()
+        target = (obs[:, MAP_SIDE * MAP_SIDE + 5 : MAP_SIDE * MAP_SIDE + 7] - torch.tensor([0.45, 0.0])) / 0.2
+        assert torch.allclose(act(obs)[:, :2], target, atol=1e-5)
+    before = [p.detach().clone() for p in model.critic.frame_cnn.parameters()]
+    model.learn(30)
+    assert not all(torch.equal(a, b) for a, b in zip(before, model.critic.frame_cnn.parameters(), strict=True))
+    model.save(tmp_path / "m.zip")
+    loaded = load_sb3(tmp_path / "m.zip", algo)
+    assert type(loaded.policy) is POLICIES["push_frame"][algo]
+    o = env.reset(seed=9)[0]
+    np.testing.assert_array_equal(loaded.predict(o, deterministic=True)[0], model.predict(o, deterministic=True)[0])

@@ -122,7 +122,7 @@ def test_bad_config_file(tmp_path) -> None:
 
 @pytest.mark.parametrize(("name", "obs_dim"), [("push_sac", 5012), ("push_ddpg", 5012)])
 def test_push_configs_build_the_paper_env(name: str, obs_dim: int) -> None:
-    """The paper's state, plus the push count and the heightmap that only the critic reads (``policy: paper_actor``)."""
+    """The paper's state, plus the push count and the heightmap that only the critic reads (``policy: push_frame``)."""
     import gymnasium as gym
 
     task, algo = name.split("_")
@@ -135,7 +135,7 @@ def test_push_configs_build_the_paper_env(name: str, obs_dim: int) -> None:
         [256, 256],
     )  # the paper's hyperparameters
     env = gym.make(config.env_id, **config.env_kwargs)
-    assert env.observation_space.shape == (obs_dim,) and config.policy == "paper_actor_relative"
+    assert env.observation_space.shape == (obs_dim,) and config.policy == "push_frame"
 
 
 def test_named_crop_config_is_compact() -> None:

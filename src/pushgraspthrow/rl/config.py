@@ -47,7 +47,8 @@ class TrainConfig:
     layer_norm: bool = False
     #: "MlpPolicy" (SB3's), "paper_actor" (``rl.policies``: with ``time_in_state`` only the critic reads
     #: the push count; needs ``features: push_cnn``) or "paper_actor_relative" (its critic also reads the
-    #: push relative to the target)
+    #: push relative to the target) or "push_frame" (its critic also sees the scene in the push's frame,
+    #: its actor's push start is anchored at the target)
     policy: str = "MlpPolicy"
     action_noise_sigma: float = 0.1  #: DDPG exploration noise (Gaussian, in action units)
     #: SAC entropy coefficient: "auto" (learned from 1.0, the paper's SB3 default), "auto_X" (learned from X)
@@ -131,8 +132,8 @@ class TrainConfig:
             raise ConfigError("algo qmap scores the dense push candidates: env_kwargs needs action: candidates")
         if self.policy not in ("MlpPolicy", "qmap") and self.features != "push_cnn":
             raise ConfigError(f"policy: {self.policy} needs features: push_cnn (its actor drops the push count there)")
-        if self.policy == "paper_actor_relative" and self.env_kwargs.get("action", "paper") != "paper":
-            raise ConfigError("policy: paper_actor_relative reads the paper action (env_kwargs action: paper)")
+        if self.policy in ("paper_actor_relative", "push_frame") and self.env_kwargs.get("action", "paper") != "paper":
+            raise ConfigError(f"policy: {self.policy} reads the paper action (env_kwargs action: paper)")
         if not isinstance(self.layer_norm, bool):
             raise ConfigError(f"layer_norm: expected true or false, got {self.layer_norm!r}")
         if not isinstance(self.bootstrap_truncation, bool):

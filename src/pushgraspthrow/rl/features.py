@@ -20,7 +20,7 @@ from stable_baselines3.common.torch_layers import BaseFeaturesExtractor
 from torch import nn
 
 from pushgraspthrow.errors import ConfigError
-from pushgraspthrow.sim.layout import WORKSPACE
+from pushgraspthrow.sim.layout import WALL_HEIGHT, WORKSPACE
 
 MAP_SIDE = 50  #: the paper's grasp-quality map is MAP_SIDE x MAP_SIDE
 N_NUMBERS = 11  #: the numbers after the map (envs.push_grasp, "Observation space")
@@ -43,9 +43,12 @@ def number_scaling() -> tuple[np.ndarray, np.ndarray]:
 class PushStateFeatures(BaseFeaturesExtractor):
     """The paper's push state -> CNN features of the grasp map + the 11 numbers in action units (+ the
     push count of ``time_in_state``, where the observation has it and ``see_time``; the heightmap of
-    ``heightmap_in_state`` as the CNN's second channel, where it has it and ``see_heights``)."""
+    ``heightmap_in_state`` as the CNN's second channel, where it has it and ``see_heights``; without
+    ``see_map`` the numbers alone)."""
 
-    def __init__(self, observation_space: gym.spaces.Box, see_time: bool = True, see_heights: bool = True) -> None:
+    def __init__(
+        self, observation_space: gym.spaces.Box, see_time: bool = True, see_heights: bool = True, see_map: bool = True
+    ) -> None:
         paper = MAP_SIDE * MAP_SIDE + N_NUMBERS
         extra = observation_space.shape[0] - paper if len(observation_space.shape) == 1 else -1
         has_heights = extra >= N_HEIGHTS
@@ -58,18 +61,22 @@ class PushStateFeatures(BaseFeaturesExtractor):
             )
         self.n_read = N_NUMBERS + int(see_time and has_time)
         self.heights_at = paper + int(has_time) if see_heights and has_heights else None
-        super().__init__(observation_space, CNN_FEATURES + self.n_read)
+        super().__init__(observation_space, CNN_FEATURES * see_map + self.n_read)
         # the best grasp in each 16 mm cell first: a third of the cost of convolving 8 mm cells,
         # and as good a predictor of a push's grasp on the replay data (RESULTS.md, attempt 4)
-        self.cnn = nn.Sequential(
-            nn.MaxPool2d(2),  # 25 x 25
-            nn.Conv2d(1 + int(self.heights_at is not None), 8, 3, stride=2, padding=1),
-            nn.ReLU(),  # 13 x 13
-            nn.Conv2d(8, 16, 3, stride=2, padding=1),
-            nn.ReLU(),  # 7 x 7
-            nn.Flatten(),
-            nn.Linear(16 * 7 * 7, CNN_FEATURES),
-            nn.ReLU(),
+        self.cnn = (
+            None
+            if not see_map
+            else nn.Sequential(
+                nn.MaxPool2d(2),  # 25 x 25
+                nn.Conv2d(1 + int(self.heights_at is not None), 8, 3, stride=2, padding=1),
+                nn.ReLU(),  # 13 x 13
+                nn.Conv2d(8, 16, 3, stride=2, padding=1),
+                nn.ReLU(),  # 7 x 7
+                nn.Flatten(),
+                nn.Linear(16 * 7 * 7, CNN_FEATURES),
+                nn.ReLU(),
+            )
         )
         offset, scale = number_scaling()
         offset, scale = np.append(offset, 0.0)[: self.n_read], np.append(scale, 1.0)[: self.n_read]
@@ -78,12 +85,72 @@ class PushStateFeatures(BaseFeaturesExtractor):
 
     def forward(self, observations: torch.Tensor) -> torch.Tensor:
         n_map = MAP_SIDE * MAP_SIDE
+        numbers = (observations[:, n_map : n_map + self.n_read] - self.offset) / self.scale
+        if self.cnn is None:
+            return numbers
         image = observations[:, :n_map].reshape(-1, 1, MAP_SIDE, MAP_SIDE)
         if self.heights_at is not None:  # the heightmap as a second channel, cell by cell under the grasp map
             heights = observations[:, self.heights_at : self.heights_at + N_HEIGHTS]
             image = torch.cat([image, heights.reshape(-1, 1, MAP_SIDE, MAP_SIDE)], dim=1)
-        numbers = (observations[:, n_map : n_map + self.n_read] - self.offset) / self.scale
         return torch.cat([self.cnn(image), numbers], dim=1)
+
+
+FRAME_CELLS = 24  #: a frame crop is FRAME_CELLS x FRAME_CELLS cells (of 1.33 cm)
+FRAME_HALF = 0.16  #: half a frame crop's side [m]: pushes worth making start within ~15 cm of the target
+OUTSIDE_HEIGHT = WALL_HEIGHT * 10  #: what the heightmap [dm] reads beyond the workspace: its walls
+
+
+def frame_crop(
+    maps: torch.Tensor, outside: torch.Tensor, centre: torch.Tensor, direction: torch.Tensor
+) -> torch.Tensor:
+    """``maps`` (N, C, MAP_SIDE, MAP_SIDE) over the workspace (rows along world x) resampled (bilinear,
+    differentiable in ``centre`` and ``direction``) on a FRAME_CELLS-square grid centred on ``centre`` (N, 2)
+    [m], its rows along ``direction`` (N,) [rad] and its columns 90 degrees to the left; beyond the
+    workspace channel c reads ``outside[c]``."""
+    x0, x1, y0, y1 = WORKSPACE
+    cells = (torch.arange(FRAME_CELLS, dtype=maps.dtype) + 0.5) * (2 * FRAME_HALF / FRAME_CELLS) - FRAME_HALF
+    along, across = cells[None, :, None], cells[None, None, :]
+    cos, sin = torch.cos(direction)[:, None, None], torch.sin(direction)[:, None, None]
+    x = centre[:, 0, None, None] + along * cos - across * sin
+    y = centre[:, 1, None, None] + along * sin + across * cos
+    # grid_sample's (x, y) index a map's columns (world y) and rows (world x), -1..1 edge to edge
+    grid = torch.stack([(2 * y - y0 - y1) / (y1 - y0), (2 * x - x0 - x1) / (x1 - x0)], dim=-1)
+    level = outside.to(maps.dtype)[None, :, None, None]
+    return nn.functional.grid_sample(maps - level, grid, align_corners=False) + level
+
+
+def frame_cnn(in_channels: int, n_out: int) -> nn.Module:
+    """A small CNN from a FRAME_CELLS-square crop to ``n_out`` features."""
+    side = math.ceil(FRAME_CELLS / 8)
+    return nn.Sequential(
+        nn.Conv2d(in_channels, 8, 5, stride=2, padding=2),
+        nn.ReLU(),  # 12 x 12
+        nn.Conv2d(8, 16, 3, stride=2, padding=1),
+        nn.ReLU(),  # 6 x 6
+        nn.Conv2d(16, 32, 3, stride=2, padding=1),
+        nn.ReLU(),  # 3 x 3
+        nn.Flatten(),
+        nn.Linear(32 * side * side, n_out),
+        nn.ReLU(),
+    )
+
+
+class TargetCropFeatures(PushStateFeatures):
+    """:class:`PushStateFeatures` of the paper's state (no push count, no heightmap) + a CNN's features of
+    the grasp map cropped around the target (:func:`frame_crop`, rows along world x): what lies beside the
+    target, whichever cell of the workspace it sits in, for an actor whose push starts near it."""
+
+    def __init__(self, observation_space: gym.spaces.Box) -> None:
+        super().__init__(observation_space, see_time=False, see_heights=False)
+        self.crop_cnn = frame_cnn(1, CNN_FEATURES)
+        self._features_dim += CNN_FEATURES
+
+    def forward(self, observations: torch.Tensor) -> torch.Tensor:
+        n_map = MAP_SIDE * MAP_SIDE
+        grasp_map = observations[:, :n_map].reshape(-1, 1, MAP_SIDE, MAP_SIDE)
+        target = observations[:, n_map + 5 : n_map + 7]
+        crop = frame_crop(grasp_map, torch.zeros(1), target, torch.zeros(len(observations)))
+        return torch.cat([super().forward(observations), self.crop_cnn(crop)], dim=1)
 
 
 class NormReLU(nn.Module):

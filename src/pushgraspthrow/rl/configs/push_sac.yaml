@@ -35,7 +35,14 @@ env_kwargs: {state: paper, action: paper, sim: fast, jaw_check: true, grasp_thre
 # heightmap_in_state: the critic also reads the heightmap (a second channel under the grasp map; the actor
 # does not): a grasp is decided by the jaw check, on the heights, which the paper's grasp map does not show,
 # and without them attempt 8's critic, not its actor, limited the policy (RESULTS.md, issue #33, cause 7).
-policy: paper_actor_relative
+# policy: push_frame (rl/policies.py): the critic also sees the heightmap and grasp map around the target
+# turned into the push's frame with the push drawn in (what the push runs into is then a local pattern,
+# the same wherever the target is), and reads the numbers, not the whole map, beside it; the actor reads
+# the paper's 2511 numbers (+ the grasp map cropped around the target it reads) and its push start is
+# anchored there (a zero output starts at the target). Attempt 9's critic ranked pushes no better with
+# the heightmap, and attempt 8's best of 128 pushes by its critic made 32.7% where the rule's straight
+# pushes make 74.5% (RESULTS.md, issue #33, attempt 10).
+policy: push_frame
 learning_rate: 3.0e-4
 batch_size: 256
 gamma: 0.99
