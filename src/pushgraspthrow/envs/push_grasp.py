@@ -156,7 +156,7 @@ from pushgraspthrow.errors import ConfigError, SimulationError
 from pushgraspthrow.grasping.first_look import PAPER_GRASP_THRESHOLD, SETTLE_S
 from pushgraspthrow.grasping.maps import POLICY_MAP_SIZE, Grasp, GraspMaps, max_pool, target_grasp
 from pushgraspthrow.grasping.network import GraspNet
-from pushgraspthrow.perception.camera import RayCastCamera, SceneCachedCamera
+from pushgraspthrow.perception.camera import calibration_corrects, robot_camera
 from pushgraspthrow.perception.heightmap import Heightmap, HeightmapBuilder
 from pushgraspthrow.perception.target import TargetDetection, TargetModel, detect_target
 from pushgraspthrow.perturb import EpisodePerturbation, Perturbations, active_levels, draw_for_episode
@@ -266,14 +266,9 @@ class PushGraspEnv(gym.Env):
         self.cell.run_for(SETTLE_S)
         self.skills = (FreeGripperPrimitives if fast else Primitives)(self.cell, self.primitive_config)
         # the free gripper waits out of view, so its sim ray-casts only the table and the objects
-        self.camera = (
-            SceneCachedCamera(self.cell.model, "topdown", geom_groups=(0, 2))
-            if fast
-            else RayCastCamera(self.cell.model, "topdown")
-        )
+        self.camera = robot_camera(self.cell.model, fast)
         k = self.camera.intrinsics if p is None else p.believed_intrinsics(self.camera.intrinsics)
-        # the training simulator's calibrated camera leaves the calibration corrections nothing to find
-        corrects = not fast or (p is not None and p.levels.camera)
+        corrects = calibration_corrects(fast, p is not None and bool(p.levels.camera))
         if self.builder is None or self.builder.k != k or self.builder.level != corrects:
             self.builder = HeightmapBuilder(k, level=corrects, register=corrects)
         self.target_model = TargetModel.for_object(scenario.objects[scenario.target_index])

@@ -20,7 +20,7 @@ from collections.abc import Callable
 from dataclasses import dataclass
 
 from pushgraspthrow.grasping.maps import CORE_FRACTION, GraspMaps, target_grasp
-from pushgraspthrow.perception.camera import CameraIntrinsics, RayCastCamera, SceneCachedCamera
+from pushgraspthrow.perception.camera import CameraIntrinsics, calibration_corrects, robot_camera
 from pushgraspthrow.perception.heightmap import HeightmapBuilder
 from pushgraspthrow.perception.target import TargetModel, detect_target
 from pushgraspthrow.sim.cell import WorkCell
@@ -79,10 +79,8 @@ def first_look(
         grasp_net = _shipped_net()
     cell = WorkCell(scenario, robot=robot)
     cell.run_for(SETTLE_S)
-    camera = (
-        RayCastCamera(cell.model, "topdown") if robot == "arm" else SceneCachedCamera(cell.model, geom_groups=(0, 2))
-    )
-    builder = _builder(camera.intrinsics, robot == "arm")  # as the env in that simulator builds it
+    camera = robot_camera(cell.model, fast=robot != "arm")  # as the env in that simulator sees
+    builder = _builder(camera.intrinsics, calibration_corrects(robot != "arm", camera_perturbed=False))
     heightmap = builder.build(camera.render(cell.data, builder.pixels(camera.world_from_camera(cell.data))))
     target = detect_target(heightmap, TargetModel.for_object(scenario.objects[scenario.target_index]))
     if not target.visible:

@@ -250,3 +250,15 @@ class SceneCachedCamera(RayCastCamera):
                 else:  # reaches behind the camera: any ray may meet it
                     mask[:] = True
         return mask.reshape(-1)
+
+
+def robot_camera(model: mujoco.MjModel, fast: bool) -> RayCastCamera:
+    """The robot's top-down camera: in the full arm's cell every group, in the fast simulator's (whose free
+    gripper waits out of view) a :class:`SceneCachedCamera` of the table and the objects alone."""
+    return SceneCachedCamera(model, "topdown", geom_groups=(0, 2)) if fast else RayCastCamera(model, "topdown")
+
+
+def calibration_corrects(fast: bool, camera_perturbed: bool) -> bool:
+    """Whether a heightmap builder levels the table and registers the walls: the fast simulator's calibrated
+    camera leaves those corrections nothing to find, unless its pose is perturbed."""
+    return not fast or camera_perturbed
