@@ -285,14 +285,16 @@ DEFAULT_EVAL_ALGOS = {
     "task3": "qmap,sac,ddpg,random,heuristic",
     "task3-piles": "qmap,sac,ddpg,random,heuristic",
     "robustness": "qmap",
-    "robustness-task2": "ddpg",
 }
+#: The throw policy ``pgt eval robustness`` runs over task2 without --algo.
+ROBUSTNESS_THROW_ALGOS = "ddpg"
 
 
 def default_eval_algos(args: argparse.Namespace) -> str:
     """The policies ``pgt eval`` runs without --algo: the suite's, a throw policy for robustness over task2."""
-    over_throws = args.suite == "robustness" and _throw_evaluation(args)
-    return DEFAULT_EVAL_ALGOS["robustness-task2" if over_throws else args.suite]
+    if args.suite == "robustness" and _throw_evaluation(args):
+        return ROBUSTNESS_THROW_ALGOS
+    return DEFAULT_EVAL_ALGOS[args.suite]
 
 
 def _eval_grasping(args: argparse.Namespace) -> int:
