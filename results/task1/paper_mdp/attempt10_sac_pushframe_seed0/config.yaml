@@ -1,0 +1,45 @@
+env_id: pushgraspthrow/PushGrasp-v0
+algo: sac
+total_timesteps: 100000
+seed: 0
+env_kwargs:
+  state: paper
+  action: paper
+  sim: fast
+  jaw_check: true
+  grasp_threshold: 0.1
+  beta: network
+  time_in_state: true
+  heightmap_in_state: true
+learning_rate: 0.0003
+batch_size: 256
+gamma: 0.99
+buffer_size: 100000
+tau: 0.005
+train_freq: 1
+gradient_steps: -1
+target_update_interval: 1
+learning_starts: 5000
+net_arch:
+- 256
+- 256
+features: push_cnn
+layer_norm: true
+policy: push_frame
+action_noise_sigma: 0.1
+ent_coef: auto_0.1
+actor_init: default
+actor_warmup: 0
+eval_every: 2000
+eval_episodes: 50
+eval_seed: 1000000
+success_threshold: 0.9
+checkpoint_every: 5000
+torch_threads: 1
+n_envs: 1
+bootstrap_truncation: false
+exploration_fraction: 0.1
+exploration_initial_eps: 1.0
+exploration_final_eps: 0.05
+n_steps: 1
+qmap_width: 32
