@@ -342,3 +342,16 @@ def test_the_push_frame_policy(algo: str, tmp_path) -> None:
     assert type(loaded.policy) is POLICIES["push_frame"][algo]
     o = env.reset(seed=9)[0]
     np.testing.assert_array_equal(loaded.predict(o, deterministic=True)[0], model.predict(o, deterministic=True)[0])
+
+
+def test_the_critics_push_is_the_one_the_env_makes() -> None:
+    from pushgraspthrow.envs.push_grasp import PushGraspEnv
+    from pushgraspthrow.rl.policies import paper_push
+
+    env = PushGraspEnv(grasp_net=lambda *args: None)
+    actions = np.random.default_rng(1).uniform(-1, 1, (20, 4))
+    start, direction, length = paper_push(torch.as_tensor(actions))
+    for i, a in enumerate(actions):
+        push = env.push_from_action(a)
+        np.testing.assert_allclose(start[i].numpy(), push.start[:2], atol=1e-9)
+        assert (float(direction[i]), float(length[i])) == pytest.approx((push.direction, push.length), abs=1e-9)

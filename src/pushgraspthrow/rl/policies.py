@@ -87,13 +87,13 @@ def paper_push(actions: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor, torch
     return start, actions[:, 2] * math.pi, (actions[:, 3] + 1) / 2 * 0.2
 
 
-STROKE_WIDTH = 0.01  #: the drawn push's half width [m]: a finger's
+STROKE_WIDTH = 0.01  #: the drawn push's width (its profile's standard deviation) [m]: a finger's half width
 N_FRAME_NUMBERS = 3  #: the push's start along and across its frame and its length, beside the crop
 
 
 def push_frame(obs: torch.Tensor, actions: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
     """What a push meets: the heightmap (where the observation has it; 2 x dm, so a cube reads 1) and the
-    grasp map cropped around the target, turned so that the push runs along the crop's rows, and a third
+    grasp map cropped around the target, turned so that the push runs along the crop's rows, and one more
     channel with the push's stroke drawn in; and the push's start along and across that frame and its
     length (in 10 cm). Differentiable in the action, for the actor's gradient."""
     n_map = MAP_SIDE * MAP_SIDE
