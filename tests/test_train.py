@@ -298,6 +298,21 @@ def test_evaluation_rebuilds_the_env_config_a_run_trained_in(tmp_path) -> None:
     assert rebuilt == trained.replace(sim="full") and rebuilt.grasp_threshold == 0.3 and rebuilt.max_pushes == 3
 
 
+def test_evaluation_reads_a_running_runs_observation_settings(tmp_path) -> None:
+    """A snapshot of a run still going (config.yaml, no meta.json yet) is evaluated with the observation it
+    trained on: the push count and the heightmap of the paper-MDP configurations included."""
+    import yaml
+
+    from pushgraspthrow.eval.push import policy_env_config
+
+    config = TrainConfig.default("push", "sac")
+    assert config.env_kwargs["heightmap_in_state"] and config.env_kwargs["time_in_state"]
+    (tmp_path / "snapshots").mkdir()
+    (tmp_path / "config.yaml").write_text(yaml.safe_dump(config.to_dict(), sort_keys=False))
+    rebuilt = policy_env_config("sac", tmp_path / "snapshots" / "step_5000.zip")
+    assert rebuilt.heightmap_in_state and rebuilt.time_in_state and rebuilt.sim == "full"
+
+
 def test_critic_probe_reads_each_pushs_return_and_index() -> None:
     """``benchmarks/critic_vs_returns.py``: the discounted return after each transition, episode by episode."""
     import importlib.util

@@ -103,6 +103,7 @@ LEGACY_ENV_KEYS = (
     "beta",
     "grasp_core",
     "time_in_state",
+    "heightmap_in_state",
     "max_pushes",
 )
 
