@@ -295,8 +295,8 @@ def test_a_training_runs_model_is_evaluated_in_the_env_it_was_trained_in(tmp_pat
     assert NO_PROVENANCE_ENV.grasp_threshold == CLEAR_GRASP_THRESHOLD
     shutil.copy(configs / "push_sac.yaml", tmp_path / "config.yaml")  # trained in the fast simulator
     assert policy_env_config("sac", tmp_path / "model.zip") == evaluated.replace(
-        state="paper", action="paper", beta="network", time_in_state=True
-    )  # on the arm, with the push count its critic reads (the observation's shape)
+        state="paper", action="paper", beta="network", time_in_state=True, heightmap_in_state=True
+    )  # on the arm, with the push count and heightmap its critic reads (the observation's shape)
 
 
 def test_jaw_checked_evaluations_grasp_at_the_calibrated_threshold_unless_the_policy_names_one(tmp_path) -> None:
