@@ -262,7 +262,7 @@ def test_a_frame_crop_turns_the_scene_into_the_push_frame() -> None:
 def test_the_push_frame_draws_the_push() -> None:
     """A push starting 10 cm behind the target heading at it, 15 cm long: along -1, across 0, length 1.5
     (in 10 cm); its stroke covers the crop's middle column from 10 cm behind to 5 cm past the target."""
-    from pushgraspthrow.rl.features import FRAME_CELLS, FRAME_HALF
+    from pushgraspthrow.rl.features import FRAME_CELLS, frame_cells
     from pushgraspthrow.rl.policies import push_frame
 
     obs = torch.zeros(1, MAP_SIDE * MAP_SIDE + 11)
@@ -272,7 +272,7 @@ def test_the_push_frame_draws_the_push() -> None:
     assert crop.shape == (1, 2, FRAME_CELLS, FRAME_CELLS)  # the grasp map and the stroke, no heightmap
     assert torch.allclose(numbers, torch.tensor([[-1.0, 0.0, 1.5]]), atol=1e-5)
     stroke = crop[0, 1]
-    cells = (torch.arange(FRAME_CELLS) + 0.5) * (2 * FRAME_HALF / FRAME_CELLS) - FRAME_HALF
+    cells = frame_cells()
     middle = int(torch.argmin(cells.abs()))
     on = (cells > -0.09) & (cells < 0.04)
     assert (stroke[on, middle] > 0.5).all() and (stroke[~((cells > -0.11) & (cells < 0.06)), middle] < 0.1).all()

@@ -265,7 +265,6 @@ class PushGraspEnv(gym.Env):
             p.model(self.cell.model)
         self.cell.run_for(SETTLE_S)
         self.skills = (FreeGripperPrimitives if fast else Primitives)(self.cell, self.primitive_config)
-        # the free gripper waits out of view, so its sim ray-casts only the table and the objects
         self.camera = robot_camera(self.cell.model, fast)
         k = self.camera.intrinsics if p is None else p.believed_intrinsics(self.camera.intrinsics)
         corrects = calibration_corrects(fast, p is not None and bool(p.levels.camera))

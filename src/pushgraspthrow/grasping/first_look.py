@@ -79,8 +79,9 @@ def first_look(
         grasp_net = _shipped_net()
     cell = WorkCell(scenario, robot=robot)
     cell.run_for(SETTLE_S)
-    camera = robot_camera(cell.model, fast=robot != "arm")  # as the env in that simulator sees
-    builder = _builder(camera.intrinsics, calibration_corrects(robot != "arm", camera_perturbed=False))
+    fast = robot != "arm"
+    camera = robot_camera(cell.model, fast)  # as the env in that simulator sees
+    builder = _builder(camera.intrinsics, calibration_corrects(fast, camera_perturbed=False))
     heightmap = builder.build(camera.render(cell.data, builder.pixels(camera.world_from_camera(cell.data))))
     target = detect_target(heightmap, TargetModel.for_object(scenario.objects[scenario.target_index]))
     if not target.visible:

@@ -25,6 +25,7 @@ from pushgraspthrow.sim.layout import WALL_HEIGHT, WORKSPACE
 MAP_SIDE = 50  #: the paper's grasp-quality map is MAP_SIDE x MAP_SIDE
 N_NUMBERS = 11  #: the numbers after the map (envs.push_grasp, "Observation space")
 N_HEIGHTS = MAP_SIDE * MAP_SIDE  #: the heightmap that ``heightmap_in_state`` appends
+TARGET_AT = MAP_SIDE * MAP_SIDE + 5  #: the target's x in the push state (y follows)
 CNN_FEATURES = 64  #: what the CNN hands on to the MLP, beside the 11 numbers
 
 
@@ -51,7 +52,7 @@ class PushStateFeatures(BaseFeaturesExtractor):
     ) -> None:
         paper = MAP_SIDE * MAP_SIDE + N_NUMBERS
         extra = observation_space.shape[0] - paper if len(observation_space.shape) == 1 else -1
-        has_heights = extra >= N_HEIGHTS
+        has_heights = has_heightmap(observation_space.shape[0])
         has_time = extra - N_HEIGHTS * has_heights == 1
         if extra - N_HEIGHTS * has_heights not in (0, 1):
             raise ConfigError(
@@ -100,6 +101,16 @@ FRAME_HALF = 0.16  #: half a frame crop's side [m]: pushes worth making start wi
 OUTSIDE_HEIGHT = WALL_HEIGHT * 10  #: what the heightmap [dm] reads beyond the workspace: its walls
 
 
+def has_heightmap(width: int) -> bool:
+    """Whether a push state ``width`` numbers long ends with the heightmap of ``heightmap_in_state``."""
+    return width >= MAP_SIDE * MAP_SIDE + N_NUMBERS + N_HEIGHTS
+
+
+def frame_cells(dtype: torch.dtype = torch.float32) -> torch.Tensor:
+    """The centres of a frame crop's cells along either side [m], from its middle."""
+    return (torch.arange(FRAME_CELLS, dtype=dtype) + 0.5) * (2 * FRAME_HALF / FRAME_CELLS) - FRAME_HALF
+
+
 def frame_crop(
     maps: torch.Tensor, outside: torch.Tensor, centre: torch.Tensor, direction: torch.Tensor
 ) -> torch.Tensor:
@@ -108,7 +119,7 @@ def frame_crop(
     [m], its rows along ``direction`` (N,) [rad] and its columns 90 degrees to the left; beyond the
     workspace channel c reads ``outside[c]``."""
     x0, x1, y0, y1 = WORKSPACE
-    cells = (torch.arange(FRAME_CELLS, dtype=maps.dtype) + 0.5) * (2 * FRAME_HALF / FRAME_CELLS) - FRAME_HALF
+    cells = frame_cells(maps.dtype)
     along, across = cells[None, :, None], cells[None, None, :]
     cos, sin = torch.cos(direction)[:, None, None], torch.sin(direction)[:, None, None]
     x = centre[:, 0, None, None] + along * cos - across * sin
@@ -148,7 +159,7 @@ class TargetCropFeatures(PushStateFeatures):
     def forward(self, observations: torch.Tensor) -> torch.Tensor:
         n_map = MAP_SIDE * MAP_SIDE
         grasp_map = observations[:, :n_map].reshape(-1, 1, MAP_SIDE, MAP_SIDE)
-        target = observations[:, n_map + 5 : n_map + 7]
+        target = observations[:, TARGET_AT : TARGET_AT + 2]
         crop = frame_crop(grasp_map, torch.zeros(1), target, torch.zeros(len(observations)))
         return torch.cat([super().forward(observations), self.crop_cnn(crop)], dim=1)
 

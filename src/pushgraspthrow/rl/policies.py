@@ -26,23 +26,22 @@ from stable_baselines3.td3.policies import TD3Policy
 
 from pushgraspthrow.rl.features import (
     CNN_FEATURES,
-    FRAME_CELLS,
-    FRAME_HALF,
     MAP_SIDE,
     N_HEIGHTS,
-    N_NUMBERS,
     OUTSIDE_HEIGHT,
+    TARGET_AT,
     PushStateFeatures,
     TargetCropFeatures,
+    frame_cells,
     frame_cnn,
     frame_crop,
+    has_heightmap,
     number_scaling,
 )
 from pushgraspthrow.rl.qmap import QMapPolicy
 from pushgraspthrow.sim.layout import WORKSPACE
 
 N_RELATIVE = 4  #: what :func:`target_relative` adds to the critic's input
-_TARGET = MAP_SIDE * MAP_SIDE + 5  #: the target's x in the push state (y follows)
 
 
 def target_relative(obs: torch.Tensor, actions: torch.Tensor) -> torch.Tensor:
@@ -51,7 +50,7 @@ def target_relative(obs: torch.Tensor, actions: torch.Tensor) -> torch.Tensor:
     from the start to the target. A grasp follows pushes that start 6-15 cm from the target heading at
     it; a critic given only absolute numbers has to learn that difference (RESULTS.md, attempt 7)."""
     centre, half = (torch.tensor(v[5:7], dtype=obs.dtype) for v in number_scaling())  # the target's x, y
-    offset = actions[:, :2] - (obs[:, _TARGET : _TARGET + 2] - centre) / half
+    offset = actions[:, :2] - (obs[:, TARGET_AT : TARGET_AT + 2] - centre) / half
     to_target = torch.atan2(-offset[:, 1] * half[1], -offset[:, 0] * half[0])
     turn = actions[:, 2] * math.pi - to_target
     return torch.cat([offset, torch.cos(turn)[:, None], torch.sin(turn)[:, None]], dim=1)
@@ -97,11 +96,11 @@ def push_frame(obs: torch.Tensor, actions: torch.Tensor) -> tuple[torch.Tensor, 
     channel with the push's stroke drawn in; and the push's start along and across that frame and its
     length (in 10 cm). Differentiable in the action, for the actor's gradient."""
     n_map = MAP_SIDE * MAP_SIDE
-    target = obs[:, _TARGET : _TARGET + 2]
+    target = obs[:, TARGET_AT : TARGET_AT + 2]
     start, direction, length = paper_push(actions)
     maps = [obs[:, :n_map]]
     outside = [0.0]
-    if obs.shape[1] >= n_map + N_NUMBERS + N_HEIGHTS:
+    if has_heightmap(obs.shape[1]):
         maps.insert(0, obs[:, -N_HEIGHTS:] * 2)
         outside.insert(0, OUTSIDE_HEIGHT * 2)
     image = torch.stack(maps, dim=1).reshape(len(obs), len(maps), MAP_SIDE, MAP_SIDE)
@@ -109,7 +108,7 @@ def push_frame(obs: torch.Tensor, actions: torch.Tensor) -> tuple[torch.Tensor, 
     rel = start - target
     cos, sin = torch.cos(direction), torch.sin(direction)
     along, across = rel[:, 0] * cos + rel[:, 1] * sin, -rel[:, 0] * sin + rel[:, 1] * cos
-    cells = (torch.arange(FRAME_CELLS, dtype=obs.dtype) + 0.5) * (2 * FRAME_HALF / FRAME_CELLS) - FRAME_HALF
+    cells = frame_cells(obs.dtype)
     u, v = cells[None, :, None], cells[None, None, :]
     a, c, ln = along[:, None, None], across[:, None, None], length[:, None, None]
     edge = STROKE_WIDTH / 2
@@ -131,7 +130,7 @@ class PushFrameCritic(TargetRelativeCritic):
     def __init__(self, *args: Any, features_dim: int, n_critics: int = 2, **kwargs: Any) -> None:
         extra = CNN_FEATURES + N_FRAME_NUMBERS
         super().__init__(*args, features_dim=features_dim + extra, n_critics=n_critics, **kwargs)
-        channels = 3 if self.observation_space.shape[0] >= MAP_SIDE * MAP_SIDE + N_NUMBERS + N_HEIGHTS else 2
+        channels = 3 if has_heightmap(self.observation_space.shape[0]) else 2
         # one CNN for the q-networks, as SB3 shares a critic's features extractor between them
         self.frame_cnn = frame_cnn(channels, CNN_FEATURES)
 
@@ -145,7 +144,7 @@ def target_anchor(obs: torch.Tensor) -> torch.Tensor:
     length): added to an actor's output there, a zero output starts the push at the target and the network
     learns the push start's offset from it, not the target's position in absolute units."""
     centre, half = (torch.tensor(v[5:7], dtype=obs.dtype) for v in number_scaling())
-    at = torch.atanh(((obs[:, _TARGET : _TARGET + 2] - centre) / half).clamp(-0.95, 0.95))
+    at = torch.atanh(((obs[:, TARGET_AT : TARGET_AT + 2] - centre) / half).clamp(-0.95, 0.95))
     return torch.cat([at, torch.zeros_like(at)], dim=1)
 
 
