@@ -272,3 +272,23 @@ def test_eval_without_algo_runs_the_suites_policies(argv, expected) -> None:
     from pushgraspthrow.cli import build_parser, default_eval_algos
 
     assert default_eval_algos(build_parser().parse_args(argv)) == expected
+
+
+def test_resume_continues_with_the_runs_own_config(tmp_path, capsys) -> None:
+    """``--resume`` reads the run's config.yaml, not today's shipped one; --steps extends it, a new seed is refused."""
+    import yaml
+
+    from pushgraspthrow.rl.config import TrainConfig
+
+    tiny = TrainConfig.default("throw", "ddpg").replace(
+        total_timesteps=50, learning_starts=40, batch_size=16, eval_every=50, eval_episodes=2, net_arch=[16, 16]
+    )
+    (tmp_path / "tiny.yaml").write_text(yaml.safe_dump(tiny.to_dict()))
+    out = tmp_path / "run"
+    assert main(["train", "throw", "--config", str(tmp_path / "tiny.yaml"), "--out", str(out), "--no-progress"]) == 0
+    assert main(["train", "throw", "--resume", "--out", str(out), "--steps", "60", "--no-progress"]) == 0
+    resumed = TrainConfig.load(out / "config.yaml")
+    assert resumed == tiny.replace(total_timesteps=60)  # the shipped throw config has 2 x 256 layers
+    assert json.loads((out / "meta.json").read_text())["env_steps"] == 60
+    line = _refused(["train", "throw", "--resume", "--out", str(out), "--seed", "3", "--no-progress"], capsys)
+    assert "started with seed 0" in line

@@ -10,7 +10,7 @@ import pytest
 from pushgraspthrow.errors import ConfigError
 from pushgraspthrow.provenance import policy_sha256
 from pushgraspthrow.rl.config import TrainConfig
-from pushgraspthrow.rl.train import Run
+from pushgraspthrow.rl.train import Run, make_vec_env
 
 
 def _tiny(algo: str, steps: int) -> TrainConfig:
@@ -100,6 +100,9 @@ def test_corrupt_checkpoint_is_a_clear_error(tmp_path) -> None:
         ({"ent_coef": "auto_zero"}, "ent_coef"),
         ({"ent_coef": "auto_-0.1"}, "ent_coef"),
         ({"ent_coef": float("nan")}, "ent_coef"),
+        ({"target_entropy": "low"}, "target_entropy"),
+        ({"target_entropy": float("-inf")}, "target_entropy"),
+        ({"target_entropy": True}, "target_entropy"),
     ],
 )
 def test_bad_configs(change, match: str) -> None:
@@ -110,6 +113,16 @@ def test_bad_configs(change, match: str) -> None:
 def test_sac_entropy_coefficient_forms() -> None:
     for value in ("auto", "auto_0.1", 0.05):
         assert TrainConfig.default("push", "sac").replace(ent_coef=value).ent_coef == value
+
+
+def test_sac_target_entropy_reaches_sb3(tmp_path) -> None:
+    """``target_entropy`` is SB3's: the default -dim(action), or the config's number."""
+    for value in ("auto", -8):
+        config = _tiny("sac", 60).replace(target_entropy=value)
+        env = make_vec_env(config)
+        want = -float(env.action_space.shape[0]) if value == "auto" else value
+        assert Run(config, tmp_path / str(value))._new_model(env).target_entropy == pytest.approx(want)
+        env.close()
 
 
 def test_bad_config_file(tmp_path) -> None:

@@ -7,12 +7,16 @@ import json
 import sys
 import time
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from pushgraspthrow import __version__
 from pushgraspthrow.errors import PgtError
 from pushgraspthrow.files import write_json, write_jsonl
+
+if TYPE_CHECKING:
+    from pushgraspthrow.rl.config import TrainConfig
 
 
 def _demo(args: argparse.Namespace) -> int:
@@ -197,6 +201,22 @@ def _train_sweep(args: argparse.Namespace, config) -> int:
     return 0
 
 
+def _resumed_config(out: Path, args: argparse.Namespace, config: TrainConfig) -> TrainConfig:
+    """The configuration the run in ``out`` was started with (its ``config.yaml``), not today's shipped
+    ``config``, with ``--steps`` applied (to extend or finish it); ``--seed`` or ``--algo`` may only repeat
+    its own. Without a run there, ``config`` (training then says there is nothing to resume)."""
+    from pushgraspthrow.rl.config import TrainConfig
+
+    saved_file = out / "config.yaml"
+    if not saved_file.is_file():
+        return config
+    saved = TrainConfig.load(saved_file)
+    for name, given in (("seed", args.seed), ("algo", args.algo)):
+        if given is not None and given != getattr(saved, name):
+            raise PgtError(f"--{name} {given}: the run in {out} was started with {name} {getattr(saved, name)}")
+    return saved.replace(total_timesteps=args.steps) if args.steps is not None else saved
+
+
 def _train(args: argparse.Namespace) -> int:
     if args.task == "grasp":
         return _train_grasp(args)
@@ -211,6 +231,8 @@ def _train(args: argparse.Namespace) -> int:
     if args.seeds is not None or args.ray is not None:
         return _train_sweep(args, config)
     out = Path(args.out or f"runs/{args.task}_{config.algo}_seed{config.seed}")
+    if args.resume and not args.config:
+        config = _resumed_config(out, args, config)
     print(f"training {config.algo.upper()} on {config.env_id} for {config.total_timesteps} env steps -> {out}")
     try:
         run = Run(config, out)

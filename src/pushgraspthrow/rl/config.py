@@ -8,6 +8,7 @@ The shipped defaults (``rl/configs/<task>_<algo>.yaml``) use the paper's hyperpa
 from __future__ import annotations
 
 import dataclasses
+import math
 from dataclasses import dataclass, field
 from importlib import resources
 from pathlib import Path
@@ -54,6 +55,9 @@ class TrainConfig:
     #: SAC entropy coefficient: "auto" (learned from 1.0, the paper's SB3 default), "auto_X" (learned from X)
     #: or a fixed positive number
     ent_coef: str | float = "auto"
+    #: SAC: the entropy the learned coefficient steers the policy to, "auto" (SB3's -dim(action)) or a
+    #: number; lower asks for a sharper policy (attempt 10's spread ~3 cm at 30k: RESULTS.md, issue #33)
+    target_entropy: str | float = "auto"
     #: "zero": the actor starts at the zero action (SAC: exploration std 0.2), so that a residual
     #: policy begins as its base controller; "default": SB3's initialisation
     actor_init: str = "default"
@@ -116,6 +120,8 @@ class TrainConfig:
             raise ConfigError(
                 f"ent_coef: expected 'auto', 'auto_X' (X > 0) or a positive number, got {self.ent_coef!r}"
             )
+        if not _valid_target_entropy(self.target_entropy):
+            raise ConfigError(f"target_entropy: expected 'auto' or a finite number, got {self.target_entropy!r}")
         if self.actor_init not in ("default", "zero"):
             raise ConfigError(f"actor_init: expected 'default' or 'zero', got {self.actor_init!r}")
         if not isinstance(self.actor_warmup, int) or isinstance(self.actor_warmup, bool) or self.actor_warmup < 0:
@@ -189,6 +195,13 @@ class TrainConfig:
     def replace(self, **changes: Any) -> TrainConfig:
         """A copy with some settings changed (validated)."""
         return TrainConfig.from_dict({**self.to_dict(), **changes}, source="config")
+
+
+def _valid_target_entropy(value: str | float) -> bool:
+    """SB3's forms: "auto" or a finite number."""
+    if isinstance(value, str):
+        return value == "auto"
+    return isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value)
 
 
 def _valid_ent_coef(value: str | float) -> bool:

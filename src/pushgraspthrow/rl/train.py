@@ -229,6 +229,7 @@ class Run:
         if cfg.algo == "sac":
             kwargs["target_update_interval"] = cfg.target_update_interval
             kwargs["ent_coef"] = cfg.ent_coef
+            kwargs["target_entropy"] = cfg.target_entropy
         elif cfg.algo == "qmap":
             kwargs.update(
                 target_update_interval=cfg.target_update_interval,
