@@ -17,7 +17,7 @@ from pushgraspthrow.perception.heightmap import HeightmapBuilder
 from pushgraspthrow.pushing.push import Push
 from pushgraspthrow.scenes import sample_cubic
 from pushgraspthrow.sim.cell import WorkCell
-from pushgraspthrow.sim.free_gripper import FreeGripperPrimitives
+from pushgraspthrow.sim.free_gripper import FAST_TIMESTEP, STROKE_TIMESTEP, FreeGripperPrimitives
 from pushgraspthrow.sim.primitives import Failure, Primitives
 from pushgraspthrow.sim.scenario import draw_cubic, single_object
 
@@ -105,6 +105,22 @@ def test_free_gripper_grasps_lifts_and_shakes_a_cube_and_reports_a_blocked_desce
         FreeGripperPrimitives(cell).throw(0.0, 1.0, 0.5, 0.2)
     with pytest.raises(ConfigError, match="robot='gripper'"):
         FreeGripperPrimitives(WorkCell(single_object()))
+
+
+def test_free_gripper_strokes_at_their_time_step_and_grasps_at_the_fast_one() -> None:
+    cell = WorkCell(single_object(xy=(0.45, 0.0)), robot="gripper", timestep=FAST_TIMESTEP)
+    cell.run_for(0.3)
+    stepped_at, step = [], cell.step
+    cell.step = lambda n=1: (stepped_at.append(cell.dt), step(n))[1]
+    skills = FreeGripperPrimitives(cell)
+    assert skills.push([0.38, 0.0, 0.025], 0.0, 0.05).ok
+    assert set(stepped_at) == {STROKE_TIMESTEP} and cell.dt == cell.model.opt.timestep == FAST_TIMESTEP
+    stepped_at.clear()
+    assert skills.grasp(*cell.object_pos(0)[:2], 0.0, 0.1).ok
+    assert set(stepped_at) == {FAST_TIMESTEP}
+    with pytest.raises(RuntimeError), cell.timestep(0.001):  # the cell's own step again, whatever the block raises
+        raise RuntimeError
+    assert cell.dt == cell.model.opt.timestep == FAST_TIMESTEP
 
 
 def test_a_carried_lift_keeps_the_held_cube_where_the_jaws_hold_it() -> None:

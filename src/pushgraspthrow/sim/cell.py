@@ -9,7 +9,8 @@ rate-limited gripper opening with optional latency), and steps physics with dive
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -290,6 +291,16 @@ class WorkCell:
     def dt(self) -> float:
         """Physics time step [s]."""
         return self._dt
+
+    @contextmanager
+    def timestep(self, dt: float) -> Iterator[None]:
+        """Step with time step ``dt`` [s] inside the block, the cell's own outside it."""
+        own = self._dt
+        self.model.opt.timestep = self._dt = float(dt)
+        try:
+            yield
+        finally:
+            self.model.opt.timestep = self._dt = own
 
     def arm_q(self) -> np.ndarray:
         """Measured arm joint positions [rad]."""

@@ -12,7 +12,8 @@ from x, y, z slides and a yaw hinge, each a stiff position servo. Only the motio
   in 1 mm steps that stop at the first touch, as the force-guarded descent does;
 - whatever touches objects (the stroke, a drag's press, the first centimetres of a lift, closing the
   jaws, the shake) is simulated as in the full cell, along the same minimum-jerk tool lines, with the
-  same objects and contacts; the rest of a lift is made at once, a held object carried rigidly along.
+  same objects and contacts (at a coarser time step than the full cell's, pushes and drags at a coarser
+  one still); the rest of a lift is made at once, a held object carried rigidly along.
 
 The grasp's shake swings the gripper sideways and about its axis as the arm's shoulder-pan swing
 moves the tool (the free gripper cannot tilt, so the wrist's part of the shake is left out).
@@ -23,6 +24,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
+from typing import Any
 
 import numpy as np
 
@@ -43,6 +45,10 @@ SERVO_PERIOD = 0.02
 #: A lift (after a stroke, or holding a grasped object) is simulated this high [m], clear of what it
 #: touched; the rest is made at once.
 SIMULATED_LIFT = 0.04
+#: Physics time step of pushes and drags [s], three a servo period: they hold nothing between the pads,
+#: whose stiff contacts a grasp needs FAST_TIMESTEP for (its closing, lift and shake at 8 ms ended
+#: otherwise in 11 of 20 grasps; pushes at 6.7 ms end as at 4 ms: BENCHMARKS.md, issue #32).
+STROKE_TIMESTEP = SERVO_PERIOD / 3
 
 
 class FreeGripperPrimitives(Primitives):
@@ -65,6 +71,17 @@ class FreeGripperPrimitives(Primitives):
 
     def move_joints(self, q: np.ndarray, speed_fraction: float = 1.0, settle: float = 0.1) -> None:
         raise ConfigError("the free gripper (sim='fast') has no arm joints")
+
+    # ------------------------------------------------------------------ strokes at their own time step
+    def push(self, point_xyz: Any, direction_rad: float, length_m: float) -> PrimitiveResult:
+        """:meth:`Primitives.push`, simulated at ``STROKE_TIMESTEP``."""
+        with self.cell.timestep(STROKE_TIMESTEP):
+            return super().push(point_xyz, direction_rad, length_m)
+
+    def drag(self, x: float, y: float, direction_rad: float, length_m: float) -> PrimitiveResult:
+        """:meth:`Primitives.drag`, simulated at ``STROKE_TIMESTEP``."""
+        with self.cell.timestep(STROKE_TIMESTEP):
+            return super().drag(x, y, direction_rad, length_m)
 
     # ------------------------------------------------------------------ the motion layer
     def go_home(self) -> Failure | None:
