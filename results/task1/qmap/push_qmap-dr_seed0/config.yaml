@@ -11,7 +11,6 @@ env_kwargs:
   grasp_threshold: 0.1
   beta: network
   drags: true
-  perturbations: control,friction,mass,table_friction,depth_noise,unseen_objects
 learning_rate: 0.0003
 batch_size: 32
 gamma: 0.8
