@@ -36,7 +36,6 @@ from pushgraspthrow.rl.features import (
     CNN_FEATURES,
     MAP_SIDE,
     N_HEIGHTS,
-    N_NUMBERS,
     OUTSIDE_HEIGHT,
     TARGET_AT,
     TargetCropFeatures,
@@ -48,26 +47,26 @@ from pushgraspthrow.weights import load_sb3
 
 
 class HeightCropFeatures(TargetCropFeatures):
-    """:class:`TargetCropFeatures` whose crop also holds the heightmap around the target."""
+    """:class:`TargetCropFeatures` whose crop also holds the heightmap around the target (the last
+    N_HEIGHTS numbers of a ``heightmap_in_state`` observation, as the push-frame critic reads it)."""
 
-    def __init__(self, observation_space, heights_at: int) -> None:
+    def __init__(self, observation_space) -> None:
         super().__init__(observation_space)
         self.crop_cnn = frame_cnn(2, CNN_FEATURES)
-        self.heights_at_obs = heights_at
 
     def forward(self, observations: torch.Tensor) -> torch.Tensor:
         n_map = MAP_SIDE * MAP_SIDE
-        maps = torch.stack(
-            [
-                observations[:, :n_map].reshape(-1, MAP_SIDE, MAP_SIDE),
-                observations[:, self.heights_at_obs : self.heights_at_obs + N_HEIGHTS].reshape(-1, MAP_SIDE, MAP_SIDE),
-            ],
-            dim=1,
-        )
+        maps = torch.stack([observations[:, :n_map], observations[:, -N_HEIGHTS:]], dim=1)
+        maps = maps.reshape(len(observations), 2, MAP_SIDE, MAP_SIDE)
         target = observations[:, TARGET_AT : TARGET_AT + 2]
         outside = torch.tensor([0.0, OUTSIDE_HEIGHT])
         crop = frame_crop(maps, outside, target, torch.zeros(len(observations)))
         return torch.cat([super(TargetCropFeatures, self).forward(observations), self.crop_cnn(crop)], dim=1)
+
+
+def greedy(actor, obs: torch.Tensor) -> torch.Tensor:
+    """The actor's push: a SAC actor's mean, a DDPG actor's output."""
+    return actor(obs, deterministic=True) if hasattr(actor, "action_dist") else actor(obs)
 
 
 def fit(actor, critic, states: torch.Tensor, steps: int, seed: int) -> list[float]:
@@ -77,7 +76,7 @@ def fit(actor, critic, states: torch.Tensor, steps: int, seed: int) -> list[floa
     history = []
     for step in range(steps):
         batch = states[torch.randint(len(states), (256,), generator=generator)]
-        actions = actor(batch, deterministic=True) if hasattr(actor, "action_dist") else actor(batch)
+        actions = greedy(actor, batch)
         q = torch.stack(critic(batch, actions)).min(dim=0).values.mean()
         optimiser.zero_grad()
         (-q).backward()
@@ -116,17 +115,14 @@ def main() -> None:
 
         def act(obs: np.ndarray) -> np.ndarray:
             with torch.no_grad():
-                o = torch.as_tensor(obs[None], dtype=torch.float32)
-                a = actor(o, deterministic=True) if hasattr(actor, "action_dist") else actor(o)
-            return a[0].numpy()
+                return greedy(actor, torch.as_tensor(obs[None], dtype=torch.float32))[0].numpy()
 
         return success_rate(env, act, args.episodes, args.seed)
 
-    heights_at = MAP_SIDE * MAP_SIDE + N_NUMBERS + 1  # after the push count of time_in_state
     actors = {
         "continued": copy.deepcopy(policy.actor),
         "fresh": policy.make_actor(TargetCropFeatures(policy.observation_space)),
-        "fresh_with_heights": policy.make_actor(HeightCropFeatures(policy.observation_space, heights_at)),
+        "fresh_with_heights": policy.make_actor(HeightCropFeatures(policy.observation_space)),
     }
     rates = {"run_actor": play(policy.actor)}
     print(f"run's actor: {rates['run_actor']:.1%}", flush=True)

@@ -81,6 +81,16 @@ def test_resume_without_checkpoint_is_a_clear_error(tmp_path) -> None:
     assert not (tmp_path / "none").exists()  # nothing written for a run that never started
 
 
+def test_a_run_resumes_only_with_its_own_config(tmp_path) -> None:
+    """Resumed with another config (a sweep rerun with a changed file, the Python API), a run refuses
+    and names what differs; its schedule (total_timesteps, ...) may change, to extend or finish it."""
+    out = tmp_path / "run"
+    Run(_tiny("ddpg", 60), out).train(progress_bar=False)
+    with pytest.raises(ConfigError, match=r"started with batch_size 32 \(given 16\)"):
+        Run(_tiny("ddpg", 120).replace(batch_size=16), out).train(resume=True, progress_bar=False)
+    assert TrainConfig.load(out / "config.yaml") == _tiny("ddpg", 60)  # nothing written by the refusal
+
+
 def test_corrupt_checkpoint_is_a_clear_error(tmp_path) -> None:
     out = tmp_path / "run"
     Run(_tiny("ddpg", 60), out).train(progress_bar=False)

@@ -201,20 +201,17 @@ def _train_sweep(args: argparse.Namespace, config) -> int:
     return 0
 
 
-def _resumed_config(out: Path, args: argparse.Namespace, config: TrainConfig) -> TrainConfig:
+def _resumed_config(out: Path, changes: dict[str, object], config: TrainConfig) -> TrainConfig:
     """The configuration the run in ``out`` was started with (its ``config.yaml``), not today's shipped
-    ``config``, with ``--steps`` applied (to extend or finish it); ``--seed`` or ``--algo`` may only repeat
-    its own. Without a run there, ``config`` (training then says there is nothing to resume)."""
+    ``config``, with the command line's ``changes`` (``Run`` refuses any but ``--steps``). Without a run
+    there, ``config`` (training then says there is nothing to resume)."""
     from pushgraspthrow.rl.config import TrainConfig
 
     saved_file = out / "config.yaml"
     if not saved_file.is_file():
         return config
     saved = TrainConfig.load(saved_file)
-    for name, given in (("seed", args.seed), ("algo", args.algo)):
-        if given is not None and given != getattr(saved, name):
-            raise PgtError(f"--{name} {given}: the run in {out} was started with {name} {getattr(saved, name)}")
-    return saved.replace(total_timesteps=args.steps) if args.steps is not None else saved
+    return saved.replace(**changes)
 
 
 def _train(args: argparse.Namespace) -> int:
@@ -232,7 +229,7 @@ def _train(args: argparse.Namespace) -> int:
         return _train_sweep(args, config)
     out = Path(args.out or f"runs/{args.task}_{config.algo}_seed{config.seed}")
     if args.resume and not args.config:
-        config = _resumed_config(out, args, config)
+        config = _resumed_config(out, changes, config)
     print(f"training {config.algo.upper()} on {config.env_id} for {config.total_timesteps} env steps -> {out}")
     try:
         run = Run(config, out)

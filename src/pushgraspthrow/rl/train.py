@@ -15,6 +15,7 @@ A run folder holds:
 from __future__ import annotations
 
 import csv
+import dataclasses
 import json
 import os
 import pickle
@@ -196,6 +197,11 @@ class _Progress(BaseCallback):
         return True
 
 
+#: What a resumed run may change of its configuration: how long it runs, how often it is evaluated and
+#: checkpointed, and on how many threads; not what it learns from or how.
+RESCHEDULABLE = frozenset({"total_timesteps", "eval_every", "checkpoint_every", "torch_threads"})
+
+
 class Run:
     """One training run in ``out_dir`` (see the module docstring)."""
 
@@ -265,6 +271,21 @@ class Run:
         self.curve, self.wall_before = state["curve"], state["wall_s"]
         return model
 
+    def _check_resumed_config(self) -> None:
+        """A run resumes with the configuration it was started with (its ``config.yaml``), its schedule
+        (``RESCHEDULABLE``) aside: another one would train the rest of it on another MDP unnoticed."""
+        saved_file = self.out / "config.yaml"
+        if not saved_file.is_file():
+            return
+        saved = TrainConfig.load(saved_file)
+        changed = [
+            f"{f.name} {getattr(saved, f.name)!r} (given {getattr(self.config, f.name)!r})"
+            for f in dataclasses.fields(saved)
+            if f.name not in RESCHEDULABLE and getattr(saved, f.name) != getattr(self.config, f.name)
+        ]
+        if changed:
+            raise ConfigError(f"cannot resume {self.out}: it was started with {'; '.join(changed)}")
+
     def save_checkpoint(self, model: Any) -> None:
         """Write model, optimiser, replay buffer and RNG states atomically."""
         tmp = self.out / "checkpoint.tmp"
@@ -329,6 +350,8 @@ class Run:
             raise ConfigError(f"cannot resume: no checkpoint in {self.ckpt}")
         if not resume and has_checkpoint:
             raise ConfigError(f"{self.out} already holds a run; pass --resume to continue it or choose --out")
+        if resume:
+            self._check_resumed_config()
         torch.set_num_threads(cfg.torch_threads)
         self.out.mkdir(parents=True, exist_ok=True)
         env = make_vec_env(cfg)
