@@ -5,10 +5,11 @@ Usage:
 
 The paper's networks (2x256 ReLU, batch 256) on its 2511-number state and 4-number action,
 one torch and BLAS thread, a replay buffer of random transitions. Three variants of each of
-SAC and DDPG, timed in turn in the same process: SB3 as shipped (``stock``); with the
-critic's weight gradients skipped in the actor's loss (``rl.train.speed_up_updates``: the
-same updates bit for bit); with fused Adam too (``training``); and that with the CNN features
-of the push state (``push_cnn``: ``features: push_cnn``, what the paper-MDP configs train).
+SAC and DDPG, timed in turn in the same process: SB3 as shipped (``stock``); with
+``rl.train.speed_up_updates`` (``sped_up``: the critic's weight gradients skipped in the actor's
+loss, and its first layer split at the action so that loss asks for no gradient of the state;
+the same updates up to float rounding); with fused Adam too (``training``); and that with the CNN
+features of the push state (``push_cnn``: ``features: push_cnn``, what the paper-MDP configs train).
 """
 
 from __future__ import annotations
@@ -41,7 +42,7 @@ class _Shapes(gym.Env):
         return np.zeros(STATE, np.float32), {}
 
 
-def _model(algo: type, skip_critic_grads: bool, fused: bool, cnn: bool = False) -> SAC | DDPG:
+def _model(algo: type, sped_up: bool, fused: bool, cnn: bool = False) -> SAC | DDPG:
     kwargs: dict = {"optimizer_kwargs": {"fused": True}} if fused else {}
     if cnn:
         kwargs["features_extractor_class"] = PushStateFeatures
@@ -55,7 +56,7 @@ def _model(algo: type, skip_critic_grads: bool, fused: bool, cnn: bool = False) 
         policy_kwargs={"net_arch": [256, 256], **kwargs},
         device="cpu",
     )
-    if skip_critic_grads:
+    if sped_up:
         speed_up_updates(model)
     rng = np.random.default_rng(0)
     for _ in range(1000):
@@ -81,7 +82,7 @@ def main() -> None:
     use_one_thread()
     variants = {
         "stock": (False, False),
-        "skip_critic_grads": (True, False),
+        "sped_up": (True, False),
         "training": (True, True),
         "push_cnn": (True, True, True),
     }

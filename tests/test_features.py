@@ -72,8 +72,8 @@ class _PushShapes(gym.Env):
      ("sac", True, "paper_actor_relative"), ("ddpg", True, "paper_actor_relative")],
 )  # fmt: skip
 def test_cnn_features_train_saved_and_loaded(algo: str, layer_norm: bool, policy: str, tmp_path) -> None:
-    """With the CNN features (and normalised hidden layers) the sped-up updates are SB3's own, and the
-    saved policy acts the same."""
+    """With the CNN features (and normalised hidden layers) the sped-up updates are SB3's own (to float
+    rounding: SB3's critic's first layer is split at the action), and the saved policy acts the same."""
     from stable_baselines3 import DDPG, SAC
 
     from pushgraspthrow.rl.features import NormReLU
@@ -103,7 +103,8 @@ def test_cnn_features_train_saved_and_loaded(algo: str, layer_norm: bool, policy
         return model
 
     stock, fast = trained(False), trained(True)
-    assert all(torch.equal(a, b) for a, b in zip(stock.policy.parameters(), fast.policy.parameters(), strict=True))
+    same = zip(stock.policy.parameters(), fast.policy.parameters(), strict=True)
+    assert all(torch.allclose(a, b, atol=1e-5) for a, b in same)
     fast.save(tmp_path / "m.zip")
     loaded = cls.load(tmp_path / "m.zip", device="cpu")
     obs = _PushShapes().reset(seed=1)[0]

@@ -213,38 +213,73 @@ def test_two_env_training_in_subprocesses_checkpoints_and_resumes(tmp_path) -> N
         config.replace(gradient_steps=0)
 
 
-@pytest.mark.parametrize("algo", ["sac", "ddpg"])
-def test_sped_up_gradient_steps_make_sb3s_updates(algo: str) -> None:
+def _pendulum_model(algo: str, fast: bool, learn: int = 60):
     import gymnasium as gym
     import numpy as np
-    import torch
     from stable_baselines3 import DDPG, SAC
 
     from pushgraspthrow.rl.train import speed_up_updates
 
-    env = gym.make("Pendulum-v1")
+    np.random.seed(0)
+    model = {"sac": SAC, "ddpg": DDPG}[algo](
+        "MlpPolicy",
+        gym.make("Pendulum-v1"),
+        learning_starts=0,
+        batch_size=16,
+        seed=0,
+        policy_kwargs={"net_arch": [16, 16]},
+        device="cpu",
+    )
+    if fast:
+        speed_up_updates(model)
+    if learn:
+        model.learn(learn)
+    return model
 
-    def trained(fast: bool) -> list[torch.Tensor]:
-        np.random.seed(0)
-        model = {"sac": SAC, "ddpg": DDPG}[algo](
-            "MlpPolicy",
-            env,
-            learning_starts=0,
-            batch_size=16,
-            seed=0,
-            policy_kwargs={"net_arch": [16, 16]},
-            device="cpu",
+
+@pytest.mark.parametrize("algo", ["sac", "ddpg"])
+def test_sped_up_gradient_steps_make_sb3s_updates(algo: str) -> None:
+    import torch
+
+    untrained = [p.detach().clone() for p in _pendulum_model(algo, False, learn=0).critic.parameters()]
+    stock, fast = _pendulum_model(algo, False), _pendulum_model(algo, True)
+    assert not any(torch.equal(a, b) for a, b in zip(untrained, fast.critic.parameters()))  # it learns
+    for a, b in zip(stock.policy.parameters(), fast.policy.parameters(), strict=True):
+        assert torch.allclose(a, b, atol=1e-6)  # the split first layer differs by float rounding only
+    obs, actions = torch.randn(8, 3), torch.rand(8, 1, requires_grad=True)
+    fast_actions = actions.detach().clone().requires_grad_(True)
+    q_stock, q_fast = stock.critic.q1_forward(obs, actions), fast.critic.q1_forward(obs, fast_actions)
+    assert torch.allclose(q_stock, q_fast, atol=1e-6)
+    q_stock.sum().backward()
+    q_fast.sum().backward()  # the actor's loss: the action's gradient, as SB3's critic gives it
+    assert torch.allclose(actions.grad, fast_actions.grad, atol=1e-6) and actions.grad.abs().sum() > 0
+
+
+@pytest.mark.slow
+def test_overlapped_updates_make_every_update_deterministically(tmp_path) -> None:
+    """With ``overlap_updates`` a 2-env run makes as many gradient steps as SB3's turn-taking, the
+    same ones each time, and resumes."""
+    config = _tiny("sac", 80).replace(n_envs=2, gradient_steps=-1, eval_every=40, checkpoint_every=40)
+    models = {
+        name: Run(cfg, tmp_path / name).train(progress_bar=False)
+        for name, cfg in (
+            ("sync", config),
+            ("overlap", config.replace(overlap_updates=True)),
+            ("again", config.replace(overlap_updates=True)),
         )
-        if fast:
-            speed_up_updates(model)
-        initial[fast] = [p.detach().clone() for p in model.critic.parameters()]
-        model.learn(60)
-        assert not any(torch.equal(a, b) for a, b in zip(initial[fast], model.critic.parameters()))  # it learns
-        return [p.detach().clone() for p in model.policy.parameters()]
+    }
+    assert models["overlap"]._n_updates == models["sync"]._n_updates == 80 - 40  # one per env step after 40
+    same = zip(models["overlap"].policy.parameters(), models["again"].policy.parameters(), strict=True)
+    assert all(a.equal(b) for a, b in same)  # deterministic under its seed
+    differ = zip(models["overlap"].policy.parameters(), models["sync"].policy.parameters(), strict=True)
+    assert not all(a.equal(b) for a, b in differ)  # the updates came one env step behind: not SB3's
+    run = Run(config.replace(overlap_updates=True, total_timesteps=120), tmp_path / "overlap")
+    assert run.train(resume=True, progress_bar=False)._n_updates == 120 - 40
 
-    initial: dict[bool, list[torch.Tensor]] = {}
-    stock, fast = trained(False), trained(True)
-    assert all(torch.equal(a, b) for a, b in zip(stock, fast, strict=True))
+
+def test_overlapped_updates_need_env_subprocesses() -> None:
+    with pytest.raises(ConfigError, match="overlap_updates: needs n_envs >= 2"):
+        _tiny("sac", 80).replace(overlap_updates=True)
 
 
 @pytest.mark.slow

@@ -69,6 +69,9 @@ class TrainConfig:
     checkpoint_every: int = 2000
     torch_threads: int = 1
     n_envs: int = 1  #: training envs, each in its own subprocess when more than one
+    #: with ``n_envs`` > 1: the learner's gradient steps run while the env subprocesses step (each
+    #: update then sees the replay buffer one env step behind); False: SB3's turn-taking
+    overlap_updates: bool = False
     #: True (SB3's default): a time-limit truncation bootstraps from the last state, as if the episode
     #: went on; False: it ends the return there, as the paper's "episode ends after 5 pushes" (with
     #: bootstrapping, SAC's entropy bonus compounds past the limit and outweighs the grasp's reward)
@@ -122,6 +125,10 @@ class TrainConfig:
             )
         if not _valid_target_entropy(self.target_entropy):
             raise ConfigError(f"target_entropy: expected 'auto' or a finite number, got {self.target_entropy!r}")
+        if not isinstance(self.overlap_updates, bool):
+            raise ConfigError(f"overlap_updates: expected true or false, got {self.overlap_updates!r}")
+        if self.overlap_updates and self.n_envs < 2:
+            raise ConfigError("overlap_updates: needs n_envs >= 2 (env subprocesses that step beside the learner)")
         if self.actor_init not in ("default", "zero"):
             raise ConfigError(f"actor_init: expected 'default' or 'zero', got {self.actor_init!r}")
         if not isinstance(self.actor_warmup, int) or isinstance(self.actor_warmup, bool) or self.actor_warmup < 0:

@@ -32,21 +32,24 @@ from typing import Any
 import gymnasium as gym
 import numpy as np
 import torch
+import torch.nn.functional as F
 import yaml
-from stable_baselines3 import DDPG, SAC, TD3
+from stable_baselines3 import SAC, TD3
 from stable_baselines3.common.callbacks import BaseCallback
 from stable_baselines3.common.monitor import Monitor
 from stable_baselines3.common.noise import NormalActionNoise
+from stable_baselines3.common.policies import ContinuousCritic
 from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv, VecEnv
 
 from pushgraspthrow.errors import ConfigError
 from pushgraspthrow.provenance import environment, git_revision, policy_sha256
 from pushgraspthrow.rl.config import TrainConfig
 from pushgraspthrow.rl.features import FEATURES, NormReLU
+from pushgraspthrow.rl.overlap import OverlappedDDPG, OverlappedSAC, flush_updates, overlapping
 from pushgraspthrow.rl.policies import POLICIES
 from pushgraspthrow.rl.qmap import DoubleDQN
 
-ALGO_CLASSES = {"sac": SAC, "ddpg": DDPG, "qmap": DoubleDQN}
+ALGO_CLASSES = {"sac": OverlappedSAC, "ddpg": OverlappedDDPG, "qmap": DoubleDQN}
 
 
 def evaluate(model: Any, env: gym.Env, episodes: int, seed: int) -> dict[str, float]:
@@ -91,11 +94,37 @@ def _weight_grads_unless_actions_need_grads(critic: torch.nn.Module, inputs: tup
     _critic_weight_grads(critic, not inputs[1].requires_grad)
 
 
+def _q_value(q_net: torch.nn.Sequential, features: torch.Tensor, actions: torch.Tensor) -> torch.Tensor:
+    # SB3's q_net(cat([features, actions])) with the first layer split at the action: where only the
+    # action needs a gradient (the actor's loss) the state's part computes none (a 2511 x 256 product)
+    first, n = q_net[0], features.shape[1]
+    hidden = F.linear(features, first.weight[:, :n]) + F.linear(actions, first.weight[:, n:], first.bias)
+    return q_net[1:](hidden)
+
+
+def _split_first_layers(critic: ContinuousCritic) -> None:
+    def forward(obs: torch.Tensor, actions: torch.Tensor) -> tuple[torch.Tensor, ...]:
+        with torch.set_grad_enabled(not critic.share_features_extractor):
+            features = critic.extract_features(obs, critic.features_extractor)
+        return tuple(_q_value(q_net, features, actions) for q_net in critic.q_networks)
+
+    def q1_forward(obs: torch.Tensor, actions: torch.Tensor) -> torch.Tensor:
+        with torch.no_grad():
+            features = critic.extract_features(obs, critic.features_extractor)
+        return _q_value(critic.q_networks[0], features, actions)
+
+    critic.forward, critic.q1_forward = forward, q1_forward
+
+
 def speed_up_updates(model: Any) -> Any:
-    """Make SB3's gradient steps cheaper without changing them: the critic computes no weight
-    gradients in the actor's loss (same updates bit for bit). Hooks are not saved: call it on
+    """Make SB3's gradient steps cheaper without changing what they compute: the critic computes no
+    weight gradients in the actor's loss (the same updates bit for bit), and SB3's own critic
+    (``MlpPolicy``'s) computes its first layer in two parts, so that the actor's loss asks for no
+    gradient of the state (the same updates up to float rounding). Hooks are not saved: call it on
     every new or loaded model."""
     critic = model.critic
+    if type(critic) is ContinuousCritic:  # the push policies' critics read the action in more places
+        _split_first_layers(critic)
     critic.register_forward_pre_hook(_weight_grads_unless_actions_need_grads)  # SAC's actor loss, every critic loss
     if isinstance(model, TD3):  # DDPG's (TD3's) actor loss calls q1_forward alone
         q1_forward = critic.q1_forward
@@ -185,14 +214,23 @@ class _Progress(BaseCallback):
         self._restore_actor()
 
     def _on_training_end(self) -> None:
+        flush_updates(self.model)
         self._restore_actor()
 
     def _on_step(self) -> bool:
+        if overlapping(self.model):  # an update came between this step's action and now (``rl.overlap``)
+            self._restore_actor()
         cfg, n = self.run.config, self.num_timesteps
         last, self.last = self.last, n  # with n envs the step count moves n at a time
-        if last is not None and n // cfg.eval_every > last // cfg.eval_every:
+        if last is None:
+            return True
+        evaluate = n // cfg.eval_every > last // cfg.eval_every
+        checkpoint = n // cfg.checkpoint_every > last // cfg.checkpoint_every
+        if evaluate or checkpoint:
+            flush_updates(self.model)  # what is evaluated or saved has made every update asked for
+        if evaluate:
             self.run.record_eval(self.model, self.logger)
-        if last is not None and n // cfg.checkpoint_every > last // cfg.checkpoint_every:
+        if checkpoint:
             self.run.save_checkpoint(self.model)
         return True
 
@@ -366,6 +404,8 @@ class Run:
             model = self._new_model(env)
             if cfg.actor_init == "zero":
                 zero_actor(model)
+        if cfg.overlap_updates:
+            model.overlap_with(model.get_env())
         (self.out / "config.yaml").write_text(yaml.safe_dump(cfg.to_dict(), sort_keys=False))
         self._git = git_revision()  # the code that trains, recorded before anything can change
         self._t0 = time.perf_counter()
@@ -381,6 +421,7 @@ class Run:
                         tb_log_name="run",
                     )
         except KeyboardInterrupt:
+            flush_updates(model)
             self.save_checkpoint(model)
             print(f"\ninterrupted at {model.num_timesteps} steps; checkpoint saved, continue with --resume")
             raise
