@@ -398,3 +398,33 @@ def test_household_throw_configs_build_the_informed_env(algo: str) -> None:
     assert config.env_kwargs["object_pool"] == 128
     env = gym.make(config.env_id, **{**config.env_kwargs, "object_pool": 2}).unwrapped  # a quick pool
     assert env.observation_space.shape == (16,) and env.objects == "household"
+
+
+def test_a_snapshot_of_a_run_ships_with_its_provenance(tmp_path, monkeypatch) -> None:
+    """``tools/ship_policy.py --snapshot`` ships a kept copy of an earlier checkpoint, naming its env steps
+    and the curve's evaluation at them; a file outside the run's snapshots/ is refused."""
+    import importlib.util
+    import shutil
+    import sys
+    from pathlib import Path
+
+    spec = importlib.util.spec_from_file_location("ship_policy", Path(__file__).parents[1] / "tools" / "ship_policy.py")
+    ship_policy = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(ship_policy)
+    monkeypatch.setattr(ship_policy, "POLICIES", tmp_path / "policies")
+    (tmp_path / "policies").mkdir()
+    out = tmp_path / "run"
+    Run(_tiny("sac", 120), out).train(progress_bar=False)
+    (out / "snapshots").mkdir()
+    shutil.copy(out / "best_model.zip", out / "snapshots" / "best.zip")
+    best = json.loads((out / "meta.json").read_text())["best_eval"]
+    monkeypatch.setattr(
+        sys, "argv", ["ship_policy", str(out), "throw_x", "--snapshot", str(out / "snapshots/best.zip")]
+    )
+    ship_policy.main()
+    shipped = json.loads((tmp_path / "policies" / "throw_x.json").read_text())["shipped_weights"]
+    assert shipped == {"file": "snapshots/best.zip", "env_steps": best["env_steps"], "eval": best}
+    assert policy_sha256(tmp_path / "policies" / "throw_x.zip") == policy_sha256(out / "best_model.zip")
+    monkeypatch.setattr(sys, "argv", ["ship_policy", str(out), "throw_x", "--snapshot", str(out / "model.zip")])
+    with pytest.raises(SystemExit, match="not a file in"):
+        ship_policy.main()

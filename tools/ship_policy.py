@@ -2,6 +2,7 @@
 
 Usage:
     python tools/ship_policy.py RUN NAME [--command "pgt train throw --algo sac --seed 0"] [--weights best]
+    python tools/ship_policy.py RUN NAME --snapshot RUN/snapshots/best_58000.zip
 
 Writes ``src/pushgraspthrow/policies/<NAME>.zip`` (the SB3 model without its optimisers' moment
 estimates, which only training needs: continue a run from its folder's checkpoint, not from the
@@ -10,6 +11,8 @@ versions, final and best evaluation, the env's whole configuration), its resolve
 command, the whole training curve, which weights were shipped and their policy digest.
 ``--weights best`` ships the run's ``best_model.zip``, the weights of its best evaluation on the
 training distribution (the run's own validation scenes, never an evaluation suite's).
+``--snapshot FILE`` ships a copy the run kept of an earlier checkpoint or best model (in ``RUN/snapshots/``):
+the weights that were the run's best when the evaluation suites measured them, before it went on.
 """
 
 from __future__ import annotations
@@ -17,6 +20,7 @@ from __future__ import annotations
 import argparse
 import csv
 import json
+import zipfile
 from pathlib import Path
 
 import yaml
@@ -46,12 +50,25 @@ def _shipped_weights(meta: dict, weights: str) -> dict:
     return {"file": WEIGHTS[weights], "env_steps": int(row["env_steps"]), "eval": row}
 
 
+def _snapshot_weights(run: Path, snapshot: Path, curve: list[dict]) -> dict:
+    """Which snapshot is shipped, with its env steps and the curve's evaluation at them."""
+    if snapshot.resolve().parent != (run / "snapshots").resolve() or not snapshot.is_file():
+        raise SystemExit(f"--snapshot: {snapshot} is not a file in {run}/snapshots/")
+    with zipfile.ZipFile(snapshot) as archive:
+        steps = int(json.loads(archive.read("data"))["num_timesteps"])
+    row = next((r for r in curve if int(r["env_steps"]) == steps), None)
+    if row is None:
+        raise SystemExit(f"--snapshot: the run's curve has no evaluation at {steps} env steps")
+    return {"file": f"snapshots/{snapshot.name}", "env_steps": steps, "eval": row}
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("run", type=Path, help="a finished `pgt train` run folder (with meta.json)")
     parser.add_argument("name", help="the shipped name, e.g. push_sac")
     parser.add_argument("--command", default="", help="the command that trained the run")
     parser.add_argument("--weights", choices=sorted(WEIGHTS), default="final", help="final or best (default final)")
+    parser.add_argument("--snapshot", type=Path, help="a file in RUN/snapshots/ to ship instead (module docstring)")
     args = parser.parse_args()
     run: Path = args.run
     if not (run / "meta.json").is_file():
@@ -66,15 +83,19 @@ def main() -> None:
     meta["command"] = args.command
     with open(run / "curve.csv") as f:
         meta["curve"] = [{k: float(v) for k, v in row.items()} for row in csv.DictReader(f)]
-    if "best_eval" in meta:
+    source = run / WEIGHTS[args.weights]
+    if args.snapshot is not None:
+        meta["shipped_weights"] = _snapshot_weights(run, args.snapshot, meta["curve"])
+        source = args.snapshot
+    elif "best_eval" in meta:
         meta["shipped_weights"] = _shipped_weights(meta, args.weights)
     elif args.weights == "best":
         parser.error(f"{run}/meta.json names no best_eval: ship its final weights")
     dst = POLICIES / f"{args.name}.zip"
-    _save_for_inference(run / WEIGHTS[args.weights], dst, meta["algo"])
+    _save_for_inference(source, dst, meta["algo"])
     meta["policy_sha256"] = policy_sha256(dst)
     (POLICIES / f"{args.name}.json").write_text(json.dumps(meta, indent=1) + "\n")
-    print(f"shipped {run}/{WEIGHTS[args.weights]} as policies/{args.name}.zip ({dst.stat().st_size / 1e6:.1f} MB)")
+    print(f"shipped {source} as policies/{args.name}.zip ({dst.stat().st_size / 1e6:.1f} MB)")
 
 
 if __name__ == "__main__":
