@@ -61,24 +61,39 @@ def test_shipped_push_policy_acts_in_the_paper_mdp_with_no_rule_inside(algo: str
     assert np.abs(actions[0] - actions[1]).max() > 1e-3  # it reads the scene: other scenes, other pushes
 
 
+#: The training run each shipped paper-MDP push policy comes from (RESULTS.md, "From scratch in the paper's MDP").
+SHIPPED_PUSH_RUNS = {"sac": "attempt10_sac_pushframe_seed0", "ddpg": "attempt8_ddpg_walls_seed0"}
+
+
 @pytest.mark.parametrize("algo", ["sac", "ddpg"])
 def test_the_shipped_push_policy_is_the_training_run_results_md_reports(algo: str) -> None:
-    """The shipped weights are attempt 8's best evaluation on its training distribution: same config, and
-    the digest recorded with the run (``provenance.policy_sha256``) is the shipped file's."""
+    """The shipped weights are the recorded run's, with its config, and the digest recorded with the run
+    (``provenance.policy_sha256``) of the weights shipped (its best evaluation, or a kept snapshot of it)
+    is the shipped file's, at an evaluation of its curve."""
     from pathlib import Path
 
     import yaml
 
     from pushgraspthrow.provenance import policy_sha256
+    from pushgraspthrow.rl.train import RESCHEDULABLE
 
-    record = Path(__file__).resolve().parents[1] / f"results/task1/paper_mdp/attempt8_{algo}_walls_seed0"
+    record = Path(__file__).resolve().parents[1] / "results/task1/paper_mdp" / SHIPPED_PUSH_RUNS[algo]
     shipped = shipped_path("push", algo)
     meta = json.loads(shipped.with_suffix(".json").read_text())
-    assert meta["config"] == yaml.safe_load((record / "config.yaml").read_text())
+    recorded = yaml.safe_load((record / "config.yaml").read_text())
+    assert {k: v for k, v in meta["config"].items() if k not in RESCHEDULABLE} == {
+        k: v for k, v in recorded.items() if k not in RESCHEDULABLE
+    }
     progress = json.loads((record / "progress.json").read_text())
-    assert policy_sha256(shipped) == meta["policy_sha256"] == progress["best_policy_sha256"]
-    best = max(meta["curve"], key=lambda row: row["success_rate"])
-    assert meta["shipped_weights"]["env_steps"] == best["env_steps"] == progress["best_env_steps"]
+    weights = meta["shipped_weights"]
+    if weights["file"].startswith("snapshots/"):
+        kept = progress["snapshots"][Path(weights["file"]).name]
+        digest, steps = kept["snapshot_policy_sha256"], kept["snapshot_env_steps"]
+    else:
+        digest, steps = progress["best_policy_sha256"], progress["best_env_steps"]
+    assert policy_sha256(shipped) == meta["policy_sha256"] == digest
+    at_steps = [row for row in meta["curve"] if row["env_steps"] == steps]
+    assert weights["env_steps"] == steps and at_steps and weights["eval"]["success_rate"] == at_steps[0]["success_rate"]
 
 
 def test_the_shipped_push_value_map_scores_the_candidates_on_the_full_arm() -> None:

@@ -59,7 +59,7 @@ def _snapshot_weights(run: Path, snapshot: Path, curve: list[dict]) -> dict:
     row = next((r for r in curve if int(r["env_steps"]) == steps), None)
     if row is None:
         raise SystemExit(f"--snapshot: the run's curve has no evaluation at {steps} env steps")
-    return {"file": f"snapshots/{snapshot.name}", "env_steps": steps, "eval": row}
+    return {"file": f"snapshots/{snapshot.name}", "env_steps": steps, "eval": {**row, "env_steps": steps}}
 
 
 def main() -> None:

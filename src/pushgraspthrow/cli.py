@@ -597,7 +597,7 @@ def build_parser() -> argparse.ArgumentParser:
         "--seed",
         type=_seed,
         default=15,
-        help="scenario seed (default 15: a boxed-in target that the shipped SAC frees with one push; it frees far "
+        help="scenario seed (default 15: a boxed-in target that the shipped SAC frees in three pushes; it frees "
         "fewer of such scenes than the rule does: success rates over many scenes are in RESULTS.md)",
     )
     demo.add_argument("--scenario", metavar="FILE", help="scenario JSON file instead of a sampled one")

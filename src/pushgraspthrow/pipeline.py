@@ -25,7 +25,8 @@ from pushgraspthrow.weights import Policy
 
 @dataclass
 class PushRecord:
-    """One push decision: what the robot saw and did."""
+    """One push decision: what the robot saw and did (qualities: the target's grasp quality that the
+    grasp decision reads, ``View.quality``, before and after the push)."""
 
     quality_before: float
     point: np.ndarray
@@ -81,12 +82,12 @@ def run_pipeline(
                     float(push.direction),
                     float(push.length),
                     info["push"],
-                    env.q_after,
+                    env.view.quality,  # the look after the push (the env grasps from it if it may)
                     push.drag,
                 )
             )
         if info.get("grasp") is not None:
-            log.grasp_quality = env.q_after if info.get("push") is not None else before
+            log.grasp_quality = env.view.quality  # the look the grasp was decided on
             log.grasp = info["grasp"]
     log.delivery, log.failure = info.get("delivery"), info.get("failure")
     return log
