@@ -1,6 +1,6 @@
 env_id: pushgraspthrow/PushGrasp-v0
 algo: sac
-total_timesteps: 77569
+total_timesteps: 100000
 seed: 0
 env_kwargs:
   state: paper
