@@ -16,11 +16,10 @@ from __future__ import annotations
 import argparse
 import json
 import shutil
-import zipfile
 from pathlib import Path
 
 from pushgraspthrow.files import write_json
-from pushgraspthrow.provenance import environment, policy_sha256
+from pushgraspthrow.provenance import environment, model_env_steps, policy_sha256
 
 
 def tensorboard_scalars(tb: Path, max_points: int = 200) -> dict[str, list[list[float]]]:
@@ -52,9 +51,7 @@ def write_scalars(path: Path, scalars: dict[str, list[list[float]]]) -> None:
 
 def checkpoint_progress(model: Path, name: str = "checkpoint") -> dict[str, object]:
     """Env steps and the policy digest of a model file, as ``<name>_env_steps`` / ``<name>_policy_sha256``."""
-    with zipfile.ZipFile(model) as z:
-        steps = json.loads(z.read("data"))["num_timesteps"]
-    return {f"{name}_env_steps": steps, f"{name}_policy_sha256": policy_sha256(model)}
+    return {f"{name}_env_steps": model_env_steps(model), f"{name}_policy_sha256": policy_sha256(model)}
 
 
 def main() -> None:

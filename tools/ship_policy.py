@@ -20,12 +20,11 @@ from __future__ import annotations
 import argparse
 import csv
 import json
-import zipfile
 from pathlib import Path
 
 import yaml
 
-from pushgraspthrow.provenance import policy_sha256
+from pushgraspthrow.provenance import model_env_steps, policy_sha256
 from pushgraspthrow.weights import load_sb3
 
 POLICIES = Path(__file__).resolve().parents[1] / "src" / "pushgraspthrow" / "policies"
@@ -54,8 +53,7 @@ def _snapshot_weights(run: Path, snapshot: Path, curve: list[dict]) -> dict:
     """Which snapshot is shipped, with its env steps and the curve's evaluation at them."""
     if snapshot.resolve().parent != (run / "snapshots").resolve() or not snapshot.is_file():
         raise SystemExit(f"--snapshot: {snapshot} is not a file in {run}/snapshots/")
-    with zipfile.ZipFile(snapshot) as archive:
-        steps = int(json.loads(archive.read("data"))["num_timesteps"])
+    steps = model_env_steps(snapshot)
     row = next((r for r in curve if int(r["env_steps"]) == steps), None)
     if row is None:
         raise SystemExit(f"--snapshot: the run's curve has no evaluation at {steps} env steps")

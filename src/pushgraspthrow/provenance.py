@@ -9,9 +9,11 @@ summary and training run says which ones it had (:func:`environment`).
 from __future__ import annotations
 
 import hashlib
+import json
 import os
 import platform
 import subprocess
+import zipfile
 from importlib import metadata
 from pathlib import Path
 
@@ -53,6 +55,12 @@ def policy_sha256(model_file: str | Path) -> str:
         digest.update(f"{name}:{tensor.dtype}:{tuple(tensor.shape)}".encode())
         digest.update(tensor.detach().contiguous().numpy().tobytes())
     return digest.hexdigest()
+
+
+def model_env_steps(model_file: str | Path) -> int:
+    """The env steps an SB3 model file was saved at (its ``num_timesteps``)."""
+    with zipfile.ZipFile(model_file) as archive:
+        return int(json.loads(archive.read("data"))["num_timesteps"])
 
 
 def git_revision() -> str:
