@@ -427,7 +427,7 @@ def test_household_throw_configs_build_the_informed_env(algo: str) -> None:
     assert env.observation_space.shape == (16,) and env.objects == "household"
 
 
-def test_a_snapshot_of_a_run_ships_with_its_provenance(tmp_path, monkeypatch) -> None:
+def test_a_snapshot_of_a_run_ships_with_its_provenance(tmp_path, monkeypatch, capsys) -> None:
     """``tools/ship_policy.py --snapshot`` ships a kept copy of an earlier checkpoint, naming its env steps
     and the curve's evaluation at them; a file outside the run's snapshots/ is refused."""
     import importlib.util
@@ -453,5 +453,6 @@ def test_a_snapshot_of_a_run_ships_with_its_provenance(tmp_path, monkeypatch) ->
     assert shipped == {"file": "snapshots/best.zip", "env_steps": best["env_steps"], "eval": best}
     assert policy_sha256(tmp_path / "policies" / "throw_x.zip") == policy_sha256(out / "best_model.zip")
     monkeypatch.setattr(sys, "argv", ["ship_policy", str(out), "throw_x", "--snapshot", str(out / "model.zip")])
-    with pytest.raises(SystemExit, match="not a file in"):
+    with pytest.raises(SystemExit) as stop:
         ship_policy.main()
+    assert stop.value.code == 2 and "--snapshot: " in capsys.readouterr().err  # argparse's one-line error

@@ -52,11 +52,11 @@ def _shipped_weights(meta: dict, weights: str) -> dict:
 def _snapshot_weights(run: Path, snapshot: Path, curve: list[dict]) -> dict:
     """Which snapshot is shipped, with its env steps and the curve's evaluation at them."""
     if snapshot.resolve().parent != (run / "snapshots").resolve() or not snapshot.is_file():
-        raise SystemExit(f"--snapshot: {snapshot} is not a file in {run}/snapshots/")
+        raise ValueError(f"--snapshot: {snapshot} is not a file in {run}/snapshots/")
     steps = model_env_steps(snapshot)
     row = next((r for r in curve if int(r["env_steps"]) == steps), None)
     if row is None:
-        raise SystemExit(f"--snapshot: the run's curve has no evaluation at {steps} env steps")
+        raise ValueError(f"--snapshot: the run's curve has no evaluation at {steps} env steps")
     return {"file": f"snapshots/{snapshot.name}", "env_steps": steps, "eval": {**row, "env_steps": steps}}
 
 
@@ -83,7 +83,10 @@ def main() -> None:
         meta["curve"] = [{k: float(v) for k, v in row.items()} for row in csv.DictReader(f)]
     source = run / WEIGHTS[args.weights]
     if args.snapshot is not None:
-        meta["shipped_weights"] = _snapshot_weights(run, args.snapshot, meta["curve"])
+        try:
+            meta["shipped_weights"] = _snapshot_weights(run, args.snapshot, meta["curve"])
+        except ValueError as err:
+            parser.error(str(err))
         source = args.snapshot
     elif "best_eval" in meta:
         meta["shipped_weights"] = _shipped_weights(meta, args.weights)
