@@ -214,10 +214,13 @@ def test_two_env_training_in_subprocesses_checkpoints_and_resumes(tmp_path) -> N
         config.replace(gradient_steps=0)
 
 
-def _pendulum_model(algo: str, fast: bool, learn: int = 60):
+def _pendulum_model(algo: str, fast: bool, learn: int = 60, own_critic: bool = False):
+    """A small SB3 model learning Pendulum-v1; ``own_critic``: its critic is of a subclass of SB3's
+    (as the push policies' are), which ``speed_up_updates`` leaves unsplit."""
     import gymnasium as gym
     import numpy as np
     from stable_baselines3 import DDPG, SAC
+    from stable_baselines3.common.policies import ContinuousCritic
 
     from pushgraspthrow.rl.train import speed_up_updates
 
@@ -231,6 +234,9 @@ def _pendulum_model(algo: str, fast: bool, learn: int = 60):
         policy_kwargs={"net_arch": [16, 16]},
         device="cpu",
     )
+    if own_critic:
+        for critic in (model.critic, model.critic_target):
+            critic.__class__ = type("OwnCritic", (ContinuousCritic,), {})
     if fast:
         speed_up_updates(model)
     if learn:
@@ -254,6 +260,17 @@ def test_sped_up_gradient_steps_make_sb3s_updates(algo: str) -> None:
     q_stock.sum().backward()
     q_fast.sum().backward()  # the actor's loss: the action's gradient, as SB3's critic gives it
     assert torch.allclose(actions.grad, fast_actions.grad, atol=1e-6) and actions.grad.abs().sum() > 0
+
+
+@pytest.mark.parametrize("algo", ["sac", "ddpg"])
+def test_skipped_critic_weight_grads_make_sb3s_updates_bit_for_bit(algo: str) -> None:
+    """Without the split first layer (a critic of its own), the sped-up updates are SB3's exactly."""
+    import torch
+
+    stock, fast = _pendulum_model(algo, False, own_critic=True), _pendulum_model(algo, True, own_critic=True)
+    untrained = _pendulum_model(algo, False, learn=0, own_critic=True)
+    assert not all(torch.equal(a, b) for a, b in zip(untrained.policy.parameters(), fast.policy.parameters()))
+    assert all(torch.equal(a, b) for a, b in zip(stock.policy.parameters(), fast.policy.parameters(), strict=True))
 
 
 @pytest.mark.slow
