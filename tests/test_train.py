@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import json
-import os
 import pickle
 
 import pytest
@@ -11,7 +10,7 @@ import pytest
 from pushgraspthrow.errors import ConfigError
 from pushgraspthrow.provenance import policy_sha256
 from pushgraspthrow.rl.config import TrainConfig
-from pushgraspthrow.rl.train import Run, make_vec_env, pinned_learner, split_cpus
+from pushgraspthrow.rl.train import Run, make_vec_env
 
 
 def _tiny(algo: str, steps: int) -> TrainConfig:
@@ -298,32 +297,6 @@ def test_overlapped_updates_make_every_update_deterministically(tmp_path) -> Non
 def test_overlapped_updates_need_env_subprocesses() -> None:
     with pytest.raises(ConfigError, match="overlap_updates: needs n_envs >= 2"):
         _tiny("sac", 80).replace(overlap_updates=True)
-    with pytest.raises(ConfigError, match="pin_cpus: needs n_envs >= 2"):
-        _tiny("sac", 80).replace(pin_cpus=True)
-    with pytest.raises(ConfigError, match="pin_cpus: expected true or false"):
-        _tiny("sac", 80).replace(n_envs=2, pin_cpus="yes")
-
-
-@pytest.mark.skipif(
-    not hasattr(os, "sched_getaffinity") or len(os.sched_getaffinity(0)) < 2, reason="needs two CPUs (Linux)"
-)
-def test_pinned_cpus_keep_the_learner_apart_from_the_envs() -> None:
-    """``pin_cpus``: the env subprocesses run on all allowed CPUs but the learner's, and the learner
-    gets its CPU while it learns and the CPUs it had back after."""
-    allowed = os.sched_getaffinity(0)
-    learner, envs = split_cpus()
-    assert envs == allowed - {learner} and learner in allowed
-    env = make_vec_env(_tiny("sac", 80).replace(n_envs=2, pin_cpus=True))
-    try:
-        env.reset()
-        assert [os.sched_getaffinity(p.pid) for p in env.processes] == [envs, envs]
-    finally:
-        env.close()
-    with pinned_learner(True):
-        assert os.sched_getaffinity(0) == {learner}
-    assert os.sched_getaffinity(0) == allowed
-    with pinned_learner(False):
-        assert os.sched_getaffinity(0) == allowed
 
 
 @pytest.mark.slow

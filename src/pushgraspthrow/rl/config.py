@@ -72,10 +72,6 @@ class TrainConfig:
     #: with ``n_envs`` > 1: the learner's gradient steps run while the env subprocesses step (each
     #: update then sees the replay buffer one env step behind); False: SB3's turn-taking
     overlap_updates: bool = False
-    #: with ``n_envs`` > 1 on Linux: the learner keeps one CPU to itself and the env subprocesses share
-    #: the others (of those this process may use), so that an env step never preempts a gradient step
-    #: (the learner is the slower side); where fewer than two CPUs are allowed, nothing is pinned
-    pin_cpus: bool = False
     #: True (SB3's default): a time-limit truncation bootstraps from the last state, as if the episode
     #: went on; False: it ends the return there, as the paper's "episode ends after 5 pushes" (with
     #: bootstrapping, SAC's entropy bonus compounds past the limit and outweighs the grasp's reward)
@@ -133,10 +129,6 @@ class TrainConfig:
             raise ConfigError(f"overlap_updates: expected true or false, got {self.overlap_updates!r}")
         if self.overlap_updates and self.n_envs < 2:
             raise ConfigError("overlap_updates: needs n_envs >= 2 (env subprocesses that step beside the learner)")
-        if not isinstance(self.pin_cpus, bool):
-            raise ConfigError(f"pin_cpus: expected true or false, got {self.pin_cpus!r}")
-        if self.pin_cpus and self.n_envs < 2:
-            raise ConfigError("pin_cpus: needs n_envs >= 2 (env subprocesses to keep off the learner's CPU)")
         if self.actor_init not in ("default", "zero"):
             raise ConfigError(f"actor_init: expected 'default' or 'zero', got {self.actor_init!r}")
         if not isinstance(self.actor_warmup, int) or isinstance(self.actor_warmup, bool) or self.actor_warmup < 0:

@@ -152,12 +152,9 @@ def policy_kwargs(cfg: TrainConfig) -> dict[str, Any]:
     return kwargs
 
 
-def _env_factory(cfg: TrainConfig, cpus: frozenset[int] | None = None) -> Callable[[], gym.Env]:
+def _env_factory(cfg: TrainConfig) -> Callable[[], gym.Env]:
     def make() -> gym.Env:
         import pushgraspthrow  # noqa: F401  (a fresh subprocess registers the env ids)
-
-        if cpus is not None:
-            os.sched_setaffinity(0, cpus)
 
         # Monitor: SB3 logs rollout/ep_rew_mean and rollout/success_rate (from info["is_success"])
         return Monitor(gym.make(cfg.env_id, **cfg.env_kwargs))
@@ -170,19 +167,7 @@ def make_vec_env(cfg: TrainConfig) -> VecEnv:
     seeds env i with seed + i)."""
     if cfg.n_envs == 1:
         return DummyVecEnv([_env_factory(cfg)])
-    env_cpus = split_cpus()[1] if cfg.pin_cpus else None
-    return SubprocVecEnv([_env_factory(cfg, env_cpus) for _ in range(cfg.n_envs)], start_method="spawn")
-
-
-def split_cpus() -> tuple[int, frozenset[int]] | tuple[None, None]:
-    """``pin_cpus``' split of the CPUs this process may use: one for the learner, the others for the
-    env subprocesses ((None, None) where there are fewer than two, or no affinity to set)."""
-    if not hasattr(os, "sched_setaffinity"):  # Linux only
-        return None, None
-    allowed = sorted(os.sched_getaffinity(0))
-    if len(allowed) < 2:
-        return None, None
-    return allowed[0], frozenset(allowed[1:])
+    return SubprocVecEnv([_env_factory(cfg) for _ in range(cfg.n_envs)], start_method="spawn")
 
 
 def env_rng_states(env: VecEnv) -> list[dict]:
@@ -252,7 +237,7 @@ class _Progress(BaseCallback):
 
 #: What a resumed run may change of its configuration: how long it runs, how often it is evaluated and
 #: checkpointed, and on how many threads; not what it learns from or how.
-RESCHEDULABLE = frozenset({"total_timesteps", "eval_every", "checkpoint_every", "torch_threads", "pin_cpus"})
+RESCHEDULABLE = frozenset({"total_timesteps", "eval_every", "checkpoint_every", "torch_threads"})
 
 
 class Run:
@@ -426,7 +411,7 @@ class Run:
         self._t0 = time.perf_counter()
         remaining = cfg.total_timesteps - model.num_timesteps
         try:
-            with stop_signals_interrupt(), pinned_learner(cfg.pin_cpus):
+            with stop_signals_interrupt():
                 if remaining > 0:
                     model.learn(
                         remaining,
@@ -473,22 +458,6 @@ def env_config_entry(env: gym.Env) -> dict[str, Any]:
     ``envs.config.PushGraspConfig``), which evaluation reads back; ``{}`` for the others."""
     config = getattr(env.unwrapped, "config", None)
     return {"env_config": config.to_dict()} if config is not None else {}
-
-
-@contextmanager
-def pinned_learner(pin: bool) -> Iterator[None]:
-    """With ``pin`` (``pin_cpus``), this process runs on :func:`split_cpus`' learner CPU while inside
-    (the env subprocesses, started before, pinned themselves), and on the CPUs it had again after."""
-    cpu = split_cpus()[0] if pin else None
-    if cpu is None:
-        yield
-        return
-    allowed = os.sched_getaffinity(0)
-    os.sched_setaffinity(0, {cpu})
-    try:
-        yield
-    finally:
-        os.sched_setaffinity(0, allowed)
 
 
 @contextmanager
