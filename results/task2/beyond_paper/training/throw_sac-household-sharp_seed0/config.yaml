@@ -1,0 +1,44 @@
+env_id: pushgraspthrow/Throw-v0
+algo: sac
+total_timesteps: 15000
+seed: 0
+env_kwargs:
+  objects: household
+  grasp_offset: 0.01
+  grasp_turn_deg: 15
+  state: informed
+  object_pool: 128
+learning_rate: 0.0003
+batch_size: 256
+gamma: 0.99
+buffer_size: 100000
+tau: 0.005
+train_freq: 1
+gradient_steps: 1
+target_update_interval: 1
+learning_starts: 256
+net_arch:
+- 256
+- 256
+features: flat
+layer_norm: false
+policy: MlpPolicy
+action_noise_sigma: 0.1
+ent_coef: auto_0.01
+target_entropy: -8.0
+actor_init: default
+actor_warmup: 0
+eval_every: 1000
+eval_episodes: 100
+eval_seed: 1000000
+success_threshold: 0.95
+checkpoint_every: 1000
+torch_threads: 1
+n_envs: 1
+overlap_updates: false
+bootstrap_truncation: true
+exploration_fraction: 0.1
+exploration_initial_eps: 1.0
+exploration_final_eps: 0.05
+n_steps: 1
+qmap_width: 32
