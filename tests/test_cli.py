@@ -236,6 +236,20 @@ def test_robustness_writes_the_design_json_fields(tmp_path, capsys) -> None:
     assert main(["eval", "grasp-isolated", "--perturb", "control"]) == 2 and "--perturb" in capsys.readouterr().err
 
 
+def test_grasp_error_reaches_every_policys_env_and_bad_values_are_refused(tmp_path, capsys) -> None:
+    """``--grasp-error M,DEG`` sets the arm error the executed grasp is picked to withstand in the
+    evaluated configuration; a malformed or out-of-range value, or a throw suite, is a one-line error."""
+    summary = tmp_path / "s.json"
+    argv = ["eval", "cubic", "--algo", "heuristic", "--episodes", "1", "--out", str(tmp_path)]
+    assert main([*argv, "--grasp-error", "0.003,2", "--json", str(summary)]) == 0
+    env = json.loads(summary.read_text())["env"]
+    assert (env["grasp_error_m"], env["grasp_error_deg"], env["jaw_check"]) == (0.003, 2.0, True)
+    capsys.readouterr()
+    for value, message in (("0.003", "expected M,DEG"), ("0.05,2", "M in [0, 0.02]"), ("nan,1", "--grasp-error")):
+        assert message in _refused([*argv, "--grasp-error", value], capsys)
+    assert "not task2" in _refused(["eval", "task2", "--grasp-error", "0.003,2"], capsys)
+
+
 def test_robustness_over_task2_throws_under_what_throw_v0_perturbs(tmp_path, capsys) -> None:
     """Over task2 the policy is a throw policy and the default runs are friction, mass and latency, on the
     nominal run's throws; a camera perturbation is refused (Throw-v0 has no camera)."""

@@ -41,6 +41,9 @@ def test_a_config_round_trips_through_a_dict_and_is_frozen() -> None:
         ({"grasp_threshold": float("nan")}, "grasp_threshold"),
         ({"grasp_core": 0.0}, "grasp_core"),
         ({"action_penalty": -0.1}, "action_penalty"),
+        ({"jaw_check": True, "grasp_error_m": float("nan")}, "grasp_error_m"),
+        ({"jaw_check": True, "grasp_error_deg": -1.0}, "grasp_error_deg"),
+        ({"grasp_error_m": 0.003}, "needs jaw_check"),
         ({"thresold": 0.5}, "unknown setting"),
     ],
 )

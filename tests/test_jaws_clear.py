@@ -6,7 +6,7 @@ import math
 
 import numpy as np
 
-from pushgraspthrow.grasping.maps import GraspMaps, jaws_clear, target_grasp
+from pushgraspthrow.grasping.maps import GraspMaps, jaws_clear, robust_target_grasp, target_grasp
 from pushgraspthrow.perception.heightmap import Grid, Heightmap
 
 
@@ -225,3 +225,21 @@ def test_a_tall_neighbour_under_the_palm_blocks_a_grasp_a_low_one_does_not() -> 
         xy = hm.grid.to_world(np.indices(hm.grid.shape).transpose(1, 2, 0))
         hm.height[(np.abs(xy[..., 0] - 0.54) < 0.01) & (np.abs(xy[..., 1]) < 0.01)] = post
         assert bool(jaws_clear(hm, 0.45, 0.0, 0.0, 0.09)[0]) is clear
+
+
+def test_a_robust_grasp_keeps_its_fingers_away_from_a_near_neighbour() -> None:
+    """The network rates best (0.6) a cell 6 mm towards a neighbour 5.4 cm off the cube's +x face,
+    closing along x: its snug jaws come down clear, a few mm from the neighbour, so the arm's error
+    (3 mm, 2 deg) would often land a finger on it. The robust pick takes a 0.5 cell whose jaws
+    keep clear under the error; with no error it is the best-rated clear grasp."""
+    target = (0.45, 0.0, 0.05)
+    hm, mask = _boxes(target, (0.554, 0.0, 0.05)), _boxes(target).height > 0
+    quality = np.where(mask, 0.5, 0.0).astype(np.float32)
+    quality[tuple(hm.grid.to_cell(np.array([0.456, 0.0])))] = 0.6
+    maps = GraspMaps(quality, np.zeros(hm.grid.shape, np.float32), np.full(hm.grid.shape, 0.09, np.float32), hm.grid)
+    best = target_grasp(maps, mask, hm, core_fraction=1.0)
+    robust = robust_target_grasp(maps, mask, hm, 0.003, math.radians(2.0), core_fraction=1.0)
+    assert best is not None and best.quality == np.float32(0.6) and best.x > 0.455
+    assert robust is not None and robust.quality == np.float32(0.5) and robust.x < best.x
+    assert robust_target_grasp(maps, mask, hm, 0.0, 0.0, core_fraction=1.0) == best
+    assert robust_target_grasp(maps, mask, hm, 0.003, math.radians(2.0), 1.0, min_quality=0.5) == best

@@ -338,6 +338,15 @@ def _eval_grasping(args: argparse.Namespace) -> int:
     return 0
 
 
+def _grasp_error(text: str) -> tuple[float, float]:
+    """``M,DEG`` of ``--grasp-error``, as two numbers (the ranges are checked with the evaluation)."""
+    try:
+        m, deg = (float(v) for v in text.split(","))
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected M,DEG (two numbers, e.g. 0.003,2), got {text!r}") from None
+    return m, deg
+
+
 def _perturbations(text: str | None):  # -> Perturbations | None (imported lazily: --help stays fast)
     from pushgraspthrow.perturb import Perturbations
 
@@ -363,6 +372,7 @@ def _eval_push(args: argparse.Namespace) -> int:
         ray=args.ray,
         residual_scope=args.residual_scope,
         grasp_threshold=args.grasp_threshold,
+        grasp_error=args.grasp_error,
         perturbations=_perturbations(args.perturb),
     )
     out = Path(args.out or f"results/{args.suite}")
@@ -404,7 +414,7 @@ def _eval_robustness(args: argparse.Namespace) -> int:
     settings: dict[str, object] = (
         {"latency": not args.no_latency, "throw_env": _throw_settings(args)}
         if throws
-        else {"grasp_threshold": args.grasp_threshold}
+        else {"grasp_threshold": args.grasp_threshold, "grasp_error": args.grasp_error}
     )
     summary, records = evaluate_robustness(
         args.over,
@@ -492,6 +502,9 @@ def _eval(args: argparse.Namespace) -> int:
         args.algo = default_eval_algos(args)
     if args.perturb and args.suite.startswith("grasp-"):
         raise PgtError(f"--perturb: only for the push suites, task2 and robustness, not {args.suite}")
+    if args.grasp_error is not None and (_throw_evaluation(args) or args.suite.startswith("grasp-")):
+        suite = "robustness over task2" if args.suite == "robustness" else args.suite
+        raise PgtError(f"--grasp-error: only for the push suites and robustness over them, not {suite}")
     if args.suite.startswith("grasp-"):
         return _eval_grasping(args)
     if args.suite in PUSH_SUITES:
@@ -794,6 +807,15 @@ def build_parser() -> argparse.ArgumentParser:
         metavar="Q",
         help="push suites: grasp once the target's clear grasp is rated above Q (default: the policy "
         "configuration's; with the jaw check 0.1, calibrated in RESULTS.md; 0.7 is the paper's)",
+    )
+    ev.add_argument(
+        "--grasp-error",
+        type=_grasp_error,
+        metavar="M,DEG",
+        help="push suites: send the arm to the clear grasp that best withstands a pose error of this std (M "
+        "metres per axis, DEG degrees about the vertical; 0.003,2 is the robustness suite's control error), "
+        "its rating times the share of fixed error draws its jaws stay clear under (default: the best-rated "
+        "clear grasp)",
     )
     ev.add_argument(
         "--perturb",

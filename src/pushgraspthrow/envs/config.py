@@ -48,6 +48,8 @@ class PushGraspConfig:
     time_in_state: bool = False
     heightmap_in_state: bool = False
     drags: bool = False
+    grasp_error_m: float = 0.0
+    grasp_error_deg: float = 0.0
 
     def __post_init__(self) -> None:
         for name, allowed in (
@@ -80,11 +82,17 @@ class PushGraspConfig:
             ("grasp_threshold", lambda v: 0.0 < v < 1.0, "a number in (0, 1)"),
             ("grasp_core", lambda v: 0.0 < v <= 1.0, "a fraction in (0, 1]"),
             ("action_penalty", lambda v: 0.0 <= v <= 1.0, "a number in [0, 1]"),
+            ("grasp_error_m", lambda v: 0.0 <= v <= 0.02, "a std in [0, 0.02] m"),
+            ("grasp_error_deg", lambda v: 0.0 <= v <= 15.0, "a std in [0, 15] deg"),
         )
         for name, ok, expected in checks:
             value = getattr(self, name)
             if not isinstance(value, (int, float)) or isinstance(value, bool) or not ok(value):
                 raise ConfigError(f"{name}: expected {expected}, got {value!r}")
+        if (self.grasp_error_m or self.grasp_error_deg) and not self.jaw_check:
+            raise ConfigError(
+                "grasp_error_m / grasp_error_deg: a grasp robust to the arm's error needs jaw_check: true"
+            )
 
     @classmethod
     def from_dict(cls, data: Any, source: str = "env config") -> PushGraspConfig:

@@ -69,6 +69,7 @@ can raise step by step (the same without the jaw check).
 | ``grasp_net`` | the shipped network | a ``(heightmap, mask) -> GraspMaps`` callable |
 | ``primitive_config`` | None | the motion primitives' settings (``sim.primitives.PrimitiveConfig``) |
 | ``time_in_state`` | False | the observation ends with the pushes made over ``max_pushes`` |
+| ``grasp_error_m``, ``grasp_error_deg`` | 0.0 | with ``jaw_check``: the arm's error (std [m], [deg]) a grasp withstands (``target_grasp()``) |
 | ``drags`` | False | ``action="candidates"`` only: the candidate set has drags too (``pushing.candidates``) |
 | ``heightmap_in_state`` | False | then the 50 x 50 heightmap [dm] (for a critic: ``rl.policies`` keeps it from the paper-state actor) |
 | ``render_mode`` | None | ``"rgb_array"``: ``render()`` draws the overview camera |
@@ -154,7 +155,14 @@ from pushgraspthrow.envs.actions import clip_action, discrete_action, outcome_in
 from pushgraspthrow.envs.config import PushGraspConfig, preset
 from pushgraspthrow.errors import ConfigError, SimulationError
 from pushgraspthrow.grasping.first_look import PAPER_GRASP_THRESHOLD, SETTLE_S
-from pushgraspthrow.grasping.maps import POLICY_MAP_SIZE, Grasp, GraspMaps, max_pool, target_grasp
+from pushgraspthrow.grasping.maps import (
+    POLICY_MAP_SIZE,
+    Grasp,
+    GraspMaps,
+    max_pool,
+    robust_target_grasp,
+    target_grasp,
+)
 from pushgraspthrow.grasping.network import GraspNet
 from pushgraspthrow.perception.camera import calibration_corrects, robot_camera
 from pushgraspthrow.perception.heightmap import Heightmap, HeightmapBuilder
@@ -486,8 +494,22 @@ class PushGraspEnv(gym.Env):
         return np.zeros(5) if p is None else np.array([*p.start, p.direction, p.length])
 
     def target_grasp(self) -> Grasp | None:
-        """The grasp on the target that the current view rates (see the module docstring)."""
-        return self.view.grasp
+        """The grasp on the target the arm is sent to: the one the current view rates (see the module
+        docstring), or, with ``grasp_error_m`` / ``grasp_error_deg``, the clear grasp above the
+        threshold that best withstands that error of the arm (the decision to grasp is the view's)."""
+        c, v = self.config, self.view
+        if v.grasp is None or not (c.grasp_error_m or c.grasp_error_deg):
+            return v.grasp
+        robust = robust_target_grasp(
+            v.maps,
+            v.target.mask,
+            v.heightmap,
+            c.grasp_error_m,
+            math.radians(c.grasp_error_deg),
+            self.grasp_core,
+            min_quality=self.grasp_threshold,
+        )
+        return robust or v.grasp
 
     def execute_grasp(self, grasp: Grasp) -> tuple[PrimitiveResult, bool]:
         """Execute ``grasp`` with the grasp primitive: its result, and whether the target is held."""

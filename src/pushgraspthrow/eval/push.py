@@ -215,13 +215,30 @@ def _run_chunk(
     ]
 
 
-def check_evaluation(episodes: int, residual_scope: str = "visible", grasp_threshold: float | None = None) -> None:
-    """Raise a ConfigError for a bad episode count, residual scope or grasp threshold."""
+def check_evaluation(
+    episodes: int,
+    residual_scope: str = "visible",
+    grasp_threshold: float | None = None,
+    grasp_error: tuple[float, float] | None = None,
+) -> None:
+    """Raise a ConfigError for a bad episode count, residual scope, grasp threshold or grasp error."""
     if episodes < 1:
         raise ConfigError(f"--episodes: expected a positive number, got {episodes}")
     check_residual_scope(residual_scope)
     if grasp_threshold is not None and not 0.0 < grasp_threshold < 1.0:
         raise ConfigError(f"--grasp-threshold: expected a number between 0 and 1, got {grasp_threshold}")
+    if grasp_error is not None:
+        m, deg = grasp_error
+        if not (0.0 <= m <= 0.02 and 0.0 <= deg <= 15.0):
+            raise ConfigError(f"--grasp-error: expected M,DEG with M in [0, 0.02] and DEG in [0, 15], got {m},{deg}")
+
+
+def grasp_settings(grasp_threshold: float | None, grasp_error: tuple[float, float] | None) -> dict[str, float]:
+    """The env settings an evaluation's grasp options change in every policy's configuration."""
+    settings = {} if grasp_threshold is None else {"grasp_threshold": float(grasp_threshold)}
+    if grasp_error is not None:
+        settings.update(grasp_error_m=float(grasp_error[0]), grasp_error_deg=float(grasp_error[1]))
+    return settings
 
 
 def episode_plan(
@@ -253,6 +270,7 @@ def evaluate_push(
     workers: int = 1,
     residual_scope: str = "visible",
     grasp_threshold: float | None = None,
+    grasp_error: tuple[float, float] | None = None,
     ray: str | None = None,
     perturbations: Perturbations | None = None,
     plan: list[tuple[str, int, Scenario]] | None = None,
@@ -261,14 +279,16 @@ def evaluate_push(
     visibility class for piles). Returns the report and the per-episode records per algo.
     ``residual_scope``: where a learned residual's correction is used (``RESIDUAL_SCOPES``);
     ``grasp_threshold``: grasp above this target quality instead of the policy configuration's;
+    ``grasp_error``: (m, deg), the arm's pose error the executed grasp is picked to withstand
+    (``PushGraspConfig.grasp_error_m`` / ``grasp_error_deg``) instead of the configuration's;
     ``perturbations``: the cell's errors every episode runs under (``perturb``; the same episodes);
     ``plan``: the episodes (:func:`episode_plan`), when already drawn.
 
     Episode records are the same for any number of ``workers`` (each episode resets with its seed)."""
-    check_evaluation(episodes, residual_scope, grasp_threshold)  # before any worker starts
-    threshold = {} if grasp_threshold is None else {"grasp_threshold": float(grasp_threshold)}
+    check_evaluation(episodes, residual_scope, grasp_threshold, grasp_error)  # before any worker starts
+    grasping = grasp_settings(grasp_threshold, grasp_error)
     files = policy_files or {}
-    configs = {algo: (env_config or policy_env_config(algo, files.get(algo))).replace(**threshold) for algo in algos}
+    configs = {algo: (env_config or policy_env_config(algo, files.get(algo))).replace(**grasping) for algo in algos}
     for algo in algos:  # a missing, corrupt or wrong-kind policy file fails here, before any work starts
         if algo in LEARNED:
             _check_policy_file(suite, algo, files.get(algo), configs[algo])

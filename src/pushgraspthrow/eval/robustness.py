@@ -70,7 +70,9 @@ def evaluate_robustness(
 
 
 def _pushes(suite: str, algo: str, episodes: int, seed: int, kwargs: dict[str, Any]) -> Play:
-    check_evaluation(episodes, kwargs.get("residual_scope", "visible"), kwargs.get("grasp_threshold"))
+    check_evaluation(
+        episodes, kwargs.get("residual_scope", "visible"), kwargs.get("grasp_threshold"), kwargs.get("grasp_error")
+    )
     drawing = {k: kwargs[k] for k in ("scenarios", "workers", "progress", "ray") if k in kwargs}
     kwargs = {**kwargs, "plan": episode_plan(suite, episodes, seed, **drawing)}  # the scenes once, for every run
 

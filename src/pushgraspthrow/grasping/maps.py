@@ -276,6 +276,36 @@ def target_grasp(
         return None
     if heightmap is None:
         return maps.best(region)
+    clear = _clear_grasps(maps, target_mask, heightmap, region)
+    if not clear.ok.any():
+        return None
+    return clear.grasp(int(np.argmax(np.where(clear.ok, clear.quality, -1.0))))
+
+
+@dataclass
+class _ClearGrasps:
+    """The grasps of a target's grasp region, one per cell, with the openings and angles
+    :func:`target_grasp` gave them; ``ok``: their jaws come down clear; ``fitted``: the opening
+    (and perhaps the angle) is the rule's, not the network's."""
+
+    x: np.ndarray
+    y: np.ndarray
+    angle: np.ndarray
+    width: np.ndarray
+    quality: np.ndarray
+    turn: np.ndarray
+    ok: np.ndarray
+    fitted: np.ndarray
+
+    def grasp(self, k: int) -> Grasp | None:
+        if self.quality[k] <= 0:
+            return None
+        values = (self.x, self.y, self.angle, self.width, self.quality, self.turn)
+        return Grasp(*(float(v[k]) for v in values))
+
+
+def _clear_grasps(maps: GraspMaps, target_mask: np.ndarray, heightmap: Heightmap, region: np.ndarray) -> _ClearGrasps:
+    """The jaw-checked grasps of the ``region`` cells (:func:`target_grasp` says how)."""
     cells = np.argwhere(region)
     x, y = maps.grid.to_world(cells).T
     rows, cols = cells.T
@@ -284,9 +314,10 @@ def target_grasp(
     target_xy = maps.grid.to_world(np.argwhere(target_mask))
     others = _other_objects(heightmap, target_mask)
     ok = jaws_clear(heightmap, x, y, angle, width, target_mask=target_mask, others=others)
+    fitted = np.zeros(len(cells), bool)
     todo = _rated_above_clear(ok, quality)  # the network's angle, opened snug
     snug, clear = _snug_and_clear(heightmap, target_mask, target_xy, x[todo], y[todo], angle[todo], width[todo], others)
-    width[todo[clear]], ok[todo[clear]] = snug[clear], True
+    width[todo[clear]], ok[todo[clear]], fitted[todo[clear]] = snug[clear], True, True
     turn = np.zeros(len(cells))
     for squeeze in _squeeze_angles(target_xy):  # the jaws turned to a squeeze angle, narrowest first
         todo = _rated_above_clear(ok, quality)
@@ -296,13 +327,58 @@ def target_grasp(
         )
         idx = todo[clear]
         turn[idx] = (squeeze - angle[idx] + math.pi / 2) % math.pi - math.pi / 2
-        angle[idx], width[idx], ok[idx] = squeeze, snug[clear], True
-    if not ok.any():
+        angle[idx], width[idx], ok[idx], fitted[idx] = squeeze, snug[clear], True, True
+    return _ClearGrasps(x, y, angle, width, quality, turn, ok, fitted)
+
+
+#: The arm's pose errors a robust grasp is rated under, in units of their std (x, y, yaw): one
+#: fixed set of draws, so the pick is deterministic.
+POSE_ERROR_DRAWS = np.random.default_rng(0).standard_normal((16, 3))
+#: A robust grasp is picked among this many best-rated clear grasps (the rest rarely win, and
+#: each costs a jaw check per draw).
+ROBUST_CANDIDATES = 32
+
+
+def robust_target_grasp(
+    maps: GraspMaps,
+    target_mask: np.ndarray,
+    heightmap: Heightmap,
+    position_std: float,
+    angle_std: float,
+    core_fraction: float = CORE_FRACTION,
+    min_quality: float = 0.0,
+) -> Grasp | None:
+    """The grasp most likely to succeed when the arm lands off the pose it is asked for (errors
+    of ``position_std`` [m] per axis and ``angle_std`` [rad] about the vertical): among the
+    clear grasps of :func:`target_grasp`, the one whose quality times the share of
+    ``POSE_ERROR_DRAWS`` under which its jaws still come down clear is highest (the robust
+    grasp quality of Dex-Net 1.0, Mahler et al. 2016, over the jaw check), rated above
+    ``min_quality``. None where there is none."""
+    region = grasp_region(target_mask, core_fraction)
+    if not region.any():
         return None
-    k = int(np.argmax(np.where(ok, quality, -1.0)))
-    if quality[k] <= 0:
+    clear = _clear_grasps(maps, target_mask, heightmap, region)
+    ranked = np.flatnonzero(clear.ok & (clear.quality > max(min_quality, 0.0)))
+    ranked = ranked[np.argsort(-clear.quality[ranked], kind="stable")][:ROBUST_CANDIDATES]
+    if not len(ranked):
         return None
-    return Grasp(float(x[k]), float(y[k]), float(angle[k]), float(width[k]), float(quality[k]), float(turn[k]))
+    others = _other_objects(heightmap, target_mask)
+    held = np.zeros(len(ranked))
+    for dx, dy, dyaw in POSE_ERROR_DRAWS * np.array([position_std, position_std, angle_std]):
+        for fitted in (False, True):
+            k = ranked[clear.fitted[ranked] == fitted]
+            held[clear.fitted[ranked] == fitted] += jaws_clear(
+                heightmap,
+                clear.x[k] + dx,
+                clear.y[k] + dy,
+                clear.angle[k] + dyaw,
+                clear.width[k],
+                target_mask=target_mask,
+                squeeze=fitted,
+                others=others,
+            )
+    robust = clear.quality[ranked] * held / len(POSE_ERROR_DRAWS)
+    return clear.grasp(int(ranked[np.argmax(robust)]))
 
 
 def _rated_above_clear(ok: np.ndarray, quality: np.ndarray) -> np.ndarray:
