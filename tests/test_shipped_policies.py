@@ -62,7 +62,7 @@ def test_shipped_push_policy_acts_in_the_paper_mdp_with_no_rule_inside(algo: str
 
 
 #: The training run each shipped paper-MDP push policy comes from (RESULTS.md, "From scratch in the paper's MDP").
-SHIPPED_PUSH_RUNS = {"sac": "attempt10_sac_pushframe_seed0", "ddpg": "attempt8_ddpg_walls_seed0"}
+SHIPPED_PUSH_RUNS = {"sac": "attempt10_sac_pushframe_seed0", "ddpg": "attempt10_ddpg_pushframe_seed0"}
 
 
 @pytest.mark.parametrize("algo", ["sac", "ddpg"])
