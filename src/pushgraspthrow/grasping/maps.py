@@ -364,17 +364,18 @@ def robust_target_grasp(
         return None
     others = _other_objects(heightmap, target_mask)
     held = np.zeros(len(ranked))
+    fitted = clear.fitted[ranked]
     for dx, dy, dyaw in POSE_ERROR_DRAWS * np.array([position_std, position_std, angle_std]):
-        for fitted in (False, True):
-            k = ranked[clear.fitted[ranked] == fitted]
-            held[clear.fitted[ranked] == fitted] += jaws_clear(
+        for squeeze in (False, True):  # the rule's openings keep their check on what lies beside the target
+            k = ranked[fitted == squeeze]
+            held[fitted == squeeze] += jaws_clear(
                 heightmap,
                 clear.x[k] + dx,
                 clear.y[k] + dy,
                 clear.angle[k] + dyaw,
                 clear.width[k],
                 target_mask=target_mask,
-                squeeze=fitted,
+                squeeze=squeeze,
                 others=others,
             )
     robust = clear.quality[ranked] * held / len(POSE_ERROR_DRAWS)
