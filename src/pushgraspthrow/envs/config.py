@@ -29,6 +29,8 @@ ACTIONS = ("paper", "target", "residual", "candidates")
 #: as the paper's beta (the same without the jaw check).
 BETAS = ("grasp", "network")
 SIMS = ("full", "fast")
+#: The largest arm error (std per axis [m], about the vertical [deg]) a robust grasp is picked for.
+MAX_GRASP_ERROR_M, MAX_GRASP_ERROR_DEG = 0.02, 15.0
 
 
 @dataclass(frozen=True)
@@ -82,8 +84,12 @@ class PushGraspConfig:
             ("grasp_threshold", lambda v: 0.0 < v < 1.0, "a number in (0, 1)"),
             ("grasp_core", lambda v: 0.0 < v <= 1.0, "a fraction in (0, 1]"),
             ("action_penalty", lambda v: 0.0 <= v <= 1.0, "a number in [0, 1]"),
-            ("grasp_error_m", lambda v: 0.0 <= v <= 0.02, "a std in [0, 0.02] m"),
-            ("grasp_error_deg", lambda v: 0.0 <= v <= 15.0, "a std in [0, 15] deg"),
+            ("grasp_error_m", lambda v: 0.0 <= v <= MAX_GRASP_ERROR_M, f"a std in [0, {MAX_GRASP_ERROR_M}] m"),
+            (
+                "grasp_error_deg",
+                lambda v: 0.0 <= v <= MAX_GRASP_ERROR_DEG,
+                f"a std in [0, {MAX_GRASP_ERROR_DEG:g}] deg",
+            ),
         )
         for name, ok, expected in checks:
             value = getattr(self, name)

@@ -18,7 +18,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from pushgraspthrow.envs.config import PushGraspConfig, preset
+from pushgraspthrow.envs.config import MAX_GRASP_ERROR_DEG, MAX_GRASP_ERROR_M, PushGraspConfig, preset
 from pushgraspthrow.errors import ConfigError
 from pushgraspthrow.eval.parallel import map_chunks
 from pushgraspthrow.eval.suites import suite_plan, suite_scenes
@@ -229,8 +229,11 @@ def check_evaluation(
         raise ConfigError(f"--grasp-threshold: expected a number between 0 and 1, got {grasp_threshold}")
     if grasp_error is not None:
         m, deg = grasp_error
-        if not (0.0 <= m <= 0.02 and 0.0 <= deg <= 15.0):
-            raise ConfigError(f"--grasp-error: expected M,DEG with M in [0, 0.02] and DEG in [0, 15], got {m},{deg}")
+        if not (0.0 <= m <= MAX_GRASP_ERROR_M and 0.0 <= deg <= MAX_GRASP_ERROR_DEG):
+            raise ConfigError(
+                f"--grasp-error: expected M,DEG with M in [0, {MAX_GRASP_ERROR_M}] and DEG in "
+                f"[0, {MAX_GRASP_ERROR_DEG:g}], got {m},{deg}"
+            )
 
 
 def grasp_settings(grasp_threshold: float | None, grasp_error: tuple[float, float] | None) -> dict[str, float]:

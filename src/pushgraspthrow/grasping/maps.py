@@ -286,7 +286,8 @@ def target_grasp(
 class _ClearGrasps:
     """The grasps of a target's grasp region, one per cell, with the openings and angles
     :func:`target_grasp` gave them; ``ok``: their jaws come down clear; ``fitted``: the opening
-    (and perhaps the angle) is the rule's, not the network's."""
+    (and perhaps the angle) is the rule's, not the network's; ``others``: :func:`_other_objects`
+    of the heightmap they were checked on."""
 
     x: np.ndarray
     y: np.ndarray
@@ -296,6 +297,7 @@ class _ClearGrasps:
     turn: np.ndarray
     ok: np.ndarray
     fitted: np.ndarray
+    others: np.ndarray
 
     def grasp(self, k: int) -> Grasp | None:
         if self.quality[k] <= 0:
@@ -328,7 +330,7 @@ def _clear_grasps(maps: GraspMaps, target_mask: np.ndarray, heightmap: Heightmap
         idx = todo[clear]
         turn[idx] = (squeeze - angle[idx] + math.pi / 2) % math.pi - math.pi / 2
         angle[idx], width[idx], ok[idx], fitted[idx] = squeeze, snug[clear], True, True
-    return _ClearGrasps(x, y, angle, width, quality, turn, ok, fitted)
+    return _ClearGrasps(x, y, angle, width, quality, turn, ok, fitted, others)
 
 
 #: The arm's pose errors a robust grasp is rated under, in units of their std (x, y, yaw): one
@@ -362,13 +364,13 @@ def robust_target_grasp(
     ranked = ranked[np.argsort(-clear.quality[ranked], kind="stable")][:ROBUST_CANDIDATES]
     if not len(ranked):
         return None
-    others = _other_objects(heightmap, target_mask)
     held = np.zeros(len(ranked))
-    fitted = clear.fitted[ranked]
+    # the rule's openings keep their check on what lies beside the target
+    groups = [(squeeze, clear.fitted[ranked] == squeeze) for squeeze in (False, True)]
     for dx, dy, dyaw in POSE_ERROR_DRAWS * np.array([position_std, position_std, angle_std]):
-        for squeeze in (False, True):  # the rule's openings keep their check on what lies beside the target
-            k = ranked[fitted == squeeze]
-            held[fitted == squeeze] += jaws_clear(
+        for squeeze, picked in groups:
+            k = ranked[picked]
+            held[picked] += jaws_clear(
                 heightmap,
                 clear.x[k] + dx,
                 clear.y[k] + dy,
@@ -376,7 +378,7 @@ def robust_target_grasp(
                 clear.width[k],
                 target_mask=target_mask,
                 squeeze=squeeze,
-                others=others,
+                others=clear.others,
             )
     robust = clear.quality[ranked] * held / len(POSE_ERROR_DRAWS)
     return clear.grasp(int(ranked[np.argmax(robust)]))
