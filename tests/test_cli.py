@@ -238,12 +238,18 @@ def test_robustness_writes_the_design_json_fields(tmp_path, capsys) -> None:
 
 def test_grasp_error_reaches_every_policys_env_and_bad_values_are_refused(tmp_path, capsys) -> None:
     """``--grasp-error M,DEG`` sets the arm error the executed grasp is picked to withstand in the
-    evaluated configuration; a malformed or out-of-range value, or a throw suite, is a one-line error."""
+    evaluated configuration (by default the arm's, 3 mm and 2 deg; 0,0 the best-rated clear grasp); a
+    malformed or out-of-range value, or a throw suite, is a one-line error."""
     summary = tmp_path / "s.json"
     argv = ["eval", "cubic", "--algo", "heuristic", "--episodes", "1", "--out", str(tmp_path)]
-    assert main([*argv, "--grasp-error", "0.003,2", "--json", str(summary)]) == 0
-    env = json.loads(summary.read_text())["env"]
-    assert (env["grasp_error_m"], env["grasp_error_deg"], env["jaw_check"]) == (0.003, 2.0, True)
+    for given, expected in (
+        ([], (0.003, 2.0)),
+        (["--grasp-error", "0.005,3"], (0.005, 3.0)),
+        (["--grasp-error", "0,0"], (0.0, 0.0)),
+    ):
+        assert main([*argv, *given, "--json", str(summary)]) == 0
+        env = json.loads(summary.read_text())["env"]
+        assert (env["grasp_error_m"], env["grasp_error_deg"], env["jaw_check"]) == (*expected, True)
     capsys.readouterr()
     for value, message in (("0.003", "expected M,DEG"), ("0.05,2", "M in [0, 0.02]"), ("nan,1", "--grasp-error")):
         assert message in _refused([*argv, "--grasp-error", value], capsys)

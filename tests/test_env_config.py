@@ -64,3 +64,20 @@ def test_the_env_takes_a_config_a_preset_or_settings() -> None:
     assert env.config == preset("evaluated").replace(state="crop") and env.observation_space.shape == (523,)
     with pytest.raises(ConfigError, match="unknown setting"):
         PushGraspEnv(grasp_treshold=0.5, grasp_net=net)
+
+
+def test_every_jaw_checked_policy_is_evaluated_with_a_grasp_that_withstands_the_arms_error() -> None:
+    """The evaluation's configuration of each push policy picks its grasp for the arm's pose error (the
+    robustness suite's control error); a configuration without the jaw check, or naming its own arm
+    error, is left as it is."""
+    from pushgraspthrow.envs.config import ARM_ERROR_DEG, ARM_ERROR_M, preset
+    from pushgraspthrow.eval.push import policy_env_config, with_robust_grasp
+    from pushgraspthrow.perturb.episode import CONTROL_DEG, CONTROL_M
+
+    assert (ARM_ERROR_M, ARM_ERROR_DEG) == (CONTROL_M, CONTROL_DEG)
+    for algo in ("heuristic", "random", "sac", "ddpg", "qmap"):
+        config = policy_env_config(algo)
+        assert config.jaw_check and (config.grasp_error_m, config.grasp_error_deg) == (ARM_ERROR_M, ARM_ERROR_DEG)
+    assert with_robust_grasp(preset("paper")) == preset("paper")
+    own = preset("evaluated").replace(grasp_error_m=0.005)
+    assert with_robust_grasp(own) == own

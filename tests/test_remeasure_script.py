@@ -42,17 +42,34 @@ def test_the_remeasure_script_measures_every_shipped_policy_and_baseline_once(tm
         args = build_parser().parse_args(argv)  # exits (SystemExit) on an option pgt does not have
         assert args.command == "eval" and not args.policy  # the shipped policies and the baselines
         measured |= {(args.suite, algo) for algo in args.algo.split(",")}
-    learned = {(s, a) for s in ("task1", "piles", "cubic", "task3") for a in ("sac", "ddpg")}
+    learned = {(s, a) for s in ("task1", "piles", "cubic", "task3") for a in ("sac", "ddpg", "qmap")}
     baselines = {(s, a) for s in ("task1", "piles", "cubic") for a in ("heuristic", "random")}
-    assert measured == learned | baselines | {("task3", "heuristic")}
+    piles_throws = {("task3-piles", a) for a in ("heuristic", "qmap")}
+    assert measured == learned | baselines | piles_throws | {("task3", "heuristic")}
+    paper_threshold = [argv for argv in commands if "--grasp-threshold" in argv]
+    assert {argv[argv.index("--algo") + 1] for argv in paper_threshold} == {"sac", "ddpg"}
+    assert all("results/task1/grasp_threshold_0.7/paper_mdp" in argv for argv in paper_threshold)
     assert len(list((tmp_path / "log").glob("*.done"))) == len(commands) - 1  # one marker per evaluation, to resume
 
 
 @needs_taskset
 def test_a_failed_command_stops_the_report_after_both_lanes_end(tmp_path: Path) -> None:
-    env, calls = _fake_pgt(tmp_path, fail_on="task1 --algo sac")
+    env, calls = _fake_pgt(tmp_path, fail_on="task1 --algo sac --episodes 100")
     done = subprocess.run(["bash", str(SCRIPT), str(tmp_path / "log")], cwd=tmp_path, env=env, capture_output=True)
     called = calls.read_text().splitlines()
     assert done.returncode != 0 and "report" not in called
-    assert any(line.startswith("eval piles --algo heuristic") for line in called)  # the other lane's last
+    assert any(line.startswith("eval cubic --algo random") for line in called)  # the other lane ends the queue
     assert not (tmp_path / "log" / "task1_sac.done").exists()  # so a rerun makes it again
+
+
+@needs_taskset
+def test_two_invocations_share_one_queue(tmp_path: Path) -> None:
+    """A lane started later (another core, the same log folder) takes only what no lane has taken."""
+    env, calls = _fake_pgt(tmp_path)
+    log = tmp_path / "log"
+    subprocess.run(["bash", str(SCRIPT), str(log)], cwd=tmp_path, env={**env, "CORES": "0"}, check=True)
+    (log / "cubic_random.done").unlink()
+    (log / "cubic_random.claim").write_text("999999999\n")  # claimed by a lane that is gone
+    first = len(calls.read_text().splitlines())
+    subprocess.run(["bash", str(SCRIPT), str(log)], cwd=tmp_path, env={**env, "CORES": "0"}, check=True)
+    assert calls.read_text().splitlines()[first:][0].startswith("eval cubic --algo random")

@@ -813,9 +813,9 @@ def build_parser() -> argparse.ArgumentParser:
         type=_grasp_error,
         metavar="M,DEG",
         help="push suites: send the arm to the clear grasp that best withstands a pose error of this std (M "
-        "metres per axis, DEG degrees about the vertical; 0.003,2 is the robustness suite's control error), "
-        "its rating times the share of fixed error draws its jaws stay clear under (default: the best-rated "
-        "clear grasp)",
+        "metres per axis, DEG degrees about the vertical), its rating times the share of fixed error draws its "
+        "jaws stay clear under (default: 0.003,2, the arm's error and the robustness suite's control error; "
+        "0,0: the best-rated clear grasp)",
     )
     ev.add_argument(
         "--perturb",

@@ -18,7 +18,14 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from pushgraspthrow.envs.config import MAX_GRASP_ERROR_DEG, MAX_GRASP_ERROR_M, PushGraspConfig, preset
+from pushgraspthrow.envs.config import (
+    ARM_ERROR_DEG,
+    ARM_ERROR_M,
+    MAX_GRASP_ERROR_DEG,
+    MAX_GRASP_ERROR_M,
+    PushGraspConfig,
+    preset,
+)
 from pushgraspthrow.errors import ConfigError
 from pushgraspthrow.eval.parallel import map_chunks
 from pushgraspthrow.eval.suites import suite_plan, suite_scenes
@@ -51,7 +58,22 @@ def policy_env_config(algo: str, policy_file: str | Path | None = None) -> PushG
     """The env configuration a policy acts in: for a learned one, the one it was trained in, read
     whole from its provenance (the JSON beside a shipped file, or the ``meta.json`` / ``config.yaml``
     of the training run whose folder, or checkpoint folder, holds the file), on the full arm; for a
-    baseline, ``BASELINE_ENV``."""
+    baseline, ``BASELINE_ENV``. Where it is jaw-checked and names no arm error, its grasp is picked
+    to withstand the arm's (:func:`with_robust_grasp`)."""
+    return with_robust_grasp(_acting_config(algo, policy_file))
+
+
+def with_robust_grasp(config: PushGraspConfig) -> PushGraspConfig:
+    """``config`` with the executed grasp picked to withstand the arm's pose error (``ARM_ERROR_M`` /
+    ``ARM_ERROR_DEG``): the grasp decision is the same; the arm goes to the clear grasp whose jaws stay
+    clear under most error draws. Training keeps its own (cheaper) best-rated pick."""
+    if not config.jaw_check or config.grasp_error_m or config.grasp_error_deg:
+        return config
+    return config.replace(grasp_error_m=ARM_ERROR_M, grasp_error_deg=ARM_ERROR_DEG)
+
+
+def _acting_config(algo: str, policy_file: str | Path | None) -> PushGraspConfig:
+    """:func:`policy_env_config` before the robust grasp."""
     if algo in BASELINE_ENV:
         return BASELINE_ENV[algo]
     path = Path(policy_file or shipped_path("push", algo))
@@ -283,7 +305,8 @@ def evaluate_push(
     ``residual_scope``: where a learned residual's correction is used (``RESIDUAL_SCOPES``);
     ``grasp_threshold``: grasp above this target quality instead of the policy configuration's;
     ``grasp_error``: (m, deg), the arm's pose error the executed grasp is picked to withstand
-    (``PushGraspConfig.grasp_error_m`` / ``grasp_error_deg``) instead of the configuration's;
+    (``PushGraspConfig.grasp_error_m`` / ``grasp_error_deg``) instead of the configuration's
+    (:func:`policy_env_config`: the arm's; (0, 0): the best-rated clear grasp);
     ``perturbations``: the cell's errors every episode runs under (``perturb``; the same episodes);
     ``plan``: the episodes (:func:`episode_plan`), when already drawn.
 

@@ -10,6 +10,7 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
+from pushgraspthrow.envs.config import ARM_ERROR_DEG, ARM_ERROR_M
 from pushgraspthrow.errors import ConfigError
 from pushgraspthrow.grasping.maps import Grasp
 from pushgraspthrow.perception.camera import CameraIntrinsics, RGBDFrame
@@ -20,7 +21,7 @@ from pushgraspthrow.sim.scenario import CUBE_HALF, Scenario
 
 CALIBRATION_M, CALIBRATION_DEG = 0.01, 1.0  #: extrinsic error per axis at level 1
 FOCAL_ERROR, CENTRE_ERROR_PX = 0.01, 2.0  #: intrinsic error at level 1
-CONTROL_M, CONTROL_DEG = 0.003, 2.0  #: control error std at level 1
+CONTROL_M, CONTROL_DEG = ARM_ERROR_M, ARM_ERROR_DEG  #: control error std at level 1
 NOMINAL_LATENCY = 0.05  #: the release latency's nominal (trained) upper end [s]
 #: An episode's perturbation is drawn from (reset seed, this): the episode's own draws stay as nominal.
 PERTURBATION_STREAM = 0x5EED
