@@ -70,9 +70,10 @@ def test_every_jaw_checked_policy_is_evaluated_with_a_grasp_that_withstands_the_
     """The evaluation's configuration of each push policy picks its grasp for the arm's pose error (the
     robustness suite's control error); a configuration without the jaw check, or naming its own arm
     error, is left as it is."""
-    from pushgraspthrow.envs.config import ARM_ERROR_DEG, ARM_ERROR_M, preset
+    from pushgraspthrow.envs.config import preset
     from pushgraspthrow.eval.push import policy_env_config, with_robust_grasp
     from pushgraspthrow.perturb.episode import CONTROL_DEG, CONTROL_M
+    from pushgraspthrow.sim.primitives import ARM_ERROR_DEG, ARM_ERROR_M
 
     assert (ARM_ERROR_M, ARM_ERROR_DEG) == (CONTROL_M, CONTROL_DEG)
     for algo in ("heuristic", "random", "sac", "ddpg", "qmap"):

@@ -13,7 +13,7 @@ import pushgraspthrow  # registers the envs
 from pushgraspthrow.envs.config import preset
 from pushgraspthrow.envs.push_grasp import GRASP_THRESHOLD, PushGraspEnv, improvement_reward
 from pushgraspthrow.errors import ActionError, ConfigError
-from pushgraspthrow.eval.push import NO_PROVENANCE_ENV, policy_env_config, run_episode, summarize
+from pushgraspthrow.eval.push import NO_PROVENANCE_ENV, policy_env_config, run_episode, summarize, with_robust_grasp
 from pushgraspthrow.eval.suites import jitter, sample_pile, shipped_task1_dir, task1_scenarios
 from pushgraspthrow.grasping.analytic import JawFitScorer
 from pushgraspthrow.grasping.first_look import CLEAR_GRASP_THRESHOLD
@@ -288,10 +288,11 @@ def test_a_training_runs_model_is_evaluated_in_the_env_it_was_trained_in(tmp_pat
     configs = Path(pushgraspthrow.__file__).parent / "rl" / "configs"
     shutil.copy(configs / "push_sac-residual-mixed.yaml", tmp_path / "config.yaml")
     (tmp_path / "checkpoint").mkdir()
-    evaluated = preset("evaluated")
+    evaluated = with_robust_grasp(preset("evaluated"))  # every evaluation's grasp withstands the arm's error
     for model in (tmp_path / "model.zip", tmp_path / "checkpoint" / "model.zip"):
         assert policy_env_config("sac", model) == evaluated.replace(state="crop", action="residual")
-    assert policy_env_config("sac", tmp_path / "elsewhere" / "x" / "model.zip") == NO_PROVENANCE_ENV
+    elsewhere = policy_env_config("sac", tmp_path / "elsewhere" / "x" / "model.zip")
+    assert elsewhere == with_robust_grasp(NO_PROVENANCE_ENV)
     assert NO_PROVENANCE_ENV.grasp_threshold == CLEAR_GRASP_THRESHOLD
     shutil.copy(configs / "push_sac.yaml", tmp_path / "config.yaml")  # trained in the fast simulator
     assert policy_env_config("sac", tmp_path / "model.zip") == evaluated.replace(

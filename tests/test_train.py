@@ -358,7 +358,7 @@ def test_evaluation_rebuilds_the_env_config_a_run_trained_in(tmp_path) -> None:
     it back identical (on the full arm)."""
     import gymnasium as gym
 
-    from pushgraspthrow.eval.push import policy_env_config
+    from pushgraspthrow.eval.push import policy_env_config, with_robust_grasp
 
     config = TrainConfig.default("push", "ddpg").replace(
         total_timesteps=10, learning_starts=5, batch_size=4, eval_every=10, eval_episodes=1, checkpoint_every=10,
@@ -370,7 +370,8 @@ def test_evaluation_rebuilds_the_env_config_a_run_trained_in(tmp_path) -> None:
     trained = gym.make(config.env_id, **config.env_kwargs).unwrapped.config
     assert json.loads((out / "meta.json").read_text())["env_config"] == trained.to_dict()
     rebuilt = policy_env_config("ddpg", out / "model.zip")
-    assert rebuilt == trained.replace(sim="full") and rebuilt.grasp_threshold == 0.3 and rebuilt.max_pushes == 3
+    assert rebuilt == with_robust_grasp(trained.replace(sim="full"))  # and the evaluation's grasp pick
+    assert rebuilt.grasp_threshold == 0.3 and rebuilt.max_pushes == 3
 
 
 def test_evaluation_reads_a_running_runs_observation_settings(tmp_path) -> None:

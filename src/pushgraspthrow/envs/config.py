@@ -31,9 +31,6 @@ BETAS = ("grasp", "network")
 SIMS = ("full", "fast")
 #: The largest arm error (std per axis [m], about the vertical [deg]) a robust grasp is picked for.
 MAX_GRASP_ERROR_M, MAX_GRASP_ERROR_DEG = 0.02, 15.0
-#: The UR5e's pose error at a push or grasp (std per axis [m], about the vertical [deg]): what every
-#: evaluation's grasp is picked to withstand, and the robustness suite's control error at level 1.
-ARM_ERROR_M, ARM_ERROR_DEG = 0.003, 2.0
 
 
 @dataclass(frozen=True)

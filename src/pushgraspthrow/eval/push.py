@@ -18,19 +18,13 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from pushgraspthrow.envs.config import (
-    ARM_ERROR_DEG,
-    ARM_ERROR_M,
-    MAX_GRASP_ERROR_DEG,
-    MAX_GRASP_ERROR_M,
-    PushGraspConfig,
-    preset,
-)
+from pushgraspthrow.envs.config import MAX_GRASP_ERROR_DEG, MAX_GRASP_ERROR_M, PushGraspConfig, preset
 from pushgraspthrow.errors import ConfigError
 from pushgraspthrow.eval.parallel import map_chunks
 from pushgraspthrow.eval.suites import suite_plan, suite_scenes
 from pushgraspthrow.files import read_json
 from pushgraspthrow.policies.push import LEARNED, check_residual_scope, make_push_policy
+from pushgraspthrow.sim.primitives import ARM_ERROR_DEG, ARM_ERROR_M
 from pushgraspthrow.sim.scenario import Scenario
 from pushgraspthrow.weights import Policy, load_sb3, shipped_path
 

@@ -10,13 +10,13 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
-from pushgraspthrow.envs.config import ARM_ERROR_DEG, ARM_ERROR_M
 from pushgraspthrow.errors import ConfigError
 from pushgraspthrow.grasping.maps import Grasp
 from pushgraspthrow.perception.camera import CameraIntrinsics, RGBDFrame
 from pushgraspthrow.perturb.camera import StructuredLightNoise, pose_error
 from pushgraspthrow.perturb.levels import Perturbations
 from pushgraspthrow.pushing.push import Push
+from pushgraspthrow.sim.primitives import ARM_ERROR_DEG, ARM_ERROR_M
 from pushgraspthrow.sim.scenario import CUBE_HALF, Scenario
 
 CALIBRATION_M, CALIBRATION_DEG = 0.01, 1.0  #: extrinsic error per axis at level 1

@@ -32,6 +32,9 @@ from pushgraspthrow.sim.trajectory import MIN_JERK_PEAK, JointPath, plan
 
 #: Shoulder-lift joint index in the arm's joint vector (the joint that swings in a throw).
 SHOULDER = 1
+#: The UR5e's pose error at a push or grasp (std per axis [m], about the vertical [deg]): what every
+#: evaluation's grasp is picked to withstand, and the robustness suite's control error at level 1.
+ARM_ERROR_M, ARM_ERROR_DEG = 0.003, 2.0
 
 
 class Failure(str, Enum):
