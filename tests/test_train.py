@@ -447,3 +447,22 @@ def test_a_snapshot_of_a_run_ships_with_its_provenance(tmp_path, monkeypatch, ca
     with pytest.raises(SystemExit) as stop:
         ship_policy.main()
     assert stop.value.code == 2 and "--snapshot: " in capsys.readouterr().err  # argparse's one-line error
+
+
+def _shipped_configs() -> list[str]:
+    from importlib import resources
+
+    return sorted(p.name for p in resources.files("pushgraspthrow").joinpath("rl", "configs").iterdir())
+
+
+@pytest.mark.parametrize("name", _shipped_configs())
+def test_every_shipped_config_loads(name: str) -> None:
+    """Each named config's training settings are valid, and a push config's env settings build its env (a
+    throw env takes ~30 s to build, too long to build each)."""
+    from importlib import resources
+
+    import gymnasium as gym
+
+    config = TrainConfig.load(str(resources.files("pushgraspthrow").joinpath("rl", "configs", name)))
+    if name.startswith("push_"):
+        gym.make(config.env_id, **config.env_kwargs).close()

@@ -69,7 +69,7 @@ can raise step by step (the same without the jaw check).
 | ``grasp_net`` | the shipped network | a ``(heightmap, mask) -> GraspMaps`` callable |
 | ``primitive_config`` | None | the motion primitives' settings (``sim.primitives.PrimitiveConfig``) |
 | ``time_in_state`` | False | the observation ends with the pushes made over ``max_pushes`` |
-| ``grasp_error_m``, ``grasp_error_deg`` | 0.0 | with ``jaw_check``: the arm's error (std [m], [deg]) a grasp withstands (``target_grasp()``); every ``pgt eval`` and ``pgt demo`` sets the arm's (``sim.primitives.ARM_ERROR_M/_DEG``) |
+| ``grasp_error_m``, ``grasp_error_deg`` | 0.0 | with ``jaw_check``: the arm's error (std [m], [deg]) a grasp withstands (``pgt eval``: the arm's) |
 | ``drags`` | False | ``action="candidates"`` only: the candidate set has drags too (``pushing.candidates``) |
 | ``heightmap_in_state`` | False | then the 50 x 50 heightmap [dm] (for a critic: ``rl.policies`` keeps it from the paper-state actor) |
 | ``render_mode`` | None | ``"rgb_array"``: ``render()`` draws the overview camera |
