@@ -79,12 +79,15 @@ def test_seeds_table_gives_each_training_seed_and_their_mean_and_std(tmp_path) -
             [_episode("task1-01", True, 1), _episode("task1-01", wins == 2, 2 if wins == 2 else 5)],
         )
         write_jsonl(results / "piles" / "seeds" / folder / "piles_sac_seed0.jsonl", [_episode("full", True, seed)])
+    write_jsonl(
+        results / "task3" / "seeds" / "sac-residual_seed1" / "task3_sac_seed0.jsonl", [_episode("task3", True, 1)]
+    )
     table = build_tables(results)["push_seeds"]
-    assert "| sac-residual | 0 | 50.0%, 4.00 | 100.0%, 1.00 | - | - |" in table
-    assert "| sac-residual | 1 | 100.0%, 2.50 | 100.0%, 2.00 | - | - |" in table
+    assert "| sac-residual | 0 | 50.0%, 4.00 | 100.0%, 1.00 | - | - | - | - |" in table
+    assert "| sac-residual | 1 | 100.0%, 2.50 | 100.0%, 2.00 | - | - | - | 100.0%, 1.00 |" in table
     assert (
-        "| **sac-residual: mean +- std** | 2 seeds | 75.0% +- 25.0, 3.25 +- 0.75 | 100.0% +- 0.0, 1.50 +- 0.50 | - | - |"
-        in table
+        "| **sac-residual: mean +- std** | 2 seeds | 75.0% +- 25.0, 3.25 +- 0.75 | 100.0% +- 0.0, 1.50 +- 0.50 | - | - | - "
+        "| 100.0% +- 0.0, 1.00 +- 0.00 |" in table
     )
     assert "task1" not in build_tables(results)  # per-seed records stay out of the shipped policies' tables
 
@@ -134,3 +137,16 @@ def test_paper_mdp_plot_reads_every_attempts_curve(tmp_path) -> None:
     (tmp_path / "plots").mkdir()
     assert plot_paper_mdp(tmp_path / "results", tmp_path / "plots").is_file()
     assert plot_paper_mdp(tmp_path / "nothing", tmp_path / "plots") is None
+
+
+def test_qmap_plot_reads_every_runs_curve(tmp_path) -> None:
+    from pushgraspthrow.report import plot_qmap
+
+    for seed in (0, 1):
+        run = tmp_path / "results" / "task1" / "qmap" / f"push_qmap_seed{seed}"
+        run.mkdir(parents=True)
+        (run / "curve.csv").write_text("env_steps,wall_s,success_rate,mean_return\n2000,240.0,0.9,0.8\n")
+    (tmp_path / "plots").mkdir()
+    assert plot_qmap(tmp_path / "results", tmp_path / "plots") == tmp_path / "plots" / "qmap_training.png"
+    assert (tmp_path / "plots" / "qmap_training.png").stat().st_size > 0
+    assert plot_qmap(tmp_path / "nothing", tmp_path / "plots") is None

@@ -55,10 +55,14 @@ def push_records(results: Path, suite: str) -> dict[str, list[dict[str, Any]]]:
     return {a: out[a] for a in _algos(out)}
 
 
+#: The suites a training seed's records are read from (``results/<suite>/seeds/<config>_seed<N>/``).
+SEED_SUITES = ("task1", "piles", "cubic", "task3")
+
+
 def seed_records(results: Path) -> dict[str, dict[int, dict[str, list[dict[str, Any]]]]]:
-    """Task 1 and piles records of each training seed: {config: {seed: {suite: records}}}."""
+    """The push suites' records of each training seed: {config: {seed: {suite: records}}}."""
     out: dict[str, dict[int, dict[str, list[dict[str, Any]]]]] = {}
-    for suite in ("task1", "piles"):
+    for suite in SEED_SUITES:
         for path in sorted((results / suite / "seeds").glob(f"*_seed*/{suite}_*_seed*.jsonl")):
             config, seed = re.fullmatch(r"(.+)_seed(\d+)", path.parent.name).groups()
             runs = out.setdefault(config, {}).setdefault(int(seed), {})
@@ -143,20 +147,31 @@ def task3_piles_table(records: dict[str, list[dict[str, Any]]], piles: dict[str,
 
 
 def seeds_table(records: dict[str, dict[int, dict[str, list[dict[str, Any]]]]]) -> str:
-    """Task 1 and piles per training seed of each push configuration, then mean +- std over its seeds."""
-    columns = [("task1", None), ("piles", "full"), ("piles", "partial"), ("piles", "hidden")]
+    """Each push suite per training seed of each configuration, then mean +- std over its seeds: success
+    and actions (task1, piles: the paper's tables) or pushes (cubic, Task 3)."""
+    columns = [
+        ("task1", None, "avg_actions"),
+        ("piles", "full", "avg_actions"),
+        ("piles", "partial", "avg_actions"),
+        ("piles", "hidden", "avg_actions"),
+        ("cubic", None, "avg_pushes"),
+        ("task3", None, "avg_pushes"),
+    ]
     lines = [
         "| configuration | training seed | task1 success, actions | piles fully visible | piles partially visible "
-        "| piles hidden |",
-        "|---|---|---|---|---|---|",
+        "| piles hidden | cubic success, pushes | Task 3 success, pushes |",
+        "|---|---|---|---|---|---|---|---|",
     ]
 
-    def rate(recs: list[dict[str, Any]], row: str | None) -> tuple[float, float] | None:
+    def rate(recs: list[dict[str, Any]], row: str | None, measure: str) -> tuple[float, float] | None:
         sub = [r for r in recs if row is None or r["row"] == row]
-        return _rate(sub) if sub else None
+        if not sub:
+            return None
+        table = summarize(sub)
+        return table["success_rate"], table[measure]
 
     for config, seeds in records.items():
-        rates = {seed: [rate(runs.get(suite, []), row) for suite, row in columns] for seed, runs in seeds.items()}
+        rates = {seed: [rate(runs.get(suite, []), row, m) for suite, row, m in columns] for seed, runs in seeds.items()}
         for seed, cells in rates.items():
             lines.append(
                 f"| {config} | {seed} | "
@@ -166,11 +181,11 @@ def seeds_table(records: dict[str, dict[int, dict[str, list[dict[str, Any]]]]]) 
         summary = []
         for k in range(len(columns)):
             got = [cells[k] for cells in rates.values() if cells[k] is not None]
-            ok, actions = np.array([g[0] for g in got]), np.array([g[1] for g in got])
+            ok, count = np.array([g[0] for g in got]), np.array([g[1] for g in got])
             summary.append(
                 "-"
                 if not got
-                else f"{_pct(ok.mean())} +- {100 * ok.std():.1f}, {actions.mean():.2f} +- {actions.std():.2f}"
+                else f"{_pct(ok.mean())} +- {100 * ok.std():.1f}, {count.mean():.2f} +- {count.std():.2f}"
             )
         lines.append(f"| **{config}: mean +- std** | {len(rates)} seeds | " + " | ".join(summary) + " |")
     return "\n".join(lines)
@@ -412,11 +427,30 @@ def plot_training(results: Path, out: Path) -> Path | None:
 
 
 def plot_paper_mdp(results: Path, out: Path) -> Path | None:
-    """The from-scratch paper-MDP runs (``results/task1/paper_mdp/<attempt>/curve.csv``): deterministic
-    success on the fixed training-distribution episodes against env steps and against wall clock, each
-    run's env steps/s in its label, random pushes' rate on the same episodes as a line (one a
-    ``random_baseline*.json``: one per scene distribution the attempts trained on)."""
-    runs = sorted((results / "task1" / "paper_mdp").glob("*/curve.csv"))
+    """The from-scratch paper-MDP runs (``results/task1/paper_mdp/<attempt>/curve.csv``), with random pushes'
+    rate on the same episodes as a line (one a ``random_baseline*.json``: one per scene distribution the
+    attempts trained on)."""
+    folder = results / "task1" / "paper_mdp"
+    baselines = []
+    for path in sorted(folder.glob("random_baseline*.json")):
+        data = read_json(path, "random baseline", ConfigError)
+        rate, scenes = 100 * data["success_rate"], data.get("scenes", "")
+        baselines.append((rate, f"random pushes ({rate:.0f}%{', ' + scenes if scenes else ''})"))
+    title = "SAC and DDPG from scratch in the paper's MDP: success on 50 training-distribution episodes"
+    return plot_curves(sorted(folder.glob("*/curve.csv")), baselines, title, out / "paper_mdp_training.png")
+
+
+def plot_qmap(results: Path, out: Path) -> Path | None:
+    """The push-value map's training runs (``results/task1/qmap/<run>/curve.csv``): its seeds and variants."""
+    runs = sorted((results / "task1" / "qmap").glob("*/curve.csv"))
+    title = "The push-value map from scratch: success on 50 training-distribution episodes"
+    return plot_curves(runs, [], title, out / "qmap_training.png")
+
+
+def plot_curves(runs: list[Path], baselines: list[tuple[float, str]], title: str, path: Path) -> Path | None:
+    """Training curves (``curve.csv``: deterministic success on fixed training-distribution episodes)
+    against env steps and against wall clock, each run's env steps/s in its label; ``baselines`` as
+    horizontal lines (rate [%], label)."""
     if not runs:
         return None
     import matplotlib
@@ -427,38 +461,30 @@ def plot_paper_mdp(results: Path, out: Path) -> Path | None:
     fig, axes = plt.subplots(1, 2, figsize=(12, 4.5), constrained_layout=True)
     for ax in axes:
         ax.set_prop_cycle(color=plt.cm.tab20.colors)
-    for path in runs:
-        with open(path) as f:
+    for run in runs:
+        with open(run) as f:
             rows = list(csv.DictReader(f))
         steps = [float(r["env_steps"]) for r in rows]
         hours = [float(r["wall_s"]) / 3600 for r in rows]
         success = [100 * float(r["success_rate"]) for r in rows]
-        label = f"{path.parent.name} ({steps[-1] / max(hours[-1] * 3600, 1):.1f} steps/s)"
+        label = f"{run.parent.name} ({steps[-1] / max(hours[-1] * 3600, 1):.1f} steps/s)"
         axes[0].plot(steps, success, marker="o", ms=3, label=label)
         axes[1].plot(hours, success, marker="o", ms=3, label=label)
-    for style, baseline in zip(
-        ("--", ":", "-."), sorted((results / "task1" / "paper_mdp").glob("random_baseline*.json"))
-    ):
-        data = read_json(baseline, "random baseline", ConfigError)
-        rate, scenes = 100 * data["success_rate"], data.get("scenes", "")
+    for (rate, label), style in zip(baselines, ("--", ":", "-.")):
         for ax in axes:
-            ax.axhline(
-                rate, color="k", lw=1, ls=style, label=f"random pushes ({rate:.0f}%{', ' + scenes if scenes else ''})"
-            )
+            ax.axhline(rate, color="k", lw=1, ls=style, label=label)
     for ax, xlabel in zip(axes, ("env steps", "wall clock [h]")):
         ax.set_xlabel(xlabel)
         ax.set_ylabel("deterministic success [%]")
         ax.set_ylim(-2, 102)
         ax.grid(alpha=0.3)
     axes[1].legend(fontsize=6)
-    fig.suptitle("SAC and DDPG from scratch in the paper's MDP: success on 50 training-distribution episodes")
-    path = out / "paper_mdp_training.png"
+    fig.suptitle(title)
     fig.savefig(path, dpi=100)
     plt.close(fig)
     return path
 
 
-# ---------------------------------------------------------------------------------------------- robustness
 def robustness_records(results: Path) -> dict[tuple[str, str], dict[str, list[dict[str, Any]]]]:
     """``{(suite, algo): {run: records}}`` of the robustness suite (``nominal`` first)."""
     from pushgraspthrow.eval.suites import PUSH_SUITES
@@ -596,6 +622,7 @@ def report(results: str | Path = "results", markdown: str | Path = "RESULTS.md")
         plot_landing(task2_records(results), plots),
         plot_training(results, plots),
         plot_paper_mdp(results, plots),
+        plot_qmap(results, plots),
         plot_robustness(robustness_records(results), plots),
     ]
     return tables, written + [p for p in extra if p]

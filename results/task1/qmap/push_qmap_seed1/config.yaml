@@ -1,6 +1,6 @@
 env_id: pushgraspthrow/PushGrasp-v0
 algo: qmap
-total_timesteps: 30000
+total_timesteps: 12130
 seed: 1
 env_kwargs:
   state: candidates
@@ -28,6 +28,7 @@ layer_norm: false
 policy: qmap
 action_noise_sigma: 0.1
 ent_coef: auto
+target_entropy: auto
 actor_init: default
 actor_warmup: 0
 eval_every: 2000
@@ -37,6 +38,7 @@ success_threshold: 0.9
 checkpoint_every: 1000
 torch_threads: 1
 n_envs: 1
+overlap_updates: false
 bootstrap_truncation: false
 exploration_fraction: 0.2
 exploration_initial_eps: 1.0
