@@ -90,6 +90,9 @@ def test_seeds_table_gives_each_training_seed_and_their_mean_and_std(tmp_path) -
         "| 100.0% +- 0.0, 1.00 +- 0.00 |" in table
     )
     assert "task1" not in build_tables(results)  # per-seed records stay out of the shipped policies' tables
+    write_jsonl(results / "task1" / "seeds" / "other_seed0" / "task1_sac_seed0.jsonl", [_episode("task1-01", True, 1)])
+    table = build_tables(results)["push_seeds"]
+    assert "| other | 0 | 100.0%, 2.00 |" in table and "other: mean" not in table  # one seed: no mean row
 
     from pushgraspthrow.files import write_json
     from pushgraspthrow.report import plot_training

@@ -147,8 +147,8 @@ def task3_piles_table(records: dict[str, list[dict[str, Any]]], piles: dict[str,
 
 
 def seeds_table(records: dict[str, dict[int, dict[str, list[dict[str, Any]]]]]) -> str:
-    """Each push suite per training seed of each configuration, then mean +- std over its seeds: success
-    and actions (task1, piles: the paper's tables) or pushes (cubic, Task 3)."""
+    """Each push suite per training seed of each configuration, then mean +- std over its seeds (where it
+    has two or more): success and actions (task1, piles: the paper's tables) or pushes (cubic, Task 3)."""
     columns = [
         ("task1", None, "avg_actions"),
         ("piles", "full", "avg_actions"),
@@ -178,6 +178,8 @@ def seeds_table(records: dict[str, dict[int, dict[str, list[dict[str, Any]]]]]) 
                 + " | ".join("-" if c is None else f"{_pct(c[0])}, {c[1]:.2f}" for c in cells)
                 + " |"
             )
+        if len(rates) < 2:
+            continue  # a mean of one seed is that seed's row
         summary = []
         for k in range(len(columns)):
             got = [cells[k] for cells in rates.values() if cells[k] is not None]
