@@ -1,15 +1,16 @@
 env_id: pushgraspthrow/PushGrasp-v0
 algo: qmap
-total_timesteps: 22118
+total_timesteps: 12130
 seed: 0
 env_kwargs:
   state: candidates
   action: candidates
-  scenes: training
+  scenes: training-walls
   sim: fast
   jaw_check: true
   grasp_threshold: 0.1
   beta: network
+  drags: true
 learning_rate: 0.0003
 batch_size: 32
 gamma: 0.8
@@ -27,6 +28,7 @@ layer_norm: false
 policy: qmap
 action_noise_sigma: 0.1
 ent_coef: auto
+target_entropy: auto
 actor_init: default
 actor_warmup: 0
 eval_every: 2000
@@ -36,6 +38,7 @@ success_threshold: 0.9
 checkpoint_every: 1000
 torch_threads: 1
 n_envs: 1
+overlap_updates: false
 bootstrap_truncation: false
 exploration_fraction: 0.2
 exploration_initial_eps: 1.0
