@@ -1,0 +1,47 @@
+env_id: pushgraspthrow/PushGrasp-v0
+algo: qmap
+total_timesteps: 12130
+seed: 2
+env_kwargs:
+  state: candidates
+  action: candidates
+  scenes: training-walls
+  sim: fast
+  jaw_check: true
+  grasp_threshold: 0.1
+  beta: network
+  drags: true
+learning_rate: 0.0003
+batch_size: 32
+gamma: 0.5
+buffer_size: 20000
+tau: 0.01
+train_freq: 2
+gradient_steps: 1
+target_update_interval: 1
+learning_starts: 500
+net_arch:
+- 256
+- 256
+features: flat
+layer_norm: false
+policy: qmap
+action_noise_sigma: 0.1
+ent_coef: auto
+target_entropy: auto
+actor_init: default
+actor_warmup: 0
+eval_every: 2000
+eval_episodes: 50
+eval_seed: 1000000
+success_threshold: 0.9
+checkpoint_every: 1000
+torch_threads: 1
+n_envs: 1
+overlap_updates: false
+bootstrap_truncation: false
+exploration_fraction: 0.2
+exploration_initial_eps: 1.0
+exploration_final_eps: 0.05
+n_steps: 1
+qmap_width: 32
